@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.22)
+project(vbic VERSION 0.1.0 DESCRIPTION "Vision-based impedance control" LANGUAGES CXX)
+
+option(VBIC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VBIC_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(VBIC_BUILD_APPS "Build the vbic command-line tool" ON)
+option(VBIC_WERROR "Treat warnings in vbic's own code as errors" OFF)
+option(BUILD_SHARED_LIBS "Build the vbic modules as shared libraries" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(VbicModule)
+
+# Installed executables and libraries find their siblings relative to themselves.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+add_subdirectory(src)
+if(VBIC_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(VBIC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VBIC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+add_subdirectory(tools)
+
+install(DIRECTORY include/vbic DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT vbicTargets NAMESPACE vbic:: FILE vbicTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vbic)
+configure_package_config_file(cmake/vbicConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/vbicConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vbic)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/vbicConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/vbicConfig.cmake ${PROJECT_BINARY_DIR}/vbicConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vbic)

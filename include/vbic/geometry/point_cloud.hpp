@@ -1,0 +1,35 @@
+#pragma once
+/// \file
+/// An unorganized point cloud: positions in one frame, metres.
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <vector>
+
+namespace vbic::geometry {
+
+/// Positions p_WPi of the points Pi of an unorganized cloud, expressed in one frame W (metres).
+/// Plain data: no invariant beyond what `validate_point_cloud` checks at an API boundary.
+struct PointCloud {
+  std::vector<Eigen::Vector3d> points;
+
+  [[nodiscard]] std::size_t size() const { return points.size(); }
+  [[nodiscard]] bool empty() const { return points.empty(); }
+};
+
+/// Axis-aligned bounds of a cloud.
+struct Bounds3 {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();
+  [[nodiscard]] double diagonal() const { return (max - min).norm(); }
+};
+
+/// Throws std::invalid_argument naming `what` when the cloud is empty or holds a non-finite
+/// coordinate (the message gives the index of the first bad point).
+void validate_point_cloud(const PointCloud& cloud, const char* what = "point cloud");
+
+/// Bounds of a non-empty cloud. Throws std::invalid_argument when the cloud is empty.
+[[nodiscard]] Bounds3 bounds_of(const PointCloud& cloud);
+
+}  // namespace vbic::geometry

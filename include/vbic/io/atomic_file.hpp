@@ -1,0 +1,17 @@
+#pragma once
+/// \file
+/// Writing a file so that readers see either the old contents or the complete new ones.
+
+#include <filesystem>
+#include <functional>
+#include <ostream>
+
+namespace vbic::io {
+
+/// Calls `write` with a stream on a temporary file beside `path`, then renames it over `path`.
+/// If `write` throws or the stream fails, the temporary is removed, `path` is untouched, and
+/// std::runtime_error (or the original exception) propagates.
+void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write,
+                           bool binary = false);
+
+}  // namespace vbic::io

@@ -1,0 +1,100 @@
+#pragma once
+/// \file
+/// Directed projection of curve samples onto an unorganized point cloud (seed paper
+/// Sec. II-C, eqs. (1)-(6), Algorithm 1, and Sec. III-A), and the surface normal at each
+/// footpoint (Sec. II-C).
+
+#include "vbic/geometry/point_cloud.hpp"
+#include "vbic/planning/footpoint.hpp"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vbic::planning {
+
+/// How a footpoint is found along its ray.
+enum class ProjectionMethod {
+  /// Default. Selection cylinder around the ray, first surface-like layer along it, then a
+  /// robust local quadric fit (a mixture with a uniform background and an optional second
+  /// sheet) intersected with the ray; the normal is the fitted surface's. Scales from the data.
+  fit,
+  /// The paper's method as written: Azariadis-Sapidis iteration, eqs. (1)-(6), on the points
+  /// of the selection cylinder (re-initialised with the whole cloud when empty), with the
+  /// adaptive rejection of the furthest (back-side) points; normal from a k-nearest tangent
+  /// plane (Rusu).
+  dp,
+  /// The original full-cloud directed projection [18] (no cylinder, no back-side rejection):
+  /// a baseline, O(N) per iteration.
+  dp_full,
+};
+
+[[nodiscard]] std::string_view to_string(ProjectionMethod method);
+/// Parses `fit`, `dp` or `dp_full` (also `dp-full`); throws std::invalid_argument otherwise.
+[[nodiscard]] ProjectionMethod parse_projection_method(std::string_view text);
+
+/// Parameters of the projection. Zero means "derive from the cloud" (see `resolved()`).
+struct ProjectionParams {
+  ProjectionMethod method = ProjectionMethod::fit;
+  /// Selection-cylinder radius ρ (m). 0: four times the cloud's median point spacing.
+  double cylinder_radius_m = 0;
+  /// Stopping threshold ε on the footpoint's motion (m). 0: 1e-3 of the point spacing.
+  double tolerance_m = 0;
+  /// Iteration cap j_max (dp) or refit cap (fit).
+  int max_iterations = 30;
+  /// Fewest points a surface estimate may rest on.
+  int min_points = 10;
+  /// A ray whose angle to the surface normal exceeds this is `grazing` (degrees, (0, 90)).
+  double max_incidence_deg = 80;
+  /// fit: neighbourhood points aimed for before the noise is known.
+  int neighbourhood_points = 60;
+  /// fit: the neighbourhood grows until the normal's expected noise is below this (degrees).
+  double target_normal_noise_deg = 0.25;
+  /// dp / dp_full: neighbours of the tangent-plane normal (Rusu), as in the paper.
+  int normal_neighbours = 30;
+  /// Points further than this behind the curve plane are ignored (m). 0: the cylinder radius.
+  double behind_plane_m = 0;
+
+  /// Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
+/// Statistics of a cloud that set the derived defaults.
+struct CloudScale {
+  double median_spacing_m = 0;  ///< median distance from a point to its nearest neighbour
+  double extent_m = 0;          ///< bounding-box diagonal
+};
+
+/// Projects points along one direction onto one cloud. Construction copies the cloud into a
+/// frame aligned with the direction and indexes it (O(N log N)); each projection then costs
+/// about that of a few local queries. Immutable after construction: `project` may be called
+/// from several threads at once.
+class DirectedProjector {
+ public:
+  /// Throws std::invalid_argument for an empty cloud, a non-finite coordinate, a zero or
+  /// non-finite direction, or invalid parameters.
+  DirectedProjector(const geometry::PointCloud& cloud, const Eigen::Vector3d& direction,
+                    const ProjectionParams& params = {});
+  ~DirectedProjector();
+  DirectedProjector(DirectedProjector&&) noexcept;
+  DirectedProjector& operator=(DirectedProjector&&) noexcept;
+
+  /// Footpoint of the ray p_WS + t̃ n̂ (eq. (1)). Throws std::invalid_argument if p_WS is not
+  /// finite; every other outcome is reported in the footpoint's status.
+  [[nodiscard]] Footpoint project(const Eigen::Vector3d& p_WS) const;
+  [[nodiscard]] std::vector<Footpoint> project(const std::vector<Eigen::Vector3d>& p_WS) const;
+
+  /// Parameters with every derived default filled in.
+  [[nodiscard]] const ProjectionParams& params() const;
+  [[nodiscard]] const CloudScale& scale() const;
+  [[nodiscard]] const Eigen::Vector3d& direction() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vbic::planning

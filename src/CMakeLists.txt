@@ -1,0 +1,15 @@
+# One library per module; each depends only on the modules below it (docs/architecture.md).
+find_package(nanoflann REQUIRED)
+
+file(GLOB geometry_sources CONFIGURE_DEPENDS geometry/*.cpp)
+vbic_add_module(geometry SOURCES ${geometry_sources} PUBLIC_DEPS Eigen3::Eigen)
+
+file(GLOB planning_sources CONFIGURE_DEPENDS planning/*.cpp)
+vbic_add_module(planning SOURCES ${planning_sources}
+  PUBLIC_DEPS vbic::geometry PRIVATE_DEPS nanoflann::nanoflann)
+
+# PCL stays inside this module's translation units: its headers are heavy.
+include(VbicPCL)
+file(GLOB io_sources CONFIGURE_DEPENDS io/*.cpp)
+vbic_add_module(io SOURCES ${io_sources} PUBLIC_DEPS vbic::geometry
+  PRIVATE_DEPS $<BUILD_INTERFACE:vbic_pcl::io> $<BUILD_INTERFACE:vbic_pcl::io_ply> $<BUILD_INTERFACE:vbic_pcl::common>)

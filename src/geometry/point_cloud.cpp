@@ -1,0 +1,30 @@
+#include "vbic/geometry/point_cloud.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace vbic::geometry {
+
+void validate_point_cloud(const PointCloud& cloud, const char* what) {
+  if (cloud.empty()) {
+    throw std::invalid_argument(std::string(what) + ": expected at least one point, got an empty cloud");
+  }
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    if (!cloud.points[i].allFinite()) {
+      throw std::invalid_argument(std::string(what) + ": point " + std::to_string(i) +
+                                  " has a non-finite coordinate (NaN or inf); expected finite x, y, z");
+    }
+  }
+}
+
+Bounds3 bounds_of(const PointCloud& cloud) {
+  if (cloud.empty()) throw std::invalid_argument("bounds_of: expected a non-empty cloud");
+  Bounds3 b{cloud.points.front(), cloud.points.front()};
+  for (const auto& p : cloud.points) {
+    b.min = b.min.cwiseMin(p);
+    b.max = b.max.cwiseMax(p);
+  }
+  return b;
+}
+
+}  // namespace vbic::geometry

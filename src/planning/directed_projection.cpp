@@ -1,0 +1,135 @@
+#include "vbic/planning/directed_projection.hpp"
+
+#include "projection_methods.hpp"
+#include "ray_frame_index.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace vbic::planning {
+namespace {
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument("ProjectionParams: " + message);
+}
+
+// Median nearest-neighbour distance over an evenly strided sample of the cloud: the scale
+// every derived default is expressed in.
+CloudScale estimate_scale(const detail::RayFrameIndex& index, const geometry::PointCloud& cloud) {
+  CloudScale s;
+  s.extent_m = geometry::bounds_of(cloud).diagonal();
+  const std::size_t n = index.size();
+  const std::size_t samples = std::min<std::size_t>(n, 2000);
+  std::vector<double> d;
+  d.reserve(samples);
+  for (std::size_t k = 0; k < samples; ++k) {
+    const double v = index.nearest_neighbour_distance(static_cast<int>(k * n / samples));
+    if (std::isfinite(v)) d.push_back(v);
+  }
+  if (d.empty()) {
+    s.median_spacing_m = std::max(s.extent_m, 1e-3) * 1e-2;  // a single (repeated) point
+  } else {
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    s.median_spacing_m = d[d.size() / 2];
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string_view to_string(ProjectionMethod method) {
+  switch (method) {
+    case ProjectionMethod::fit: return "fit";
+    case ProjectionMethod::dp: return "dp";
+    case ProjectionMethod::dp_full: return "dp_full";
+  }
+  return "unknown";
+}
+
+ProjectionMethod parse_projection_method(std::string_view text) {
+  if (text == "fit") return ProjectionMethod::fit;
+  if (text == "dp") return ProjectionMethod::dp;
+  if (text == "dp_full" || text == "dp-full") return ProjectionMethod::dp_full;
+  throw std::invalid_argument("unknown projection method '" + std::string(text) + "'; expected fit, dp or dp_full");
+}
+
+void ProjectionParams::validate() const {
+  const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
+  require(non_negative(cylinder_radius_m), "cylinder_radius_m must be finite and >= 0 (0 = derive), got " + std::to_string(cylinder_radius_m));
+  require(non_negative(tolerance_m), "tolerance_m must be finite and >= 0 (0 = derive), got " + std::to_string(tolerance_m));
+  require(non_negative(behind_plane_m), "behind_plane_m must be finite and >= 0 (0 = derive), got " + std::to_string(behind_plane_m));
+  require(max_iterations >= 1 && max_iterations <= 1000, "max_iterations must be in [1, 1000], got " + std::to_string(max_iterations));
+  require(min_points >= 3, "min_points must be >= 3, got " + std::to_string(min_points));
+  require(std::isfinite(max_incidence_deg) && max_incidence_deg > 0 && max_incidence_deg < 90,
+          "max_incidence_deg must be in (0, 90), got " + std::to_string(max_incidence_deg));
+  require(neighbourhood_points >= 10, "neighbourhood_points must be >= 10, got " + std::to_string(neighbourhood_points));
+  require(std::isfinite(target_normal_noise_deg) && target_normal_noise_deg > 0,
+          "target_normal_noise_deg must be finite and > 0, got " + std::to_string(target_normal_noise_deg));
+  require(normal_neighbours >= 3, "normal_neighbours must be >= 3, got " + std::to_string(normal_neighbours));
+}
+
+struct DirectedProjector::Impl {
+  Eigen::Vector3d direction;
+  detail::RayFrameIndex index;
+  CloudScale scale;
+  ProjectionParams params;
+
+  Impl(const geometry::PointCloud& cloud, const Eigen::Vector3d& n, const ProjectionParams& p)
+      : direction(n), index(cloud, n), scale(estimate_scale(index, cloud)), params(p) {
+    if (params.cylinder_radius_m == 0) params.cylinder_radius_m = 4.0 * scale.median_spacing_m;
+    if (params.tolerance_m == 0) params.tolerance_m = 1e-3 * scale.median_spacing_m;
+    if (params.behind_plane_m == 0) params.behind_plane_m = params.cylinder_radius_m;
+  }
+};
+
+DirectedProjector::DirectedProjector(const geometry::PointCloud& cloud, const Eigen::Vector3d& direction,
+                                     const ProjectionParams& params) {
+  geometry::validate_point_cloud(cloud, "DirectedProjector: cloud");
+  if (!direction.allFinite() || direction.norm() < 1e-12) {
+    throw std::invalid_argument("DirectedProjector: direction must be finite and non-zero");
+  }
+  params.validate();
+  impl_ = std::make_unique<Impl>(cloud, direction.normalized(), params);
+}
+
+DirectedProjector::~DirectedProjector() = default;
+DirectedProjector::DirectedProjector(DirectedProjector&&) noexcept = default;
+DirectedProjector& DirectedProjector::operator=(DirectedProjector&&) noexcept = default;
+
+Footpoint DirectedProjector::project(const Eigen::Vector3d& p_WS) const {
+  if (!p_WS.allFinite()) throw std::invalid_argument("DirectedProjector::project: the curve point is not finite");
+  const detail::ProjectionContext ctx{impl_->index, impl_->params, impl_->scale};
+  const Eigen::Matrix3d& R_RW = impl_->index.R_RW();
+  const Eigen::Vector3d q_S = R_RW * p_WS;
+  Footpoint fp;
+  switch (impl_->params.method) {
+    case ProjectionMethod::fit: fp = detail::project_fit(ctx, q_S); break;
+    case ProjectionMethod::dp: fp = detail::project_dp(ctx, q_S, false); break;
+    case ProjectionMethod::dp_full: fp = detail::project_dp(ctx, q_S, true); break;
+  }
+  if (fp.ok()) {
+    // Rebuild the point from the ray parameter so it lies on its ray exactly (eq. (1)).
+    fp.p_WF = p_WS + fp.ray_parameter * impl_->direction;
+    fp.n_WF = (R_RW.transpose() * fp.n_WF).normalized();
+  } else {
+    fp.p_WF.setConstant(std::numeric_limits<double>::quiet_NaN());
+    fp.n_WF.setConstant(std::numeric_limits<double>::quiet_NaN());
+    fp.ray_parameter = std::numeric_limits<double>::quiet_NaN();
+  }
+  return fp;
+}
+
+std::vector<Footpoint> DirectedProjector::project(const std::vector<Eigen::Vector3d>& p_WS) const {
+  std::vector<Footpoint> out;
+  out.reserve(p_WS.size());
+  for (const auto& p : p_WS) out.push_back(project(p));
+  return out;
+}
+
+const ProjectionParams& DirectedProjector::params() const { return impl_->params; }
+const CloudScale& DirectedProjector::scale() const { return impl_->scale; }
+const Eigen::Vector3d& DirectedProjector::direction() const { return impl_->direction; }
+
+}  // namespace vbic::planning

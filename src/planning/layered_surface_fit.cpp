@@ -1,0 +1,343 @@
+#include "layered_surface_fit.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+
+namespace vbic::planning::detail {
+namespace {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+// Height-field basis in units scaled by the ball radius, so the normal equations stay well
+// conditioned whatever the size of the neighbourhood.
+Vec6 basis(double u, double v) { return (Vec6() << 1.0, u, v, u * u, u * v, v * v).finished(); }
+
+struct Problem {
+  std::vector<Vec6> phi;  // basis per point
+  std::vector<double> z;
+  double radius = 0;
+  double log_area = 0;    // log of the disc area: a layer is uniform across the ball
+  double log_volume = 0;  // log of the ball volume: the background is uniform in it
+  int coeff_count = 6;
+  double sigma_floor = 0;
+  [[nodiscard]] std::size_t size() const { return z.size(); }
+};
+
+// Weighted least squares for the height-field coefficients; small fixed-size loops beat a
+// general matrix product at these sizes.
+Vec6 weighted_fit(const Problem& p, const double* w) {
+  Mat6 A = Mat6::Zero();
+  Vec6 b = Vec6::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec6 f = w[i] * p.phi[i];
+    A.noalias() += f * p.phi[i].transpose();
+    b += p.z[i] * f;
+  }
+  // A touch of ridge keeps a neighbourhood that is a line of points solvable; it is tiny
+  // against any well-spread set.
+  A.diagonal().array() += 1e-9 * std::max(A.trace(), 1e-300);
+  Vec6 c = Vec6::Zero();
+  if (p.coeff_count == 6) {
+    c = A.ldlt().solve(b);
+  } else {
+    c.head<3>() = A.topLeftCorner<3, 3>().ldlt().solve(b.head<3>());
+  }
+  return c;
+}
+
+double residual(const Problem& p, const SurfaceLayer& layer, std::size_t i) {
+  return p.z[i] - layer.coeffs.dot(p.phi[i]);
+}
+
+std::vector<double> residuals(const Problem& p, const SurfaceLayer& layer) {
+  std::vector<double> r(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) r[i] = residual(p, layer, i);
+  return r;
+}
+
+// E-step: responsibilities of each layer (and the background) for every point; returns the
+// log-likelihood.
+double e_step(const Problem& p, std::vector<SurfaceLayer>& layers, double background_weight,
+              double* background_sum, bool want_loglik = false) {
+  const std::size_t n = p.size();
+  const std::size_t K = layers.size();
+  const double log_norm = 0.5 * std::log(2.0 * std::numbers::pi);
+  const double lb = background_weight * std::exp(-p.log_volume);
+  double log_scale[2] = {0, 0};
+  double inv_sigma[2] = {0, 0};
+  for (std::size_t k = 0; k < K; ++k) {
+    layers[k].responsibility.resize(n);
+    log_scale[k] = std::log(layers[k].weight) - log_norm - std::log(layers[k].sigma) - p.log_area;
+    inv_sigma[k] = 1.0 / layers[k].sigma;
+  }
+  double loglik = 0;
+  double bsum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double like[2] = {0, 0};
+    double total = lb;
+    for (std::size_t k = 0; k < K; ++k) {
+      const double r = residual(p, layers[k], i) * inv_sigma[k];
+      like[k] = r * r < 100.0 ? std::exp(log_scale[k] - 0.5 * r * r) : 0.0;  // beyond 10σ: nil
+      total += like[k];
+    }
+    total = std::max(total, 1e-300);
+    for (std::size_t k = 0; k < K; ++k) layers[k].responsibility[i] = like[k] / total;
+    bsum += lb / total;
+    if (want_loglik) loglik += std::log(total);
+  }
+  if (background_sum) *background_sum = bsum;
+  return loglik;
+}
+
+// M-step for one layer from its responsibilities.
+void m_step(const Problem& p, SurfaceLayer& l) {
+  double sum = 0;
+  for (double r : l.responsibility) sum += r;
+  if (sum < 1e-9) {
+    l.weight = 1e-12;
+    return;
+  }
+  l.coeffs = weighted_fit(p, l.responsibility.data());
+  double ss = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double e = residual(p, l, i);
+    ss += l.responsibility[i] * e * e;
+  }
+  l.sigma = std::max(std::sqrt(ss / sum), p.sigma_floor);
+  l.weight = sum / static_cast<double>(p.size());
+}
+
+// M-step for two parallel sheets: one shared shape (slopes and curvatures), an offset and a
+// scatter each. The far face of a thin plate is parallel to the near one, and three extra
+// parameters instead of eight let a second sheet be recognised from fewer points.
+void m_step_parallel(const Problem& p, std::vector<SurfaceLayer>& layers) {
+  using Vec7 = Eigen::Matrix<double, 7, 1>;
+  using Mat7 = Eigen::Matrix<double, 7, 7>;
+  Mat7 A = Mat7::Zero();
+  Vec7 b = Vec7::Zero();
+  double resp_sum[2] = {0, 0};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t k = 0; k < 2; ++k) {
+      const double r = layers[k].responsibility[i];
+      resp_sum[k] += r;
+      const double w = r / (layers[k].sigma * layers[k].sigma);
+      Vec7 f = Vec7::Zero();
+      f.head<5>() = p.phi[i].tail<5>();
+      f[5 + static_cast<Eigen::Index>(k)] = 1.0;
+      A.noalias() += (w * f) * f.transpose();
+      b += (w * p.z[i]) * f;
+    }
+  }
+  if (p.coeff_count == 3) {  // planes: no curvature terms
+    for (int j = 2; j < 5; ++j) {
+      A.row(j).setZero();
+      A.col(j).setZero();
+      A(j, j) = 1.0;
+      b[j] = 0.0;
+    }
+  }
+  A.diagonal().array() += 1e-9 * std::max(A.trace(), 1e-300);
+  const Vec7 c = A.ldlt().solve(b);
+  for (std::size_t k = 0; k < 2; ++k) {
+    SurfaceLayer& l = layers[k];
+    l.coeffs[0] = c[5 + static_cast<Eigen::Index>(k)];
+    l.coeffs.tail<5>() = c.head<5>();
+    if (resp_sum[k] < 1e-9) {
+      l.weight = 1e-12;
+      continue;
+    }
+    double ss = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double e = residual(p, l, i);
+      ss += l.responsibility[i] * e * e;
+    }
+    l.sigma = std::max(std::sqrt(ss / resp_sum[k]), p.sigma_floor);
+    l.weight = resp_sum[k] / static_cast<double>(p.size());
+  }
+}
+
+void m_step_all(const Problem& p, std::vector<SurfaceLayer>& layers) {
+  if (layers.size() == 2) {
+    m_step_parallel(p, layers);
+  } else {
+    for (auto& l : layers) m_step(p, l);
+  }
+}
+
+// Expectation-maximisation over the layers and the uniform background; returns the
+// log-likelihood at the end.
+double run_em(const Problem& p, std::vector<SurfaceLayer>& layers, double& background_weight,
+              int iterations) {
+  const auto n = static_cast<double>(p.size());
+  double loglik = -std::numeric_limits<double>::infinity();
+  for (int it = 0; it < iterations; ++it) {
+    double background_sum = 0;
+    e_step(p, layers, background_weight, &background_sum);
+    // Converged when no layer's offset, slopes or scatter moves by more than 1 % of its
+    // scatter: further iterations would not change the crossing or the normal.
+    const std::vector<SurfaceLayer> before = layers;
+    m_step_all(p, layers);
+    bool settled = true;
+    for (std::size_t k = 0; k < layers.size(); ++k) {
+      const double tol = 0.01 * layers[k].sigma;
+      settled = settled && std::abs(layers[k].sigma - before[k].sigma) < tol &&
+                (layers[k].coeffs.head<3>() - before[k].coeffs.head<3>()).cwiseAbs().maxCoeff() < tol;
+    }
+    background_weight = std::max(background_sum / n, 1e-4);
+    if (settled) break;
+  }
+  loglik = e_step(p, layers, background_weight, nullptr, true);
+  return loglik;
+}
+
+Problem make_problem(const std::vector<Eigen::Vector3d>& points_L, const std::vector<std::size_t>& ids,
+                     double radius, int coeff_count) {
+  Problem p;
+  p.radius = radius;
+  p.coeff_count = coeff_count;
+  p.log_area = std::log(std::numbers::pi * radius * radius);
+  p.log_volume = std::log(4.0 / 3.0 * std::numbers::pi * radius * radius * radius);
+  p.sigma_floor = std::max(1e-7, 1e-5 * radius);
+  p.phi.reserve(ids.size());
+  p.z.reserve(ids.size());
+  for (std::size_t i : ids) {
+    p.phi.push_back(basis(points_L[i].x() / radius, points_L[i].y() / radius));
+    p.z.push_back(points_L[i].z());
+  }
+  return p;
+}
+
+double quantile(std::vector<double> v, double q) {
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+// Screens for a second sheet and, if the residuals suggest one, returns a two-layer start.
+// Two sheets a few sigma apart flatten the residual distribution (negative excess kurtosis)
+// or skew it; a single noisy sheet does neither.
+std::vector<SurfaceLayer> second_layer_candidate(const Problem& p, const SurfaceLayer& one) {
+  std::vector<double> inlier_res;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (one.responsibility[i] > 0.5) inlier_res.push_back(residual(p, one, i));
+  }
+  if (inlier_res.size() < 40) return {};
+  const auto ni = static_cast<double>(inlier_res.size());
+  double m1 = 0;
+  for (double r : inlier_res) m1 += r;
+  m1 /= ni;
+  double m2 = 0, m3 = 0, m4 = 0;
+  for (double r : inlier_res) {
+    const double d = r - m1;
+    m2 += d * d;
+    m3 += d * d * d;
+    m4 += d * d * d * d;
+  }
+  m2 /= ni;
+  m3 /= ni;
+  m4 /= ni;
+  const double skew = m3 / std::pow(m2, 1.5);
+  const double excess_kurtosis = m4 / (m2 * m2) - 3.0;
+  if (!(excess_kurtosis < -0.4 || std::abs(skew) > 0.6)) return {};
+  std::vector<SurfaceLayer> two{one, one};
+  two[0].coeffs[0] += quantile(inlier_res, 0.8);
+  two[1].coeffs[0] += quantile(inlier_res, 0.2);
+  for (auto& l : two) {
+    l.sigma = std::max(0.5 * one.sigma, p.sigma_floor);
+    l.weight = 0.45;
+  }
+  return two;
+}
+
+}  // namespace
+
+double SurfaceLayer::height(double x, double y, double radius) const {
+  return coeffs.dot(basis(x / radius, y / radius));
+}
+
+Eigen::Vector2d SurfaceLayer::gradient(double x, double y, double radius) const {
+  const double u = x / radius;
+  const double v = y / radius;
+  return Eigen::Vector2d(coeffs[1] + 2.0 * coeffs[3] * u + coeffs[4] * v,
+                         coeffs[2] + coeffs[4] * u + 2.0 * coeffs[5] * v) / radius;
+}
+
+LayeredFit fit_layers(const std::vector<Eigen::Vector3d>& points_L, double radius,
+                      const LayeredFitOptions& options) {
+  LayeredFit fit;
+  fit.radius = radius;
+  const std::size_t n = points_L.size();
+  if (n < 6 || !(radius > 0)) return fit;
+  const int coeff_count = (options.quadratic && n >= 15) ? 6 : 3;
+
+  // The mixture is fitted on a pseudo-random subset (a hash of the position in the list, so
+  // the result does not depend on how the cloud was ordered), then polished on every point.
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  std::vector<std::size_t> subset = all;
+  const auto cap = static_cast<std::size_t>(std::max(options.max_model_points, 20));
+  if (n > cap) {
+    const auto key = [](std::size_t i) { return (static_cast<std::uint64_t>(i) + 1) * 0x9E3779B97F4A7C15ull; };
+    std::nth_element(subset.begin(), subset.begin() + static_cast<std::ptrdiff_t>(cap), subset.end(),
+                     [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    subset.resize(cap);
+    std::sort(subset.begin(), subset.end());
+  }
+  const Problem p = make_problem(points_L, subset, radius, coeff_count);
+  const auto m = subset.size();
+
+  // Start from a least-squares fit, then one trimmed refit so gross outliers do not set the
+  // initial scale.
+  SurfaceLayer first;
+  std::vector<double> w(m, 1.0);
+  first.coeffs = weighted_fit(p, w.data());
+  std::vector<double> abs_res = residuals(p, first);
+  for (double& r : abs_res) r = std::abs(r);
+  const double scale = std::max(1.4826 * quantile(abs_res, 0.5), p.sigma_floor);
+  for (std::size_t i = 0; i < m; ++i) w[i] = abs_res[i] < 3.0 * scale ? 1.0 : 0.0;
+  first.coeffs = weighted_fit(p, w.data());
+  abs_res = residuals(p, first);
+  for (double& r : abs_res) r = std::abs(r);
+  first.sigma = std::max(1.4826 * quantile(abs_res, 0.5), p.sigma_floor);
+  first.weight = 0.9;
+
+  std::vector<SurfaceLayer> layers{first};
+  double background = 0.1;
+  run_em(p, layers, background, options.max_em_iterations);
+
+  // Polish on every point: one E-step and M-step over the whole neighbourhood, so the
+  // estimate has the precision of all the points, then responsibilities for all of them.
+  const Problem full = m < n ? make_problem(points_L, all, radius, coeff_count) : p;
+  if (m < n) {
+    e_step(full, layers, background, nullptr);
+    m_step_all(full, layers);
+  }
+  const double loglik_one = e_step(full, layers, background, nullptr, true);
+
+  // A second sheet is looked for on every point: the evidence for it grows with their count.
+  if (options.allow_second_layer && n >= 40) {
+    std::vector<SurfaceLayer> two = second_layer_candidate(full, layers[0]);
+    if (!two.empty()) {
+      double background_two = background;
+      const double loglik_two = run_em(full, two, background_two, options.max_em_iterations);
+      const double gain_needed = 1.5 * std::log(static_cast<double>(n));  // BIC, 3 more parameters
+      const double separation = std::abs(two[0].coeffs[0] - two[1].coeffs[0]);
+      const bool distinct = separation > 2.0 * std::max(two[0].sigma, two[1].sigma);
+      if (loglik_two - loglik_one > gain_needed && distinct && two[0].weight > 0.08 && two[1].weight > 0.08) {
+        if (two[1].coeffs[0] > two[0].coeffs[0]) std::swap(two[0], two[1]);
+        layers = std::move(two);
+      }
+    }
+  }
+  fit.layers = std::move(layers);
+  fit.valid = true;
+  return fit;
+}
+
+}  // namespace vbic::planning::detail

@@ -1,0 +1,306 @@
+// The default projection: selection cylinder, first surface layer along the ray, robust local
+// quadric fit intersected with the ray (the footpoint stays on its ray, eq. (1)).
+#include "layered_surface_fit.hpp"
+#include "projection_methods.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+namespace vbic::planning::detail {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Orthonormal frame with z = m (columns x, y, z), expressed in the ray frame.
+Eigen::Matrix3d frame_from_normal(const Eigen::Vector3d& m) {
+  Eigen::Index axis = 0;
+  m.cwiseAbs().minCoeff(&axis);
+  const Eigen::Vector3d x = m.cross(Eigen::Vector3d::Unit(axis)).normalized();
+  Eigen::Matrix3d F;
+  F.col(0) = x;
+  F.col(1) = m.cross(x);
+  F.col(2) = m;
+  return F;
+}
+
+// Least-squares plane of a set of points: centroid and unit normal facing -z (the viewer).
+struct Plane {
+  Eigen::Vector3d centroid;
+  Eigen::Vector3d normal;
+};
+Plane fit_plane(const std::vector<Eigen::Vector3d>& P, const std::vector<int>& ids) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i : ids) c += P[static_cast<std::size_t>(i)];
+  c /= static_cast<double>(ids.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (int i : ids) {
+    const Eigen::Vector3d d = P[static_cast<std::size_t>(i)] - c;
+    C += d * d.transpose();
+  }
+  Eigen::Vector3d n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0);
+  if (n.z() > 0) n = -n;
+  return {c, n};
+}
+
+// Crossing of the ray τ d_L (through the local origin) with the layer; nullopt if none.
+std::optional<double> ray_crossing(const SurfaceLayer& layer, const Eigen::Vector3d& d, double r) {
+  const Eigen::Matrix<double, 6, 1>& c = layer.coeffs;
+  const double A = (c[3] * d.x() * d.x() + c[4] * d.x() * d.y() + c[5] * d.y() * d.y()) / (r * r);
+  const double B = (c[1] * d.x() + c[2] * d.y()) / r - d.z();
+  const double C = c[0];
+  if (std::abs(A) * std::abs(C) < 1e-12 * B * B) {  // effectively linear
+    if (std::abs(B) < 1e-15) return std::nullopt;
+    return -C / B;
+  }
+  const double disc = B * B - 4.0 * A * C;
+  if (disc < 0) return std::nullopt;
+  // The root nearest the local origin, computed without cancellation.
+  const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+  const double t1 = q / A;
+  const double t2 = std::abs(q) > 0 ? C / q : t1;
+  return std::abs(t1) < std::abs(t2) ? t1 : t2;
+}
+
+enum class Support { ok, hole, edge };
+
+// Is the crossing surrounded by the layer's points? A hole leaves an empty disc around it; an
+// edge leaves a wide empty sector. Spacing is taken from the layer's own density.
+Support check_support(const std::vector<Eigen::Vector2d>& xy, double radius) {
+  if (xy.size() < 3) return Support::hole;
+  const double spacing = std::sqrt(std::numbers::pi * radius * radius / static_cast<double>(xy.size()));
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& p : xy) nearest = std::min(nearest, p.norm());
+  if (nearest > 3.0 * spacing) return Support::hole;
+  const double ring = std::min(radius, 6.0 * spacing);
+  std::vector<double> angles;
+  for (const auto& p : xy) {
+    const double d = p.norm();
+    if (d <= ring && d > 1e-12) angles.push_back(std::atan2(p.y(), p.x()));
+  }
+  if (angles.size() < 3) return Support::edge;
+  std::sort(angles.begin(), angles.end());
+  double gap = angles.front() + 2.0 * std::numbers::pi - angles.back();
+  for (std::size_t i = 1; i < angles.size(); ++i) gap = std::max(gap, angles[i] - angles[i - 1]);
+  return gap > 150.0 * kDeg ? Support::edge : Support::ok;
+}
+
+struct Attempt {
+  Footpoint footpoint;
+  bool surface_found = false;  // false: this cluster is not a surface; try the next one
+};
+
+// Refines a footpoint from the plane of one t-cluster of the selection cylinder.
+Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const Plane& start, double density) {
+  const auto& P = ctx.index.points();
+  const ProjectionParams& prm = ctx.params;
+  const double cos_max = std::cos(prm.max_incidence_deg * kDeg);
+  const double spacing = ctx.scale.median_spacing_m;
+  const double r_cap = 30.0 * spacing;
+  const double r_points = std::sqrt(static_cast<double>(prm.neighbourhood_points) / (std::numbers::pi * density));
+
+  Attempt out;
+  Footpoint& fp = out.footpoint;
+  Eigen::Vector3d m = start.normal;
+  if (std::abs(m.z()) < cos_max) {
+    fp.status = FootpointStatus::grazing;
+    out.surface_found = true;
+    return out;
+  }
+  double t = (start.centroid - q_S).dot(m) / m.z();
+  double r = std::clamp(r_points, 2.0 * spacing, r_cap);
+  bool radius_settled = false;
+  bool curvature_checked = false;
+  std::vector<int> nb;
+  std::vector<Eigen::Vector3d> local;
+  LayeredFit fit;
+  const SurfaceLayer* layer = nullptr;
+  Eigen::Matrix3d F;
+  double tau = 0;
+  bool converged = false;
+  int it = 0;
+  for (; it < prm.max_iterations; ++it) {
+    const Eigen::Vector3d p0 = q_S + t * Eigen::Vector3d::UnitZ();
+    ctx.index.ball(p0, r, nb);
+    if (static_cast<int>(nb.size()) < prm.min_points) {
+      fp.status = FootpointStatus::too_few_points;
+      out.surface_found = true;
+      return out;
+    }
+    F = frame_from_normal(m);
+    local.resize(nb.size());
+    for (std::size_t k = 0; k < nb.size(); ++k) local[k] = F.transpose() * (P[static_cast<std::size_t>(nb[k])] - p0);
+    fit = fit_layers(local, r, LayeredFitOptions{});
+    if (!fit.valid) {
+      fp.status = FootpointStatus::too_few_points;
+      out.surface_found = true;
+      return out;
+    }
+    const Eigen::Vector3d d_L = F.transpose() * Eigen::Vector3d::UnitZ();
+    // First layer along the ray that is a surface: thin against the ball and spread across it.
+    layer = nullptr;
+    std::optional<double> best;
+    for (const auto& l : fit.layers) {
+      if (l.sigma > 0.2 * r) continue;
+      double wsum = 0;
+      Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+      for (std::size_t k = 0; k < local.size(); ++k) {
+        const double w = l.responsibility[k];
+        wsum += w;
+        S += w * local[k].head<2>() * local[k].head<2>().transpose();
+      }
+      if (wsum < prm.min_points) continue;
+      S /= wsum;
+      // A uniform disc has variance r²/4 per axis; half a disc (an edge) still passes.
+      if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues()[0] < 0.015 * r * r) continue;
+      const auto crossing = ray_crossing(l, d_L, r);
+      if (!crossing) continue;
+      if (!best || *crossing < *best) {
+        best = crossing;
+        layer = &l;
+      }
+    }
+    if (!layer) {
+      // Nothing surface-like yet: the neighbourhood may be too small for the noise, or a
+      // cluster of outliers may fill it. A larger one shows the surface behind either.
+      if (r >= r_cap) return out;  // not a surface here
+      r = std::min(2.0 * r, r_cap);
+      continue;
+    }
+    out.surface_found = true;
+    tau = *best;
+    t += tau;
+    const Eigen::Vector3d x_L = tau * d_L;
+    const Eigen::Vector2d g = layer->gradient(x_L.x(), x_L.y(), r);
+    m = (F * Eigen::Vector3d(-g.x(), -g.y(), 1.0)).normalized();
+    if (m.z() > 0) m = -m;
+    if (std::abs(m.z()) < cos_max) {
+      fp.status = FootpointStatus::grazing;
+      return out;
+    }
+    if (!radius_settled) {
+      // Grow the neighbourhood until the normal's noise meets the target: a plane fit's
+      // slope has std 2σ / (r² √(πλ)) over a disc of density λ. Then, with the curvature
+      // now measured over the larger disc, stay well inside the curvature radius so the
+      // quadric height field holds.
+      radius_settled = true;
+      double inliers = 0;
+      for (double w : layer->responsibility) inliers += w;
+      const double lambda = std::max(inliers, 1.0) / (std::numbers::pi * r * r);
+      const double theta = prm.target_normal_noise_deg * kDeg;
+      const double r_noise = std::sqrt(2.0 * layer->sigma / (theta * std::sqrt(std::numbers::pi * lambda)));
+      const double r_new = std::clamp(std::max(r_points, r_noise), 2.0 * spacing, r_cap);
+      if (r_new > 1.15 * r || r_new < 0.85 * r) {
+        r = r_new;
+        continue;
+      }
+    } else if (!curvature_checked) {
+      curvature_checked = true;
+      const Eigen::Matrix<double, 6, 1>& c = layer->coeffs;
+      Eigen::Matrix2d H;
+      H << 2.0 * c[3], c[4], c[4], 2.0 * c[5];
+      const double kappa = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(H).eigenvalues().cwiseAbs().maxCoeff() / (r * r);
+      const double r_curv = 0.35 / std::max(kappa, 1e-9);
+      if (r > 1.15 * r_curv) {
+        r = std::max(r_curv, std::min(r_points, r));
+        continue;
+      }
+    }
+    // Settled once recentring moves the crossing by less than half its standard error.
+    double inliers = 0;
+    for (double w : layer->responsibility) inliers += w;
+    if (std::abs(tau) <= std::max(prm.tolerance_m, 0.5 * layer->sigma / std::sqrt(std::max(inliers, 1.0)))) {
+      converged = true;
+      break;
+    }
+  }
+  fp.iterations = it + 1;
+  // Still moving after the cap, but by little against the neighbourhood: the crossing lies
+  // well inside the fitted patch, where the fit holds; accept it.
+  if (!converged && layer && std::abs(tau) < 0.05 * r) converged = true;
+  if (!converged) {
+    fp.status = FootpointStatus::no_convergence;
+    return out;
+  }
+  // Support of the crossing, in the tangent plane at the footpoint.
+  const Eigen::Vector3d f_R = q_S + t * Eigen::Vector3d::UnitZ();
+  const Eigen::Matrix3d T = frame_from_normal(m);
+  std::vector<Eigen::Vector2d> xy;
+  double used = 0;
+  for (std::size_t k = 0; k < nb.size(); ++k) {
+    if (layer->responsibility[k] <= 0.5) continue;
+    used += 1;
+    const Eigen::Vector3d d = T.transpose() * (P[static_cast<std::size_t>(nb[k])] - f_R);
+    xy.emplace_back(d.x(), d.y());
+  }
+  fp.points_used = static_cast<int>(used);
+  switch (check_support(xy, r)) {
+    case Support::hole: fp.status = FootpointStatus::hole; return out;
+    case Support::edge: fp.status = FootpointStatus::edge; return out;
+    case Support::ok: break;
+  }
+  fp.status = FootpointStatus::ok;
+  fp.p_WF = f_R;  // ray frame; the caller maps it to the world
+  fp.n_WF = m;
+  fp.ray_parameter = t;
+  return out;
+}
+
+}  // namespace
+
+Footpoint project_fit(const ProjectionContext& ctx, const Eigen::Vector3d& q_S) {
+  const auto& P = ctx.index.points();
+  const ProjectionParams& prm = ctx.params;
+  const double rho = prm.cylinder_radius_m;
+  const double t_min = q_S.z() - prm.behind_plane_m;
+  std::vector<int> cand;
+  double R = rho;
+  for (;;) {
+    ctx.index.cylinder(q_S.x(), q_S.y(), R, cand);
+    cand.erase(std::remove_if(cand.begin(), cand.end(), [&](int i) { return P[static_cast<std::size_t>(i)].z() < t_min; }),
+               cand.end());
+    if (static_cast<int>(cand.size()) >= prm.min_points || R >= 8.0 * rho) break;
+    R *= 2.0;
+  }
+  Footpoint fp;
+  if (cand.empty()) {
+    fp.status = FootpointStatus::miss;
+    return fp;
+  }
+  if (static_cast<int>(cand.size()) < prm.min_points) {
+    fp.status = FootpointStatus::too_few_points;
+    return fp;
+  }
+  std::stable_sort(cand.begin(), cand.end(),
+                   [&](int a, int b) { return P[static_cast<std::size_t>(a)].z() < P[static_cast<std::size_t>(b)].z(); });
+  // Layers along the ray: runs of points with no gap wider than the cylinder radius. Runs too
+  // small to be a surface (isolated outliers) are passed over; a run that is not a surface
+  // (a cluster of outliers) is rejected by the local fit, and the next one is tried.
+  std::size_t begin = 0;
+  int tried = 0;
+  while (begin < cand.size() && tried < 4) {
+    std::size_t end = begin + 1;
+    while (end < cand.size() &&
+           P[static_cast<std::size_t>(cand[end])].z() - P[static_cast<std::size_t>(cand[end - 1])].z() <= R) {
+      ++end;
+    }
+    if (static_cast<int>(end - begin) >= prm.min_points) {
+      ++tried;
+      const std::vector<int> run(cand.begin() + static_cast<std::ptrdiff_t>(begin), cand.begin() + static_cast<std::ptrdiff_t>(end));
+      const Plane plane = fit_plane(P, run);
+      const double density = static_cast<double>(run.size()) * std::max(std::abs(plane.normal.z()), 0.1) /
+                             (std::numbers::pi * R * R);
+      Attempt a = refine(ctx, q_S, plane, density);
+      if (a.surface_found) return a.footpoint;
+    }
+    begin = end;
+  }
+  fp.status = FootpointStatus::miss;
+  return fp;
+}
+
+}  // namespace vbic::planning::detail

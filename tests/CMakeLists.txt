@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Synthetic analytic surfaces with known ground truth, shared by tests, benchmarks and tools.
+file(GLOB support_sources CONFIGURE_DEPENDS support/*.cpp)
+add_library(vbic_test_support STATIC ${support_sources})
+target_include_directories(vbic_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vbic_test_support PUBLIC vbic::geometry)
+set_target_properties(vbic_test_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
+vbic_set_warnings(vbic_test_support)
+
+# One test program per module; a test file per public header, mirroring its path.
+foreach(module geometry planning io)
+  file(GLOB_RECURSE module_tests CONFIGURE_DEPENDS ${module}/*_test.cpp)
+  if(module_tests)
+    add_executable(vbic_${module}_tests ${module_tests})
+    target_link_libraries(vbic_${module}_tests PRIVATE vbic::${module} vbic_test_support
+                          GTest::gtest GTest::gtest_main)
+    vbic_set_warnings(vbic_${module}_tests)
+    gtest_discover_tests(vbic_${module}_tests DISCOVERY_TIMEOUT 60
+                         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endif()
+endforeach()
+
+add_subdirectory(install)
