@@ -4,3 +4,10 @@ if(VBIC_BUILD_TESTS)
   target_link_libraries(planner_accuracy PRIVATE vbic::planning vbic_test_support)
   vbic_set_warnings(planner_accuracy)
 endif()
+
+# Writes a cloud sampled from one of the analytic test surfaces (data/clouds/ is made with it).
+if(VBIC_BUILD_TESTS)
+  add_executable(make_synthetic_cloud make_synthetic_cloud.cpp)
+  target_link_libraries(make_synthetic_cloud PRIVATE vbic::io vbic_test_support)
+  vbic_set_warnings(make_synthetic_cloud)
+endif()

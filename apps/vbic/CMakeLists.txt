@@ -1,0 +1,5 @@
+find_package(CLI11 REQUIRED)
+add_executable(vbic main.cpp project_command.cpp)
+target_link_libraries(vbic PRIVATE vbic::planning vbic::io CLI11::CLI11 Threads::Threads)
+vbic_set_warnings(vbic)
+install(TARGETS vbic RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

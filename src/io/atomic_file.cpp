@@ -15,8 +15,13 @@ void write_file_atomically(const std::filesystem::path& path, const std::functio
   }
   // Unique per process and call; the name starts with '.' so partial files stay out of sight.
   static thread_local std::mt19937_64 salt(static_cast<std::uint64_t>(::getpid()) * 1000003u);
-  const std::filesystem::path tmp =
-      dir / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(salt()));
+  std::string name = ".";
+  name += path.filename().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  name += '-';
+  name += std::to_string(salt());
+  const std::filesystem::path tmp = dir / name;
   try {
     std::ofstream out(tmp, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
     if (!out) throw std::runtime_error("cannot create '" + tmp.string() + "'");

@@ -1,0 +1,24 @@
+// vbic: vision-based impedance control — command-line front end.
+#include "commands.hpp"
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) {
+  CLI::App app{"vbic: vision-based impedance control for a fully-actuated aerial robot"};
+  app.require_subcommand(1);
+  const auto project = vbic::app::add_project_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : vbic::app::kExitBadInput;
+  }
+  try {
+    if (app.got_subcommand("project")) return project();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vbic: error: %s\n", e.what());
+    return vbic::app::kExitBadInput;
+  }
+  return 0;
+}

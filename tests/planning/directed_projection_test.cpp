@@ -1,0 +1,233 @@
+// Directed projection against analytic surfaces with exact crossings and normals.
+#include "vbic/planning/directed_projection.hpp"
+
+#include "support/projection_metrics.hpp"
+#include "support/synthetic_surfaces.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace vbic::planning {
+namespace {
+
+using testing::CloudOptions;
+using testing::ProjectionMetrics;
+
+geometry::PointCloud flat_grid(int n, double spacing) {
+  geometry::PointCloud c;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) c.points.emplace_back((i - n / 2) * spacing, (j - n / 2) * spacing, 0.0);
+  return c;
+}
+
+TEST(DirectedProjection, RejectsDegenerateInputs) {
+  const geometry::PointCloud empty;
+  EXPECT_THROW(DirectedProjector(empty, Eigen::Vector3d::UnitZ()), std::invalid_argument);
+  geometry::PointCloud bad = flat_grid(10, 0.01);
+  bad.points[17].y() = std::numeric_limits<double>::quiet_NaN();
+  try {
+    DirectedProjector p(bad, Eigen::Vector3d::UnitZ());
+    FAIL() << "a NaN coordinate must be rejected";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("point 17"), std::string::npos) << e.what();
+  }
+  bad.points[17].y() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(DirectedProjector(bad, Eigen::Vector3d::UnitZ()), std::invalid_argument);
+  const geometry::PointCloud good = flat_grid(10, 0.01);
+  EXPECT_THROW(DirectedProjector(good, Eigen::Vector3d::Zero()), std::invalid_argument);
+  EXPECT_THROW(DirectedProjector(good, Eigen::Vector3d(std::nan(""), 0, 1)), std::invalid_argument);
+  ProjectionParams p;
+  p.max_incidence_deg = 95;
+  EXPECT_THROW(DirectedProjector(good, -Eigen::Vector3d::UnitZ(), p), std::invalid_argument);
+  p = {};
+  p.cylinder_radius_m = -1;
+  EXPECT_THROW(DirectedProjector(good, -Eigen::Vector3d::UnitZ(), p), std::invalid_argument);
+  const DirectedProjector ok(good, -Eigen::Vector3d::UnitZ());
+  EXPECT_THROW((void)ok.project(Eigen::Vector3d(0, std::nan(""), 1)), std::invalid_argument);
+  EXPECT_THROW((void)parse_projection_method("mls"), std::invalid_argument);
+  EXPECT_EQ(parse_projection_method("dp-full"), ProjectionMethod::dp_full);
+}
+
+TEST(DirectedProjection, DerivesScaleFromTheCloud) {
+  const DirectedProjector p(flat_grid(100, 0.004), -Eigen::Vector3d::UnitZ());
+  EXPECT_NEAR(p.scale().median_spacing_m, 0.004, 1e-9);
+  EXPECT_NEAR(p.params().cylinder_radius_m, 0.016, 1e-9);
+}
+
+// Every method puts the footpoint on its own ray (eq. (1)) and orients the normal against it.
+TEST(DirectedProjection, FootpointsLieOnTheirRaysWithNormalsFacingThem) {
+  const auto surface = testing::make_half_cylinder(0.3, 0.8);
+  CloudOptions o;
+  o.points = 40000;
+  o.noise_sigma_m = 0.001;
+  const geometry::PointCloud cloud = testing::sample_cloud(*surface, o);
+  const Eigen::Vector3d d = Eigen::Vector3d(0.2, -0.1, -1).normalized();
+  for (ProjectionMethod method : {ProjectionMethod::fit, ProjectionMethod::dp}) {
+    ProjectionParams params;
+    params.method = method;
+    const DirectedProjector projector(cloud, d, params);
+    int ok = 0;
+    for (int k = 0; k < 40; ++k) {
+      const Eigen::Vector3d start(0.1 * std::cos(k * 0.3), 0.15 * std::sin(k * 0.7), 0.7);
+      const Footpoint f = projector.project(start);
+      if (!f.ok()) continue;
+      ++ok;
+      EXPECT_LT((f.p_WF - start).cross(d).norm(), 1e-12);
+      EXPECT_NEAR((f.p_WF - start).dot(d), f.ray_parameter, 1e-12);
+      EXPECT_LT(f.n_WF.dot(d), 0.0);
+      EXPECT_NEAR(f.n_WF.norm(), 1.0, 1e-12);
+    }
+    EXPECT_GE(ok, 38) << to_string(method);
+  }
+}
+
+TEST(DirectedProjection, ReportsWhyAFootpointIsMissing) {
+  const auto board = testing::make_board(0.8, 0, 0.08);
+  CloudOptions o;
+  o.points = 60000;
+  o.noise_sigma_m = 0.001;
+  const DirectedProjector projector(testing::sample_cloud(*board, o), -Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(projector.project(Eigen::Vector3d(0, 0, 0.5)).status, FootpointStatus::hole);
+  const FootpointStatus beyond = projector.project(Eigen::Vector3d(0.45, 0, 0.5)).status;
+  EXPECT_TRUE(beyond == FootpointStatus::miss || beyond == FootpointStatus::edge) << to_string(beyond);
+  EXPECT_EQ(projector.project(Eigen::Vector3d(2, 2, 0.5)).status, FootpointStatus::miss);
+  const Footpoint miss = projector.project(Eigen::Vector3d(2, 2, 0.5));
+  EXPECT_TRUE(miss.p_WF.array().isNaN().all());
+  EXPECT_EQ(projector.project(Eigen::Vector3d(0.2, 0.2, 0.5)).status, FootpointStatus::ok);
+
+  // A ray 85° from the normal grazes the board.
+  const Eigen::Vector3d d(std::sin(85 * std::numbers::pi / 180), 0, -std::cos(85 * std::numbers::pi / 180));
+  const DirectedProjector grazing(testing::sample_cloud(*board, o), d);
+  EXPECT_EQ(grazing.project(Eigen::Vector3d(0.2, 0.2, 0) - 0.05 * d).status, FootpointStatus::grazing);
+  EXPECT_EQ(to_string(FootpointStatus::too_few_points), "too_few_points");
+}
+
+TEST(DirectedProjection, IsDeterministic) {
+  const auto surface = testing::make_saddle(0.8, 0.6);
+  CloudOptions o;
+  o.points = 30000;
+  o.noise_sigma_m = 0.002;
+  o.uniform_outlier_fraction = 0.02;
+  const geometry::PointCloud cloud = testing::sample_cloud(*surface, o);
+  const DirectedProjector a(cloud, -Eigen::Vector3d::UnitZ());
+  const DirectedProjector b(cloud, -Eigen::Vector3d::UnitZ());
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::Vector3d s(0.01 * k - 0.1, 0.005 * k, 0.5);
+    const Footpoint fa = a.project(s), fb = b.project(s);
+    ASSERT_EQ(fa.status, fb.status);
+    if (fa.ok()) {
+      EXPECT_EQ(fa.p_WF, fb.p_WF);
+    }
+  }
+}
+
+// The floors at σ = 2 mm and >= 100 k points, on every analytic surface and under
+// non-uniform density and outliers; the default must also beat the paper's DP.
+struct Condition {
+  const char* name;
+  double gradient, uniform, clustered;
+};
+class DenseAccuracy : public ::testing::TestWithParam<Condition> {};
+
+TEST_P(DenseAccuracy, MeetsTheFloorsOnEverySurface) {
+  const Condition c = GetParam();
+  for (const auto& surface : testing::standard_surfaces()) {
+    CloudOptions o;
+    o.points = 100000;
+    o.noise_sigma_m = 0.002;
+    o.density_gradient = c.gradient;
+    o.uniform_outlier_fraction = c.uniform;
+    o.clustered_outlier_fraction = c.clustered;
+    o.seed = 11;
+    const geometry::PointCloud cloud = testing::sample_cloud(*surface, o);
+    const ProjectionMetrics m = testing::measure_projection(*surface, cloud, ProjectionParams{}, {15, 0, true});
+    SCOPED_TRACE(surface->name() + " / " + c.name);
+    EXPECT_LE(m.rms_along_ray_m, 0.6e-3);
+    EXPECT_LE(m.normal_mean_deg, 1.5);
+    EXPECT_LE(m.normal_max_deg, 6.0);
+    EXPECT_GE(m.ok_fraction(), 0.99) << m.hitting_ok << "/" << m.hitting_rays;
+    EXPECT_EQ(m.missing_ok, 0) << "rays that cross no surface reported ok";
+    EXPECT_EQ(m.back_side, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Conditions, DenseAccuracy,
+                         ::testing::Values(Condition{"uniform", 1, 0, 0}, Condition{"gradient10x", 10, 0, 0},
+                                           Condition{"uniform_outliers", 1, 0.05, 0},
+                                           Condition{"clustered_outliers", 1, 0, 0.05}),
+                         [](const ::testing::TestParamInfo<Condition>& condition) { return std::string(condition.param.name); });
+
+TEST(DirectedProjection, BeatsThePapersDpOnDenseClouds) {
+  for (const auto& surface : testing::standard_surfaces()) {
+    if (surface->name() == "thin_plate") continue;  // DP averages both faces there
+    CloudOptions o;
+    o.noise_sigma_m = 0.002;
+    const geometry::PointCloud cloud = testing::sample_cloud(*surface, o);
+    ProjectionParams dp;
+    dp.method = ProjectionMethod::dp;
+    const auto fit = testing::measure_projection(*surface, cloud, ProjectionParams{}, {11, 0, false});
+    const auto paper = testing::measure_projection(*surface, cloud, dp, {11, 0, false});
+    SCOPED_TRACE(surface->name());
+    EXPECT_LT(fit.rms_along_ray_m, paper.rms_along_ray_m);
+    EXPECT_LT(fit.normal_mean_deg, paper.normal_mean_deg);
+  }
+}
+
+TEST(DirectedProjection, ChangesLittleWhenOutliersAreAdded) {
+  const auto surface = testing::make_half_cylinder(0.3, 0.8);
+  CloudOptions o;
+  o.noise_sigma_m = 0.002;
+  const geometry::PointCloud clean = testing::sample_cloud(*surface, o);
+  for (const bool clustered : {false, true}) {
+    CloudOptions with = o;
+    (clustered ? with.clustered_outlier_fraction : with.uniform_outlier_fraction) = 0.05;
+    const geometry::PointCloud noisy_source = testing::sample_cloud(*surface, with);
+    geometry::PointCloud noisy = clean;  // the same surface points plus 5 % outliers
+    const std::size_t extra = noisy_source.size() - static_cast<std::size_t>(0.95 * static_cast<double>(noisy_source.size()));
+    noisy.points.insert(noisy.points.end(), noisy_source.points.end() - static_cast<std::ptrdiff_t>(extra),
+                        noisy_source.points.end());
+    const DirectedProjector a(clean, -Eigen::Vector3d::UnitZ()), b(noisy, -Eigen::Vector3d::UnitZ());
+    double sum_sq = 0, sum_angle = 0;
+    int n = 0, lost = 0;
+    for (int i = -6; i <= 6; ++i) {
+      for (int j = -6; j <= 6; ++j) {
+        const Eigen::Vector3d s(0.03 * i, 0.05 * j, 0.6);
+        const Footpoint fa = a.project(s), fb = b.project(s);
+        if (!fa.ok()) continue;
+        if (!fb.ok()) { ++lost; continue; }
+        sum_sq += (fa.p_WF - fb.p_WF).squaredNorm();
+        sum_angle += std::acos(std::min(1.0, fa.n_WF.dot(fb.n_WF))) * 180 / std::numbers::pi;
+        ++n;
+      }
+    }
+    SCOPED_TRACE(clustered ? "clustered" : "uniform");
+    EXPECT_LE(lost, 2);
+    EXPECT_LT(std::sqrt(sum_sq / n), 0.3e-3);
+    EXPECT_LT(sum_angle / n, 0.5);
+  }
+}
+
+// A feature map is sparse: 2-10 k points over the target. The planner must still work there.
+TEST(DirectedProjection, WorksOnSparseFeatureMapLikeClouds) {
+  for (const std::size_t points : {3000u, 8000u}) {
+    const auto surface = testing::make_half_cylinder(0.3, 0.8);
+    CloudOptions o;
+    o.points = points;
+    o.noise_sigma_m = 0.002;
+    o.uniform_outlier_fraction = 0.01;
+    const auto m = testing::measure_projection(*surface, testing::sample_cloud(*surface, o), ProjectionParams{}, {11, 0, true});
+    SCOPED_TRACE(points);
+    EXPECT_GE(m.ok_fraction(), 0.95);
+    EXPECT_EQ(m.missing_ok, 0);
+    EXPECT_LE(m.rms_along_ray_m, 1.5e-3);
+    EXPECT_LE(m.normal_mean_deg, 3.0);
+  }
+}
+
+}  // namespace
+}  // namespace vbic::planning
