@@ -8,8 +8,6 @@ file(GLOB planning_sources CONFIGURE_DEPENDS planning/*.cpp)
 vbic_add_module(planning SOURCES ${planning_sources}
   PUBLIC_DEPS vbic::geometry PRIVATE_DEPS nanoflann::nanoflann)
 
-# PCL stays inside this module's translation units: its headers are heavy.
-include(VbicPCL)
+# Cloud readers are our own: PCL's crash on malformed files instead of reporting them.
 file(GLOB io_sources CONFIGURE_DEPENDS io/*.cpp)
-vbic_add_module(io SOURCES ${io_sources} PUBLIC_DEPS vbic::geometry
-  PRIVATE_DEPS $<BUILD_INTERFACE:vbic_pcl::io> $<BUILD_INTERFACE:vbic_pcl::io_ply> $<BUILD_INTERFACE:vbic_pcl::common>)
+vbic_add_module(io SOURCES ${io_sources} PUBLIC_DEPS vbic::geometry)

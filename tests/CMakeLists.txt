@@ -23,3 +23,8 @@ foreach(module geometry planning io)
 endforeach()
 
 add_subdirectory(install)
+
+if(VBIC_BUILD_APPS)
+  add_test(NAME cli.project COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh
+                                    $<TARGET_FILE:vbic> $<TARGET_FILE:make_synthetic_cloud>)
+endif()

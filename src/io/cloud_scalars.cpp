@@ -1,0 +1,48 @@
+#include "cloud_readers.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+
+namespace vbic::io::detail {
+namespace {
+
+template <class T>
+double load(const char* p, bool big_endian) {
+  char b[sizeof(T)];
+  std::memcpy(b, p, sizeof(T));
+  if (big_endian) std::reverse(b, b + sizeof(T));  // the host is little-endian (x86-64, arm64)
+  T v;
+  std::memcpy(&v, b, sizeof(T));
+  return static_cast<double>(v);
+}
+
+}  // namespace
+
+std::size_t scalar_size(ScalarType type) {
+  switch (type) {
+    case ScalarType::i8: case ScalarType::u8: return 1;
+    case ScalarType::i16: case ScalarType::u16: return 2;
+    case ScalarType::i32: case ScalarType::u32: case ScalarType::f32: return 4;
+    case ScalarType::i64: case ScalarType::u64: case ScalarType::f64: return 8;
+  }
+  return 0;
+}
+
+double read_scalar(const char* p, ScalarType type, bool big_endian) {
+  switch (type) {
+    case ScalarType::i8: return load<std::int8_t>(p, big_endian);
+    case ScalarType::u8: return load<std::uint8_t>(p, big_endian);
+    case ScalarType::i16: return load<std::int16_t>(p, big_endian);
+    case ScalarType::u16: return load<std::uint16_t>(p, big_endian);
+    case ScalarType::i32: return load<std::int32_t>(p, big_endian);
+    case ScalarType::u32: return load<std::uint32_t>(p, big_endian);
+    case ScalarType::i64: return load<std::int64_t>(p, big_endian);
+    case ScalarType::u64: return load<std::uint64_t>(p, big_endian);
+    case ScalarType::f32: return load<float>(p, big_endian);
+    case ScalarType::f64: return load<double>(p, big_endian);
+  }
+  return 0;
+}
+
+}  // namespace vbic::io::detail

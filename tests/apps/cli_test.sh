@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# End-to-end checks of `vbic project`: the output format, and clear errors with exit code 2
+# that leave nothing half-written.
+set -u
+vbic="$1"; maker="$2"
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+fail=0
+check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; else echo "ok: $1"; fi; }
+
+"$maker" half_cylinder "$work/c.ply" 20000 1 0 3 || { echo "cannot make a cloud"; exit 1; }
+"$vbic" project --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve circle:r=0.1 \
+  --samples 50 --out "$work/p.csv" 2>"$work/err"; rc=$?
+check "a good run exits 0" "[ $rc -eq 0 ]"
+check "header is exact" "[ \"\$(head -1 $work/p.csv)\" = 'k,theta,des_x,des_y,des_z,foot_x,foot_y,foot_z,normal_x,normal_y,normal_z,status' ]"
+check "one row per sample" "[ \$(wc -l < $work/p.csv) -eq 51 ]"
+check "rows are ok" "[ \$(grep -c ',ok$' $work/p.csv) -ge 49 ]"
+check "summary on stderr" "grep -q 'ok=' $work/err"
+
+# Same output on stdout when --out is omitted, and for any thread count.
+"$vbic" project --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve circle:r=0.1 \
+  --samples 50 --threads 2 > "$work/p2.csv" 2>/dev/null
+check "stdout and threads give the same rows" "cmp -s $work/p.csv $work/p2.csv"
+
+echo "precious" > "$work/keep.csv"
+expect_error() {  # name, expected message fragment, args...
+  local name="$1" fragment="$2"; shift 2
+  "$vbic" project "$@" --out "$work/keep.csv" 2>"$work/err" >/dev/null; local code=$?
+  check "$name: exit 2" "[ $code -eq 2 ]"
+  check "$name: message names the problem" "grep -qi -- \"$fragment\" $work/err"
+  check "$name: output untouched" "[ \"\$(cat $work/keep.csv)\" = precious ]"
+}
+good=(--origin 0,0,0.6 --direction 0,0,-1 --curve circle:r=0.1)
+expect_error "missing cloud" "no such file" --cloud "$work/none.ply" "${good[@]}"
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n' > "$work/bad.ply"
+expect_error "malformed ply" "bad.ply" --cloud "$work/bad.ply" "${good[@]}"
+printf '1 2 3\n4 5\n' > "$work/bad.xyz"
+expect_error "malformed xyz" "line 2" --cloud "$work/bad.xyz" "${good[@]}"
+expect_error "unknown curve" "spiral" --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve spiral:r=1
+expect_error "bad curve key" "radius" --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve circle:radius=1
+expect_error "bad vector" "--origin" --cloud "$work/c.ply" --origin 0,0 --direction 0,0,-1 --curve circle:r=0.1
+expect_error "nan vector" "finite" --cloud "$work/c.ply" --origin 0,nan,0 --direction 0,0,-1 --curve circle:r=0.1
+expect_error "zero direction" "direction" --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,0 --curve circle:r=0.1
+expect_error "missing polyline" "nope.csv" --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve polyline:$work/nope.csv
+expect_error "unknown method" "method" --cloud "$work/c.ply" "${good[@]}" --method magic
+
+printf 'x,y\n0,0\n0.1,0\n0.1,0.1\n' > "$work/path.csv"
+"$vbic" project --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve "polyline:$work/path.csv" \
+  --spacing 0.01 --method dp --out "$work/poly.csv" 2>/dev/null
+check "polyline with the paper's DP" "[ \$(grep -c ',ok$' $work/poly.csv) -ge 19 ]"
+[ $fail -eq 0 ] && echo "cli: all checks passed"
+exit $fail

@@ -1,0 +1,145 @@
+#include "vbic/io/point_cloud_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace vbic::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+class PointCloudIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("vbic_io_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                                        "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write_text(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+  }
+  fs::path dir_;
+};
+
+geometry::PointCloud random_cloud(std::size_t n) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-2, 2);
+  geometry::PointCloud c;
+  for (std::size_t i = 0; i < n; ++i) c.points.emplace_back(u(rng), u(rng), u(rng));
+  return c;
+}
+
+TEST_F(PointCloudIo, BinaryPlyRoundTripsAtFloatPrecision) {
+  const geometry::PointCloud c = random_cloud(1000);
+  write_point_cloud_ply(dir_ / "c.ply", c);
+  const geometry::PointCloud r = read_point_cloud(dir_ / "c.ply");
+  ASSERT_EQ(r.size(), c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) EXPECT_LT((r.points[i] - c.points[i]).norm(), 1e-6);
+  // Nothing but the file itself is left in the directory (no temporary).
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+}
+
+TEST_F(PointCloudIo, ReadsAsciiPlyWithExtraProperties) {
+  const auto p = write_text("a.ply",
+                            "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                            "property float z\nproperty uchar red\nend_header\n1 2 3 255\n-4 5.5 6e-1 0\n");
+  const geometry::PointCloud r = read_point_cloud(p);
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r.points[1], Eigen::Vector3d(-4, 5.5, 0.6));  // ASCII values are read as doubles
+}
+
+TEST_F(PointCloudIo, ReadsAsciiPcd) {
+  const auto p = write_text("a.pcd",
+                            "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+                            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0.5 1 2\n3 4 5\n");
+  const geometry::PointCloud r = read_point_cloud(p);
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r.points[0], Eigen::Vector3d(0.5, 1, 2));
+}
+
+TEST_F(PointCloudIo, ReadsXyzWithCommentsCommasAndExtraColumns) {
+  const auto p = write_text("a.xyz", "# x y z\n1 2 3\n\n  4,5,6\n+7 -8 9.5 0.1 0.2\r\n");
+  const geometry::PointCloud r = read_point_cloud(p);
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_EQ(r.points[2], Eigen::Vector3d(7, -8, 9.5));
+}
+
+void expect_error(const fs::path& p, const std::string& fragment) {
+  try {
+    (void)read_point_cloud(p);
+    FAIL() << "expected an error for " << p;
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(PointCloudIo, ReportsBadFilesClearly) {
+  expect_error(dir_ / "missing.ply", "no such file");
+  expect_error(write_text("b.xyz", "1 2 3\n4 five 6\n"), "line 2");
+  expect_error(write_text("c.xyz", "# nothing\n"), "no points");
+  expect_error(write_text("d.xyz", "1 2 nan\n"), "non-finite");
+  expect_error(write_text("e.obj", "v 1 2 3\n"), "unknown extension");
+  expect_error(write_text("f.ply", "this is not a ply file\n"), "not a PLY file");
+  expect_error(write_text("g.pcd", "garbage\n"), "not a PCD header");
+  expect_error(dir_, "not a regular file");
+}
+
+}  // namespace
+}  // namespace vbic::io
+
+namespace vbic::io {
+namespace {
+
+TEST_F(PointCloudIo, ReadsBinaryBigEndianPlyWithFacesAfterVertices) {
+  std::string s = "ply\nformat binary_big_endian 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
+                  "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  for (double v : {1.0, 2.0, 3.0, -1.5, 0.25, 8.0}) {
+    char b[8];
+    std::memcpy(b, &v, 8);
+    std::reverse(b, b + 8);
+    s.append(b, 8);
+  }
+  s += std::string("\x02\x00\x00\x00\x00\x00\x00\x00\x01", 9);
+  const geometry::PointCloud r = read_point_cloud(write_text("be.ply", s));
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r.points[1], Eigen::Vector3d(-1.5, 0.25, 8.0));
+}
+
+TEST_F(PointCloudIo, ReadsBinaryPcdWithExtraFields) {
+  std::string s = "VERSION .7\nFIELDS x y z intensity\nSIZE 4 4 4 2\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\n"
+                  "HEIGHT 1\nPOINTS 2\nDATA binary\n";
+  for (int i = 0; i < 2; ++i) {
+    const float v[3] = {1.0f + i, 2.0f, -3.0f};
+    s.append(reinterpret_cast<const char*>(v), 12);
+    s.append("\x07\x00", 2);
+  }
+  const geometry::PointCloud r = read_point_cloud(write_text("b.pcd", s));
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r.points[1], Eigen::Vector3d(2, 2, -3));
+}
+
+TEST_F(PointCloudIo, RejectsTruncatedOrImpossibleData) {
+  expect_error(write_text("t.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\n"
+                                   "property float x\nproperty float y\nproperty float z\nend_header\n1234"),
+               "more than the file can hold");
+  expect_error(write_text("u.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                                   "property float z\nend_header\n1 2 3\n4 5\n"),
+               "data ends");
+  expect_error(write_text("v.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n"),
+               "lacks an x, y or z");
+  expect_error(write_text("t.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 5\nDATA binary\nabc"),
+               "more than the file can hold");
+  expect_error(write_text("w.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2\n"), "point 0");
+}
+
+}  // namespace
+}  // namespace vbic::io
