@@ -3,6 +3,8 @@
 #include "projection_methods.hpp"
 #include "ray_frame_index.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -33,6 +35,28 @@ CloudScale estimate_scale(const detail::RayFrameIndex& index, const geometry::Po
   } else {
     std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
     s.median_spacing_m = d[d.size() / 2];
+  }
+  // Noise: the median thickness of small neighbourhoods (the spread across their
+  // least-squares plane). Outliers and edges move a median of many patches little.
+  const std::size_t patches = std::min<std::size_t>(n, 400);
+  std::vector<double> thickness;
+  std::vector<int> nb;
+  const auto& P = index.points();
+  for (std::size_t k = 0; k < patches; ++k) {
+    const Eigen::Vector3d& q = P[k * n / patches];
+    index.nearest(q, 24, 3.0 * s.median_spacing_m, nb);
+    if (nb.size() < 6) continue;
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int i : nb) c += P[static_cast<std::size_t>(i)];
+    c /= static_cast<double>(nb.size());
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (int i : nb) C += (P[static_cast<std::size_t>(i)] - c) * (P[static_cast<std::size_t>(i)] - c).transpose();
+    C /= static_cast<double>(nb.size());
+    thickness.push_back(std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()[0])));
+  }
+  if (!thickness.empty()) {
+    std::nth_element(thickness.begin(), thickness.begin() + static_cast<std::ptrdiff_t>(thickness.size() / 2), thickness.end());
+    s.noise_m = thickness[thickness.size() / 2];
   }
   return s;
 }

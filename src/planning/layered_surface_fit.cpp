@@ -1,6 +1,7 @@
 #include "layered_surface_fit.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
@@ -219,6 +220,72 @@ double quantile(std::vector<double> v, double q) {
   return v[k];
 }
 
+// Robust start. With a known noise level, the sheet holding the most points within a narrow
+// band wins (MSAC over planes through point triples, drawn deterministically): a dense
+// cluster of outliers off the surface then cannot tilt or lift the start, as it can a
+// least-squares fit. Without one, least squares trimmed at 3 MADs.
+SurfaceLayer initial_layer(const Problem& p, double prior_sigma) {
+  const std::size_t m = p.size();
+  SurfaceLayer first;
+  std::vector<double> w(m, 1.0);
+  first.coeffs = weighted_fit(p, w.data());
+  if (prior_sigma > 0) {
+    const double band = 2.5 * std::max(prior_sigma, p.sigma_floor);
+    const auto score = [&](const Vec6& c) {
+      double total = 0;
+      for (std::size_t i = 0; i < m; ++i) {
+        const double e = (p.z[i] - c.dot(p.phi[i])) / band;
+        if (e * e < 1.0) total += 1.0 - e * e;
+      }
+      return total;
+    };
+    Vec6 best = first.coeffs;
+    double best_score = score(best);
+    std::uint64_t state = 0x243F6A8885A308D3ull ^ m;
+    const auto next = [&] {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      return static_cast<std::size_t>((state >> 33) % m);
+    };
+    for (int trial = 0; trial < 48; ++trial) {
+      const std::size_t i = next(), j = next(), k = next();
+      if (i == j || j == k || i == k) continue;
+      // Plane z = c0 + c1 u + c2 v through the three points (u, v scaled by the radius).
+      Eigen::Matrix3d A;
+      Eigen::Vector3d b;
+      for (int r = 0; r < 3; ++r) {
+        const std::size_t q = r == 0 ? i : (r == 1 ? j : k);
+        A.row(r) << 1.0, p.phi[q][1], p.phi[q][2];
+        b[r] = p.z[q];
+      }
+      if (std::abs(A.determinant()) < 1e-6) continue;
+      Vec6 c = Vec6::Zero();
+      c.head<3>() = A.partialPivLu().solve(b);
+      const double sc = score(c);
+      if (sc > best_score) {
+        best_score = sc;
+        best = c;
+      }
+    }
+    for (std::size_t i = 0; i < m; ++i) w[i] = std::abs(p.z[i] - best.dot(p.phi[i])) < band ? 1.0 : 0.0;
+    first.coeffs = weighted_fit(p, w.data());
+    first.sigma = std::max(prior_sigma, p.sigma_floor);
+    double inliers = 0;
+    for (double v : w) inliers += v;
+    first.weight = std::clamp(inliers / static_cast<double>(m), 0.2, 0.95);
+    return first;
+  }
+  std::vector<double> abs_res = residuals(p, first);
+  for (double& r : abs_res) r = std::abs(r);
+  const double scale = std::max(1.4826 * quantile(abs_res, 0.5), p.sigma_floor);
+  for (std::size_t i = 0; i < m; ++i) w[i] = abs_res[i] < 3.0 * scale ? 1.0 : 0.0;
+  first.coeffs = weighted_fit(p, w.data());
+  abs_res = residuals(p, first);
+  for (double& r : abs_res) r = std::abs(r);
+  first.sigma = std::max(1.4826 * quantile(abs_res, 0.5), p.sigma_floor);
+  first.weight = 0.9;
+  return first;
+}
+
 // Screens for a second sheet and, if the residuals suggest one, returns a two-layer start.
 // Two sheets a few sigma apart flatten the residual distribution (negative excess kurtosis)
 // or skew it; a single noisy sheet does neither.
@@ -292,21 +359,7 @@ LayeredFit fit_layers(const std::vector<Eigen::Vector3d>& points_L, double radiu
   const Problem p = make_problem(points_L, subset, radius, coeff_count);
   const auto m = subset.size();
 
-  // Start from a least-squares fit, then one trimmed refit so gross outliers do not set the
-  // initial scale.
-  SurfaceLayer first;
-  std::vector<double> w(m, 1.0);
-  first.coeffs = weighted_fit(p, w.data());
-  std::vector<double> abs_res = residuals(p, first);
-  for (double& r : abs_res) r = std::abs(r);
-  const double scale = std::max(1.4826 * quantile(abs_res, 0.5), p.sigma_floor);
-  for (std::size_t i = 0; i < m; ++i) w[i] = abs_res[i] < 3.0 * scale ? 1.0 : 0.0;
-  first.coeffs = weighted_fit(p, w.data());
-  abs_res = residuals(p, first);
-  for (double& r : abs_res) r = std::abs(r);
-  first.sigma = std::max(1.4826 * quantile(abs_res, 0.5), p.sigma_floor);
-  first.weight = 0.9;
-
+  SurfaceLayer first = initial_layer(p, options.prior_sigma);
   std::vector<SurfaceLayer> layers{first};
   double background = 0.1;
   run_em(p, layers, background, options.max_em_iterations);

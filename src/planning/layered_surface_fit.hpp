@@ -36,6 +36,8 @@ struct LayeredFitOptions {
   int max_em_iterations = 15;
   int max_model_points = 200;  // the mixture is fitted on at most this many points
   bool allow_second_layer = true;
+  /// Noise of the cloud, if known (m): seeds a robust start. 0: unknown.
+  double prior_sigma = 0;
   bool quadratic = true;  // false: planes only (too few points for a quadric)
 };
 

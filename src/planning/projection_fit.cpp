@@ -10,6 +10,8 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <cstdio>
+#include <cstdlib>
 
 namespace vbic::planning::detail {
 namespace {
@@ -69,24 +71,34 @@ std::optional<double> ray_crossing(const SurfaceLayer& layer, const Eigen::Vecto
 enum class Support { ok, hole, edge };
 
 // Is the crossing surrounded by the layer's points? A hole leaves an empty disc around it; an
-// edge leaves a wide empty sector. Spacing is taken from the layer's own density.
+// edge leaves a wide empty sector. Both tests use the layer's own density and count several
+// points, so a stray outlier near the crossing cannot make a hole or an edge look sampled.
 Support check_support(const std::vector<Eigen::Vector2d>& xy, double radius) {
-  if (xy.size() < 3) return Support::hole;
-  const double spacing = std::sqrt(std::numbers::pi * radius * radius / static_cast<double>(xy.size()));
-  double nearest = std::numeric_limits<double>::infinity();
-  for (const auto& p : xy) nearest = std::min(nearest, p.norm());
-  if (nearest > 3.0 * spacing) return Support::hole;
-  const double ring = std::min(radius, 6.0 * spacing);
-  std::vector<double> angles;
+  if (xy.size() < 8) return Support::hole;
+  const double density = static_cast<double>(xy.size()) / (std::numbers::pi * radius * radius);
+  // Hole: the third-nearest point is far beyond where a sampled surface would put it (with
+  // Poisson sampling, fewer than 3 points in a disc holding 27 on average: p < 1e-8).
+  std::vector<double> d(xy.size());
+  for (std::size_t i = 0; i < xy.size(); ++i) d[i] = xy[i].norm();
+  std::nth_element(d.begin(), d.begin() + 2, d.end());
+  if (d[2] > 3.0 * std::sqrt(3.0 / (std::numbers::pi * density))) return Support::hole;
+  // Edge: a run of near-empty 30° sectors spanning 150° or more around the crossing.
+  constexpr int kSectors = 12;
+  const double ring = std::min(radius, 6.0 / std::sqrt(density));
+  int count[kSectors] = {};
   for (const auto& p : xy) {
-    const double d = p.norm();
-    if (d <= ring && d > 1e-12) angles.push_back(std::atan2(p.y(), p.x()));
+    const double n = p.norm();
+    if (n > ring || n < 1e-12) continue;
+    const double a = std::atan2(p.y(), p.x()) + std::numbers::pi;
+    count[std::min(kSectors - 1, static_cast<int>(a / (2.0 * std::numbers::pi) * kSectors))]++;
   }
-  if (angles.size() < 3) return Support::edge;
-  std::sort(angles.begin(), angles.end());
-  double gap = angles.front() + 2.0 * std::numbers::pi - angles.back();
-  for (std::size_t i = 1; i < angles.size(); ++i) gap = std::max(gap, angles[i] - angles[i - 1]);
-  return gap > 150.0 * kDeg ? Support::edge : Support::ok;
+  const double expected = density * std::numbers::pi * ring * ring / kSectors;
+  int run = 0, longest = 0;
+  for (int k = 0; k < 2 * kSectors; ++k) {
+    run = count[k % kSectors] < 0.25 * expected ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  return longest >= 5 ? Support::edge : Support::ok;
 }
 
 struct Attempt {
@@ -105,13 +117,11 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
 
   Attempt out;
   Footpoint& fp = out.footpoint;
+  // The start plane of a small cluster can be far off; the fits below correct it. Only a
+  // plane nearly along the ray is useless as a start: begin at the cluster's centroid then.
   Eigen::Vector3d m = start.normal;
-  if (std::abs(m.z()) < cos_max) {
-    fp.status = FootpointStatus::grazing;
-    out.surface_found = true;
-    return out;
-  }
-  double t = (start.centroid - q_S).dot(m) / m.z();
+  double t = std::abs(m.z()) > 0.1 ? (start.centroid - q_S).dot(m) / m.z() : start.centroid.z() - q_S.z();
+  if (std::abs(m.z()) <= 0.1) m = -Eigen::Vector3d::UnitZ();
   double r = std::clamp(r_points, 2.0 * spacing, r_cap);
   bool radius_settled = false;
   bool curvature_checked = false;
@@ -134,18 +144,28 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
     F = frame_from_normal(m);
     local.resize(nb.size());
     for (std::size_t k = 0; k < nb.size(); ++k) local[k] = F.transpose() * (P[static_cast<std::size_t>(nb[k])] - p0);
-    fit = fit_layers(local, r, LayeredFitOptions{});
+    LayeredFitOptions fit_options;
+    fit_options.prior_sigma = ctx.scale.noise_m;
+    fit = fit_layers(local, r, fit_options);
     if (!fit.valid) {
       fp.status = FootpointStatus::too_few_points;
       out.surface_found = true;
       return out;
     }
     const Eigen::Vector3d d_L = F.transpose() * Eigen::Vector3d::UnitZ();
+    if (std::getenv("VBIC_DEBUG")) {
+      std::fprintf(stderr, "  it %d t %.4f r %.4f nb %zu layers %zu:", it, t, r, nb.size(), fit.layers.size());
+      for (const auto& l : fit.layers) { double ws = 0; for (double w : l.responsibility) ws += w; std::fprintf(stderr, " [h %.4f s %.4f w %.2f n %.0f]", l.coeffs[0], l.sigma, l.weight, ws); }
+      std::fprintf(stderr, "\n");
+    }
     // First layer along the ray that is a surface: thin against the ball and spread across it.
     layer = nullptr;
     std::optional<double> best;
+    bool grazing_seen = false;
+    // A sheet much thicker than the cloud's noise is a cluster of outliers, not a surface.
+    const double max_sigma = std::min(0.2 * r, 3.0 * ctx.scale.noise_m + 0.1 * spacing);
     for (const auto& l : fit.layers) {
-      if (l.sigma > 0.2 * r) continue;
+      if (l.sigma > max_sigma) continue;
       double wsum = 0;
       Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
       for (std::size_t k = 0; k < local.size(); ++k) {
@@ -154,15 +174,31 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
         S += w * local[k].head<2>() * local[k].head<2>().transpose();
       }
       if (wsum < prm.min_points) continue;
+      // A surface is sampled about as densely as the cloud is: a sheet far sparser than
+      // the cloud's typical spacing is a chance alignment of strays, not a surface.
+      if (wsum < std::numbers::pi * r * r / (16.0 * spacing * spacing)) continue;
       S /= wsum;
       // A uniform disc has variance r²/4 per axis; half a disc (an edge) still passes.
       if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues()[0] < 0.015 * r * r) continue;
+      const Eigen::Vector2d g0 = l.gradient(0.0, 0.0, r);
+      if (std::abs((F * Eigen::Vector3d(-g0.x(), -g0.y(), 1.0)).normalized().z()) < cos_max) {
+        grazing_seen = true;  // a surface, but seen edge-on
+        continue;
+      }
       const auto crossing = ray_crossing(l, d_L, r);
-      if (!crossing) continue;
+      if (!crossing) {
+        grazing_seen = true;  // the ray passes beside a curved sheet it nearly touches
+        continue;
+      }
       if (!best || *crossing < *best) {
         best = crossing;
         layer = &l;
       }
+    }
+    if (!layer && grazing_seen) {
+      fp.status = FootpointStatus::grazing;
+      out.surface_found = true;
+      return out;
     }
     if (!layer) {
       // Nothing surface-like yet: the neighbourhood may be too small for the noise, or a
@@ -271,24 +307,25 @@ Footpoint project_fit(const ProjectionContext& ctx, const Eigen::Vector3d& q_S) 
     fp.status = FootpointStatus::miss;
     return fp;
   }
-  if (static_cast<int>(cand.size()) < prm.min_points) {
-    fp.status = FootpointStatus::too_few_points;
+  if (static_cast<int>(cand.size()) < prm.min_points) {  // a few strays, no surface
+    fp.status = FootpointStatus::miss;
     return fp;
   }
   std::stable_sort(cand.begin(), cand.end(),
                    [&](int a, int b) { return P[static_cast<std::size_t>(a)].z() < P[static_cast<std::size_t>(b)].z(); });
-  // Layers along the ray: runs of points with no gap wider than the cylinder radius. Runs too
-  // small to be a surface (isolated outliers) are passed over; a run that is not a surface
-  // (a cluster of outliers) is rejected by the local fit, and the next one is tried.
+  // Layers along the ray: runs of points with no gap wider than the cylinder radius, tried in
+  // order along the ray. A run that is not a surface (stray outliers, a cluster of them) is
+  // rejected by the local fit, and the next one is tried; a sparse front surface is not
+  // skipped for being small.
   std::size_t begin = 0;
   int tried = 0;
-  while (begin < cand.size() && tried < 4) {
+  while (begin < cand.size() && tried < 6) {
     std::size_t end = begin + 1;
     while (end < cand.size() &&
            P[static_cast<std::size_t>(cand[end])].z() - P[static_cast<std::size_t>(cand[end - 1])].z() <= R) {
       ++end;
     }
-    if (static_cast<int>(end - begin) >= prm.min_points) {
+    if (end - begin >= 3) {
       ++tried;
       const std::vector<int> run(cand.begin() + static_cast<std::ptrdiff_t>(begin), cand.begin() + static_cast<std::ptrdiff_t>(end));
       const Plane plane = fit_plane(P, run);

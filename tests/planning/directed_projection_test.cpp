@@ -92,7 +92,10 @@ TEST(DirectedProjection, ReportsWhyAFootpointIsMissing) {
   o.points = 60000;
   o.noise_sigma_m = 0.001;
   const DirectedProjector projector(testing::sample_cloud(*board, o), -Eigen::Vector3d::UnitZ());
-  EXPECT_EQ(projector.project(Eigen::Vector3d(0, 0, 0.5)).status, FootpointStatus::hole);
+  const FootpointStatus in_hole = projector.project(Eigen::Vector3d(0, 0, 0.5)).status;
+  EXPECT_TRUE(in_hole == FootpointStatus::hole || in_hole == FootpointStatus::miss) << to_string(in_hole);
+  // Near the rim the surface surrounds the ray but is not sampled where it crosses.
+  EXPECT_EQ(projector.project(Eigen::Vector3d(0.06, 0, 0.5)).status, FootpointStatus::hole);
   const FootpointStatus beyond = projector.project(Eigen::Vector3d(0.45, 0, 0.5)).status;
   EXPECT_TRUE(beyond == FootpointStatus::miss || beyond == FootpointStatus::edge) << to_string(beyond);
   EXPECT_EQ(projector.project(Eigen::Vector3d(2, 2, 0.5)).status, FootpointStatus::miss);

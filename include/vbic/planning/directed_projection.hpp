@@ -66,6 +66,8 @@ struct ProjectionParams {
 struct CloudScale {
   double median_spacing_m = 0;  ///< median distance from a point to its nearest neighbour
   double extent_m = 0;          ///< bounding-box diagonal
+  /// Median thickness (std across the local plane) of 24-point neighbourhoods: the noise.
+  double noise_m = 0;
 };
 
 /// Projects points along one direction onto one cloud. Construction copies the cloud into a
