@@ -290,9 +290,11 @@ SurfaceLayer initial_layer(const Problem& p, double prior_sigma) {
 // Two sheets a few sigma apart flatten the residual distribution (negative excess kurtosis)
 // or skew it; a single noisy sheet does neither.
 std::vector<SurfaceLayer> second_layer_candidate(const Problem& p, const SurfaceLayer& one) {
+  // Residuals within 3σ of the single sheet: outliers beyond would hide a flattened core.
   std::vector<double> inlier_res;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (one.responsibility[i] > 0.5) inlier_res.push_back(residual(p, one, i));
+    const double e = residual(p, one, i);
+    if (one.responsibility[i] > 0.5 && std::abs(e) < 3.0 * one.sigma) inlier_res.push_back(e);
   }
   if (inlier_res.size() < 40) return {};
   const auto ni = static_cast<double>(inlier_res.size());
@@ -309,9 +311,16 @@ std::vector<SurfaceLayer> second_layer_candidate(const Problem& p, const Surface
   m2 /= ni;
   m3 /= ni;
   m4 /= ni;
-  const double skew = m3 / std::pow(m2, 1.5);
+  const double sd = std::sqrt(m2);
+  const double skew = m3 / (m2 * sd);
   const double excess_kurtosis = m4 / (m2 * m2) - 3.0;
-  if (!(excess_kurtosis < -0.4 || std::abs(skew) > 0.6)) return {};
+  // Share of residuals within half a standard deviation of the middle: 0.38 for one Gaussian
+  // sheet (0.40 once trimmed), about 0.31 for two sheets 2.5σ apart.
+  const double median = quantile(inlier_res, 0.5);
+  double core = 0;
+  for (double r : inlier_res) core += std::abs(r - median) < 0.5 * sd ? 1.0 : 0.0;
+  core /= ni;
+  if (!(excess_kurtosis < -0.3 || core < 0.35 || std::abs(skew) > 0.6)) return {};
   std::vector<SurfaceLayer> two{one, one};
   two[0].coeffs[0] += quantile(inlier_res, 0.8);
   two[1].coeffs[0] += quantile(inlier_res, 0.2);
@@ -382,9 +391,12 @@ LayeredFit fit_layers(const std::vector<Eigen::Vector3d>& points_L, double radiu
       const double gain_needed = 1.5 * std::log(static_cast<double>(n));  // BIC, 3 more parameters
       const double separation = std::abs(two[0].coeffs[0] - two[1].coeffs[0]);
       const bool distinct = separation > 2.0 * std::max(two[0].sigma, two[1].sigma);
-      if (loglik_two - loglik_one > gain_needed && distinct && two[0].weight > 0.08 && two[1].weight > 0.08) {
+      const bool plausible = distinct && two[0].weight > 0.08 && two[1].weight > 0.08;
+      if (plausible && loglik_two - loglik_one > gain_needed) {
         if (two[1].coeffs[0] > two[0].coeffs[0]) std::swap(two[0], two[1]);
         layers = std::move(two);
+      } else if (plausible && loglik_two > loglik_one) {
+        fit.ambiguous = true;  // a second sheet fits better, but not yet significantly
       }
     }
   }

@@ -29,6 +29,7 @@ struct SurfaceLayer {
 struct LayeredFit {
   bool valid = false;
   double radius = 0;              // ball radius the fit used (metres)
+  bool ambiguous = false;         // a second sheet is likely but not established: more points would tell
   std::vector<SurfaceLayer> layers;  // one or two, ordered front (largest height at 0) first
 };
 

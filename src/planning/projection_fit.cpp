@@ -125,6 +125,7 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
   double r = std::clamp(r_points, 2.0 * spacing, r_cap);
   bool radius_settled = false;
   bool curvature_checked = false;
+  int layer_growths = 0;
   std::vector<int> nb;
   std::vector<Eigen::Vector3d> local;
   LayeredFit fit;
@@ -151,6 +152,13 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       fp.status = FootpointStatus::too_few_points;
       out.surface_found = true;
       return out;
+    }
+    if (fit.ambiguous && fit.layers.size() == 1 && r < r_cap && layer_growths < 2) {
+      // One sheet or two? Twice the radius brings four times the evidence.
+      ++layer_growths;
+      radius_settled = curvature_checked = true;
+      r = std::min(2.0 * r, r_cap);
+      continue;
     }
     const Eigen::Vector3d d_L = F.transpose() * Eigen::Vector3d::UnitZ();
     if (std::getenv("VBIC_DEBUG")) {
