@@ -44,7 +44,8 @@ Plane fit_plane(const std::vector<Eigen::Vector3d>& P, const std::vector<int>& i
     const Eigen::Vector3d d = P[static_cast<std::size_t>(i)] - c;
     C += d * d.transpose();
   }
-  Eigen::Vector3d n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+  Eigen::Vector3d n = eig.eigenvectors().col(0);
   if (n.z() > 0) n = -n;
   return {c, n};
 }
@@ -339,6 +340,16 @@ Footpoint project_fit(const ProjectionContext& ctx, const Eigen::Vector3d& q_S) 
       const Plane plane = fit_plane(P, run);
       const double density = static_cast<double>(run.size()) * std::max(std::abs(plane.normal.z()), 0.1) /
                              (std::numbers::pi * R * R);
+      // A sheet crossed at incidence φ fills the cylinder over a length 2ρ tan φ along the
+      // ray; a run far longer than that at the largest incidence allowed means the ray grazes.
+      if (static_cast<int>(run.size()) >= prm.min_points) {
+        const double t5 = P[static_cast<std::size_t>(run[run.size() / 20])].z();
+        const double t95 = P[static_cast<std::size_t>(run[run.size() - 1 - run.size() / 20])].z();
+        if (t95 - t5 > 0.9 * 2.0 * R * std::tan(prm.max_incidence_deg * kDeg)) {
+          fp.status = FootpointStatus::grazing;
+          return fp;
+        }
+      }
       Attempt a = refine(ctx, q_S, plane, density);
       if (a.surface_found) return a.footpoint;
     }
