@@ -36,28 +36,45 @@ CloudScale estimate_scale(const detail::RayFrameIndex& index, const geometry::Po
     std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
     s.median_spacing_m = d[d.size() / 2];
   }
-  // Noise: the median thickness of small neighbourhoods (the spread across their
-  // least-squares plane). Outliers and edges move a median of many patches little.
-  const std::size_t patches = std::min<std::size_t>(n, 400);
-  std::vector<double> thickness;
-  std::vector<int> nb;
+  // Noise: the median thickness (spread across the least-squares plane) of neighbourhoods
+  // around sampled points. A neighbourhood no wider than the noise is a round blob whose
+  // thickness says nothing, so the radius is refined to several times the estimate.
   const auto& P = index.points();
-  for (std::size_t k = 0; k < patches; ++k) {
-    const Eigen::Vector3d& q = P[k * n / patches];
-    index.nearest(q, 24, 3.0 * s.median_spacing_m, nb);
-    if (nb.size() < 6) continue;
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (int i : nb) c += P[static_cast<std::size_t>(i)];
-    c /= static_cast<double>(nb.size());
-    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-    for (int i : nb) C += (P[static_cast<std::size_t>(i)] - c) * (P[static_cast<std::size_t>(i)] - c).transpose();
-    C /= static_cast<double>(nb.size());
-    thickness.push_back(std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()[0])));
-  }
-  if (!thickness.empty()) {
+  const std::size_t patches = std::min<std::size_t>(n, 300);
+  std::vector<int> nb;
+  const auto median_thickness = [&](double radius) {
+    std::vector<double> thickness;
+    for (std::size_t k = 0; k < patches; ++k) {
+      const Eigen::Vector3d& q = P[k * n / patches];
+      if (radius > 0) {
+        index.ball(q, radius, nb);
+      } else {
+        index.nearest(q, 24, 3.0 * s.median_spacing_m, nb);
+      }
+      if (nb.size() < 8) continue;
+      const std::size_t stride = std::max<std::size_t>(1, nb.size() / 400);  // cap the cost
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+      double count = 0;
+      for (std::size_t j = 0; j < nb.size(); j += stride) {
+        const Eigen::Vector3d& x = P[static_cast<std::size_t>(nb[j])];
+        c += x;
+        C += x * x.transpose();
+        count += 1;
+      }
+      c /= count;
+      C = C / count - c * c.transpose();
+      thickness.push_back(std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()[0])));
+    }
+    if (thickness.empty()) return 0.0;
     std::nth_element(thickness.begin(), thickness.begin() + static_cast<std::ptrdiff_t>(thickness.size() / 2), thickness.end());
-    s.noise_m = thickness[thickness.size() / 2];
+    return thickness[thickness.size() / 2];
+  };
+  double noise = median_thickness(0.0);
+  for (int round = 0; round < 2; ++round) {
+    noise = median_thickness(std::max(6.0 * noise, 5.0 * s.median_spacing_m));
   }
+  s.noise_m = noise;
   return s;
 }
 

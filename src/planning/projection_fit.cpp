@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 
@@ -102,6 +103,25 @@ Support check_support(const std::vector<Eigen::Vector2d>& xy, double radius) {
   return longest >= 5 ? Support::edge : Support::ok;
 }
 
+// Neighbourhoods larger than this are thinned: the normal's precision is then held by a
+// larger radius instead (see the radius rule below), and the cost per footpoint stays flat
+// however dense the cloud.
+constexpr std::size_t kMaxNeighbourhood = 800;
+
+// Keeps about `cap` of the indices, chosen by a hash of the cloud index: deterministic, the
+// same point kept or dropped whichever neighbourhood it appears in, and blind to the order
+// of the cloud.
+void thin_out(std::vector<int>& ids, std::size_t cap) {
+  if (ids.size() <= cap) return;
+  const auto threshold = static_cast<std::uint64_t>(static_cast<double>(cap) / static_cast<double>(ids.size()) * 4294967296.0);
+  ids.erase(std::remove_if(ids.begin(), ids.end(),
+                           [&](int i) {
+                             const std::uint64_t h = (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) >> 32;
+                             return h >= threshold;
+                           }),
+            ids.end());
+}
+
 struct Attempt {
   Footpoint footpoint;
   bool surface_found = false;  // false: this cluster is not a surface; try the next one
@@ -138,6 +158,9 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
   for (; it < prm.max_iterations; ++it) {
     const Eigen::Vector3d p0 = q_S + t * Eigen::Vector3d::UnitZ();
     ctx.index.ball(p0, r, nb);
+    const double thinning = static_cast<double>(nb.size());
+    thin_out(nb, kMaxNeighbourhood);
+    const double kept = static_cast<double>(std::max<std::size_t>(nb.size(), 1));
     if (static_cast<int>(nb.size()) < prm.min_points) {
       fp.status = FootpointStatus::too_few_points;
       out.surface_found = true;
@@ -185,7 +208,7 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       if (wsum < prm.min_points) continue;
       // A surface is sampled about as densely as the cloud is: a sheet far sparser than
       // the cloud's typical spacing is a chance alignment of strays, not a surface.
-      if (wsum < std::numbers::pi * r * r / (16.0 * spacing * spacing)) continue;
+      if (wsum * thinning / kept < std::numbers::pi * r * r / (16.0 * spacing * spacing)) continue;
       S /= wsum;
       // A uniform disc has variance r²/4 per axis; half a disc (an edge) still passes.
       if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues()[0] < 0.015 * r * r) continue;
@@ -235,9 +258,13 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       radius_settled = true;
       double inliers = 0;
       for (double w : layer->responsibility) inliers += w;
-      const double lambda = std::max(inliers, 1.0) / (std::numbers::pi * r * r);
+      const double lambda = std::max(inliers, 1.0) / (std::numbers::pi * r * r) * (thinning / kept);
       const double theta = prm.target_normal_noise_deg * kDeg;
-      const double r_noise = std::sqrt(2.0 * layer->sigma / (theta * std::sqrt(std::numbers::pi * lambda)));
+      double r_noise = std::sqrt(2.0 * layer->sigma / (theta * std::sqrt(std::numbers::pi * lambda)));
+      // Past the thinning cap the count stops growing with r: std = 2σ / (r √cap).
+      if (std::numbers::pi * lambda * r_noise * r_noise > static_cast<double>(kMaxNeighbourhood)) {
+        r_noise = 2.0 * layer->sigma / (theta * std::sqrt(static_cast<double>(kMaxNeighbourhood)));
+      }
       const double r_new = std::clamp(std::max(r_points, r_noise), 2.0 * spacing, r_cap);
       if (r_new > 1.15 * r || r_new < 0.85 * r) {
         r = r_new;
