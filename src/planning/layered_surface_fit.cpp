@@ -385,6 +385,21 @@ LayeredFit fit_layers(const std::vector<Eigen::Vector3d>& points_L, double radiu
   // A second sheet is looked for on every point: the evidence for it grows with their count.
   if (options.allow_second_layer && n >= 40) {
     std::vector<SurfaceLayer> two = second_layer_candidate(full, layers[0]);
+    if (!two.empty() && m < n) {
+      // Cheap look on the subset first: a second sheet that does not even fit it better
+      // is not worth the full fit (the common case for a single noisy sheet).
+      std::vector<SurfaceLayer> one_sub = layers;
+      double background_sub = background;
+      const double loglik_one_sub = e_step(p, one_sub, background_sub, nullptr, true);
+      std::vector<SurfaceLayer> two_sub = second_layer_candidate(p, one_sub[0]);
+      if (two_sub.empty()) {
+        two_sub = two;
+        for (auto& l : two_sub) l.responsibility.clear();
+      }
+      const double loglik_two_sub = run_em(p, two_sub, background_sub, options.max_em_iterations);
+      const double sep_sub = std::abs(two_sub[0].coeffs[0] - two_sub[1].coeffs[0]);
+      if (!(loglik_two_sub > loglik_one_sub && sep_sub > 1.5 * std::max(two_sub[0].sigma, two_sub[1].sigma))) two.clear();
+    }
     if (!two.empty()) {
       double background_two = background;
       const double loglik_two = run_em(full, two, background_two, options.max_em_iterations);
