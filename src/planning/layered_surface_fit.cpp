@@ -118,22 +118,41 @@ void m_step(const Problem& p, SurfaceLayer& l) {
 // scatter each. The far face of a thin plate is parallel to the near one, and three extra
 // parameters instead of eight let a second sheet be recognised from fewer points.
 void m_step_parallel(const Problem& p, std::vector<SurfaceLayer>& layers) {
+  // Normal equations of [shape (5), offset_0, offset_1]: the shape block sees the summed
+  // weight of a point, each offset only its own layer's; assembled per point in O(5²).
+  using Vec5 = Eigen::Matrix<double, 5, 1>;
+  using Mat5 = Eigen::Matrix<double, 5, 5>;
+  Mat5 S = Mat5::Zero();
+  Vec5 cross[2] = {Vec5::Zero(), Vec5::Zero()};
+  double diag[2] = {0, 0}, rhs_offset[2] = {0, 0}, resp_sum[2] = {0, 0};
+  Vec5 rhs_shape = Vec5::Zero();
+  const double inv_var[2] = {1.0 / (layers[0].sigma * layers[0].sigma), 1.0 / (layers[1].sigma * layers[1].sigma)};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec5 f = p.phi[i].tail<5>();
+    double w_total = 0;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const double r = layers[k].responsibility[i];
+      resp_sum[k] += r;
+      const double w = r * inv_var[k];
+      w_total += w;
+      cross[k] += w * f;
+      diag[k] += w;
+      rhs_offset[k] += w * p.z[i];
+    }
+    S.noalias() += (w_total * f) * f.transpose();
+    rhs_shape += (w_total * p.z[i]) * f;
+  }
   using Vec7 = Eigen::Matrix<double, 7, 1>;
   using Mat7 = Eigen::Matrix<double, 7, 7>;
   Mat7 A = Mat7::Zero();
   Vec7 b = Vec7::Zero();
-  double resp_sum[2] = {0, 0};
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (std::size_t k = 0; k < 2; ++k) {
-      const double r = layers[k].responsibility[i];
-      resp_sum[k] += r;
-      const double w = r / (layers[k].sigma * layers[k].sigma);
-      Vec7 f = Vec7::Zero();
-      f.head<5>() = p.phi[i].tail<5>();
-      f[5 + static_cast<Eigen::Index>(k)] = 1.0;
-      A.noalias() += (w * f) * f.transpose();
-      b += (w * p.z[i]) * f;
-    }
+  A.topLeftCorner<5, 5>() = S;
+  b.head<5>() = rhs_shape;
+  for (int k = 0; k < 2; ++k) {
+    A.block<5, 1>(0, 5 + k) = cross[k];
+    A.block<1, 5>(5 + k, 0) = cross[k].transpose();
+    A(5 + k, 5 + k) = diag[k];
+    b[5 + k] = rhs_offset[k];
   }
   if (p.coeff_count == 3) {  // planes: no curvature terms
     for (int j = 2; j < 5; ++j) {
