@@ -20,6 +20,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <exception>
 #include <thread>
 
 namespace vbic::app {
@@ -101,19 +102,33 @@ int run_project(const ProjectOptions& o) {
   std::vector<Eigen::Vector3d> starts;
   starts.reserve(samples.size());
   for (const auto& s : samples) starts.push_back(plane.to_world(s.xy));
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    if (!starts[k].allFinite()) {
+      throw std::invalid_argument("curve sample " + std::to_string(k) +
+                                  " is not finite in the world (origin or curve size too large?)");
+    }
+  }
   std::vector<planning::Footpoint> footpoints(starts.size());
   // Footpoints are independent; the projector is immutable, so threads may share it. Each
   // thread takes an interleaved share, so the output does not depend on the thread count.
   const int threads = std::max(1, std::min<int>(o.threads, static_cast<int>(starts.size())));
   std::vector<std::thread> pool;
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
   for (int w = 0; w < threads; ++w) {
     pool.emplace_back([&, w] {
-      for (std::size_t k = static_cast<std::size_t>(w); k < starts.size(); k += static_cast<std::size_t>(threads)) {
-        footpoints[k] = projector.project(starts[k]);
+      try {
+        for (std::size_t k = static_cast<std::size_t>(w); k < starts.size(); k += static_cast<std::size_t>(threads)) {
+          footpoints[k] = projector.project(starts[k]);
+        }
+      } catch (...) {
+        errors[static_cast<std::size_t>(w)] = std::current_exception();
       }
     });
   }
   for (auto& t : pool) t.join();
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
   const auto t_projected = std::chrono::steady_clock::now();
 
   const auto write = [&](std::ostream& out) {

@@ -1,7 +1,8 @@
 #include "vbic/io/atomic_file.hpp"
 
 #include <fstream>
-#include <random>
+#include <atomic>
+#include <thread>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -14,13 +15,14 @@ void write_file_atomically(const std::filesystem::path& path, const std::functio
     throw std::runtime_error("cannot write '" + path.string() + "': directory '" + dir.string() + "' does not exist");
   }
   // Unique per process and call; the name starts with '.' so partial files stay out of sight.
-  static thread_local std::mt19937_64 salt(static_cast<std::uint64_t>(::getpid()) * 1000003u);
+  static std::atomic<std::uint64_t> counter{0};
+  const std::uint64_t salt = counter.fetch_add(1) ^ (std::hash<std::thread::id>{}(std::this_thread::get_id()) << 20);
   std::string name = ".";
   name += path.filename().string();
   name += ".tmp-";
   name += std::to_string(::getpid());
   name += '-';
-  name += std::to_string(salt());
+  name += std::to_string(salt);
   const std::filesystem::path tmp = dir / name;
   try {
     std::ofstream out(tmp, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);

@@ -82,7 +82,7 @@ geometry::PointCloud parse_pcd(std::string_view bytes) {
     std::size_t eol = bytes.find('\n', pos);
     if (eol == std::string_view::npos) eol = bytes.size();
     std::string line(bytes.substr(pos, eol - pos));
-    pos = eol + 1;
+    pos = std::min(eol + 1, bytes.size());
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
@@ -126,6 +126,9 @@ geometry::PointCloud parse_pcd(std::string_view bytes) {
     fields[k].size = sizes[k];
     fields[k].type = types[k];
     fields[k].count = counts.empty() ? 1 : counts[k];
+    if (fields[k].count < 1 || fields[k].count > 65536) {
+      fail("COUNT of field '" + fields[k].name + "' must be in [1, 65536], got " + std::to_string(fields[k].count));
+    }
     fields[k].scalar = to_scalar(fields[k].type, fields[k].size);
     offset[k] = stride;
     stride += fields[k].size * fields[k].count;
@@ -179,7 +182,10 @@ geometry::PointCloud parse_pcd(std::string_view bytes) {
     std::uint32_t compressed = 0, raw = 0;
     std::memcpy(&compressed, bytes.data() + pos, 4);
     std::memcpy(&raw, bytes.data() + pos + 4, 4);
-    if (compressed > remaining - 8 || raw != points * stride) fail("the compressed block sizes do not match the header");
+    // LZF expands at most ~132×; a larger claim is a corrupt or hostile header.
+    if (compressed > remaining - 8 || raw != points * stride || static_cast<std::uint64_t>(raw) > 140ull * compressed + 64) {
+      fail("the compressed block sizes do not match the header");
+    }
     const std::vector<char> unpacked =
         lzf_decompress(reinterpret_cast<const unsigned char*>(bytes.data() + pos + 8), compressed, raw);
     // Compressed PCD stores each field as a column: all x, then all y, ...

@@ -140,11 +140,18 @@ geometry::PointCloud parse_ply(std::string_view bytes) {
       if (ix < 0 || iy < 0 || iz < 0) fail("the vertex element lacks an x, y or z property");
       // Guard against a count the file cannot hold before reserving memory for it.
       const std::size_t min_item = *format == Format::ascii ? 6 : std::max<std::size_t>(fixed_size, 1);
-      if (e.count > static_cast<std::size_t>(end - p) / min_item + 1) {
+      if (e.count > static_cast<std::size_t>(end - (*format == Format::ascii ? ascii.p : p)) / min_item + 1) {
         fail("the header announces " + std::to_string(e.count) + " vertices, more than the file can hold");
       }
       cloud.points.reserve(e.count);
       have_vertices = true;
+    }
+    if (e.properties.empty()) continue;  // nothing to read, however many items it claims
+    if (!is_vertex) {
+      const std::size_t min_other = *format == Format::ascii ? 2 : std::max<std::size_t>(fixed_size, 1);
+      if (e.count > static_cast<std::size_t>(end - (*format == Format::ascii ? ascii.p : p)) / min_other + 1) {
+        fail("the header announces " + std::to_string(e.count) + " '" + e.name + "' items, more than the file can hold");
+      }
     }
     double xyz[3] = {0, 0, 0};
     for (std::size_t item = 0; item < e.count; ++item) {

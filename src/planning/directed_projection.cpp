@@ -140,6 +140,7 @@ DirectedProjector::DirectedProjector(DirectedProjector&&) noexcept = default;
 DirectedProjector& DirectedProjector::operator=(DirectedProjector&&) noexcept = default;
 
 Footpoint DirectedProjector::project(const Eigen::Vector3d& p_WS) const {
+  if (!impl_) throw std::logic_error("DirectedProjector::project: the projector was moved from");
   if (!p_WS.allFinite()) throw std::invalid_argument("DirectedProjector::project: the curve point is not finite");
   const detail::ProjectionContext ctx{impl_->index, impl_->params, impl_->scale};
   const Eigen::Matrix3d& R_RW = impl_->index.R_RW();
@@ -169,8 +170,16 @@ std::vector<Footpoint> DirectedProjector::project(const std::vector<Eigen::Vecto
   return out;
 }
 
-const ProjectionParams& DirectedProjector::params() const { return impl_->params; }
-const CloudScale& DirectedProjector::scale() const { return impl_->scale; }
-const Eigen::Vector3d& DirectedProjector::direction() const { return impl_->direction; }
+namespace {
+template <class T>
+const T& require_alive(const T* p) {
+  if (!p) throw std::logic_error("DirectedProjector: the projector was moved from");
+  return *p;
+}
+}  // namespace
+
+const ProjectionParams& DirectedProjector::params() const { return require_alive(impl_.get()).params; }
+const CloudScale& DirectedProjector::scale() const { return require_alive(impl_.get()).scale; }
+const Eigen::Vector3d& DirectedProjector::direction() const { return require_alive(impl_.get()).direction; }
 
 }  // namespace vbic::planning

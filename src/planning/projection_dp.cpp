@@ -101,6 +101,14 @@ Footpoint project_dp(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, b
     fp.status = working.empty() ? FootpointStatus::too_few_points : FootpointStatus::no_convergence;
     return fp;
   }
+  // The iteration converges wherever the ray is, even in empty space beside the cloud (it
+  // keeps the points nearest the ray): a footpoint with no cloud point near it is a miss.
+  std::vector<int> near;
+  ctx.index.ball(proj, prm.cylinder_radius_m, near);
+  if (near.size() < 3) {
+    fp.status = FootpointStatus::miss;
+    return fp;
+  }
   const Eigen::Vector3d normal = tangent_plane_normal(ctx, proj, prm.normal_neighbours);
   if (!normal.allFinite()) {
     fp.status = FootpointStatus::too_few_points;

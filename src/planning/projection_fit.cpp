@@ -172,6 +172,7 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
     LayeredFitOptions fit_options;
     fit_options.prior_sigma = ctx.scale.noise_m;
     fit = fit_layers(local, r, fit_options);
+    layer = nullptr;  // it pointed into the previous fit
     if (!fit.valid) {
       fp.status = FootpointStatus::too_few_points;
       out.surface_found = true;

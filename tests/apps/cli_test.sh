@@ -41,6 +41,7 @@ expect_error "bad vector" "--origin" --cloud "$work/c.ply" --origin 0,0 --direct
 expect_error "nan vector" "finite" --cloud "$work/c.ply" --origin 0,nan,0 --direction 0,0,-1 --curve circle:r=0.1
 expect_error "zero direction" "direction" --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,0 --curve circle:r=0.1
 expect_error "missing polyline" "nope.csv" --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve polyline:$work/nope.csv
+expect_error "overflowing curve" "not finite" --cloud "$work/c.ply" --origin 1.7976931348623157e308,0,0 --direction 0,0,-1 --curve circle:r=1e300
 expect_error "unknown method" "method" --cloud "$work/c.ply" "${good[@]}" --method magic
 
 printf 'x,y\n0,0\n0.1,0\n0.1,0.1\n' > "$work/path.csv"

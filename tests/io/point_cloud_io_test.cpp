@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -139,6 +140,34 @@ TEST_F(PointCloudIo, RejectsTruncatedOrImpossibleData) {
   expect_error(write_text("t.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 5\nDATA binary\nabc"),
                "more than the file can hold");
   expect_error(write_text("w.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2\n"), "point 0");
+}
+
+}  // namespace
+}  // namespace vbic::io
+
+namespace vbic::io {
+namespace {
+
+// Hostile headers found in review: each must be a clear error, never a crash or a huge
+// allocation.
+TEST_F(PointCloudIo, SurvivesHostileHeaders) {
+  expect_error(write_text("h1.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 0\nPOINTS 1\nDATA ascii\n1 2\n"),
+               "COUNT");
+  expect_error(write_text("h2.pcd", "FIELDS a x y z b\nSIZE 4 4 4 4 4\nTYPE F F F F F\n"
+                                    "COUNT 274877906944 1 1 1 4611685743549480960\nPOINTS 1\nDATA binary\n012345678901"),
+               "COUNT");
+  std::string compressed = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 357913941\nDATA binary_compressed\n";
+  const std::uint32_t sizes[2] = {0, 4294967292u};
+  compressed.append(reinterpret_cast<const char*>(sizes), 8);
+  expect_error(write_text("h3.pcd", compressed), "compressed");
+  expect_error(write_text("h4.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii"), "point 0");
+  expect_error(write_text("h5.ply", "ply\nformat ascii 1.0\nelement junk 9000000000000000000\nproperty float q\n"
+                                    "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n"),
+               "more than the file can hold");
+  const geometry::PointCloud ok = read_point_cloud(write_text(
+      "h6.ply", "ply\nformat ascii 1.0\nelement empty 9000000000000000000\nelement vertex 1\nproperty float x\n"
+                "property float y\nproperty float z\nend_header\n1 2 3\n"));
+  EXPECT_EQ(ok.size(), 1u);
 }
 
 }  // namespace

@@ -47,8 +47,10 @@ TEST(DirectedProjection, RejectsDegenerateInputs) {
   p = {};
   p.cylinder_radius_m = -1;
   EXPECT_THROW(DirectedProjector(good, -Eigen::Vector3d::UnitZ(), p), std::invalid_argument);
-  const DirectedProjector ok(good, -Eigen::Vector3d::UnitZ());
+  DirectedProjector ok(good, -Eigen::Vector3d::UnitZ());
   EXPECT_THROW((void)ok.project(Eigen::Vector3d(0, std::nan(""), 1)), std::invalid_argument);
+  const DirectedProjector moved = std::move(ok);
+  EXPECT_THROW((void)ok.project(Eigen::Vector3d(0, 0, 1)), std::logic_error);  // NOLINT: use after move on purpose
   EXPECT_THROW((void)parse_projection_method("mls"), std::invalid_argument);
   EXPECT_EQ(parse_projection_method("dp-full"), ProjectionMethod::dp_full);
 }
@@ -108,6 +110,19 @@ TEST(DirectedProjection, ReportsWhyAFootpointIsMissing) {
   const DirectedProjector grazing(testing::sample_cloud(*board, o), d);
   EXPECT_EQ(grazing.project(Eigen::Vector3d(0.2, 0.2, 0) - 0.05 * d).status, FootpointStatus::grazing);
   EXPECT_EQ(to_string(FootpointStatus::too_few_points), "too_few_points");
+}
+
+// The paper's iteration converges even beside the cloud (it keeps the nearest points); such
+// a footpoint must be reported as a miss, not as a point in empty space.
+TEST(DirectedProjection, PapersMethodsReportMissesBesideTheCloud) {
+  const geometry::PointCloud plane = flat_grid(60, 0.005);
+  for (ProjectionMethod method : {ProjectionMethod::dp, ProjectionMethod::dp_full}) {
+    ProjectionParams params;
+    params.method = method;
+    const DirectedProjector p(plane, -Eigen::Vector3d::UnitZ(), params);
+    EXPECT_FALSE(p.project(Eigen::Vector3d(2, 2, 1)).ok()) << to_string(method);
+    EXPECT_TRUE(p.project(Eigen::Vector3d(0.01, 0.02, 1)).ok()) << to_string(method);
+  }
 }
 
 TEST(DirectedProjection, IsDeterministic) {
