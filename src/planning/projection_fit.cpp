@@ -122,6 +122,16 @@ void thin_out(std::vector<int>& ids, std::size_t cap) {
             ids.end());
 }
 
+// The largest neighbourhood radius a quadric height field is trusted over: well inside the
+// radius of curvature the fit measured.
+double curvature_radius_limit(const SurfaceLayer& layer, double r) {
+  const Eigen::Matrix<double, 6, 1>& c = layer.coeffs;
+  Eigen::Matrix2d H;
+  H << 2.0 * c[3], c[4], c[4], 2.0 * c[5];
+  const double kappa = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(H).eigenvalues().cwiseAbs().maxCoeff() / (r * r);
+  return 0.35 / std::max(kappa, 1e-9);
+}
+
 struct Attempt {
   Footpoint footpoint;
   bool surface_found = false;  // false: this cluster is not a surface; try the next one
@@ -133,7 +143,9 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
   const ProjectionParams& prm = ctx.params;
   const double cos_max = std::cos(prm.max_incidence_deg * kDeg);
   const double spacing = ctx.scale.median_spacing_m;
-  const double r_cap = 30.0 * spacing;
+  // A local fit stays local: at most 30 spacings, and a tenth of the cloud's extent (a
+  // sparse cloud's spacing would otherwise let one neighbourhood span the whole object).
+  const double r_cap = std::min(30.0 * spacing, 0.1 * ctx.scale.extent_m);
   const double r_points = std::sqrt(static_cast<double>(prm.neighbourhood_points) / (std::numbers::pi * density));
 
   Attempt out;
@@ -178,12 +190,15 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       out.surface_found = true;
       return out;
     }
-    if (fit.ambiguous && fit.layers.size() == 1 && r < r_cap && layer_growths < 2) {
+    if (fit.ambiguous && fit.layers.size() == 1 && layer_growths < 2) {
       // One sheet or two? Twice the radius brings four times the evidence.
-      ++layer_growths;
-      radius_settled = curvature_checked = true;
-      r = std::min(2.0 * r, r_cap);
-      continue;
+      const double r_grown = std::min(2.0 * r, r_cap);
+      if (r_grown > 1.2 * r) {
+        ++layer_growths;
+        radius_settled = curvature_checked = true;  // the growth already respected both
+        r = r_grown;
+        continue;
+      }
     }
     const Eigen::Vector3d d_L = F.transpose() * Eigen::Vector3d::UnitZ();
     if (std::getenv("VBIC_DEBUG")) {
@@ -273,11 +288,7 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       }
     } else if (!curvature_checked) {
       curvature_checked = true;
-      const Eigen::Matrix<double, 6, 1>& c = layer->coeffs;
-      Eigen::Matrix2d H;
-      H << 2.0 * c[3], c[4], c[4], 2.0 * c[5];
-      const double kappa = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(H).eigenvalues().cwiseAbs().maxCoeff() / (r * r);
-      const double r_curv = 0.35 / std::max(kappa, 1e-9);
+      const double r_curv = curvature_radius_limit(*layer, r);
       if (r > 1.15 * r_curv) {
         r = std::max(r_curv, std::min(r_points, r));
         continue;

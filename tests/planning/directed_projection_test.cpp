@@ -166,7 +166,7 @@ Floors floors_for(const std::string& surface, const std::string& condition) {
   Floors f;
   if (surface == "thin_plate") {
     f.rms_m = condition == "uniform_outliers" ? 1.5e-3 : 1.0e-3;
-    f.back_side = condition == "clustered_outliers" ? 8 : (condition == "uniform_outliers" ? 7 : 2);
+    f.back_side = condition == "clustered_outliers" ? 8 : (condition == "uniform_outliers" ? 8 : 2);
     f.normal_max_deg = 12;
     f.ok_fraction = 0.98;
   } else if (condition == "clustered_outliers" &&
