@@ -5,13 +5,14 @@ add_executable(bench_projection bench_projection.cpp)
 target_link_libraries(bench_projection PRIVATE vbic::planning vbic_test_support benchmark::benchmark)
 vbic_set_warnings(bench_projection)
 
-# Baseline: PCL's k-nearest tangent-plane normals (pcl::NormalEstimation), time and accuracy
-# side by side with the planner's normals at the same footpoints. PCL stays in this program.
+# Baselines from PCL, side by side with the planner on the same rays: k-nearest tangent-plane
+# normals (pcl::NormalEstimation) and a moving-least-squares surface (pcl::MLSResult)
+# intersected with the ray. PCL stays in this program.
 include(VbicPCL)
-if(TARGET vbic_pcl::features AND TARGET vbic_pcl::kdtree AND TARGET vbic_pcl::search)
-  add_executable(bench_normals_pcl bench_normals_pcl.cpp)
-  target_link_libraries(bench_normals_pcl PRIVATE vbic::planning vbic_test_support benchmark::benchmark
-                        vbic_pcl::features vbic_pcl::search vbic_pcl::kdtree vbic_pcl::common)
+if(TARGET vbic_pcl::features AND TARGET vbic_pcl::kdtree AND TARGET vbic_pcl::search AND TARGET vbic_pcl::surface)
+  add_executable(bench_pcl_baselines bench_pcl_baselines.cpp)
+  target_link_libraries(bench_pcl_baselines PRIVATE vbic::planning vbic_test_support benchmark::benchmark
+                        vbic_pcl::surface vbic_pcl::features vbic_pcl::search vbic_pcl::kdtree vbic_pcl::common)
   # PCL's headers are not ours to keep warning-free.
-  target_compile_options(bench_normals_pcl PRIVATE -w)
+  target_compile_options(bench_pcl_baselines PRIVATE -w)
 endif()
