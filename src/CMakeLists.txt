@@ -8,6 +8,9 @@ file(GLOB planning_sources CONFIGURE_DEPENDS planning/*.cpp)
 vbic_add_module(planning SOURCES ${planning_sources}
   PUBLIC_DEPS vbic::geometry PRIVATE_DEPS nanoflann::nanoflann)
 
+file(GLOB control_sources CONFIGURE_DEPENDS control/*.cpp)
+vbic_add_module(control SOURCES ${control_sources} PUBLIC_DEPS vbic::geometry)
+
 # Cloud readers are our own: PCL's crash on malformed files instead of reporting them.
 file(GLOB io_sources CONFIGURE_DEPENDS io/*.cpp)
 vbic_add_module(io SOURCES ${io_sources} PUBLIC_DEPS vbic::geometry)
