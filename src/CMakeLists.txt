@@ -8,8 +8,11 @@ file(GLOB planning_sources CONFIGURE_DEPENDS planning/*.cpp)
 vbic_add_module(planning SOURCES ${planning_sources}
   PUBLIC_DEPS vbic::geometry PRIVATE_DEPS nanoflann::nanoflann)
 
+file(GLOB robot_sources CONFIGURE_DEPENDS robot/*.cpp)
+vbic_add_module(robot SOURCES ${robot_sources} PUBLIC_DEPS vbic::geometry)
+
 file(GLOB control_sources CONFIGURE_DEPENDS control/*.cpp)
-vbic_add_module(control SOURCES ${control_sources} PUBLIC_DEPS vbic::geometry)
+vbic_add_module(control SOURCES ${control_sources} PUBLIC_DEPS vbic::geometry vbic::robot)
 
 # Cloud readers are our own: PCL's crash on malformed files instead of reporting them.
 file(GLOB io_sources CONFIGURE_DEPENDS io/*.cpp)

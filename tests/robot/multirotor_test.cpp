@@ -1,0 +1,65 @@
+#include "vbic/robot/multirotor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <numbers>
+
+namespace vbic::robot {
+namespace {
+
+TEST(Multirotor, TiltedHexarotorMatchesThePaper) {
+  const MultirotorDescription h = make_tilted_hexarotor();
+  ASSERT_EQ(h.rotors.size(), 6u);
+  // 0.68 m hub to hub: opposite rotors 2 × 0.34 m apart.
+  EXPECT_NEAR((h.rotors[0].p_BR - h.rotors[3].p_BR).norm(), 0.68, 1e-12);
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto& r = h.rotors[i];
+    EXPECT_NEAR(std::acos(r.n_B.z()) * 180 / std::numbers::pi, 47.0, 1e-9);  // tilted 47°
+    EXPECT_NEAR(r.n_B.dot(r.p_BR.normalized()), 0.0, 1e-12);                // about the arm
+    EXPECT_EQ(r.spin, i % 2 == 0 ? 1 : -1);
+    const auto& next = h.rotors[(i + 1) % 6];
+    EXPECT_NEAR(std::acos(r.p_BR.normalized().dot(next.p_BR.normalized())) * 180 / std::numbers::pi, 60.0, 1e-9);
+    // Alternating tilt: neighbours lean to opposite sides of their arms.
+    const Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(r.p_BR.normalized());
+    const Eigen::Vector3d next_side = Eigen::Vector3d::UnitZ().cross(next.p_BR.normalized());
+    EXPECT_LT(r.n_B.dot(side) * next.n_B.dot(next_side), 0.0);
+  }
+  // k_f ω² = 12.5 N at the capped speed of the public model (784 rad/s).
+  EXPECT_NEAR(std::sqrt(h.max_thrust_N / h.thrust_coefficient), 784.5, 0.5);
+}
+
+TEST(Multirotor, WrenchMapColumnsAreForceAndMomentOfEachRotor) {
+  const MultirotorDescription h = make_tilted_hexarotor();
+  const auto M = wrench_map(h);
+  for (Eigen::Index i = 0; i < 6; ++i) {
+    const auto& r = h.rotors[static_cast<std::size_t>(i)];
+    EXPECT_LT((M.col(i).tail<3>() - r.n_B).norm(), 1e-15);
+    EXPECT_LT((M.col(i).head<3>() - (r.p_BR.cross(r.n_B) - r.spin * h.drag_to_thrust_m * r.n_B)).norm(), 1e-15);
+  }
+  // Equal thrusts: the lateral forces and all moments cancel by symmetry; the vertical force
+  // is 6 cos(tilt) per newton.
+  const Eigen::Matrix<double, 6, 1> W = M * Eigen::VectorXd::Ones(6);
+  EXPECT_LT(W.head<5>().norm(), 1e-12);
+  EXPECT_NEAR(W[5], 6 * std::cos(47 * std::numbers::pi / 180), 1e-12);
+}
+
+TEST(Multirotor, RejectsBadDescriptions) {
+  MultirotorDescription h = make_tilted_hexarotor();
+  h.mass_kg = -1;
+  EXPECT_THROW(h.validate(), std::invalid_argument);
+  h = make_tilted_hexarotor();
+  h.rotors[2].n_B = Eigen::Vector3d(0, 0, 2);
+  EXPECT_THROW((void)wrench_map(h), std::invalid_argument);
+  h = make_tilted_hexarotor();
+  h.max_thrust_N = 0;
+  EXPECT_THROW(h.validate(), std::invalid_argument);
+  TiltedHexarotorParams p;
+  p.tilt_deg = 95;
+  EXPECT_THROW((void)make_tilted_hexarotor(p), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vbic::robot
