@@ -1,0 +1,49 @@
+#include "vbic/control/impedance_controller.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace vbic::control {
+
+void ImpedanceGains::validate() const {
+  stiffness.validate();
+  if (!damping.allFinite() || (damping - damping.transpose()).cwiseAbs().maxCoeff() > 1e-9 * (1 + damping.norm())) {
+    throw std::invalid_argument("ImpedanceGains: damping must be finite and symmetric");
+  }
+  if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(damping).eigenvalues()[0] < -1e-9 * (1 + damping.norm())) {
+    throw std::invalid_argument("ImpedanceGains: damping must be positive semi-definite");
+  }
+  if (!(std::isfinite(mass_kg) && mass_kg > 0)) {
+    throw std::invalid_argument("ImpedanceGains: mass_kg must be finite and > 0, got " + std::to_string(mass_kg));
+  }
+  if (!(std::isfinite(gravity_mps2) && gravity_mps2 >= 0)) throw std::invalid_argument("ImpedanceGains: gravity must be >= 0");
+  if (!X_BE.matrix().allFinite() || !geometry::is_rotation(Eigen::Matrix3d(X_BE.linear()), 1e-6)) {
+    throw std::invalid_argument("ImpedanceGains: X_BE must be a finite rigid motion");
+  }
+}
+
+ImpedanceCommand impedance_wrench(const geometry::Posed& X_WB, const geometry::Twistd& V_B, const geometry::Posed& X_WD,
+                                  const geometry::Twistd& V_D, const ImpedanceGains& gains) {
+  gains.validate();
+  if (!X_WB.matrix().allFinite() || !X_WD.matrix().allFinite() || !V_B.allFinite() || !V_D.allFinite()) {
+    throw std::invalid_argument("impedance_wrench: the state and the setpoint must be finite");
+  }
+  ImpedanceCommand c;
+  const geometry::Posed X_WE = X_WB * gains.X_BE;
+  c.X_DE = geometry::inverse(X_WD) * X_WE;
+  const geometry::Wrenchd W_E = spring_wrench(c.X_DE, gains.stiffness);  // on E, in E
+  c.W_spring_B = geometry::change_wrench_frame(geometry::inverse(gains.X_BE), W_E);
+  c.W_gravity_B.tail<3>() = X_WB.linear().transpose() * Eigen::Vector3d(0, 0, gains.mass_kg * gains.gravity_mps2);
+  c.W_damping_B = -gains.damping * V_B;
+  c.W_B = c.W_spring_B + c.W_gravity_B + c.W_damping_B;
+  c.spring_energy_J = spring_energy(c.X_DE, gains.stiffness);
+  c.dissipated_W = V_B.dot(gains.damping * V_B);
+  // dV/dt = −W_E · (T_E − Ad_{X_ED} T_D): the second term is what the setpoint's motion adds.
+  c.setpoint_power_W = W_E.dot(geometry::change_twist_frame(geometry::inverse(c.X_DE), V_D));
+  return c;
+}
+
+}  // namespace vbic::control

@@ -1,0 +1,136 @@
+// The control law closed around a free rigid body (the hexarotor's body, wrench applied
+// directly): passivity with a constant setpoint, convergence, and the tank port's power.
+#include "vbic/control/impedance_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <random>
+
+namespace vbic::control {
+namespace {
+
+using geometry::Posed;
+using geometry::Twistd;
+using geometry::Wrenchd;
+
+struct Body {
+  double m = 2.5;
+  Eigen::Matrix3d J = Eigen::Vector3d(0.051, 0.050, 0.094).asDiagonal();
+  // Newton-Euler in the body frame, CoM at B's origin, gravity along −z of W.
+  Twistd acceleration(const Posed& X_WB, const Twistd& V, const Wrenchd& W_B) const {
+    const Eigen::Vector3d w = V.head<3>(), v = V.tail<3>();
+    const Eigen::Vector3d f_g = X_WB.linear().transpose() * Eigen::Vector3d(0, 0, -m * 9.81);
+    Twistd a;
+    a.head<3>() = J.inverse() * (W_B.head<3>() - w.cross(J * w));
+    a.tail<3>() = (W_B.tail<3>() + f_g) / m - w.cross(v);
+    return a;
+  }
+  double kinetic(const Twistd& V) const {
+    return 0.5 * V.head<3>().dot(J * V.head<3>()) + 0.5 * m * V.tail<3>().squaredNorm();
+  }
+};
+
+ImpedanceGains gains() {
+  ImpedanceGains g;
+  g.stiffness = SpringStiffness::diagonal({300, 150, 150}, {6, 6, 3});
+  g.damping.diagonal() << 1.5, 1.5, 1.0, 25, 25, 25;
+  g.mass_kg = 2.5;
+  g.X_BE = geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.55, 0, 0));  // a boom along x
+  return g;
+}
+
+// One step of a Runge-Kutta scheme on SE(3) × R⁶ (poses advanced by exponentials).
+void rk4(const Body& body, const ImpedanceGains& g, const Posed& X_WD, Posed& X, Twistd& V, double dt) {
+  const auto f = [&](const Posed& Xs, const Twistd& Vs) {
+    return body.acceleration(Xs, Vs, impedance_wrench(Xs, Vs, X_WD, Twistd::Zero(), g).W_B);
+  };
+  const Twistd k1 = f(X, V);
+  const Twistd V2 = V + 0.5 * dt * k1;
+  const Posed X2 = X * geometry::exp_se3(Twistd(0.5 * dt * V));
+  const Twistd k2 = f(X2, V2);
+  const Twistd V3 = V + 0.5 * dt * k2;
+  const Posed X3 = X * geometry::exp_se3(Twistd(0.5 * dt * V2));
+  const Twistd k3 = f(X3, V3);
+  const Twistd V4 = V + dt * k3;
+  const Posed X4 = X * geometry::exp_se3(Twistd(dt * V3));
+  const Twistd k4 = f(X4, V4);
+  X = X * geometry::exp_se3(Twistd(dt / 6.0 * (V + 2 * V2 + 2 * V3 + V4)));
+  V = V + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+}
+
+TEST(ImpedanceController, ClosedLoopEnergyNeverIncreasesWithAConstantSetpoint) {
+  const Body body;
+  const ImpedanceGains g = gains();
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    const Posed X_WD = geometry::make_pose(Eigen::Matrix3d(Eigen::AngleAxisd(0.3 * n(rng), Eigen::Vector3d::UnitZ())),
+                                           Eigen::Vector3d(1.0, 0.5, 1.5));
+    Posed X = X_WD * geometry::exp_se3(Twistd((Twistd() << 0.3 * n(rng), 0.3 * n(rng), 0.3 * n(rng), 0.2 * n(rng),
+                                               0.2 * n(rng), 0.2 * n(rng)).finished())) * geometry::inverse(g.X_BE);
+    Twistd V;
+    for (int i = 0; i < 6; ++i) V[i] = 0.5 * n(rng);
+    const double dt = 1e-3;
+    double H = body.kinetic(V) + impedance_wrench(X, V, X_WD, Twistd::Zero(), g).spring_energy_J;
+    const double H0 = H;
+    for (int k = 0; k < 30000; ++k) {
+      rk4(body, g, X_WD, X, V, dt);
+      const double H_next = body.kinetic(V) + impedance_wrench(X, V, X_WD, Twistd::Zero(), g).spring_energy_J;
+      ASSERT_LE(H_next, H + 1e-9 * H0) << "energy rose at step " << k << " of trial " << trial;
+      H = H_next;
+    }
+    // Passive and damped: it comes to rest with E at D, holding its weight.
+    const ImpedanceCommand c = impedance_wrench(X, V, X_WD, Twistd::Zero(), g);
+    EXPECT_LT(H, 1e-6 * H0) << "trial " << trial;
+    EXPECT_LT(geometry::log_se3(c.X_DE).norm(), 1e-3) << "trial " << trial;
+  }
+}
+
+TEST(ImpedanceController, AtTheSetpointOnlyGravityIsCompensated) {
+  const ImpedanceGains g = gains();
+  const Posed X_WD = geometry::make_pose(Eigen::Matrix3d(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX())),
+                                         Eigen::Vector3d(0, 0, 1));
+  const Posed X_WB = X_WD * geometry::inverse(g.X_BE);
+  const ImpedanceCommand c = impedance_wrench(X_WB, Twistd::Zero(), X_WD, Twistd::Zero(), g);
+  EXPECT_LT(c.W_spring_B.norm(), 1e-9);
+  EXPECT_NEAR(c.W_B.tail<3>().norm(), 2.5 * 9.81, 1e-9);
+  EXPECT_LT((X_WB.linear() * c.W_B.tail<3>() - Eigen::Vector3d(0, 0, 2.5 * 9.81)).norm(), 1e-9);
+}
+
+TEST(ImpedanceController, SetpointPowerIsTheSpringEnergyRateDueToTheSetpoint) {
+  const ImpedanceGains g = gains();
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    Twistd a, b, V_D;
+    for (int i = 0; i < 6; ++i) { a[i] = 0.4 * n(rng); b[i] = 0.4 * n(rng); V_D[i] = n(rng); }
+    const Posed X_WB = geometry::exp_se3(a), X_WD = geometry::exp_se3(b);
+    const ImpedanceCommand c = impedance_wrench(X_WB, Twistd::Zero(), X_WD, V_D, g);
+    const double h = 1e-6;
+    const auto V_at = [&](double s) {
+      return impedance_wrench(X_WB, Twistd::Zero(), X_WD * geometry::exp_se3(Twistd(s * V_D)), Twistd::Zero(), g)
+          .spring_energy_J;
+    };
+    EXPECT_NEAR(c.setpoint_power_W, (V_at(h) - V_at(-h)) / (2 * h), 1e-5 * (1 + std::abs(c.setpoint_power_W)));
+  }
+}
+
+TEST(ImpedanceController, RejectsBadInput) {
+  ImpedanceGains g = gains();
+  g.mass_kg = 0;
+  EXPECT_THROW((void)impedance_wrench(Posed::Identity(), Twistd::Zero(), Posed::Identity(), Twistd::Zero(), g),
+               std::invalid_argument);
+  g = gains();
+  g.damping(0, 0) = -1;
+  EXPECT_THROW((void)impedance_wrench(Posed::Identity(), Twistd::Zero(), Posed::Identity(), Twistd::Zero(), g),
+               std::invalid_argument);
+  EXPECT_THROW((void)impedance_wrench(Posed::Identity(), Twistd::Constant(std::nan("")), Posed::Identity(),
+                                      Twistd::Zero(), gains()),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vbic::control
