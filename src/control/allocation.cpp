@@ -22,7 +22,9 @@ WrenchAllocator::WrenchAllocator(const robot::MultirotorDescription& robot)
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M_);
   const auto& s = svd.singularValues();
   condition_ = s[s.size() - 1] > 0 ? s[0] / s[s.size() - 1] : std::numeric_limits<double>::infinity();
-  if (!(condition_ < 1e8)) {
+  // Real tilted layouts sit at 4-10 (in N·m and N rows); past 1e3 every lateral request
+  // saturates, so such a layout is treated as not fully actuated.
+  if (!(condition_ < 1e3)) {
     throw std::invalid_argument("WrenchAllocator: the rotor layout is not fully actuated (condition number of M " +
                                 std::to_string(condition_) + "); tilt the rotors");
   }

@@ -38,7 +38,10 @@ TankStep EnergyTank::step(double dissipated_W, double requested_W, double dt) {
   s.granted_W = std::min(demand, available_W);
   s.granted_fraction = demand > 0 ? s.granted_W / demand : 1.0;
   energy_ -= s.granted_W * dt;
-  energy_ = std::max(energy_, params_.min_J);  // guards rounding only
+  // Land exactly on the limits when rounding leaves the energy a hair off them.
+  const double eps = 1e-12 * params_.max_J;
+  if (energy_ < params_.min_J + eps) energy_ = params_.min_J;
+  if (energy_ > params_.max_J - eps) energy_ = params_.max_J;
   return s;
 }
 

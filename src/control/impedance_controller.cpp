@@ -31,16 +31,25 @@ ImpedanceCommand impedance_wrench(const geometry::Posed& X_WB, const geometry::T
   if (!X_WB.matrix().allFinite() || !X_WD.matrix().allFinite() || !V_B.allFinite() || !V_D.allFinite()) {
     throw std::invalid_argument("impedance_wrench: the state and the setpoint must be finite");
   }
+  // A drifted, non-orthonormal rotation gives a wrench that derives from no potential.
+  if (!geometry::is_rotation(Eigen::Matrix3d(X_WB.linear()), 1e-6) || !geometry::is_rotation(Eigen::Matrix3d(X_WD.linear()), 1e-6)) {
+    throw std::invalid_argument("impedance_wrench: X_WB and X_WD must hold rotations (orthonormal, det +1)");
+  }
   ImpedanceCommand c;
   const geometry::Posed X_WE = X_WB * gains.X_BE;
   c.X_DE = geometry::inverse(X_WD) * X_WE;
   const geometry::Wrenchd W_E = spring_wrench(c.X_DE, gains.stiffness);  // on E, in E
   c.W_spring_B = geometry::change_wrench_frame(geometry::inverse(gains.X_BE), W_E);
   c.W_gravity_B.tail<3>() = X_WB.linear().transpose() * Eigen::Vector3d(0, 0, gains.mass_kg * gains.gravity_mps2);
-  c.W_damping_B = -gains.damping * V_B;
+  // The damper pulls towards the inertial frame, or towards the moving setpoint when asked:
+  // then it resists only the motion relative to D (no lag behind a moving setpoint).
+  const geometry::Twistd V_ref_B = gains.damp_relative_to_setpoint
+                                       ? geometry::change_twist_frame(geometry::Posed(geometry::inverse(X_WB) * X_WD), V_D)
+                                       : geometry::Twistd::Zero();
+  c.W_damping_B = -gains.damping * (V_B - V_ref_B);
   c.W_B = c.W_spring_B + c.W_gravity_B + c.W_damping_B;
   c.spring_energy_J = spring_energy(c.X_DE, gains.stiffness);
-  c.dissipated_W = V_B.dot(gains.damping * V_B);
+  c.dissipated_W = (V_B - V_ref_B).dot(gains.damping * (V_B - V_ref_B));
   // dV/dt = −W_E · (T_E − Ad_{X_ED} T_D): the second term is what the setpoint's motion adds.
   c.setpoint_power_W = W_E.dot(geometry::change_twist_frame(geometry::inverse(c.X_DE), V_D));
   return c;

@@ -41,7 +41,7 @@ TEST(EnergyTank, SwitchesThePortsOffWhenEmptyAndStopsFillingWhenFull) {
   // Dissipation refills it, up to T_max.
   for (int k = 0; k < 10000; ++k) tank.step(50.0, 0.0, 0.01);
   EXPECT_NEAR(tank.energy_J(), 20.0, 1e-9);
-  EXPECT_DOUBLE_EQ(tank.step(50.0, 0.0, 0.01).stored_W, 0.0);
+  EXPECT_NEAR(tank.step(50.0, 0.0, 0.01).stored_W, 0.0, 1e-9);
 }
 
 TEST(EnergyTank, RejectsBadInput) {

@@ -134,3 +134,39 @@ TEST(ImpedanceController, RejectsBadInput) {
 
 }  // namespace
 }  // namespace vbic::control
+
+namespace vbic::control {
+namespace {
+
+TEST(ImpedanceController, DampingRelativeToAMovingSetpointVanishesWhenFollowingIt) {
+  ImpedanceGains g = gains();
+  g.damp_relative_to_setpoint = true;
+  const Posed X_WD = geometry::make_pose(Eigen::Matrix3d(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY())),
+                                         Eigen::Vector3d(0.2, 0.1, 1.0));
+  const Posed X_WB = X_WD * geometry::inverse(g.X_BE);
+  const Twistd V_D = (Twistd() << 0.1, -0.2, 0.05, 0.3, 0.0, -0.1).finished();
+  // The body moving rigidly with D has V_B = Ad_{X_BD} V_D.
+  const Twistd V_B = geometry::change_twist_frame(Posed(geometry::inverse(X_WB) * X_WD), V_D);
+  const ImpedanceCommand c = impedance_wrench(X_WB, V_B, X_WD, V_D, g);
+  EXPECT_LT(c.W_damping_B.norm(), 1e-12);
+  EXPECT_NEAR(c.dissipated_W, 0.0, 1e-12);
+  g.damp_relative_to_setpoint = false;
+  EXPECT_GT(impedance_wrench(X_WB, V_B, X_WD, V_D, g).dissipated_W, 0.0);
+}
+
+TEST(ImpedanceController, RejectsPosesThatAreNotRigid) {
+  Posed bad = Posed::Identity();
+  bad.linear()(0, 0) = 1.1;
+  EXPECT_THROW((void)impedance_wrench(bad, Twistd::Zero(), Posed::Identity(), Twistd::Zero(), gains()),
+               std::invalid_argument);
+}
+
+TEST(SpatialSpringPrecision, SmallRotationsKeepTheirEnergy) {
+  const SpringStiffness k = SpringStiffness::diagonal({0, 0, 0}, {4, 3, 2});
+  const Eigen::Vector3d theta(1e-6, -2e-6, 0.5e-6);
+  const Posed X = geometry::make_pose(geometry::exp_so3(theta), Eigen::Vector3d::Zero());
+  EXPECT_NEAR(spring_energy(X, k) / (0.5 * theta.dot(k.K_o * theta)), 1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace vbic::control

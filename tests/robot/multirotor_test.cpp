@@ -39,6 +39,14 @@ TEST(Multirotor, WrenchMapColumnsAreForceAndMomentOfEachRotor) {
     EXPECT_LT((M.col(i).tail<3>() - r.n_B).norm(), 1e-15);
     EXPECT_LT((M.col(i).head<3>() - (r.p_BR.cross(r.n_B) - r.spin * h.drag_to_thrust_m * r.n_B)).norm(), 1e-15);
   }
+  // The yaw moment pins the spin and tilt conventions: a rotor tilted by β about its arm has
+  // (p × n)_z = −L sin β, and a counter-clockwise one (spin +1) adds −c cos β of drag; here
+  // β = spin α, so both add up: M(2, i) = −spin_i (L sin α + c cos α).
+  const double alpha = 47 * std::numbers::pi / 180;
+  for (Eigen::Index i = 0; i < 6; ++i) {
+    const int spin = h.rotors[static_cast<std::size_t>(i)].spin;
+    EXPECT_NEAR(M(2, i), -spin * (0.34 * std::sin(alpha) + h.drag_to_thrust_m * std::cos(alpha)), 1e-12);
+  }
   // Equal thrusts: the lateral forces and all moments cancel by symmetry; the vertical force
   // is 6 cos(tilt) per newton.
   const Eigen::Matrix<double, 6, 1> W = M * Eigen::VectorXd::Ones(6);

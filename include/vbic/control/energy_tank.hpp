@@ -6,7 +6,8 @@
 /// Energies in joules, powers in watts.
 ///
 /// Bookkeeping is done on the stored energy T = ½ x_t² directly, so the balance
-/// T_k+1 = T_k + Δt (β P_dissipated − P_granted) holds exactly in floating point; the tank
+/// T_k+1 = T_k + Δt (β P_dissipated − P_granted) holds to rounding (the energy is snapped onto
+/// T_min or T_max when within 1e-12 T_max of them); the tank
 /// state x_t = √(2T) is derived. A request is granted in full while the tank stays at or above
 /// T_min, and only in part (the `granted_fraction` the controller must scale its port by) when
 /// it would go below: the tank never drops below T_min. Above T_max it stops filling (β = 0).

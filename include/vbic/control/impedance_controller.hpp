@@ -3,8 +3,10 @@
 /// The energy-based impedance control law on SE(3) (seed paper Sec. II-D, ref. [20]):
 /// W_c = W_es + W_di, with the energy-shaping part W_es = Ad_{X_EB}ᵀ W_spring + W_g (the
 /// spatial spring between E and D, plus gravity compensation) and the damping injection
-/// W_di = −K_d V_B (a damper to the inertial frame). All wrenches and twists angular part
-/// first. Frames: W world (z up), B body (at the centre of mass), E tool tip, D desired.
+/// W_di = −K_d V_B (a damper to the inertial frame, or to the moving setpoint). All wrenches
+/// and twists angular part first. The energy tank is the caller's: `setpoint_power_W` is what
+/// the setpoint's motion asks of it, and the trajectory playback slows the setpoint by the
+/// tank's granted fraction. Frames: W world (z up), B body (at the centre of mass), E tool tip, D desired.
 
 #include "vbic/control/spatial_spring.hpp"
 #include "vbic/geometry/se3.hpp"
@@ -19,6 +21,9 @@ struct ImpedanceGains {
   double mass_kg = 0;
   double gravity_mps2 = 9.81;
   geometry::Posed X_BE = geometry::Posed::Identity();  ///< the tool tip in the body frame
+  /// false: the damper pulls towards the inertial frame (W_di = −K_d V_B, the paper's);
+  /// true: towards the moving setpoint (W_di = −K_d (V_B − Ad_{X_BD} V_D)), no lag behind it.
+  bool damp_relative_to_setpoint = false;
 
   /// Throws std::invalid_argument unless all is finite, the mass positive, the damping
   /// symmetric positive semi-definite, and X_BE a rigid motion.
@@ -32,13 +37,14 @@ struct ImpedanceCommand {
   geometry::Wrenchd W_damping_B = geometry::Wrenchd::Zero();  ///< damping injection, in B
   geometry::Posed X_DE = geometry::Posed::Identity();         ///< the spring's elongation
   double spring_energy_J = 0;
-  double dissipated_W = 0;      ///< V_Bᵀ K_d V_B ≥ 0: what the damper takes out (to an energy tank)
+  double dissipated_W = 0;      ///< (V_B − V_ref)ᵀ K_d (V_B − V_ref) ≥ 0: what the damper takes out (to an energy tank)
   double setpoint_power_W = 0;  ///< power a moving desired frame puts into the spring (a tank port)
 };
 
 /// The control law for the body at X_WB with body twist V_B (B relative to W, in B), and the
 /// desired frame X_WD moving with body twist V_D (D relative to W, in D).
-/// Throws std::invalid_argument for non-finite input or invalid gains.
+/// Throws std::invalid_argument for non-finite input, poses whose rotations are not
+/// orthonormal, or invalid gains.
 [[nodiscard]] ImpedanceCommand impedance_wrench(const geometry::Posed& X_WB, const geometry::Twistd& V_B,
                                                 const geometry::Posed& X_WD, const geometry::Twistd& V_D,
                                                 const ImpedanceGains& gains);

@@ -5,7 +5,8 @@
 /// desired frame D, its potential energy and its wrench. Formulas: shared/docs/equations.md.
 ///
 /// The spring acts on X_DE = (R, ξ), the pose of E in D. Stiffness matrices K_o (rotation,
-/// N·m/rad), K_t (translation, N/m) and K_c (coupling) are symmetric and given in D's axes;
+/// N·m/rad), K_t (translation, N/m) and K_c (coupling) are symmetric; they act along D's axes
+/// near the identity (away from it V averages K_t in D's and in E's axes);
 /// the co-stiffness G_x = ½ tr(K_x) I − K_x. Near the identity the spring is linear and
 /// decoupled: V ≈ ½ ξᵀ K_t ξ + ½ θᵀ K_o θ, f ≈ −K_t ξ.
 
@@ -29,6 +30,15 @@ struct SpringStiffness {
   void validate() const;
 };
 
+namespace detail {
+template <typename S>
+S sqrt_nonneg(const S& x) {
+  using std::sqrt;
+  return sqrt(x);
+}
+}  // namespace detail
+using detail::sqrt_nonneg;
+
 /// Co-stiffness G = ½ tr(K) I − K.
 template <typename S>
 Eigen::Matrix<S, 3, 3> co_stiffness(const Eigen::Matrix<S, 3, 3>& K) {
@@ -41,11 +51,16 @@ S spring_energy(const geometry::Pose<S>& X_DE, const SpringStiffness& k) {
   using M3 = Eigen::Matrix<S, 3, 3>;
   const M3 R = X_DE.linear();
   const M3 xi = geometry::hat(Eigen::Matrix<S, 3, 1>(X_DE.translation()));
-  const M3 Go = co_stiffness<S>(k.K_o.cast<S>());
   const M3 Gt = co_stiffness<S>(k.K_t.cast<S>());
   const M3 Gc = co_stiffness<S>(k.K_c.cast<S>());
-  return S(-0.25) * (xi * Gt * xi).trace() - S(0.25) * (xi * R * Gt * R.transpose() * xi).trace() -
-         (Go * R).trace() + Go.trace() + (Gc * R.transpose() * xi).trace();
+  // −tr(G_o R) + tr(G_o) equals ((1 − cos θ)/θ²) θᵀ K_o θ for θ = log R (K_o symmetric);
+  // this form keeps its precision for small rotations, where the traces cancel.
+  using std::cos;
+  const Eigen::Matrix<S, 3, 1> theta = geometry::log_so3(R);
+  const S t2 = theta.squaredNorm();
+  const S c = t2 < S(1e-8) ? S(0.5) - t2 / S(24) : (S(1) - cos(sqrt_nonneg(t2))) / t2;
+  return S(-0.25) * (xi * Gt * xi).trace() - S(0.25) * (xi * R * Gt * R.transpose() * xi).trace() +
+         c * theta.dot(k.K_o.cast<S>() * theta) + (Gc * R.transpose() * xi).trace();
 }
 
 /// Wrench W_E = (m; f) the spring exerts on E, in E's coordinates (angular part first).
