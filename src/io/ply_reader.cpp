@@ -153,32 +153,26 @@ geometry::PointCloud parse_ply(std::string_view bytes) {
         fail("the header announces " + std::to_string(e.count) + " '" + e.name + "' items, more than the file can hold");
       }
     }
+    // One value of the given type, from whichever body the file has.
+    const auto next_value = [&](ScalarType type) {
+      if (*format == Format::ascii) return ascii.next();
+      if (static_cast<std::size_t>(end - p) < scalar_size(type)) fail("the data is truncated");
+      const double v = read_scalar(p, type, big);
+      p += scalar_size(type);
+      return v;
+    };
     double xyz[3] = {0, 0, 0};
     for (std::size_t item = 0; item < e.count; ++item) {
       for (std::size_t k = 0; k < e.properties.size(); ++k) {
         const Property& prop = e.properties[k];
         std::size_t n = 1;
         if (prop.is_list) {
-          double c = 0;
-          if (*format == Format::ascii) {
-            c = ascii.next();
-          } else {
-            if (static_cast<std::size_t>(end - p) < scalar_size(prop.count_type)) fail("the data is truncated");
-            c = read_scalar(p, prop.count_type, big);
-            p += scalar_size(prop.count_type);
-          }
+          const double c = next_value(prop.count_type);
           if (c < 0 || c > 1e9) fail("a list length is out of range");
           n = static_cast<std::size_t>(c);
         }
         for (std::size_t j = 0; j < n; ++j) {
-          double v = 0;
-          if (*format == Format::ascii) {
-            v = ascii.next();
-          } else {
-            if (static_cast<std::size_t>(end - p) < scalar_size(prop.type)) fail("the data is truncated");
-            v = read_scalar(p, prop.type, big);
-            p += scalar_size(prop.type);
-          }
+          const double v = next_value(prop.type);
           const int ki = static_cast<int>(k);
           if (ki == ix) xyz[0] = v;
           if (ki == iy) xyz[1] = v;

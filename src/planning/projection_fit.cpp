@@ -11,8 +11,6 @@
 #include <numbers>
 #include <optional>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 
 namespace vbic::planning::detail {
 namespace {
@@ -201,11 +199,6 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       }
     }
     const Eigen::Vector3d d_L = F.transpose() * Eigen::Vector3d::UnitZ();
-    if (std::getenv("VBIC_DEBUG")) {
-      std::fprintf(stderr, "  it %d t %.4f r %.4f nb %zu layers %zu:", it, t, r, nb.size(), fit.layers.size());
-      for (const auto& l : fit.layers) { double ws = 0; for (double w : l.responsibility) ws += w; std::fprintf(stderr, " [h %.4f s %.4f w %.2f n %.0f]", l.coeffs[0], l.sigma, l.weight, ws); }
-      std::fprintf(stderr, "\n");
-    }
     // First layer along the ray that is a surface: thin against the ball and spread across it.
     layer = nullptr;
     std::optional<double> best;
