@@ -15,5 +15,25 @@ file(GLOB control_sources CONFIGURE_DEPENDS control/*.cpp)
 vbic_add_module(control SOURCES ${control_sources} PUBLIC_DEPS vbic::geometry vbic::robot)
 
 # Cloud readers are our own: PCL's crash on malformed files instead of reporting them.
+# Meshes come through assimp, images through OpenCV's codecs, scene files through yaml-cpp.
+find_package(assimp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
 file(GLOB io_sources CONFIGURE_DEPENDS io/*.cpp)
-vbic_add_module(io SOURCES ${io_sources} PUBLIC_DEPS vbic::geometry)
+vbic_add_module(io SOURCES ${io_sources} PUBLIC_DEPS vbic::geometry
+  PRIVATE_DEPS assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
+
+# Off-screen rendering of textured meshes behind an interface; OSMesa is the first backend.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+file(GLOB render_sources CONFIGURE_DEPENDS render/*.cpp)
+if(render_sources)
+  vbic_add_module(render SOURCES ${render_sources} PUBLIC_DEPS vbic::geometry vbic::io
+    PRIVATE_DEPS PkgConfig::OSMESA)
+endif()
+
+# The simulated world: ODE rigid bodies and contact, private to src/.
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+file(GLOB sim_sources CONFIGURE_DEPENDS sim/*.cpp)
+vbic_add_module(sim SOURCES ${sim_sources} PUBLIC_DEPS vbic::geometry vbic::robot vbic::io
+  PRIVATE_DEPS PkgConfig::ODE)

@@ -10,9 +10,9 @@ set_target_properties(vbic_test_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vbic_set_warnings(vbic_test_support)
 
 # One test program per module; a test file per public header, mirroring its path.
-foreach(module geometry planning robot control io)
+foreach(module geometry planning robot control io render sim)
   file(GLOB_RECURSE module_tests CONFIGURE_DEPENDS ${module}/*_test.cpp)
-  if(module_tests)
+  if(module_tests AND TARGET vbic::${module})
     add_executable(vbic_${module}_tests ${module_tests})
     target_link_libraries(vbic_${module}_tests PRIVATE vbic::${module} vbic_test_support
                           GTest::gtest GTest::gtest_main)

@@ -37,6 +37,7 @@ void MultirotorDescription::validate() const {
           "expected 0 <= min_thrust_N < max_thrust_N, got " + std::to_string(min_thrust_N) + ", " +
               std::to_string(max_thrust_N));
   require(std::isfinite(motor_time_constant_s) && motor_time_constant_s >= 0, "motor_time_constant_s must be >= 0");
+  tool.validate();
 }
 
 MultirotorDescription make_tilted_hexarotor(const TiltedHexarotorParams& p) {
@@ -54,6 +55,7 @@ MultirotorDescription make_tilted_hexarotor(const TiltedHexarotorParams& p) {
   d.min_thrust_N = 0.0;
   d.max_thrust_N = p.max_thrust_N;
   d.motor_time_constant_s = p.motor_time_constant_s;
+  d.tool = make_forward_boom(p.tool_length_m, p.tool_tip_radius_m);
   const double deg = std::numbers::pi / 180.0;
   for (int i = 0; i < 6; ++i) {
     const double a = (p.first_arm_deg + 60.0 * i) * deg;

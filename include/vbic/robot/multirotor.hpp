@@ -4,6 +4,8 @@
 /// and the controller both read. Body frame B: origin at the centre of mass, z up through the
 /// hub, x along the bisector of the first two arms' gap (REP-103: x forward, z up), metres.
 
+#include "vbic/robot/rigid_tool.hpp"
+
 #include <Eigen/Core>
 
 #include <vector>
@@ -26,6 +28,7 @@ struct MultirotorDescription {
   double min_thrust_N = 0;            ///< per rotor
   double max_thrust_N = 0;            ///< per rotor
   double motor_time_constant_s = 0;   ///< first-order motor (thrust) response
+  RigidTool tool;                     ///< the boom and its tip (its mass is part of mass_kg)
 
   /// Throws std::invalid_argument naming the first bad field (expected vs got).
   void validate() const;
@@ -45,6 +48,8 @@ struct TiltedHexarotorParams {
   double thrust_coefficient = 2.031e-5;
   double max_thrust_N = 12.5;
   double motor_time_constant_s = 0.0182;
+  double tool_length_m = 0.55;        ///< boom from the centre of mass to the tip, along +x_B
+  double tool_tip_radius_m = 0.005;
 };
 [[nodiscard]] MultirotorDescription make_tilted_hexarotor(const TiltedHexarotorParams& params = {});
 

@@ -1,0 +1,111 @@
+#pragma once
+/// \file
+/// The simulated world (ODE): one multirotor with its rigid tool, and textured targets it can
+/// touch. Fixed step (1 kHz default), deterministic: the same calls give the same states.
+///
+/// The plant. The vehicle is one rigid body (mass and inertia from the description, centre of
+/// mass at B's origin). Each rotor's thrust follows its command through a first-order lag
+/// (time constant from the description, discretised exactly), clamped to the thrust limits;
+/// the rotors push with the wrench M λ (robot::wrench_map). Optional linear body drag and wind
+/// gusts (an Ornstein–Uhlenbeck force, seeded) act at the centre of mass. Rotor gyroscopic
+/// effects and blade flapping are not modelled.
+///
+/// Contact. Only the tool tip (a sphere, robot::RigidTool) collides, against the targets'
+/// triangle meshes, as a spring–damper with Coulomb friction in physical units (contact_model.hpp).
+/// The deepest contact per step is kept, so the stiffness does not add up over a mesh's
+/// duplicate edge contacts. Targets are kinematic: they stay where they are put, or move with
+/// a commanded twist (a surface pulled away, an active environment).
+///
+/// Thread-safety: a World is used from one thread at a time; separate Worlds may run in
+/// separate threads.
+
+#include "vbic/geometry/se3.hpp"
+#include "vbic/io/triangle_mesh.hpp"
+#include "vbic/robot/multirotor.hpp"
+#include "vbic/sim/body_state.hpp"
+#include "vbic/sim/contact_model.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+
+namespace vbic::sim {
+
+struct WindParams {
+  Eigen::Vector3d mean_force_W = Eigen::Vector3d::Zero();  ///< N
+  double gust_force_std_N = 0.0;       ///< stationary standard deviation per axis; 0: no gusts
+  double gust_time_constant_s = 1.0;   ///< correlation time of the gusts
+  std::uint64_t seed = 1;
+};
+
+struct WorldParams {
+  double step_s = 1.0e-3;
+  double gravity_mps2 = 9.81;
+  ContactParameters contact;
+  double linear_drag_N_s_per_m = 0.0;  ///< body drag force −d v_W at the centre of mass
+  WindParams wind;
+
+  /// Throws std::invalid_argument naming the first bad value.
+  void validate() const;
+};
+
+/// What a force/torque sensor between tool and tip would read: the wrench the target exerts
+/// on the tool, about E, in E's axes (angular first), plus the contact's geometry in W.
+struct ContactReading {
+  bool in_contact = false;
+  int target = -1;                                         ///< index from add_target()
+  geometry::Wrenchd W_E = geometry::Wrenchd::Zero();
+  Eigen::Vector3d f_W = Eigen::Vector3d::Zero();           ///< the force on the tool, in W
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();           ///< contact point
+  Eigen::Vector3d n_W = Eigen::Vector3d::Zero();           ///< unit surface normal, pointing to the tool
+  double penetration_m = 0.0;
+};
+
+class World {
+ public:
+  /// Throws std::invalid_argument for an invalid description or parameters.
+  explicit World(const robot::MultirotorDescription& robot, const WorldParams& params = {});
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  /// Adds a target mesh (metres, its own frame T) at X_WT; returns its index. Throws for an
+  /// invalid mesh or pose.
+  int add_target(const io::TriangleMesh& mesh, const geometry::Posed& X_WT);
+  /// Moves target `index` to X_WT with twist V_T (relative to W, in T) from now on: it keeps
+  /// moving with V_T until told otherwise. Throws for a bad index or non-finite input.
+  void set_target_motion(int index, const geometry::Posed& X_WT, const geometry::Twistd& V_T = geometry::Twistd::Zero());
+  [[nodiscard]] geometry::Posed target_pose(int index) const;
+  [[nodiscard]] int target_count() const;
+
+  /// Puts the vehicle at `state` with its motors already spinning at `thrusts_N` (clamped).
+  void reset_robot(const BodyState& state, const Eigen::VectorXd& thrusts_N);
+  /// Rotor thrust commands (N), clamped to the limits; the motors follow with their lag.
+  /// Throws for a wrong size or non-finite values.
+  void command_thrusts(const Eigen::VectorXd& thrusts_N);
+  /// An extra wrench on the body (in W, about the centre of mass), e.g. a test disturbance.
+  void set_disturbance_W(const geometry::Wrenchd& W_W);
+
+  /// Advances one fixed step.
+  void step();
+
+  [[nodiscard]] double time_s() const;
+  [[nodiscard]] double step_s() const;
+  [[nodiscard]] BodyState body_state() const;
+  [[nodiscard]] const Eigen::VectorXd& rotor_thrusts_N() const;  ///< the motors' actual thrusts
+  [[nodiscard]] geometry::Wrenchd rotor_wrench_B() const;        ///< M λ applied in the last step
+  [[nodiscard]] const ContactReading& contact() const;           ///< from the last step
+  [[nodiscard]] const robot::MultirotorDescription& robot() const;
+  /// Kinetic energy of the vehicle (J) and its potential energy m g z (J).
+  [[nodiscard]] double kinetic_energy_J() const;
+  [[nodiscard]] double potential_energy_J() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vbic::sim

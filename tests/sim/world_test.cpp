@@ -1,0 +1,192 @@
+#include "vbic/sim/world.hpp"
+
+#include "vbic/geometry/so3.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace vbic::sim {
+namespace {
+
+using geometry::Posed;
+using geometry::Wrenchd;
+
+// A square grid in the plane x_T = 0 (normal +x_T), side `size_m`, centred at T's origin.
+io::TriangleMesh wall_mesh(double size_m, int cells) {
+  io::TriangleMesh mesh;
+  for (int i = 0; i <= cells; ++i) {
+    for (int j = 0; j <= cells; ++j) {
+      mesh.positions.emplace_back(0.0f, static_cast<float>(size_m * (i / double(cells) - 0.5)),
+                                  static_cast<float>(size_m * (j / double(cells) - 0.5)));
+    }
+  }
+  auto at = [cells](int i, int j) { return i * (cells + 1) + j; };
+  for (int i = 0; i < cells; ++i) {
+    for (int j = 0; j < cells; ++j) {
+      mesh.triangles.emplace_back(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+      mesh.triangles.emplace_back(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+    }
+  }
+  return mesh;
+}
+
+// A wall facing the tool: the plane x_W = x_wall with its normal towards −x_W.
+Posed wall_facing_minus_x(double x_wall) {
+  Posed X_WT = Posed::Identity();
+  X_WT.linear() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_WT.translation() = Eigen::Vector3d(x_wall, 0, 0);
+  return X_WT;
+}
+
+robot::MultirotorDescription hexarotor() { return robot::make_tilted_hexarotor(); }
+
+Eigen::VectorXd hover_thrusts(const robot::MultirotorDescription& robot, double g) {
+  const Eigen::MatrixXd M = robot::wrench_map(robot);
+  Wrenchd W_g = Wrenchd::Zero();
+  W_g[5] = robot.mass_kg * g;
+  return M.fullPivLu().solve(W_g);
+}
+
+TEST(World, FreeFallMatchesHalfGTSquared) {
+  WorldParams params;
+  World world(hexarotor(), params);
+  BodyState start;
+  start.X_WB.translation() = Eigen::Vector3d(0, 0, 10);
+  world.reset_robot(start, Eigen::VectorXd::Zero(6));
+  for (int k = 0; k < 1000; ++k) world.step();
+  const double t = world.time_s();
+  ASSERT_NEAR(t, 1.0, 1e-12);
+  const double drop = 10.0 - world.body_state().X_WB.translation().z();
+  // Semi-implicit Euler: drop = g t²/2 + g h t/2, i.e. within h/t = 0.1 % of the law.
+  EXPECT_NEAR(drop, 0.5 * params.gravity_mps2 * t * t, 0.5 * params.gravity_mps2 * t * params.step_s * 1.01);
+  EXPECT_NEAR(world.body_state().V_B.tail<3>().z(), -params.gravity_mps2 * t, 1e-9);
+}
+
+TEST(World, HoverThrustsGiveZeroAcceleration) {
+  const auto robot = hexarotor();
+  WorldParams params;
+  World world(robot, params);
+  const Eigen::VectorXd hover = hover_thrusts(robot, params.gravity_mps2);
+  ASSERT_TRUE((hover.array() > 0).all() && (hover.array() < robot.max_thrust_N).all());
+  BodyState start;
+  start.X_WB.translation() = Eigen::Vector3d(0, 0, 1.5);
+  // Motors start at rest and settle to the hover command (τ = 18 ms: 0.5 s is 27 τ).
+  world.reset_robot(start, Eigen::VectorXd::Zero(6));
+  world.command_thrusts(hover);
+  for (int k = 0; k < 500; ++k) world.step();
+  EXPECT_LT((world.rotor_thrusts_N() - hover).norm(), 1e-9);
+  const BodyState before = world.body_state();
+  world.step();
+  const BodyState after = world.body_state();
+  const Eigen::Vector3d a_W =
+      (after.X_WB.linear() * after.V_B.tail<3>() - before.X_WB.linear() * before.V_B.tail<3>()) / params.step_s;
+  const Eigen::Vector3d alpha = (after.V_B.head<3>() - before.V_B.head<3>()) / params.step_s;
+  EXPECT_LT(a_W.norm(), 1e-6);
+  EXPECT_LT(alpha.norm(), 1e-6);
+}
+
+TEST(World, PlantFeelsTheWrenchMLambda) {
+  const auto robot = hexarotor();
+  WorldParams params;
+  params.gravity_mps2 = 0;
+  const Eigen::MatrixXd M = robot::wrench_map(robot);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> thrust(0.0, robot.max_thrust_N);
+  for (int trial = 0; trial < 5; ++trial) {
+    World world(robot, params);
+    Eigen::VectorXd lambda(6);
+    for (auto& l : lambda) l = thrust(rng);
+    BodyState start;
+    start.X_WB.linear() = geometry::exp_so3(Eigen::Vector3d(0.3 * trial, -0.2, 0.1));
+    world.reset_robot(start, lambda);
+    world.step();
+    const BodyState s = world.body_state();
+    // From rest one step gives Δv = h f / m and Δω = h J⁻¹ m (no gyroscopic term at ω = 0).
+    const Wrenchd expected = M * lambda;
+    // Compared in W: the body has turned by ω h during the step.
+    const Eigen::Vector3d force_B =
+        start.X_WB.linear().transpose() * s.X_WB.linear() * robot.mass_kg * s.V_B.tail<3>() / params.step_s;
+    const Eigen::Vector3d moment_B = robot.inertia_B * s.V_B.head<3>() / params.step_s;
+    EXPECT_LT((force_B - expected.tail<3>()).norm(), 1e-9 * expected.norm()) << "trial " << trial;
+    EXPECT_LT((moment_B - expected.head<3>()).norm(), 1e-6 * expected.norm()) << "trial " << trial;
+    EXPECT_LT((world.rotor_wrench_B() - expected).norm(), 1e-12 * expected.norm());
+  }
+}
+
+// ODE integrates the gyroscopic term implicitly (stable, first order): the momentum drift over
+// a tumble must be small at 1 kHz and halve with the step, i.e. vanish in the limit.
+TEST(World, AngularMomentumIsConservedInTorqueFreeFlight) {
+  const auto robot = hexarotor();
+  auto drift = [&](double step_s) {
+    WorldParams params;
+    params.gravity_mps2 = 0;
+    params.step_s = step_s;
+    World world(robot, params);
+    BodyState start;
+    start.V_B.head<3>() = Eigen::Vector3d(1.5, -0.7, 2.0);  // 150°/s about no principal axis
+    start.V_B.tail<3>() = Eigen::Vector3d(0.3, 0, 0);
+    world.reset_robot(start, Eigen::VectorXd::Zero(6));
+    auto momentum_W = [&] {
+      const BodyState s = world.body_state();
+      return Eigen::Vector3d(s.X_WB.linear() * robot.inertia_B * s.V_B.head<3>());
+    };
+    const Eigen::Vector3d L0 = momentum_W();
+    double worst = 0;
+    while (world.time_s() < 5.0 - 1e-9) {
+      world.step();
+      worst = std::max(worst, (momentum_W() - L0).norm() / L0.norm());
+      EXPECT_NEAR((world.body_state().X_WB.linear() * world.body_state().V_B.tail<3>()).x(), 0.3, 1e-12);
+    }
+    return worst;
+  };
+  const double coarse = drift(1e-3);
+  const double fine = drift(0.5e-3);
+  EXPECT_LT(coarse, 2e-3);
+  EXPECT_NEAR(fine / coarse, 0.5, 0.1);
+}
+
+TEST(World, SameInputsGiveIdenticalStates) {
+  const auto robot = hexarotor();
+  WorldParams params;
+  params.wind.gust_force_std_N = 1.0;
+  auto run = [&] {
+    World world(robot, params);
+    world.add_target(wall_mesh(2.0, 8), wall_facing_minus_x(1.0));
+    BodyState start;
+    start.X_WB.translation() = Eigen::Vector3d(0.2, 0, 1);
+    start.V_B.tail<3>() = Eigen::Vector3d(0.5, 0.1, 0);
+    world.reset_robot(start, hover_thrusts(robot, params.gravity_mps2));
+    for (int k = 0; k < 800; ++k) world.step();
+    return world.body_state();
+  };
+  const BodyState a = run();
+  const BodyState b = run();
+  EXPECT_EQ(a.X_WB.matrix(), b.X_WB.matrix());
+  EXPECT_EQ(a.V_B, b.V_B);
+}
+
+TEST(World, RejectsBadInput) {
+  const auto robot = hexarotor();
+  World world(robot);
+  EXPECT_THROW(world.command_thrusts(Eigen::VectorXd::Zero(4)), std::invalid_argument);
+  EXPECT_THROW(world.command_thrusts(Eigen::VectorXd::Constant(6, NAN)), std::invalid_argument);
+  Posed bad = Posed::Identity();
+  bad.linear() *= 2.0;
+  EXPECT_THROW(world.add_target(wall_mesh(1.0, 2), bad), std::invalid_argument);
+  EXPECT_THROW(world.set_target_motion(3, Posed::Identity()), std::invalid_argument);
+  WorldParams params;
+  params.step_s = 0;
+  EXPECT_THROW(World(robot, params), std::invalid_argument);
+  params = {};
+  params.contact.stiffness_N_per_m = -1;
+  EXPECT_THROW(World(robot, params), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vbic::sim
