@@ -37,3 +37,8 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 file(GLOB sim_sources CONFIGURE_DEPENDS sim/*.cpp)
 vbic_add_module(sim SOURCES ${sim_sources} PUBLIC_DEPS vbic::geometry vbic::robot vbic::io
   PRIVATE_DEPS PkgConfig::ODE)
+
+# Ties the modules into missions: the closed loop in the simulated world, phases, metrics.
+file(GLOB scenario_sources CONFIGURE_DEPENDS scenario/*.cpp)
+vbic_add_module(scenario SOURCES ${scenario_sources}
+  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning vbic::io vbic::sim)

@@ -11,3 +11,8 @@ if(VBIC_BUILD_TESTS)
   target_link_libraries(make_synthetic_cloud PRIVATE vbic::io vbic_test_support)
   vbic_set_warnings(make_synthetic_cloud)
 endif()
+
+# Writes the bundled textured target meshes (data/targets/ is made with it, see its README).
+add_executable(make_targets make_targets.cpp target_texture.cpp)
+target_link_libraries(make_targets PRIVATE vbic::io)
+vbic_set_warnings(make_targets)

@@ -1,0 +1,38 @@
+#pragma once
+/// \file
+/// A textured triangle mesh, the simulator's targets and the ground truth the metrics compare
+/// against. Positions in metres in the mesh's own frame; one diffuse texture per mesh.
+
+#include "vbic/io/image.hpp"
+
+#include <Eigen/Core>
+
+#include <filesystem>
+#include <vector>
+
+namespace vbic::io {
+
+struct TriangleMesh {
+  std::vector<Eigen::Vector3f> positions;  ///< metres
+  std::vector<Eigen::Vector3f> normals;    ///< per vertex, unit; empty when the file had none
+  std::vector<Eigen::Vector2f> uvs;        ///< per vertex texture coordinates (u right, v up, as OBJ/OpenGL); may be empty
+  std::vector<Eigen::Vector3i> triangles;  ///< vertex indices, counter-clockwise seen from outside
+  RgbImage texture;                        ///< empty: the mesh is drawn in `diffuse_rgb`
+  Eigen::Vector3f diffuse_rgb = Eigen::Vector3f::Constant(0.8f);  ///< [0, 1]
+
+  /// Throws std::invalid_argument naming the first problem: an index out of range, non-finite
+  /// positions, normals or uvs whose count differs from the positions', or a degenerate mesh.
+  void validate() const;
+};
+
+/// Loads a mesh with assimp (OBJ with MTL and texture images, PLY, STL, glTF/GLB, ...). All
+/// sub-meshes are merged into one; the first diffuse texture found is used (relative paths are
+/// resolved against the mesh file's folder). Missing normals are computed (smooth).
+/// Throws std::runtime_error naming the file and assimp's reason when it cannot be loaded.
+[[nodiscard]] TriangleMesh load_mesh(const std::filesystem::path& path);
+
+/// Writes `mesh` as Wavefront OBJ with an MTL file and, when it has a texture, a PNG next to
+/// it (`<stem>.mtl`, `<stem>.png`). Each file is written atomically.
+void save_mesh_obj(const std::filesystem::path& obj_path, const TriangleMesh& mesh);
+
+}  // namespace vbic::io

@@ -1,0 +1,102 @@
+#pragma once
+/// \file
+/// The closed loop of the paper's Sec. II-D inside the simulated world: a motion-capture-like
+/// state feeds the impedance controller at its own rate (200 Hz default, in the paper's
+/// 100–250 Hz), whose wrench is allocated to rotor thrusts, held for the physics steps (1 kHz)
+/// until the next tick.
+///
+/// Energy tank and its ports (docs/control.md). The tank is filled by the damping injection
+/// and pays for the two ports that can inject energy:
+/// - the moving setpoint: the spring's power due to D's motion. When the tank cannot pay, the
+///   trajectory clock slows by the granted fraction (the setpoint moves less, never jumps);
+/// - gain changes: raising the stiffness at a non-zero elongation stores energy in the spring,
+///   which the tank pays up front, or the change is refused.
+/// Everything else (spring, damper, gravity compensation) is passive by construction.
+
+#include "vbic/control/allocation.hpp"
+#include "vbic/control/energy_tank.hpp"
+#include "vbic/control/impedance_controller.hpp"
+#include "vbic/geometry/se3.hpp"
+#include "vbic/sim/motion_capture.hpp"
+#include "vbic/sim/world.hpp"
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <memory>
+#include <optional>
+
+namespace vbic::scenario {
+
+/// Where the desired frame D is at trajectory time τ, and how fast it moves per unit of τ.
+struct SetpointSample {
+  geometry::Posed X_WD = geometry::Posed::Identity();
+  geometry::Twistd V_D = geometry::Twistd::Zero();  ///< dX_WD/dτ as a body twist of D, in D
+  double desired_force_N = 0.0;                      ///< f_d along x_D (logged; δ_off is in X_WD)
+};
+using SetpointSource = std::function<SetpointSample(double trajectory_time_s)>;
+
+struct FlightLoopParams {
+  double control_rate_hz = 200.0;
+  control::ImpedanceGains gains;     ///< validated; mass and X_BE must be the robot's
+  control::EnergyTankParams tank;
+  sim::MotionCaptureParams mocap;
+
+  void validate() const;
+};
+
+/// One row per control tick: what a log and the metrics need.
+struct LoopSample {
+  double time_s = 0;
+  double trajectory_time_s = 0;
+  geometry::Posed X_WB = geometry::Posed::Identity();  ///< true body pose
+  geometry::Posed X_WE = geometry::Posed::Identity();  ///< true tool pose
+  geometry::Posed X_WD = geometry::Posed::Identity();
+  geometry::Wrenchd W_E_contact = geometry::Wrenchd::Zero();  ///< the tip's force sensor (last step)
+  bool in_contact = false;
+  double desired_force_N = 0;
+  double tank_J = 0;
+  double spring_J = 0;          ///< at the true state
+  double kinetic_J = 0;         ///< true
+  double granted_fraction = 1;  ///< the tank's share of the setpoint's motion this tick
+  double allocation_scale = 1;  ///< 1: the wrench was delivered in full
+  Eigen::VectorXd thrusts_N;    ///< commanded this tick
+};
+
+class FlightLoop {
+ public:
+  /// The loop drives `world` (not owned; must outlive the loop). Throws std::invalid_argument
+  /// for invalid parameters, or gains whose mass or tool differ from the world's robot.
+  FlightLoop(sim::World& world, const FlightLoopParams& params);
+
+  /// Follow `source` from trajectory time `start_s` on.
+  void set_setpoint(SetpointSource source, double start_s = 0.0);
+  /// Hold D at X_WD.
+  void hold(const geometry::Posed& X_WD);
+  /// Switches the gains; the change in spring energy at the current elongation is paid by the
+  /// tank (or returned to it). Returns false, keeping the old gains, when the tank cannot pay.
+  bool set_gains(const control::ImpedanceGains& gains);
+
+  /// Runs for `duration_s` of simulated time, calling `on_tick` after every control tick.
+  void run_for(double duration_s, const std::function<void(const LoopSample&)>& on_tick = {});
+
+  [[nodiscard]] double trajectory_time_s() const { return trajectory_time_; }
+  [[nodiscard]] const control::EnergyTank& tank() const { return tank_; }
+  [[nodiscard]] const control::ImpedanceGains& gains() const { return params_.gains; }
+  [[nodiscard]] const LoopSample& last() const { return last_; }
+
+ private:
+  bool control_tick();  ///< false before the first state arrives
+
+  sim::World& world_;
+  FlightLoopParams params_;
+  control::WrenchAllocator allocator_;
+  control::EnergyTank tank_;
+  sim::MotionCapture mocap_;
+  SetpointSource source_;
+  double trajectory_time_ = 0;
+  double next_tick_s_ = 0;
+  LoopSample last_;
+};
+
+}  // namespace vbic::scenario

@@ -1,0 +1,50 @@
+#include "vbic/scenario/default_gains.hpp"
+
+#include <cmath>
+
+namespace vbic::scenario {
+namespace {
+
+// Damping that gives each axis the damping ratio ζ for its stiffness and inertia: 2 ζ √(k m).
+Eigen::Matrix<double, 6, 6> damping_for(const robot::MultirotorDescription& robot, const Eigen::Vector3d& k_t,
+                                        const Eigen::Vector3d& k_o, double zeta_t, double zeta_o) {
+  Eigen::Matrix<double, 6, 1> d;
+  for (int i = 0; i < 3; ++i) {
+    d[i] = 2.0 * zeta_o * std::sqrt(k_o[i] * robot.inertia_B(i, i));
+    d[3 + i] = 2.0 * zeta_t * std::sqrt(k_t[i] * robot.mass_kg);
+  }
+  return d.asDiagonal();
+}
+
+control::ImpedanceGains base(const robot::MultirotorDescription& robot) {
+  robot.validate();
+  control::ImpedanceGains g;
+  g.mass_kg = robot.mass_kg;
+  g.X_BE = robot.tool.X_BE;
+  return g;
+}
+
+}  // namespace
+
+control::ImpedanceGains free_flight_gains(const robot::MultirotorDescription& robot, const GainChoice& c) {
+  control::ImpedanceGains g = base(robot);
+  const Eigen::Vector3d k_t = Eigen::Vector3d::Constant(c.translational_N_per_m);
+  const Eigen::Vector3d k_o = Eigen::Vector3d::Constant(c.rotational_N_m_per_rad);
+  g.stiffness = control::SpringStiffness::diagonal(k_t, k_o);
+  g.damping = damping_for(robot, k_t, k_o, c.damping_ratio, c.damping_ratio);
+  g.validate();
+  return g;
+}
+
+control::ImpedanceGains interaction_gains(const robot::MultirotorDescription& robot, const GainChoice& c) {
+  control::ImpedanceGains g = base(robot);
+  const Eigen::Vector3d k_t(c.normal_N_per_m, c.tangential_N_per_m, c.tangential_N_per_m);
+  const Eigen::Vector3d k_o = Eigen::Vector3d::Constant(c.rotational_N_m_per_rad);
+  g.stiffness = control::SpringStiffness::diagonal(k_t, k_o);
+  g.damping = damping_for(robot, k_t, k_o, c.interaction_damping_ratio, c.damping_ratio);
+  g.damp_relative_to_setpoint = true;
+  g.validate();
+  return g;
+}
+
+}  // namespace vbic::scenario

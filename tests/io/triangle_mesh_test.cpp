@@ -1,0 +1,195 @@
+#include "vbic/io/triangle_mesh.hpp"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <set>
+
+namespace vbic::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+class MeshIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("vbic_mesh_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write_text(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name, std::ios::binary) << text;
+    return dir_ / name;
+  }
+  fs::path dir_;
+};
+
+// A wavy 12 x 8 grid with uvs, analytic normals and a random 16 x 8 texture.
+TriangleMesh wavy_patch() {
+  TriangleMesh m;
+  const int nx = 12, ny = 8;
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      const float x = 0.05f * i, y = 0.04f * j, z = 0.01f * std::sin(10.0f * x) * std::cos(7.0f * y);
+      m.positions.emplace_back(x, y, z);
+      const float zx = 0.1f * std::cos(10.0f * x) * std::cos(7.0f * y), zy = -0.07f * std::sin(10.0f * x) * std::sin(7.0f * y);
+      m.normals.push_back(Eigen::Vector3f(-zx, -zy, 1).normalized());
+      m.uvs.emplace_back(static_cast<float>(i) / nx, static_cast<float>(j) / ny);
+    }
+  }
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const int a = j * (nx + 1) + i;
+      m.triangles.emplace_back(a, a + 1, a + nx + 2);
+      m.triangles.emplace_back(a, a + nx + 2, a + nx + 1);
+    }
+  }
+  std::mt19937 rng(11);
+  m.texture = RgbImage{16, 8, std::vector<std::uint8_t>(16 * 8 * 3)};
+  for (auto& b : m.texture.rgb) b = static_cast<std::uint8_t>(rng() & 0xff);
+  m.diffuse_rgb = Eigen::Vector3f(0.25f, 0.5f, 0.75f);
+  return m;
+}
+
+using Key = std::array<float, 3>;
+Key key(const Eigen::Vector3f& p) { return {p.x(), p.y(), p.z()}; }
+
+// A triangle as its corner positions, rotated so the smallest comes first (keeps the winding).
+std::array<Key, 3> corners(const TriangleMesh& m, const Eigen::Vector3i& t) {
+  std::array<Key, 3> c{key(m.positions[t[0]]), key(m.positions[t[1]]), key(m.positions[t[2]])};
+  std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+  return c;
+}
+
+TEST_F(MeshIo, ObjRoundTripKeepsGeometryUvsWindingAndTexture) {
+  const TriangleMesh m = wavy_patch();
+  save_mesh_obj(dir_ / "patch.obj", m);
+  EXPECT_TRUE(fs::exists(dir_ / "patch.mtl"));
+  EXPECT_TRUE(fs::exists(dir_ / "patch.png"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 3) << "temporaries left behind";
+
+  const TriangleMesh r = load_mesh(dir_ / "patch.obj");
+  ASSERT_EQ(r.positions.size(), m.positions.size());  // shared corners joined again, none lost
+  ASSERT_EQ(r.triangles.size(), m.triangles.size());
+  ASSERT_EQ(r.uvs.size(), r.positions.size());
+  ASSERT_EQ(r.normals.size(), r.positions.size());
+  // assimp may reorder vertices: match them by position (the OBJ text holds floats exactly).
+  std::map<Key, int> original;
+  for (std::size_t i = 0; i < m.positions.size(); ++i) original[key(m.positions[i])] = static_cast<int>(i);
+  for (std::size_t i = 0; i < r.positions.size(); ++i) {
+    const auto it = original.find(key(r.positions[i]));
+    ASSERT_NE(it, original.end()) << "vertex " << i << " is not an original position";
+    EXPECT_LT((r.uvs[i] - m.uvs[it->second]).norm(), 1e-6f) << "uvs keep v up (OBJ convention)";
+    EXPECT_LT((r.normals[i] - m.normals[it->second]).norm(), 1e-5f);
+  }
+  std::set<std::array<Key, 3>> faces;
+  for (const auto& t : m.triangles) faces.insert(corners(m, t));
+  for (const auto& t : r.triangles) EXPECT_EQ(faces.count(corners(r, t)), 1u) << "a triangle changed or flipped";
+  ASSERT_EQ(r.texture.width, 16);
+  ASSERT_EQ(r.texture.height, 8);
+  EXPECT_EQ(r.texture.rgb, m.texture.rgb);
+  EXPECT_LT((r.diffuse_rgb - m.diffuse_rgb).norm(), 1e-6f);
+}
+
+TEST_F(MeshIo, LoadsPlyAndStlAndComputesMissingNormals) {
+  // A unit square as one quad (triangulated on load) in ASCII PLY, without normals.
+  const fs::path ply = write_text("quad.ply",
+                                  "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                  "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                  "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  const TriangleMesh q = load_mesh(ply);
+  EXPECT_EQ(q.positions.size(), 4u);
+  ASSERT_EQ(q.triangles.size(), 2u);
+  EXPECT_TRUE(q.uvs.empty());
+  EXPECT_TRUE(q.texture.empty());
+  ASSERT_EQ(q.normals.size(), 4u);
+  for (const auto& n : q.normals) EXPECT_LT((n - Eigen::Vector3f::UnitZ()).norm(), 1e-5f) << "CCW quad faces +z";
+
+  // Two facets of a tetrahedron in ASCII STL. STL normals are per face, so the two corners the
+  // facets share stay separate vertices (different normals): 6 vertices, total area 1 m².
+  const fs::path stl = write_text("two.stl",
+                                  "solid t\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\n"
+                                  "endloop\nendfacet\nfacet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                                  "vertex 0 0 1\nendloop\nendfacet\nendsolid t\n");
+  const TriangleMesh s = load_mesh(stl);
+  ASSERT_EQ(s.triangles.size(), 2u);
+  EXPECT_EQ(s.positions.size(), 6u);
+  double area = 0;
+  for (const auto& t : s.triangles) {
+    area += 0.5 * (s.positions[t[1]] - s.positions[t[0]]).cross(s.positions[t[2]] - s.positions[t[0]]).norm();
+  }
+  EXPECT_NEAR(area, 1.0, 1e-6);
+}
+
+TEST_F(MeshIo, LoadErrorsNameTheFile) {
+  const fs::path missing = dir_ / "missing.obj";
+  try {
+    (void)load_mesh(missing);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(missing.string()), std::string::npos) << e.what();
+  }
+  const fs::path garbage = write_text("garbage.ply", "ply\nformat sideways 9.9\nelement nonsense\n\x01\x02\x03");
+  try {
+    (void)load_mesh(garbage);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("garbage.ply"), std::string::npos) << e.what();
+  }
+  // An OBJ whose texture is gone.
+  save_mesh_obj(dir_ / "patch.obj", wavy_patch());
+  fs::remove(dir_ / "patch.png");
+  try {
+    (void)load_mesh(dir_ / "patch.obj");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("patch.png"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TriangleMeshValidate, NamesTheFirstProblem) {
+  auto expect_error = [](const TriangleMesh& m, const std::string& words) {
+    try {
+      m.validate();
+      ADD_FAILURE() << "no error, expected '" << words << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  EXPECT_NO_THROW(wavy_patch().validate());
+  TriangleMesh m = wavy_patch();
+  m.triangles[5][1] = static_cast<int>(m.positions.size());
+  expect_error(m, "triangle 5 has vertex index");
+  m = wavy_patch();
+  m.positions[3].y() = std::nanf("");
+  expect_error(m, "position 3 is not finite");
+  m = wavy_patch();
+  m.normals.pop_back();
+  expect_error(m, "normals: expected");
+  m = wavy_patch();
+  m.uvs.push_back(Eigen::Vector2f::Zero());
+  expect_error(m, "uvs: expected");
+  m = wavy_patch();
+  m.triangles[0] = Eigen::Vector3i(4, 4, 5);
+  expect_error(m, "triangle 0 repeats a vertex");
+  expect_error(TriangleMesh{}, "degenerate");
+  m = wavy_patch();
+  for (auto& p : m.positions) p = Eigen::Vector3f::Ones();
+  expect_error(m, "zero area");
+  m = wavy_patch();
+  m.texture.rgb.resize(10);
+  expect_error(m, "texture");
+  EXPECT_THROW(save_mesh_obj(fs::temp_directory_path() / "vbic_never.obj", m), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(fs::temp_directory_path() / "vbic_never.obj"));
+}
+
+}  // namespace
+}  // namespace vbic::io

@@ -1,0 +1,194 @@
+// The closed loop in free flight: hover, full actuation, steps, passivity (issue 4's evidence).
+#include "vbic/scenario/flight_loop.hpp"
+
+#include "vbic/geometry/so3.hpp"
+#include "vbic/scenario/default_gains.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include <cmath>
+#include <numbers>
+
+namespace vbic::scenario {
+namespace {
+
+using geometry::Posed;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct Rig {
+  robot::MultirotorDescription robot = robot::make_tilted_hexarotor();
+  sim::World world{robot};
+  FlightLoopParams params;
+
+  explicit Rig(const Eigen::Vector3d& p_WB = Eigen::Vector3d(0, 0, 1.5)) {
+    sim::BodyState start;
+    start.X_WB.translation() = p_WB;
+    world.reset_robot(start, hover_thrusts());
+    params.gains = free_flight_gains(robot);
+  }
+  Eigen::VectorXd hover_thrusts() const {
+    geometry::Wrenchd W = geometry::Wrenchd::Zero();
+    W[5] = robot.mass_kg * 9.81;
+    return Eigen::MatrixXd(robot::wrench_map(robot)).fullPivLu().solve(W);
+  }
+  // D placed where E is when B is at X_WB.
+  Posed tool_at(const Posed& X_WB) const { return X_WB * robot.tool.X_BE; }
+};
+
+double angle_between(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
+  return geometry::log_so3(Eigen::Matrix3d(R_a.transpose() * R_b)).norm();
+}
+
+TEST(FlightLoop, HoverHoldsPositionAndAttitudeUnderMotionCaptureNoise) {
+  Rig rig;
+  const Posed X_WB_goal = rig.world.body_state().X_WB;
+  FlightLoop loop(rig.world, rig.params);
+  loop.hold(rig.tool_at(X_WB_goal));
+  double worst_position = 0, worst_attitude = 0;
+  loop.run_for(6.0, [&](const LoopSample& s) {
+    if (s.time_s < 1.0) return;
+    worst_position = std::max(worst_position, (s.X_WB.translation() - X_WB_goal.translation()).norm());
+    worst_attitude = std::max(worst_attitude, angle_between(s.X_WB.linear(), X_WB_goal.linear()));
+  });
+  EXPECT_LT(worst_position, 0.005);
+  EXPECT_LT(worst_attitude, 0.5 * kDeg);
+}
+
+TEST(FlightLoop, HoldsATwentyDegreeRollWithoutTranslating) {
+  Rig rig;
+  Posed X_WB_goal = rig.world.body_state().X_WB;
+  X_WB_goal.linear() = Eigen::AngleAxisd(20 * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  FlightLoop loop(rig.world, rig.params);
+  loop.hold(rig.tool_at(X_WB_goal));
+  double worst_transient = 0, worst_position = 0, worst_attitude = 0;
+  loop.run_for(6.0, [&](const LoopSample& s) {
+    const double error = (s.X_WB.translation() - X_WB_goal.translation()).norm();
+    worst_transient = std::max(worst_transient, error);
+    if (s.time_s < 3.0) return;
+    worst_position = std::max(worst_position, error);
+    worst_attitude = std::max(worst_attitude, angle_between(s.X_WB.linear(), X_WB_goal.linear()));
+  });
+  // Full actuation: it rolls in place (the motors' lag lets the thrust swing a little while
+  // the roll changes) and holds the roll without drifting sideways.
+  EXPECT_LT(worst_transient, 0.02);
+  EXPECT_LT(worst_position, 0.005);
+  EXPECT_LT(worst_attitude, 0.5 * kDeg);
+}
+
+TEST(FlightLoop, HalfMetreStepsSettleWithoutOvershoot) {
+  for (const Eigen::Vector3d& step : {Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0, 0.5, 0), Eigen::Vector3d(0, 0, 0.5)}) {
+    Rig rig;
+    Posed X_WB_goal = rig.world.body_state().X_WB;
+    X_WB_goal.translation() += step;
+    FlightLoop loop(rig.world, rig.params);
+    loop.hold(rig.tool_at(X_WB_goal));
+    double overshoot = 0, final_error = 0;
+    const Eigen::Vector3d start = rig.world.body_state().X_WB.translation();
+    loop.run_for(8.0, [&](const LoopSample& s) {
+      const double progress = (s.X_WB.translation() - start).dot(step.normalized()) / step.norm();
+      overshoot = std::max(overshoot, progress - 1.0);
+      final_error = (s.X_WB.translation() - X_WB_goal.translation()).norm();
+      for (double f : s.thrusts_N) ASSERT_LE(f, rig.robot.max_thrust_N + 1e-9);
+    });
+    EXPECT_LT(overshoot, 0.10) << step.transpose();
+    EXPECT_LT(final_error, 0.01) << step.transpose();
+  }
+}
+
+// With a constant setpoint the robot's energy (kinetic + spring; gravity is compensated) can
+// only fall, and the tank never drops below its minimum.
+void expect_energy_never_rises(const sim::MotionCaptureParams& mocap, double tolerance) {
+  Rig rig;
+  rig.params.mocap = mocap;
+  sim::BodyState start = rig.world.body_state();
+  start.V_B << 0.3, -0.2, 0.1, 0.4, 0.2, -0.3;  // released moving, 0.2 m off the setpoint
+  rig.world.reset_robot(start, rig.hover_thrusts());
+  Posed X_WB_goal = start.X_WB;
+  X_WB_goal.translation() += Eigen::Vector3d(0.1, -0.15, 0.05);
+  X_WB_goal.linear() = geometry::exp_so3(Eigen::Vector3d(0.1, 0.05, -0.2));
+  FlightLoop loop(rig.world, rig.params);
+  loop.hold(rig.tool_at(X_WB_goal));
+  double previous = INFINITY, worst_rise = 0, lowest_tank = INFINITY, first = NAN, last = NAN;
+  // The vehicle is released with hover thrusts; the motors need a few time constants to
+  // deliver the controller's first command, and until then the loop is not closed.
+  const double settle_s = 4 * rig.robot.motor_time_constant_s;
+  loop.run_for(5.0, [&](const LoopSample& s) {
+    const double energy = s.kinetic_J + s.spring_J;
+    if (std::isnan(first)) first = energy;
+    if (s.time_s > settle_s) worst_rise = std::max(worst_rise, energy - previous);
+    previous = last = energy;
+    lowest_tank = std::min(lowest_tank, s.tank_J);
+  });
+  EXPECT_LT(worst_rise, tolerance * first);
+  EXPECT_LT(last, 1e-3 * first);
+  EXPECT_GE(lowest_tank, rig.params.tank.min_J);
+}
+
+TEST(FlightLoop, EnergyNeverIncreasesWithAConstantSetpoint) {
+  sim::MotionCaptureParams ideal;
+  ideal.latency_s = 0;
+  ideal.position_noise_m = ideal.attitude_noise_rad = 0;
+  ideal.linear_velocity_noise_mps = ideal.angular_velocity_noise_radps = 0;
+  expect_energy_never_rises(ideal, 1e-12);
+  // Motion-capture noise and a 5 ms latency let a trace in.
+  expect_energy_never_rises(sim::MotionCaptureParams{}, 1e-3);
+}
+
+// A setpoint that races away faster than the tank can pay for slows down instead of pulling
+// the robot along with energy the loop does not have.
+TEST(FlightLoop, AnEmptyingTankSlowsTheSetpoint) {
+  Rig rig;
+  rig.params.tank.initial_J = 6.0;
+  rig.params.tank.min_J = 5.0;
+  const Posed X_WD0 = rig.tool_at(rig.world.body_state().X_WB);
+  FlightLoop loop(rig.world, rig.params);
+  const double speed = 2.0;  // m/s along x
+  loop.set_setpoint([&](double tau) {
+    SetpointSample s;
+    s.X_WD = X_WD0;
+    s.X_WD.translation().x() += speed * tau;
+    s.V_D[3] = speed;
+    return s;
+  });
+  double lowest_tank = INFINITY;
+  loop.run_for(3.0, [&](const LoopSample& s) { lowest_tank = std::min(lowest_tank, s.tank_J); });
+  EXPECT_GE(lowest_tank, rig.params.tank.min_J - 1e-9);
+  EXPECT_LT(loop.trajectory_time_s(), 2.5);  // fell behind the 3 s of wall-clock
+  EXPECT_TRUE(rig.world.body_state().X_WB.matrix().allFinite());
+}
+
+TEST(FlightLoop, GainChangesArePaidByTheTank) {
+  Rig rig;
+  FlightLoop loop(rig.world, rig.params);
+  Posed X_WD = rig.tool_at(rig.world.body_state().X_WB);
+  X_WD.translation().x() += 0.2;
+  loop.hold(X_WD);
+  loop.run_for(0.02);
+  const double before = loop.tank().energy_J();
+  control::ImpedanceGains stiffer = rig.params.gains;
+  stiffer.stiffness.K_t *= 4.0;
+  ASSERT_TRUE(loop.set_gains(stiffer));
+  // ½ (4k − k) ξ² at ξ ≈ 0.2 m, k = 25 N/m: about 1.5 J.
+  EXPECT_NEAR(before - loop.tank().energy_J(), 1.5 * 25 * 0.04, 0.1);
+  control::ImpedanceGains huge = rig.params.gains;
+  huge.stiffness.K_t *= 1e4;
+  EXPECT_FALSE(loop.set_gains(huge));
+  EXPECT_EQ(loop.gains().stiffness.K_t, stiffer.stiffness.K_t);
+}
+
+TEST(FlightLoop, RejectsGainsOfAnotherRobot) {
+  Rig rig;
+  rig.params.gains.mass_kg = 1.0;
+  EXPECT_THROW(FlightLoop(rig.world, rig.params), std::invalid_argument);
+  rig.params = {};
+  rig.params.gains = free_flight_gains(rig.robot);
+  rig.params.control_rate_hz = 0;
+  EXPECT_THROW(FlightLoop(rig.world, rig.params), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vbic::scenario
