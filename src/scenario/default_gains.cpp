@@ -6,11 +6,17 @@ namespace vbic::scenario {
 namespace {
 
 // Damping that gives each axis the damping ratio ζ for its stiffness and inertia: 2 ζ √(k m).
+// The translational spring acts at the tool tip, a lever ℓ from the centre of mass, so turning
+// the body about axis i also stretches it: the body's rotational stiffness about i is
+// K_o,i + Σ_j K_t,j (ℓ × e_j)_i² (j ≠ i), which the rotational damping must match.
 Eigen::Matrix<double, 6, 6> damping_for(const robot::MultirotorDescription& robot, const Eigen::Vector3d& k_t,
                                         const Eigen::Vector3d& k_o, double zeta_t, double zeta_o) {
+  const Eigen::Vector3d lever = robot.tool.X_BE.translation();
   Eigen::Matrix<double, 6, 1> d;
   for (int i = 0; i < 3; ++i) {
-    d[i] = 2.0 * zeta_o * std::sqrt(k_o[i] * robot.inertia_B(i, i));
+    double k_rot = k_o[i];
+    for (int j = 0; j < 3; ++j) k_rot += k_t[j] * std::pow(lever.cross(Eigen::Vector3d::Unit(j))[i], 2);
+    d[i] = 2.0 * zeta_o * std::sqrt(k_rot * robot.inertia_B(i, i));
     d[3 + i] = 2.0 * zeta_t * std::sqrt(k_t[i] * robot.mass_kg);
   }
   return d.asDiagonal();

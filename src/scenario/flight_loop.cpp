@@ -18,7 +18,13 @@ void FlightLoopParams::validate() const {
 }
 
 FlightLoop::FlightLoop(sim::World& world, const FlightLoopParams& params)
-    : world_(world), params_(params), allocator_(world.robot()), tank_(params.tank), mocap_(params.mocap) {
+    : world_(world),
+      params_(params),
+      allocator_(world.robot()),
+      tank_(params.tank),
+      mocap_(params.mocap),
+      motors_(params.compensate_motor_lag ? world.robot().motor_time_constant_s : 0.0, 1.0 / params.control_rate_hz,
+              world.robot().min_thrust_N, world.robot().max_thrust_N, world.rotor_thrusts_N()) {
   params_.validate();
   const robot::MultirotorDescription& robot = world.robot();
   if (std::abs(params_.gains.mass_kg - robot.mass_kg) > 1e-9 * robot.mass_kg) {
@@ -79,7 +85,7 @@ bool FlightLoop::control_tick() {
   }
   trajectory_time_ += paid.granted_fraction * dt;
   const control::AllocationResult allocation = allocator_.allocate(cmd.W_B, cmd.W_gravity_B);
-  world_.command_thrusts(allocation.thrusts_N);
+  world_.command_thrusts(motors_.command(allocation.thrusts_N));
 
   const sim::BodyState truth = world_.body_state();
   last_.time_s = t;

@@ -16,7 +16,7 @@ struct GainChoice {
   double rotational_N_m_per_rad = 25.0;
   double damping_ratio = 1.0;
   double normal_N_per_m = 60.0;               ///< interaction: along x_D
-  double tangential_N_per_m = 400.0;          ///< interaction: along y_D, z_D
+  double tangential_N_per_m = 400.0;          ///< interaction: along y_D, z_D          ///< interaction: along y_D, z_D          ///< interaction: along y_D, z_D
   double interaction_damping_ratio = 0.8;
 };
 

@@ -16,6 +16,7 @@
 #include "vbic/control/allocation.hpp"
 #include "vbic/control/energy_tank.hpp"
 #include "vbic/control/impedance_controller.hpp"
+#include "vbic/control/motor_lag_compensator.hpp"
 #include "vbic/geometry/se3.hpp"
 #include "vbic/sim/motion_capture.hpp"
 #include "vbic/sim/world.hpp"
@@ -41,6 +42,7 @@ struct FlightLoopParams {
   control::ImpedanceGains gains;     ///< validated; mass and X_BE must be the robot's
   control::EnergyTankParams tank;
   sim::MotionCaptureParams mocap;
+  bool compensate_motor_lag = true;  ///< invert the rotors' first-order lag (motor_lag_compensator.hpp)
 
   void validate() const;
 };
@@ -60,7 +62,7 @@ struct LoopSample {
   double kinetic_J = 0;         ///< true
   double granted_fraction = 1;  ///< the tank's share of the setpoint's motion this tick
   double allocation_scale = 1;  ///< 1: the wrench was delivered in full
-  Eigen::VectorXd thrusts_N;    ///< commanded this tick
+  Eigen::VectorXd thrusts_N;    ///< allocated this tick (what the motors should deliver)
 };
 
 class FlightLoop {
@@ -93,6 +95,7 @@ class FlightLoop {
   control::WrenchAllocator allocator_;
   control::EnergyTank tank_;
   sim::MotionCapture mocap_;
+  control::MotorLagCompensator motors_;
   SetpointSource source_;
   double trajectory_time_ = 0;
   double next_tick_s_ = 0;
