@@ -5,6 +5,11 @@ add_executable(bench_projection bench_projection.cpp)
 target_link_libraries(bench_projection PRIVATE vbic::planning vbic_test_support benchmark::benchmark)
 vbic_set_warnings(bench_projection)
 
+# Frames per second of the off-screen renderer and the simulated cameras.
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE vbic::render benchmark::benchmark)
+vbic_set_warnings(bench_render)
+
 # Baselines from PCL, side by side with the planner on the same rays: k-nearest tangent-plane
 # normals (pcl::NormalEstimation) and a moving-least-squares surface (pcl::MLSResult)
 # intersected with the ray. PCL stays in this program.

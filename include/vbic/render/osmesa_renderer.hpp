@@ -1,0 +1,41 @@
+#pragma once
+/// \file
+/// The OSMesa backend of Renderer: software OpenGL (Mesa's llvmpipe) into a memory buffer, no
+/// display or GPU needed.
+///
+/// How it renders: an OSMesa RGBA context (compatibility profile, fixed-function pipeline,
+/// which llvmpipe compiles to the same code as a simple shader) drawing into its own
+/// framebuffer object, RGBA8 colour and 32-bit float depth, remade when the intrinsics' size
+/// changes. Meshes live in vertex/index buffer objects, uploaded once; textures are mipmapped
+/// with trilinear and, when available, anisotropic filtering. The projection is the one in
+/// docs (equations.md, "Pinhole camera in OpenGL"): pixel centres at integers, rows read back
+/// top first; metric depth is recovered from the depth buffer in double precision.
+///
+/// Threads. OSMesa hands one default framebuffer to all contexts of equal size and an OSMesa
+/// context is current in one thread at a time, so every call of every OSMesa renderer of the
+/// process takes one process-wide mutex, makes its context current on the calling thread and
+/// releases it before returning. A renderer may thus be called from any thread and several
+/// renderers may be used from several threads, but their calls run one at a time (parallel
+/// rendering needs another backend or another process). llvmpipe itself rasterizes with a pool
+/// of worker threads per context, as many as CPUs by default; set the environment variable
+/// LP_NUM_THREADS before the first renderer is made to limit them (0 = rasterize in the calling
+/// thread), e.g. when simulations already run one per core.
+///
+/// Cost (llvmpipe, 2 cores): about 0.2–0.5 µs per triangle plus 2 ms to clear and read back a
+/// 640 × 480 view; anisotropic filtering adds up to ~60 % on textured grazing surfaces; see
+/// bench/bench_render.cpp.
+///
+/// OSMesa is removed from Mesa 25.1 on; callers should hold a Renderer, so that a surfaceless
+/// EGL backend can replace this one.
+
+#include "vbic/render/renderer.hpp"
+
+#include <memory>
+
+namespace vbic::render {
+
+/// Makes an OSMesa renderer. Throws std::invalid_argument for invalid params and
+/// std::runtime_error naming the call that failed when no context can be created.
+[[nodiscard]] std::unique_ptr<Renderer> make_osmesa_renderer(const RendererParams& params = {});
+
+}  // namespace vbic::render

@@ -1,0 +1,129 @@
+#pragma once
+/// \file
+/// Off-screen rendering of textured triangle meshes through a pinhole camera: the interface.
+///
+/// A Renderer holds a scene of meshes, each with a world pose X_WT that may change between
+/// frames (a robot model, a moving target), a background colour and one directional light. It
+/// renders a colour image and a metric depth image for a camera C at X_WC with intrinsics K
+/// (geometry/pinhole_camera.hpp: x_C right, y_C down, z_C forward; pixel centres at integer
+/// (u, v), rows top first). No graphics API type appears here: backends (OSMesa today, a
+/// surfaceless EGL one later) implement the protected hooks and are made by a factory such as
+/// make_osmesa_renderer() (osmesa_renderer.hpp).
+///
+/// Validation happens here, once, for every backend: a bad mesh, id, pose, intrinsics or clip
+/// range throws std::invalid_argument naming what is wrong; backend failures (a context that
+/// cannot be created, a texture too large) throw std::runtime_error.
+///
+/// Thread-safety: each backend documents its own; the OSMesa one serializes calls internally.
+
+#include "vbic/geometry/pinhole_camera.hpp"
+#include "vbic/geometry/se3.hpp"
+#include "vbic/io/image.hpp"
+#include "vbic/io/triangle_mesh.hpp"
+
+#include <Eigen/Core>
+
+#include <string>
+
+namespace vbic::render {
+
+/// Handle of a mesh in one Renderer (its index in the order of add_mesh()).
+struct MeshId {
+  int value = -1;
+  friend bool operator==(MeshId, MeshId) = default;
+};
+
+/// One directional light, fixed in the world, plus ambient light; Lambertian shading,
+/// colour = albedo · (ambient + diffuse · max(0, n·l)), clamped to 1. Both faces of a triangle
+/// are lit (the normal is flipped for the back face). ambient = 1, diffuse = 0 renders the
+/// albedo unshaded, which is what marker tests want.
+struct DirectionalLight {
+  Eigen::Vector3d direction_W = Eigen::Vector3d(0.3, 0.2, -1.0);  ///< where the light travels; any length > 0
+  Eigen::Vector3f diffuse_rgb = Eigen::Vector3f::Constant(0.7f);   ///< [0, 1]
+  Eigen::Vector3f ambient_rgb = Eigen::Vector3f::Constant(0.3f);   ///< [0, 1]
+};
+
+/// Settings shared by every backend.
+struct RendererParams {
+  /// Trilinear mipmapping keeps distant texture from aliasing; anisotropic filtering on top
+  /// keeps grazing texture sharp. 1 disables anisotropy; the value is clamped to the driver's
+  /// maximum (llvmpipe: 16).
+  bool mipmaps = true;
+  float max_anisotropy = 8.0f;
+  /// Skip triangles seen from behind. Only for closed meshes (an open scan seen from its back
+  /// would vanish); halves the cost of a closed mesh on llvmpipe, which is triangle-bound.
+  bool cull_back_faces = false;
+  Eigen::Vector3f background_rgb = Eigen::Vector3f::Zero();  ///< [0, 1]
+  DirectionalLight light;
+
+  /// Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
+/// Near and far clip distances along z_C (metres). The depth buffer stores z_b ∝ 1/Z, with a
+/// step of about 2⁻²⁴ near z_b = 1 (24-bit or 32-bit float buffers alike), so the depth step at
+/// range Z is about Z² / (near · 2²⁴): 5 µm at 2 m for the default near = 0.05 m (measured
+/// error ≤ 21 µm on a 45° plane at 1.3–3 m). `far` hardly matters; keep `near` as large as the
+/// scene allows.
+struct ClipRange {
+  double near_m = 0.05;
+  double far_m = 50.0;
+};
+
+/// What render() reads back; the right image of a stereo pair needs no depth.
+enum class RenderOutputs { colour_and_depth, colour_only };
+
+/// A rendered view, both images W × H with rows top first (v down).
+struct RenderedView {
+  io::RgbImage colour;
+  /// Z along the optical axis z_C (metres), not the range along the ray; 0 where only
+  /// background is seen (or beyond `far`). Empty for RenderOutputs::colour_only.
+  io::DepthImage depth;
+};
+
+class Renderer {
+ public:
+  virtual ~Renderer() = default;
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Adds a mesh (copied into the backend: vertex buffers and a mipmapped texture are made
+  /// once, here) at pose X_WT of its frame T in the world. Missing normals are computed
+  /// (area-weighted, smooth); a mesh with a texture and uvs is drawn with the texture (uv v up,
+  /// as OBJ), otherwise in its diffuse_rgb. Throws std::invalid_argument for an invalid mesh.
+  MeshId add_mesh(const io::TriangleMesh& mesh, const geometry::Posed& X_WT = geometry::Posed::Identity());
+
+  /// Moves mesh `id` to X_WT. Throws std::invalid_argument for an unknown id or a pose whose
+  /// rotation is not orthonormal.
+  void set_pose(MeshId id, const geometry::Posed& X_WT);
+  void set_visible(MeshId id, bool visible);
+  void set_background(const Eigen::Vector3f& rgb);
+  void set_light(const DirectionalLight& light);
+
+  /// Renders the scene seen by camera C at X_WC. Throws std::invalid_argument for invalid
+  /// intrinsics, a bad pose or clip range (needs 0 < near < far, finite).
+  [[nodiscard]] RenderedView render(const geometry::PinholeIntrinsics& intrinsics, const geometry::Posed& X_WC,
+                                    const ClipRange& clip = {},
+                                    RenderOutputs outputs = RenderOutputs::colour_and_depth);
+
+  [[nodiscard]] int mesh_count() const { return mesh_count_; }
+  /// The backend and driver, e.g. "OSMesa: llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5".
+  [[nodiscard]] virtual std::string description() const = 0;
+
+ protected:
+  Renderer() = default;
+
+  // The hooks receive validated arguments; ids are in [0, mesh_count()).
+  virtual void do_add_mesh(const io::TriangleMesh& mesh, const geometry::Posed& X_WT) = 0;
+  virtual void do_set_pose(int id, const geometry::Posed& X_WT) = 0;
+  virtual void do_set_visible(int id, bool visible) = 0;
+  virtual void do_set_background(const Eigen::Vector3f& rgb) = 0;
+  virtual void do_set_light(const DirectionalLight& light) = 0;
+  virtual RenderedView do_render(const geometry::PinholeIntrinsics& intrinsics, const geometry::Posed& X_WC,
+                                 const ClipRange& clip, RenderOutputs outputs) = 0;
+
+ private:
+  int mesh_count_ = 0;
+};
+
+}  // namespace vbic::render

@@ -1,0 +1,363 @@
+#include "gl_scene.hpp"
+
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace vbic::render::detail {
+
+// Entry points beyond GL 1.1 are fetched from the context rather than linked, so the same code
+// runs on any loader (OSMesa exports them, EGL's libGL may not).
+struct GlScene::Functions {
+  PFNGLGENBUFFERSPROC GenBuffers = nullptr;
+  PFNGLBINDBUFFERPROC BindBuffer = nullptr;
+  PFNGLBUFFERDATAPROC BufferData = nullptr;
+  PFNGLDELETEBUFFERSPROC DeleteBuffers = nullptr;
+  PFNGLGENERATEMIPMAPPROC GenerateMipmap = nullptr;
+  PFNGLGENFRAMEBUFFERSPROC GenFramebuffers = nullptr;
+  PFNGLDELETEFRAMEBUFFERSPROC DeleteFramebuffers = nullptr;
+  PFNGLBINDFRAMEBUFFERPROC BindFramebuffer = nullptr;
+  PFNGLCHECKFRAMEBUFFERSTATUSPROC CheckFramebufferStatus = nullptr;
+  PFNGLGENRENDERBUFFERSPROC GenRenderbuffers = nullptr;
+  PFNGLDELETERENDERBUFFERSPROC DeleteRenderbuffers = nullptr;
+  PFNGLBINDRENDERBUFFERPROC BindRenderbuffer = nullptr;
+  PFNGLRENDERBUFFERSTORAGEPROC RenderbufferStorage = nullptr;
+  PFNGLFRAMEBUFFERRENDERBUFFERPROC FramebufferRenderbuffer = nullptr;
+};
+
+namespace {
+
+template <typename F>
+void load(GlGetProc get_proc, const char* name, F& out) {
+  out = reinterpret_cast<F>(get_proc(name));
+  if (out == nullptr) throw std::runtime_error(std::string("OpenGL: entry point ") + name + " is not available");
+}
+
+bool has_extension(const char* name) {
+  const auto* all = reinterpret_cast<const char*>(glGetString(GL_EXTENSIONS));
+  if (all == nullptr) return false;
+  const std::size_t n = std::strlen(name);
+  for (const char* p = std::strstr(all, name); p != nullptr; p = std::strstr(p + n, name)) {
+    const bool starts = p == all || p[-1] == ' ';
+    const bool ends = p[n] == ' ' || p[n] == '\0';
+    if (starts && ends) return true;
+  }
+  return false;
+}
+
+// Interleaved vertex: position (3), normal (3), texture coordinate (2) floats.
+constexpr int kFloatsPerVertex = 8;
+constexpr GLsizei kStride = kFloatsPerVertex * sizeof(float);
+
+const void* byte_offset(std::size_t bytes) { return reinterpret_cast<const void*>(bytes); }
+
+// Area-weighted smooth normals, for meshes that came without any.
+std::vector<Eigen::Vector3f> vertex_normals(const io::TriangleMesh& mesh) {
+  std::vector<Eigen::Vector3f> n(mesh.positions.size(), Eigen::Vector3f::Zero());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3f& a = mesh.positions[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector3f face = (mesh.positions[static_cast<std::size_t>(t[1])] - a)
+                                     .cross(mesh.positions[static_cast<std::size_t>(t[2])] - a);
+    for (int k = 0; k < 3; ++k) n[static_cast<std::size_t>(t[k])] += face;
+  }
+  for (Eigen::Vector3f& v : n) v = v.norm() > 0.0f ? v.normalized() : Eigen::Vector3f::UnitZ();
+  return n;
+}
+
+}  // namespace
+
+Eigen::Matrix4d projection_matrix(const geometry::PinholeIntrinsics& K, const ClipRange& clip) {
+  const double W = K.width, H = K.height, n = clip.near_m, f = clip.far_m;
+  Eigen::Matrix4d P;
+  P << 2.0 * K.fx / W, 0.0, 1.0 - 2.0 * (K.cx + 0.5) / W, 0.0,  //
+      0.0, 2.0 * K.fy / H, 2.0 * (K.cy + 0.5) / H - 1.0, 0.0,    //
+      0.0, 0.0, -(f + n) / (f - n), -2.0 * f * n / (f - n),      //
+      0.0, 0.0, -1.0, 0.0;
+  return P;
+}
+
+double metric_depth(double z_b, const ClipRange& clip) {
+  if (z_b >= 1.0) return 0.0;
+  const double n = clip.near_m, f = clip.far_m;
+  // 2fn / (f + n − (2 z_b − 1)(f − n)), simplified; no cancellation for z_b ∈ [0, 1).
+  return f * n / (f - z_b * (f - n));
+}
+
+GlScene::GlScene(GlGetProc get_proc, const RendererParams& params)
+    : gl_(std::make_unique<Functions>()),
+      mipmaps_(params.mipmaps),
+      background_rgb_(params.background_rgb),
+      light_(params.light) {
+  load(get_proc, "glGenBuffers", gl_->GenBuffers);
+  load(get_proc, "glBindBuffer", gl_->BindBuffer);
+  load(get_proc, "glBufferData", gl_->BufferData);
+  load(get_proc, "glDeleteBuffers", gl_->DeleteBuffers);
+  load(get_proc, "glGenerateMipmap", gl_->GenerateMipmap);
+  load(get_proc, "glGenFramebuffers", gl_->GenFramebuffers);
+  load(get_proc, "glDeleteFramebuffers", gl_->DeleteFramebuffers);
+  load(get_proc, "glBindFramebuffer", gl_->BindFramebuffer);
+  load(get_proc, "glCheckFramebufferStatus", gl_->CheckFramebufferStatus);
+  load(get_proc, "glGenRenderbuffers", gl_->GenRenderbuffers);
+  load(get_proc, "glDeleteRenderbuffers", gl_->DeleteRenderbuffers);
+  load(get_proc, "glBindRenderbuffer", gl_->BindRenderbuffer);
+  load(get_proc, "glRenderbufferStorage", gl_->RenderbufferStorage);
+  load(get_proc, "glFramebufferRenderbuffer", gl_->FramebufferRenderbuffer);
+  pack_invert_ = has_extension("GL_MESA_pack_invert");
+  if (params.max_anisotropy > 1.0f &&
+      (has_extension("GL_EXT_texture_filter_anisotropic") || has_extension("GL_ARB_texture_filter_anisotropic"))) {
+    GLfloat driver_max = 1.0f;
+    glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY_EXT, &driver_max);
+    max_anisotropy_ = std::min(params.max_anisotropy, driver_max);
+  }
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_DITHER);  // exact colours: markers and tests threshold them
+  if (params.cull_back_faces) {
+    glEnable(GL_CULL_FACE);  // triangles are counter-clockwise seen from outside (io::TriangleMesh)
+    glCullFace(GL_BACK);
+    glFrontFace(GL_CCW);
+  } else {
+    glDisable(GL_CULL_FACE);
+  }
+  glEnable(GL_LIGHTING);
+  glEnable(GL_LIGHT0);
+  const GLfloat no_global_ambient[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, no_global_ambient);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  glEnable(GL_COLOR_MATERIAL);
+  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  glShadeModel(GL_SMOOTH);
+  glHint(GL_PERSPECTIVE_CORRECTION_HINT, GL_NICEST);
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  if (pack_invert_) glPixelStorei(GL_PACK_INVERT_MESA, GL_TRUE);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+  throw_on_gl_error("setting up the GL state");
+}
+
+GlScene::~GlScene() {
+  for (const GpuMesh& m : meshes_) release(m);
+  release_framebuffer();
+}
+
+void GlScene::release_framebuffer() {
+  if (framebuffer_ != 0) gl_->DeleteFramebuffers(1, &framebuffer_);
+  if (colour_buffer_ != 0) gl_->DeleteRenderbuffers(1, &colour_buffer_);
+  if (depth_buffer_ != 0) gl_->DeleteRenderbuffers(1, &depth_buffer_);
+  framebuffer_ = colour_buffer_ = depth_buffer_ = 0;
+  fb_width_ = fb_height_ = 0;
+}
+
+// Our own framebuffer object, not the context's default one: OSMesa shares its default
+// framebuffer between contexts of equal size, and surfaceless EGL has none.
+void GlScene::ensure_framebuffer(int width, int height) {
+  if (framebuffer_ != 0 && width == fb_width_ && height == fb_height_) return;
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  if (width > max_size || height > max_size) {
+    throw std::runtime_error("OpenGL: image of " + std::to_string(width) + " x " + std::to_string(height) +
+                             " exceeds GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_size));
+  }
+  release_framebuffer();
+  gl_->GenFramebuffers(1, &framebuffer_);
+  gl_->GenRenderbuffers(1, &colour_buffer_);
+  gl_->GenRenderbuffers(1, &depth_buffer_);
+  gl_->BindRenderbuffer(GL_RENDERBUFFER, colour_buffer_);
+  gl_->RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+  // 32-bit float depth holds z_b as finely as a 24-bit buffer near 1 and is read back exactly.
+  gl_->BindRenderbuffer(GL_RENDERBUFFER, depth_buffer_);
+  gl_->RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+  gl_->BindRenderbuffer(GL_RENDERBUFFER, 0);
+  gl_->BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  gl_->FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_buffer_);
+  gl_->FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_buffer_);
+  const GLenum status = gl_->CheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    release_framebuffer();
+    throw std::runtime_error("OpenGL: framebuffer of " + std::to_string(width) + " x " + std::to_string(height) +
+                             " is incomplete (status " + std::to_string(status) + ")");
+  }
+  throw_on_gl_error("making the framebuffer");
+  fb_width_ = width;
+  fb_height_ = height;
+}
+
+void GlScene::release(const GpuMesh& m) {
+  gl_->DeleteBuffers(1, &m.vertex_buffer);
+  gl_->DeleteBuffers(1, &m.index_buffer);
+  if (m.texture != 0) glDeleteTextures(1, &m.texture);
+}
+
+void GlScene::add_mesh(const io::TriangleMesh& mesh, const geometry::Posed& X_WT) {
+  const std::vector<Eigen::Vector3f> computed = mesh.normals.empty() ? vertex_normals(mesh) : std::vector<Eigen::Vector3f>{};
+  const std::vector<Eigen::Vector3f>& normals = mesh.normals.empty() ? computed : mesh.normals;
+  const bool textured = !mesh.texture.empty() && !mesh.uvs.empty();
+  std::vector<float> vertices(mesh.positions.size() * kFloatsPerVertex);
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    float* v = vertices.data() + i * kFloatsPerVertex;
+    std::copy_n(mesh.positions[i].data(), 3, v);
+    std::copy_n(normals[i].data(), 3, v + 3);
+    // Texture rows are stored top first and uploaded as they are, so GL's t = 0 is the image's
+    // top row; uv v is up (OBJ), hence t = 1 − v.
+    v[6] = textured ? mesh.uvs[i].x() : 0.0f;
+    v[7] = textured ? 1.0f - mesh.uvs[i].y() : 0.0f;
+  }
+  GpuMesh gpu;
+  gpu.index_count = static_cast<GLsizei>(3 * mesh.triangles.size());
+  gpu.diffuse_rgb = mesh.diffuse_rgb;
+  gpu.X_WT = X_WT;
+  gl_->GenBuffers(1, &gpu.vertex_buffer);
+  gl_->GenBuffers(1, &gpu.index_buffer);
+  try {
+    upload(mesh, vertices, textured, gpu);
+  } catch (...) {
+    release(gpu);  // the mesh is not added: ids stay in step with the Renderer's count
+    throw;
+  }
+  meshes_.push_back(gpu);
+}
+
+void GlScene::upload(const io::TriangleMesh& mesh, const std::vector<float>& vertices, bool textured, GpuMesh& gpu) {
+  gl_->BindBuffer(GL_ARRAY_BUFFER, gpu.vertex_buffer);
+  gl_->BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(),
+                  GL_STATIC_DRAW);
+  static_assert(sizeof(Eigen::Vector3i) == 3 * sizeof(GLuint), "triangles must be packed GLuint triples");
+  gl_->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.index_buffer);
+  gl_->BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.triangles.size() * sizeof(Eigen::Vector3i)),
+                  mesh.triangles.data(), GL_STATIC_DRAW);
+  gl_->BindBuffer(GL_ARRAY_BUFFER, 0);
+  gl_->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  throw_on_gl_error("uploading the mesh's vertex buffers");
+  if (textured) upload_texture(mesh.texture, gpu);
+}
+
+void GlScene::upload_texture(const io::RgbImage& texture, GpuMesh& gpu) {
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  if (texture.width > max_size || texture.height > max_size) {
+    throw std::runtime_error("OpenGL: texture of " + std::to_string(texture.width) + " x " +
+                             std::to_string(texture.height) + " exceeds GL_MAX_TEXTURE_SIZE " + std::to_string(max_size));
+  }
+  glGenTextures(1, &gpu.texture);
+  glBindTexture(GL_TEXTURE_2D, gpu.texture);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, texture.width, texture.height, 0, GL_RGB, GL_UNSIGNED_BYTE,
+               texture.rgb.data());
+  if (mipmaps_) gl_->GenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mipmaps_ ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  if (max_anisotropy_ > 1.0f) glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, max_anisotropy_);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  throw_on_gl_error("uploading the mesh's texture");
+}
+
+void GlScene::draw(const geometry::PinholeIntrinsics& K, const geometry::Posed& X_WC, const ClipRange& clip) {
+  ensure_framebuffer(K.width, K.height);
+  gl_->BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  glViewport(0, 0, K.width, K.height);
+  glClearColor(background_rgb_.x(), background_rgb_.y(), background_rgb_.z(), 1.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixd(projection_matrix(K, clip).data());
+  glMatrixMode(GL_MODELVIEW);
+  // GL's eye frame G has y up and z backward: X_GC = diag(1, −1, −1).
+  const Eigen::Matrix4d X_GW = Eigen::Vector4d(1.0, -1.0, -1.0, 1.0).asDiagonal() * X_WC.inverse().matrix();
+  glLoadMatrixd(X_GW.data());
+  // A directional light's GL position points towards the light, transformed by the modelview.
+  const Eigen::Vector3f to_light = -light_.direction_W.normalized().cast<float>();
+  const GLfloat position[4] = {to_light.x(), to_light.y(), to_light.z(), 0.0f};
+  const GLfloat diffuse[4] = {light_.diffuse_rgb.x(), light_.diffuse_rgb.y(), light_.diffuse_rgb.z(), 1.0f};
+  const GLfloat ambient[4] = {light_.ambient_rgb.x(), light_.ambient_rgb.y(), light_.ambient_rgb.z(), 1.0f};
+  const GLfloat black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+  glLightfv(GL_LIGHT0, GL_POSITION, position);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+  glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
+  glLightfv(GL_LIGHT0, GL_SPECULAR, black);
+
+  for (const GpuMesh& m : meshes_) {
+    if (!m.visible) continue;
+    const Eigen::Matrix4d X_GT = X_GW * m.X_WT.matrix();
+    glLoadMatrixd(X_GT.data());
+    gl_->BindBuffer(GL_ARRAY_BUFFER, m.vertex_buffer);
+    gl_->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.index_buffer);
+    glVertexPointer(3, GL_FLOAT, kStride, byte_offset(0));
+    glNormalPointer(GL_FLOAT, kStride, byte_offset(3 * sizeof(float)));
+    glTexCoordPointer(2, GL_FLOAT, kStride, byte_offset(6 * sizeof(float)));
+    if (m.texture != 0) {
+      glEnable(GL_TEXTURE_2D);
+      glBindTexture(GL_TEXTURE_2D, m.texture);
+      glColor3f(1.0f, 1.0f, 1.0f);
+    } else {
+      glDisable(GL_TEXTURE_2D);
+      glColor3f(m.diffuse_rgb.x(), m.diffuse_rgb.y(), m.diffuse_rgb.z());
+    }
+    glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, byte_offset(0));
+  }
+  gl_->BindBuffer(GL_ARRAY_BUFFER, 0);
+  gl_->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  throw_on_gl_error("drawing the scene");
+}
+
+void GlScene::read_colour(int width, int height, io::RgbImage& out) {
+  out.width = width;
+  out.height = height;
+  out.rgb.resize(3 * static_cast<std::size_t>(width) * height);
+  glReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, out.rgb.data());
+  throw_on_gl_error("reading the colour buffer");
+  if (!pack_invert_) {  // GL returns rows bottom up
+    const std::size_t row = 3 * static_cast<std::size_t>(width);
+    for (int top = 0, bottom = height - 1; top < bottom; ++top, --bottom) {
+      std::swap_ranges(out.rgb.begin() + static_cast<std::ptrdiff_t>(top * row),
+                       out.rgb.begin() + static_cast<std::ptrdiff_t>((top + 1) * row),
+                       out.rgb.begin() + static_cast<std::ptrdiff_t>(bottom * row));
+    }
+  }
+}
+
+void GlScene::read_depth(int width, int height, const ClipRange& clip, io::DepthImage& out) {
+  const std::size_t count = static_cast<std::size_t>(width) * height;
+  depth_scratch_.resize(count);
+  glReadPixels(0, 0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, depth_scratch_.data());
+  throw_on_gl_error("reading the depth buffer");
+  out.width = width;
+  out.height = height;
+  out.depth_m.resize(count);
+  for (int r = 0; r < height; ++r) {
+    const int v = pack_invert_ ? r : height - 1 - r;
+    const float* src = depth_scratch_.data() + static_cast<std::size_t>(r) * width;
+    float* dst = out.depth_m.data() + static_cast<std::size_t>(v) * width;
+    for (int u = 0; u < width; ++u) {
+      dst[u] = static_cast<float>(metric_depth(src[u], clip));  // the cleared 1.0 gives 0
+    }
+  }
+}
+
+std::string GlScene::driver_description() const {
+  const auto str = [](GLenum e) {
+    const auto* s = reinterpret_cast<const char*>(glGetString(e));
+    return std::string(s != nullptr ? s : "?");
+  };
+  return str(GL_RENDERER) + ", OpenGL " + str(GL_VERSION);
+}
+
+void GlScene::throw_on_gl_error(const char* during) const {
+  const GLenum error = glGetError();
+  if (error == GL_NO_ERROR) return;
+  const char* name = error == GL_INVALID_ENUM        ? "GL_INVALID_ENUM"
+                     : error == GL_INVALID_VALUE     ? "GL_INVALID_VALUE"
+                     : error == GL_INVALID_OPERATION ? "GL_INVALID_OPERATION"
+                     : error == GL_OUT_OF_MEMORY     ? "GL_OUT_OF_MEMORY"
+                                                     : "an OpenGL error";
+  throw std::runtime_error(std::string("OpenGL: ") + name + " (" + std::to_string(error) + ") while " + during);
+}
+
+}  // namespace vbic::render::detail

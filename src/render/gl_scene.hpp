@@ -1,0 +1,83 @@
+#pragma once
+// The OpenGL half of a renderer, independent of how the context was made (OSMesa today,
+// surfaceless EGL later): mesh buffers and textures, drawing, readback and depth conversion.
+// Every member function requires the owning context to be current on the calling thread.
+
+#include "vbic/render/renderer.hpp"
+
+#include <GL/gl.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace vbic::render::detail {
+
+/// A function pointer as returned by OSMesaGetProcAddress / eglGetProcAddress.
+using GlProc = void (*)();
+using GlGetProc = GlProc (*)(const char* name);
+
+/// The 4×4 projection of equations.md for intrinsics K and the clip range, column-major as GL
+/// wants it. It maps GL eye coordinates (x right, y up, z backward) to clip coordinates.
+Eigen::Matrix4d projection_matrix(const geometry::PinholeIntrinsics& K, const ClipRange& clip);
+
+/// Metric Z (metres) from a depth-buffer value z_b ∈ [0, 1) (equations.md); 0 for z_b ≥ 1.
+double metric_depth(double z_b, const ClipRange& clip);
+
+class GlScene {
+ public:
+  GlScene(GlGetProc get_proc, const RendererParams& params);
+  ~GlScene();
+  GlScene(const GlScene&) = delete;
+  GlScene& operator=(const GlScene&) = delete;
+
+  void add_mesh(const io::TriangleMesh& mesh, const geometry::Posed& X_WT);
+  void set_pose(int id, const geometry::Posed& X_WT) { meshes_[static_cast<std::size_t>(id)].X_WT = X_WT; }
+  void set_visible(int id, bool visible) { meshes_[static_cast<std::size_t>(id)].visible = visible; }
+  void set_background(const Eigen::Vector3f& rgb) { background_rgb_ = rgb; }
+  void set_light(const DirectionalLight& light) { light_ = light; }
+
+  /// Draws into this scene's framebuffer object, (re)made at K.width × K.height when needed.
+  void draw(const geometry::PinholeIntrinsics& K, const geometry::Posed& X_WC, const ClipRange& clip);
+  /// Reads the last drawn frame (same size as drawn), rows top first.
+  void read_colour(int width, int height, io::RgbImage& out);
+  void read_depth(int width, int height, const ClipRange& clip, io::DepthImage& out);
+
+  [[nodiscard]] std::string driver_description() const;
+
+ private:
+  struct GpuMesh {
+    GLuint vertex_buffer = 0;
+    GLuint index_buffer = 0;
+    GLuint texture = 0;  // 0: untextured
+    GLsizei index_count = 0;
+    Eigen::Vector3f diffuse_rgb;
+    geometry::Posed X_WT;
+    bool visible = true;
+  };
+  struct Functions;  // GL ≥ 1.5 entry points, loaded once
+
+  void upload(const io::TriangleMesh& mesh, const std::vector<float>& vertices, bool textured, GpuMesh& gpu);
+  void release(const GpuMesh& gpu);
+  void ensure_framebuffer(int width, int height);
+  void release_framebuffer();
+  void upload_texture(const io::RgbImage& texture, GpuMesh& gpu);
+  void throw_on_gl_error(const char* during) const;
+
+  std::unique_ptr<Functions> gl_;
+  bool pack_invert_ = false;      // GL_MESA_pack_invert: rows come back top first for free
+  float max_anisotropy_ = 1.0f;   // after clamping to the driver's limit
+  bool mipmaps_ = true;
+  Eigen::Vector3f background_rgb_;
+  DirectionalLight light_;
+  std::vector<GpuMesh> meshes_;
+  GLuint framebuffer_ = 0;
+  GLuint colour_buffer_ = 0;
+  GLuint depth_buffer_ = 0;
+  int fb_width_ = 0;
+  int fb_height_ = 0;
+  std::vector<float> depth_scratch_;
+};
+
+}  // namespace vbic::render::detail

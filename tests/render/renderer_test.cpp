@@ -1,0 +1,232 @@
+// Geometry of the rendered images against the pinhole model, through the OSMesa backend.
+#include "vbic/render/renderer.hpp"
+
+#include "render/render_test_scenes.hpp"
+#include "vbic/render/osmesa_renderer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace vbic::render {
+namespace {
+
+using geometry::Posed;
+using testing::quad_point;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Unshaded albedo: marker tests threshold exact texture values.
+RendererParams unlit_params() {
+  RendererParams p;
+  p.light.ambient_rgb = Eigen::Vector3f::Ones();
+  p.light.diffuse_rgb = Eigen::Vector3f::Zero();
+  return p;
+}
+
+// A quad facing −x_W centred at p_WT: x_T = −y_W (image right), y_T = z_W (up), z_T = −x_W.
+Posed facing_camera(const Eigen::Vector3d& p_WT, double yaw_rad = 0.0) {
+  Eigen::Matrix3d R;
+  R.col(0) = -Eigen::Vector3d::UnitY();
+  R.col(1) = Eigen::Vector3d::UnitZ();
+  R.col(2) = -Eigen::Vector3d::UnitX();
+  return geometry::make_pose(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R, p_WT);
+}
+
+Posed camera_at(const Eigen::Vector3d& p_WC, const Eigen::Vector3d& target, double roll_rad = 0.0) {
+  Posed X_WC = geometry::look_at_camera_pose(p_WC, target);
+  X_WC.linear() = X_WC.linear() * Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return X_WC;
+}
+
+// Analytic Z of the ray through pixel (u, v) on the plane (p_C, n_C); NaN when parallel.
+double plane_depth(const geometry::PinholeIntrinsics& K, int u, int v, const Eigen::Vector3d& p_C, const Eigen::Vector3d& n_C) {
+  const Eigen::Vector3d d = K.unproject(double(u), double(v), 1.0);
+  return n_C.dot(p_C) / n_C.dot(d);
+}
+
+TEST(Renderer, MarkersLandOnThePixelsTheIntrinsicsPredictFromTwoPoses) {
+  const double side = 1.5;
+  const std::vector<Eigen::Vector2d> markers_uv = {{0.5, 0.5}, {0.2, 0.3}, {0.75, 0.8}, {0.3, 0.7}, {0.8, 0.25}};
+  auto renderer = make_osmesa_renderer(unlit_params());
+  const Posed X_WT = facing_camera(Eigen::Vector3d(2.0, 0.0, 1.0));
+  (void)renderer->add_mesh(testing::make_quad(side, testing::marker_texture(1024, markers_uv, 24)), X_WT);
+  const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
+  // Fronto-parallel, then oblique with roll: the markers move as the poses predict.
+  for (const Posed& X_WC : {camera_at({0.0, 0.0, 1.0}, {2.0, 0.0, 1.0}),
+                            camera_at({0.4, 0.5, 1.3}, {2.0, -0.1, 0.9}, 12.0 * kDeg)}) {
+    const RenderedView view = renderer->render(K, X_WC);
+    double max_error_px = 0.0;
+    for (const Eigen::Vector2d& uv : markers_uv) {
+      const Eigen::Vector3d p_W = X_WT * quad_point(side, uv.x(), uv.y());
+      const Eigen::Vector2d predicted = K.project(X_WC.inverse() * p_W);
+      const auto measured = testing::dark_centroid(view.colour, predicted, 14, 200.0);
+      ASSERT_TRUE(measured.has_value()) << "marker at uv " << uv.transpose() << " not seen";
+      const double error = (*measured - predicted).norm();
+      EXPECT_LT(error, 0.5) << "marker uv " << uv.transpose() << " predicted " << predicted.transpose()
+                            << " measured " << measured->transpose();
+      max_error_px = std::max(max_error_px, error);
+    }
+    std::printf("[ info     ] marker centroid vs projection: max error %.3f px\n", max_error_px);
+  }
+}
+
+TEST(Renderer, DepthOfAFrontoParallelPlaneIsExact) {
+  auto renderer = make_osmesa_renderer(unlit_params());
+  (void)renderer->add_mesh(testing::make_quad(4.0), facing_camera(Eigen::Vector3d(2.0, 0.0, 1.0)));
+  const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
+  const RenderedView view = renderer->render(K, camera_at({0.0, 0.0, 1.0}, {2.0, 0.0, 1.0}));
+  ASSERT_EQ(view.depth.width, K.width);
+  ASSERT_EQ(view.depth.height, K.height);
+  double max_error = 0.0, sum_error = 0.0;
+  for (const float z : view.depth.depth_m) {
+    const double e = std::abs(z - 2.0);
+    max_error = std::max(max_error, e);
+    sum_error += e;
+  }
+  std::printf("[ info     ] fronto-parallel plane at 2 m: depth error max %.3g m, mean %.3g m\n", max_error,
+              sum_error / static_cast<double>(view.depth.depth_m.size()));
+  EXPECT_LT(max_error, 1e-3);
+}
+
+TEST(Renderer, DepthOfATiltedPlaneMatchesTheRayPlaneIntersectionAndBackgroundIsZero) {
+  const double side = 2.0;
+  RendererParams params = unlit_params();
+  params.background_rgb = Eigen::Vector3f(0.2f, 0.4f, 0.6f);
+  auto renderer = make_osmesa_renderer(params);
+  const Posed X_WT = facing_camera(Eigen::Vector3d(2.0, 0.1, 1.0), 45.0 * kDeg);
+  (void)renderer->add_mesh(testing::make_quad(side, testing::checker_texture(256, 16)), X_WT);
+  const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
+  const Posed X_WC = camera_at({-0.2, 0.0, 1.1}, {2.0, 0.0, 1.0}, 5.0 * kDeg);
+  const RenderedView view = renderer->render(K, X_WC);
+  const Posed X_CT = X_WC.inverse() * X_WT;
+  const Eigen::Vector3d p_C = X_CT.translation(), n_C = X_CT.linear().col(2);
+  const double margin_m = 0.01;  // pixels this close to the quad's edge may go either way
+  double max_error = 0.0, sum_error = 0.0;
+  int on_plane = 0, background = 0;
+  for (int v = 0; v < K.height; ++v) {
+    for (int u = 0; u < K.width; ++u) {
+      const double Z = plane_depth(K, u, v, p_C, n_C);
+      const Eigen::Vector3d p_T = X_CT.inverse() * K.unproject(double(u), double(v), Z);
+      const double extent = std::max(std::abs(p_T.x()), std::abs(p_T.y()));
+      const float z = view.depth.at(u, v);
+      if (Z > 0.0 && extent < 0.5 * side - margin_m) {
+        ASSERT_GT(z, 0.0f) << "pixel " << u << ", " << v << " should see the plane";
+        const double e = std::abs(z - Z);
+        max_error = std::max(max_error, e);
+        sum_error += e;
+        ++on_plane;
+      } else if (Z <= 0.0 || extent > 0.5 * side + margin_m) {
+        ASSERT_EQ(z, 0.0f) << "pixel " << u << ", " << v << " should be background";
+        const std::uint8_t* c = view.colour.pixel(u, v);
+        ASSERT_EQ(c[0], 51);
+        ASSERT_EQ(c[1], 102);
+        ASSERT_EQ(c[2], 153);
+        ++background;
+      }
+    }
+  }
+  std::printf("[ info     ] 45-degree plane (%d px, Z 1.3-3 m): depth error max %.3g m, mean %.3g m; %d background px\n",
+              on_plane, max_error, sum_error / on_plane, background);
+  EXPECT_GT(on_plane, 50000);
+  EXPECT_GT(background, 20000);
+  EXPECT_LT(max_error, 1e-3);
+}
+
+TEST(Renderer, SetPoseMovesAMeshAndSetVisibleHidesIt) {
+  const double side = 0.5;
+  auto renderer = make_osmesa_renderer(unlit_params());
+  const MeshId id = renderer->add_mesh(testing::make_quad(side, testing::marker_texture(256, {{0.5, 0.5}}, 24)),
+                                       facing_camera(Eigen::Vector3d(2.0, 0.0, 1.0)));
+  EXPECT_EQ(renderer->mesh_count(), 1);
+  const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
+  const Posed X_WC = camera_at({0.0, 0.0, 1.0}, {2.0, 0.0, 1.0});
+  const Posed X_WT = facing_camera(Eigen::Vector3d(2.5, -0.3, 1.2), 20.0 * kDeg);
+  renderer->set_pose(id, X_WT);
+  const RenderedView moved = renderer->render(K, X_WC);
+  const Eigen::Vector2d predicted = K.project(X_WC.inverse() * X_WT.translation());
+  const auto measured = testing::dark_centroid(moved.colour, predicted, 10, 200.0);
+  ASSERT_TRUE(measured.has_value());
+  EXPECT_LT((*measured - predicted).norm(), 0.5);
+
+  renderer->set_visible(id, false);
+  const RenderedView hidden = renderer->render(K, X_WC);
+  for (const float z : hidden.depth.depth_m) ASSERT_EQ(z, 0.0f);
+  renderer->set_visible(id, true);
+  EXPECT_GT(renderer->render(K, X_WC).depth.at(static_cast<int>(predicted.x()), static_cast<int>(predicted.y())), 0.0f);
+}
+
+// Standard deviation of the green channel in a centred window of half-size r.
+double window_stddev(const io::RgbImage& image, const Eigen::Vector2d& centre, int r) {
+  double sum = 0.0, sum_sq = 0.0;
+  int n = 0;
+  for (int v = static_cast<int>(centre.y()) - r; v <= static_cast<int>(centre.y()) + r; ++v) {
+    for (int u = static_cast<int>(centre.x()) - r; u <= static_cast<int>(centre.x()) + r; ++u) {
+      const double g = image.pixel(u, v)[1];
+      sum += g;
+      sum_sq += g * g;
+      ++n;
+    }
+  }
+  const double mean = sum / n;
+  return std::sqrt(std::max(0.0, sum_sq / n - mean * mean));
+}
+
+TEST(Renderer, MipmapsKeepDistantTextureFromAliasing) {
+  // One-texel checker on a 1 m quad at 6 m: about 12 texels per pixel.
+  const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
+  const Posed X_WC = camera_at({-4.0, 0.0, 1.0}, {2.0, 0.0, 1.0});
+  const Posed X_WT = facing_camera(Eigen::Vector3d(2.0, 0.0, 1.0), 30.0 * kDeg);
+  const Eigen::Vector2d centre = K.project(X_WC.inverse() * X_WT.translation());
+  double stddev[2] = {0.0, 0.0};
+  for (const bool mipmaps : {true, false}) {
+    RendererParams params = unlit_params();
+    params.mipmaps = mipmaps;
+    params.max_anisotropy = 1.0f;  // llvmpipe's anisotropic sampling averages even without mipmaps
+    auto renderer = make_osmesa_renderer(params);
+    (void)renderer->add_mesh(testing::make_quad(1.0, testing::checker_texture(1024, 1)), X_WT);
+    stddev[mipmaps ? 0 : 1] = window_stddev(renderer->render(K, X_WC).colour, centre, 25);
+  }
+  std::printf("[ info     ] distant 1-texel checker: grey stddev %.1f with mipmaps, %.1f without\n", stddev[0], stddev[1]);
+  EXPECT_LT(stddev[0], 10.0);
+  EXPECT_GT(stddev[1], 40.0);
+}
+
+TEST(Renderer, LambertShadingFollowsTheLightDirection) {
+  RendererParams params;
+  params.light.ambient_rgb = Eigen::Vector3f::Constant(0.3f);
+  params.light.diffuse_rgb = Eigen::Vector3f::Constant(0.7f);
+  auto renderer = make_osmesa_renderer(params);
+  io::TriangleMesh quad = testing::make_quad(4.0);
+  quad.diffuse_rgb = Eigen::Vector3f::Ones();
+  (void)renderer->add_mesh(quad, facing_camera(Eigen::Vector3d(2.0, 0.0, 1.0)));
+  const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
+  const Posed X_WC = camera_at({0.0, 0.0, 1.0}, {2.0, 0.0, 1.0});
+  for (const double angle : {0.0, 60.0 * kDeg, 100.0 * kDeg}) {
+    DirectionalLight light = params.light;
+    light.direction_W = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);  // travelling towards +x
+    renderer->set_light(light);
+    const RenderedView view = renderer->render(K, X_WC, {}, RenderOutputs::colour_only);
+    EXPECT_TRUE(view.depth.empty());
+    const double expected = 255.0 * std::min(1.0, 0.3 + 0.7 * std::max(0.0, std::cos(angle)));
+    EXPECT_NEAR(view.colour.pixel(320, 240)[0], expected, 1.5) << "light at " << angle / kDeg << " deg";
+  }
+}
+
+TEST(Renderer, BackFaceCullingHidesAQuadSeenFromBehindOnlyWhenAsked) {
+  const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
+  const Posed X_WC = camera_at({0.0, 0.0, 1.0}, {2.0, 0.0, 1.0});
+  const Posed X_WT = facing_camera(Eigen::Vector3d(2.0, 0.0, 1.0), std::numbers::pi);  // its back to us
+  for (const bool cull : {false, true}) {
+    RendererParams params;
+    params.cull_back_faces = cull;
+    auto renderer = make_osmesa_renderer(params);
+    (void)renderer->add_mesh(testing::make_quad(1.0), X_WT);
+    EXPECT_EQ(renderer->render(K, X_WC).depth.at(320, 240) > 0.0f, !cull) << "cull " << cull;
+  }
+}
+
+}  // namespace
+}  // namespace vbic::render
