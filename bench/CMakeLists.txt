@@ -21,3 +21,8 @@ if(TARGET vbic_pcl::features AND TARGET vbic_pcl::kdtree AND TARGET vbic_pcl::se
   # PCL's headers are not ours to keep warning-free.
   target_compile_options(bench_pcl_baselines PRIVATE -w)
 endif()
+
+# Cost of one controller step and the simulated closed loop's real-time factor.
+add_executable(bench_control bench_control.cpp)
+target_link_libraries(bench_control PRIVATE vbic::scenario benchmark::benchmark)
+vbic_set_warnings(bench_control)

@@ -11,6 +11,7 @@
 #include <Eigen/LU>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace vbic::scenario {
@@ -111,6 +112,7 @@ TEST(FlightLoopContact, PressingOnAWallGivesTheDesiredStaticForce) {
     });
     // Against a wall of stiffness k_e the spring gives f_d k_e / (K + k_e): 0.6 % short here.
     const double mean = sum / n;
+    std::printf("[ measured ] pressing f_d = %.0f N: static force %.3f N (%.2f %%)\n", f_d, mean, 100 * (mean - f_d) / f_d);
     EXPECT_NEAR(mean, f_d, 0.03 * f_d) << "f_d = " << f_d;
     EXPECT_NEAR(mean, f_d * kStiffness / (kStiffness + rig.k_normal()), 0.01 * f_d) << "f_d = " << f_d;
   }
@@ -127,6 +129,10 @@ struct SlideStats {
     worst_path = std::max(worst_path, path_error);
   }
   double force_rms() const { return std::sqrt(force_sq / ticks); }
+  void report(const char* what) const {
+    std::printf("[ measured ] %s: contact %d/%d ticks, normal force RMS error %.3f N, tangential path error RMS %.2f mm, max %.2f mm\n",
+                what, in_contact, ticks, force_rms(), 1e3 * path_rms(), 1e3 * worst_path);
+  }
   double path_rms() const { return std::sqrt(path_sq / ticks); }
 };
 
@@ -151,6 +157,7 @@ TEST(FlightLoopContact, SlidesAlongAWallAtFiveCentimetresPerSecond) {
     const Eigen::Vector3d e = s.X_WE.translation() - s.X_WD.translation();
     stats.add(s.in_contact, normal_force(*rig.world) - f_d, std::hypot(e.y(), e.z()));
   });
+  stats.report("wall slide");
   EXPECT_EQ(stats.in_contact, stats.ticks);
   EXPECT_LT(stats.force_rms(), 0.25);
   EXPECT_LT(stats.worst_path, 0.01);
@@ -192,6 +199,7 @@ TEST(FlightLoopContact, SlidesAroundAHalfCylinderAtFiveCentimetresPerSecond) {
     const Eigen::Vector3d e = s.X_WD.linear().transpose() * (s.X_WE.translation() - s.X_WD.translation());
     stats.add(s.in_contact, normal_force(*rig.world) - f_d, std::hypot(e.y(), e.z()));
   });
+  stats.report("half-cylinder slide");
   EXPECT_EQ(stats.in_contact, stats.ticks);
   EXPECT_LT(stats.force_rms(), 0.25);
   EXPECT_LT(stats.worst_path, 0.01);

@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace vbic::scenario {
@@ -54,6 +55,8 @@ TEST(FlightLoop, HoverHoldsPositionAndAttitudeUnderMotionCaptureNoise) {
     worst_position = std::max(worst_position, (s.X_WB.translation() - X_WB_goal.translation()).norm());
     worst_attitude = std::max(worst_attitude, angle_between(s.X_WB.linear(), X_WB_goal.linear()));
   });
+  std::printf("[ measured ] hover: position %.2f mm, attitude %.3f deg (worst after 1 s)\n", 1e3 * worst_position,
+              worst_attitude / kDeg);
   EXPECT_LT(worst_position, 0.005);
   EXPECT_LT(worst_attitude, 0.5 * kDeg);
 }
@@ -74,6 +77,8 @@ TEST(FlightLoop, HoldsATwentyDegreeRollWithoutTranslating) {
   });
   // Full actuation: it rolls in place (the motors' lag lets the thrust swing a little while
   // the roll changes) and holds the roll without drifting sideways.
+  std::printf("[ measured ] 20 deg roll: transient %.2f mm, held %.2f mm, attitude %.3f deg\n", 1e3 * worst_transient,
+              1e3 * worst_position, worst_attitude / kDeg);
   EXPECT_LT(worst_transient, 0.02);
   EXPECT_LT(worst_position, 0.005);
   EXPECT_LT(worst_attitude, 0.5 * kDeg);
@@ -94,6 +99,8 @@ TEST(FlightLoop, HalfMetreStepsSettleWithoutOvershoot) {
       final_error = (s.X_WB.translation() - X_WB_goal.translation()).norm();
       for (double f : s.thrusts_N) ASSERT_LE(f, rig.robot.max_thrust_N + 1e-9);
     });
+    std::printf("[ measured ] 0.5 m step along (%.1f %.1f %.1f): overshoot %.1f %%, error at 8 s %.2f mm\n", step.x(),
+                step.y(), step.z(), 100 * overshoot, 1e3 * final_error);
     EXPECT_LT(overshoot, 0.10) << step.transpose();
     EXPECT_LT(final_error, 0.01) << step.transpose();
   }
@@ -123,6 +130,8 @@ void expect_energy_never_rises(const sim::MotionCaptureParams& mocap, double tol
     previous = last = energy;
     lowest_tank = std::min(lowest_tank, s.tank_J);
   });
+  std::printf("[ measured ] constant setpoint: worst energy rise per tick %.2e J of %.3f J, tank min %.2f J\n",
+              worst_rise, first, lowest_tank);
   EXPECT_LT(worst_rise, tolerance * first);
   EXPECT_LT(last, 1e-3 * first);
   EXPECT_GE(lowest_tank, rig.params.tank.min_J);
@@ -135,7 +144,7 @@ TEST(FlightLoop, EnergyNeverIncreasesWithAConstantSetpoint) {
   ideal.linear_velocity_noise_mps = ideal.angular_velocity_noise_radps = 0;
   expect_energy_never_rises(ideal, 1e-12);
   // Motion-capture noise and a 5 ms latency let a trace in.
-  expect_energy_never_rises(sim::MotionCaptureParams{}, 1e-3);
+  expect_energy_never_rises(sim::MotionCaptureParams{}, 2e-5);
 }
 
 // A setpoint that races away faster than the tank can pay for slows down instead of pulling
