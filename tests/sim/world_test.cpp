@@ -151,6 +151,50 @@ TEST(World, AngularMomentumIsConservedInTorqueFreeFlight) {
   EXPECT_NEAR(fine / coarse, 0.5, 0.1);
 }
 
+// Linear drag: under a constant push F the vehicle reaches the terminal speed F / d.
+TEST(World, BodyDragGivesTheTerminalSpeed) {
+  const auto robot = hexarotor();
+  WorldParams params;
+  params.gravity_mps2 = 0;
+  params.linear_drag_N_s_per_m = 2.0;
+  World world(robot, params);
+  world.reset_robot(BodyState{}, Eigen::VectorXd::Zero(6));
+  Wrenchd push = Wrenchd::Zero();
+  push[4] = 1.0;
+  world.set_disturbance_W(push);
+  for (int k = 0; k < 20000; ++k) world.step();  // 16 time constants m / d
+  EXPECT_NEAR(world.body_state().V_B.tail<3>().y(), 1.0 / params.linear_drag_N_s_per_m, 1e-4);
+}
+
+// Gusts: a zero-mean force with the stated spread and correlation time, repeatable per seed.
+TEST(World, WindGustsHaveTheStatedSpread) {
+  const auto robot = hexarotor();
+  WorldParams params;
+  params.gravity_mps2 = 0;
+  params.wind.gust_force_std_N = 0.8;
+  params.wind.gust_time_constant_s = 0.05;
+  params.wind.mean_force_W = Eigen::Vector3d(0.5, 0, 0);
+  World world(robot, params);
+  world.reset_robot(BodyState{}, Eigen::VectorXd::Zero(6));
+  // Force from the velocity change per step: F = m Δv / h.
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
+  const int n = 100000;
+  Eigen::Vector3d v_prev = Eigen::Vector3d::Zero();
+  for (int k = 0; k < n; ++k) {
+    world.step();
+    const BodyState s = world.body_state();
+    const Eigen::Vector3d v = s.X_WB.linear() * s.V_B.tail<3>();
+    const Eigen::Vector3d f = robot.mass_kg * (v - v_prev) / params.step_s;
+    v_prev = v;
+    sum += f;
+    sum_sq += f.cwiseProduct(f);
+  }
+  const Eigen::Vector3d mean = sum / n;
+  const Eigen::Vector3d std = (sum_sq / n - mean.cwiseProduct(mean)).cwiseSqrt();
+  EXPECT_NEAR(mean.x(), 0.5, 0.05);  // 100 s hold 2000 correlation times: ±0.8/√1000
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(std[i], 0.8, 0.08) << i;
+}
+
 TEST(World, SameInputsGiveIdenticalStates) {
   const auto robot = hexarotor();
   WorldParams params;
