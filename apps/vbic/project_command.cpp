@@ -7,6 +7,7 @@
 #include "vbic/planning/curve_sampling.hpp"
 #include "vbic/planning/curve_spec.hpp"
 #include "vbic/planning/directed_projection.hpp"
+#include "vbic/planning/projection_table.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -63,13 +64,6 @@ Eigen::Vector3d parse_vector(const std::string& text, const char* option) {
     throw std::invalid_argument(std::string(option) + ": expected three comma-separated numbers X,Y,Z, got '" + text + "'");
   }
   return v;
-}
-
-std::string number(double v) {
-  if (!std::isfinite(v)) return "nan";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
 }
 
 int run_project(const ProjectOptions& o) {
@@ -131,16 +125,10 @@ int run_project(const ProjectOptions& o) {
   }
   const auto t_projected = std::chrono::steady_clock::now();
 
-  const auto write = [&](std::ostream& out) {
-    out << "k,theta,des_x,des_y,des_z,foot_x,foot_y,foot_z,normal_x,normal_y,normal_z,status\n";
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      const auto& f = footpoints[k];
-      out << k << ',' << number(samples[k].theta) << ',' << number(starts[k].x()) << ',' << number(starts[k].y()) << ','
-          << number(starts[k].z()) << ',' << number(f.p_WF.x()) << ',' << number(f.p_WF.y()) << ','
-          << number(f.p_WF.z()) << ',' << number(f.n_WF.x()) << ',' << number(f.n_WF.y()) << ','
-          << number(f.n_WF.z()) << ',' << planning::to_string(f.status) << '\n';
-    }
-  };
+  std::vector<double> theta;
+  theta.reserve(samples.size());
+  for (const auto& s : samples) theta.push_back(s.theta);
+  const auto write = [&](std::ostream& out) { planning::write_projection_table(out, theta, starts, footpoints); };
   if (o.out.empty()) {
     write(std::cout);
     std::cout.flush();

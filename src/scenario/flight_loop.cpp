@@ -91,6 +91,7 @@ bool FlightLoop::control_tick() {
   last_.time_s = t;
   last_.trajectory_time_s = trajectory_time_;
   last_.X_WB = truth.X_WB;
+  last_.X_WB_measured = measured->X_WB;
   last_.X_WE = truth.X_WB * params_.gains.X_BE;
   last_.X_WD = sp.X_WD;
   last_.W_E_contact = world_.contact().W_E;

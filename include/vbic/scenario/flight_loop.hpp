@@ -52,6 +52,7 @@ struct LoopSample {
   double time_s = 0;
   double trajectory_time_s = 0;
   geometry::Posed X_WB = geometry::Posed::Identity();  ///< true body pose
+  geometry::Posed X_WB_measured = geometry::Posed::Identity();  ///< the state the controller used
   geometry::Posed X_WE = geometry::Posed::Identity();  ///< true tool pose
   geometry::Posed X_WD = geometry::Posed::Identity();
   geometry::Wrenchd W_E_contact = geometry::Wrenchd::Zero();  ///< the tip's force sensor (last step)

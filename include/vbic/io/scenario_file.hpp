@@ -1,0 +1,105 @@
+#pragma once
+/// \file
+/// The mission scenario file (YAML, every key documented in docs/scenario.md): the target and
+/// what the robot is told of it, the robot, gains, camera, scan, the user's curve, force and
+/// timing, state source, noise and seed. This reads plain values; `vbic::scenario` turns them
+/// into the modules' parameter structs. Units are SI unless the key says otherwise.
+
+#include "vbic/geometry/se3.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace vbic::io {
+
+struct ScenarioFile {
+  std::filesystem::path path;  ///< the file itself (relative paths inside resolve against it)
+  std::string description;
+  std::uint64_t seed = 1;
+
+  struct Target {
+    std::filesystem::path mesh;                           ///< required
+    geometry::Posed X_WT = geometry::Posed::Identity();   ///< target.pose
+    Eigen::Vector3d box_centre_W = Eigen::Vector3d::Zero();  ///< required: all the robot is told
+    Eigen::Vector3d box_size = Eigen::Vector3d::Zero();      ///< required, > 0
+    double stiffness_N_per_m = 1.0e4;
+    double damping_N_s_per_m = 50.0;
+    double friction = 0.3;
+  } target;
+
+  struct Robot {
+    double mass_kg = 2.5;
+    double tilt_deg = 47.0;
+    double tool_length_m = 0.55;
+    double max_thrust_N = 12.5;
+    Eigen::Vector3d start_position_W = Eigen::Vector3d(0.0, 0.0, 0.3);  ///< hovering at the start
+    double start_yaw_deg = 0.0;
+  } robot;
+
+  struct Gains {
+    double control_rate_hz = 200.0;
+    double free_flight_N_per_m = 25.0;
+    double rotational_N_m_per_rad = 25.0;
+    double normal_N_per_m = 60.0;
+    double tangential_N_per_m = 400.0;
+  } gains;
+
+  struct Camera {
+    std::string mode = "stereo";  ///< stereo | rgbd
+    int width = 640;
+    int height = 480;
+    double hfov_deg = 66.0;
+    double baseline_m = 0.061;
+    double rate_hz = 10.0;      ///< frames fed to the mapping during the scan
+    geometry::Posed X_BC;       ///< camera.mount; default 0.15 m ahead, 0.08 m up, looking along +x_B
+    double image_noise_sigma = 0.0;  ///< grey levels
+    Camera();
+  } camera;
+
+  struct Scan {
+    double standoff_m = 1.0;    ///< camera distance to the bounding box's nearest face
+    double arc_deg = 90.0;      ///< arc of viewpoints around the box, centred on the robot's side
+    int passes = 2;             ///< heights: passes evenly over the box's height (1: its centre)
+    double speed_mps = 0.15;
+  } scan;
+
+  struct Curve {
+    std::string spec = "circle:r=0.1";  ///< as `vbic project --curve`
+    Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();       ///< required
+    Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();   ///< projection direction
+    std::optional<Eigen::Vector3d> up_W;
+    int samples = 100;
+    double roll_deg = 0.0;      ///< ϕ of eq. (8)
+    std::string method = "fit";
+  } curve;
+
+  struct Force {
+    double start_N = 5.0;       ///< f_d at the curve's start
+    double end_N = 5.0;         ///< f_d at its end (linear in the arc length between)
+  } force;
+
+  struct Timing {
+    double slide_speed_mps = 0.05;
+    double max_accel_mps2 = 0.1;
+    double approach_speed_mps = 0.05;
+  } timing;
+
+  std::string state_source = "mocap";  ///< mocap | visual
+
+  struct Noise {
+    double mocap_position_m = 2.0e-4;
+    double mocap_attitude_rad = 1.0e-3;
+    double mocap_latency_s = 0.005;
+    double wind_gust_N = 0.0;
+  } noise;
+};
+
+/// Reads and checks a scenario file. Throws std::runtime_error "scenario '<path>' line N: ..."
+/// naming the key for unknown keys, wrong types, out-of-range values and missing required keys.
+[[nodiscard]] ScenarioFile load_scenario_file(const std::filesystem::path& path);
+
+}  // namespace vbic::io

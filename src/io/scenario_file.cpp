@@ -1,0 +1,183 @@
+// Scenario files (docs/scenario.md). Every section is a map with a fixed set of keys; each value
+// is checked where it is read, and errors name the key and the line.
+#include "vbic/io/scenario_file.hpp"
+
+#include "yaml_reader.hpp"
+
+namespace vbic::io {
+
+ScenarioFile::Camera::Camera() {
+  // Looking along the boom (+x_B): x_C = −y_B, y_C = −z_B, z_C = x_B.
+  X_BC = geometry::Posed::Identity();
+  X_BC.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  X_BC.translation() = Eigen::Vector3d(0.15, 0.0, 0.08);
+}
+
+namespace {
+
+class ScenarioParser : public detail::YamlReader {
+ public:
+  explicit ScenarioParser(std::filesystem::path path) : YamlReader("scenario", std::move(path)) {}
+
+  /// Reads `key` of `map` into `value` when present, checking value > lower (or >= when `inclusive`).
+  void positive(const YAML::Node& map, const char* key, double& value, bool allow_zero = false) const {
+    if (const YAML::Node n = map[key]) {
+      value = number(n, key);
+      if (allow_zero ? value < 0 : value <= 0) {
+        fail(n, std::string("'") + key + "': expected a number " + (allow_zero ? ">= 0" : "> 0") + ", got " + n.Scalar());
+      }
+    }
+  }
+  void any_number(const YAML::Node& map, const char* key, double& value) const {
+    if (const YAML::Node n = map[key]) value = number(n, key);
+  }
+  void whole(const YAML::Node& map, const char* key, int& value, int min, int max) const {
+    if (const YAML::Node n = map[key]) {
+      const double v = number(n, key);
+      if (v != std::floor(v) || v < min || v > max) {
+        fail(n, std::string("'") + key + "': expected a whole number in [" + std::to_string(min) + ", " +
+                    std::to_string(max) + "], got " + n.Scalar());
+      }
+      value = static_cast<int>(v);
+    }
+  }
+  void choice(const YAML::Node& map, const char* key, std::string& value, std::initializer_list<const char*> allowed) const {
+    if (const YAML::Node n = map[key]) {
+      value = text(n, key);
+      std::string list;
+      for (const char* a : allowed) {
+        if (value == a) return;
+        list += list.empty() ? a : std::string(", ") + a;
+      }
+      fail(n, std::string("'") + key + "': expected one of " + list + ", got '" + value + "'");
+    }
+  }
+  Eigen::Vector3d required_vector(const YAML::Node& map, const char* key, const std::string& section) const {
+    const YAML::Node n = map[key];
+    if (!n) fail(map, section + ": missing '" + key + "'");
+    return vector<3>(n, key);
+  }
+
+  void target(const YAML::Node& node, ScenarioFile::Target& t) const {
+    check_map(node, "target", {"mesh", "pose", "bounding_box", "stiffness_N_per_m", "damping_N_s_per_m", "friction"});
+    if (!node["mesh"]) fail(node, "target: missing 'mesh'");
+    t.mesh = existing_file(node["mesh"], "mesh");
+    if (const YAML::Node p = node["pose"]) t.X_WT = pose(p);
+    const YAML::Node box = node["bounding_box"];
+    if (!box) fail(node, "target: missing 'bounding_box' (its rough centre and size: all the robot is told)");
+    check_map(box, "bounding_box", {"centre", "size"});
+    t.box_centre_W = required_vector(box, "centre", "bounding_box");
+    t.box_size = required_vector(box, "size", "bounding_box");
+    if (t.box_size.minCoeff() <= 0) fail(box["size"], "'size': expected three numbers > 0");
+    positive(node, "stiffness_N_per_m", t.stiffness_N_per_m);
+    positive(node, "damping_N_s_per_m", t.damping_N_s_per_m, true);
+    positive(node, "friction", t.friction, true);
+  }
+
+  void robot(const YAML::Node& node, ScenarioFile::Robot& r) const {
+    check_map(node, "robot", {"mass_kg", "tilt_deg", "tool_length_m", "max_thrust_N", "start_position", "start_yaw_deg"});
+    positive(node, "mass_kg", r.mass_kg);
+    any_number(node, "tilt_deg", r.tilt_deg);
+    if (std::abs(r.tilt_deg) >= 80) fail(node["tilt_deg"], "'tilt_deg': expected |tilt| < 80");
+    positive(node, "tool_length_m", r.tool_length_m);
+    positive(node, "max_thrust_N", r.max_thrust_N);
+    if (const YAML::Node p = node["start_position"]) r.start_position_W = vector<3>(p, "start_position");
+    any_number(node, "start_yaw_deg", r.start_yaw_deg);
+  }
+
+  void gains(const YAML::Node& node, ScenarioFile::Gains& g) const {
+    check_map(node, "gains", {"control_rate_hz", "free_flight_N_per_m", "rotational_N_m_per_rad", "normal_N_per_m",
+                              "tangential_N_per_m"});
+    positive(node, "control_rate_hz", g.control_rate_hz);
+    positive(node, "free_flight_N_per_m", g.free_flight_N_per_m);
+    positive(node, "rotational_N_m_per_rad", g.rotational_N_m_per_rad);
+    positive(node, "normal_N_per_m", g.normal_N_per_m);
+    positive(node, "tangential_N_per_m", g.tangential_N_per_m);
+  }
+
+  void camera(const YAML::Node& node, ScenarioFile::Camera& c) const {
+    check_map(node, "camera", {"mode", "width", "height", "hfov_deg", "baseline_m", "rate_hz", "mount", "image_noise_sigma"});
+    choice(node, "mode", c.mode, {"stereo", "rgbd"});
+    whole(node, "width", c.width, 16, 8192);
+    whole(node, "height", c.height, 16, 8192);
+    positive(node, "hfov_deg", c.hfov_deg);
+    if (c.hfov_deg >= 170) fail(node["hfov_deg"], "'hfov_deg': expected < 170");
+    positive(node, "baseline_m", c.baseline_m);
+    positive(node, "rate_hz", c.rate_hz);
+    if (const YAML::Node m = node["mount"]) c.X_BC = pose(m);
+    positive(node, "image_noise_sigma", c.image_noise_sigma, true);
+  }
+
+  void scan(const YAML::Node& node, ScenarioFile::Scan& s) const {
+    check_map(node, "scan", {"standoff_m", "arc_deg", "passes", "speed_mps"});
+    positive(node, "standoff_m", s.standoff_m);
+    positive(node, "arc_deg", s.arc_deg);
+    if (s.arc_deg > 360) fail(node["arc_deg"], "'arc_deg': expected at most 360");
+    whole(node, "passes", s.passes, 1, 10);
+    positive(node, "speed_mps", s.speed_mps);
+  }
+
+  void curve(const YAML::Node& node, ScenarioFile::Curve& c) const {
+    check_map(node, "curve", {"spec", "origin", "direction", "up", "samples", "roll_deg", "method"});
+    if (const YAML::Node s = node["spec"]) c.spec = text(s, "spec");
+    c.origin_W = required_vector(node, "origin", "curve");
+    if (const YAML::Node d = node["direction"]) c.direction_W = vector<3>(d, "direction");
+    if (c.direction_W.norm() < 1e-9) fail(node["direction"], "'direction': expected a non-zero vector");
+    if (const YAML::Node u = node["up"]) c.up_W = vector<3>(u, "up");
+    whole(node, "samples", c.samples, 2, 100000);
+    any_number(node, "roll_deg", c.roll_deg);
+    choice(node, "method", c.method, {"fit", "dp", "dp_full"});
+  }
+
+  ScenarioFile scenario(const YAML::Node& root) const {
+    if (!root.IsMap()) fail(root, "expected a map at the top level");
+    check_map(root, "the scenario", {"description", "seed", "target", "robot", "gains", "camera", "scan", "curve", "force",
+                                     "timing", "state_source", "noise"});
+    ScenarioFile s;
+    s.path = path();
+    if (const YAML::Node d = root["description"]) s.description = text(d, "description");
+    if (const YAML::Node n = root["seed"]) {
+      const double v = number(n, "seed");
+      if (v < 0 || v != std::floor(v) || v > 9.0e15) fail(n, "'seed': expected a whole number >= 0");
+      s.seed = static_cast<std::uint64_t>(v);
+    }
+    if (!root["target"]) fail(root, "missing 'target'");
+    target(root["target"], s.target);
+    if (const YAML::Node n = root["robot"]) robot(n, s.robot);
+    if (const YAML::Node n = root["gains"]) gains(n, s.gains);
+    if (const YAML::Node n = root["camera"]) camera(n, s.camera);
+    if (const YAML::Node n = root["scan"]) scan(n, s.scan);
+    if (!root["curve"]) fail(root, "missing 'curve'");
+    curve(root["curve"], s.curve);
+    if (const YAML::Node n = root["force"]) {
+      check_map(n, "force", {"start_N", "end_N"});
+      positive(n, "start_N", s.force.start_N, true);
+      s.force.end_N = s.force.start_N;
+      positive(n, "end_N", s.force.end_N, true);
+    }
+    if (const YAML::Node n = root["timing"]) {
+      check_map(n, "timing", {"slide_speed_mps", "max_accel_mps2", "approach_speed_mps"});
+      positive(n, "slide_speed_mps", s.timing.slide_speed_mps);
+      positive(n, "max_accel_mps2", s.timing.max_accel_mps2);
+      positive(n, "approach_speed_mps", s.timing.approach_speed_mps);
+    }
+    choice(root, "state_source", s.state_source, {"mocap", "visual"});
+    if (const YAML::Node n = root["noise"]) {
+      check_map(n, "noise", {"mocap_position_m", "mocap_attitude_rad", "mocap_latency_s", "wind_gust_N"});
+      positive(n, "mocap_position_m", s.noise.mocap_position_m, true);
+      positive(n, "mocap_attitude_rad", s.noise.mocap_attitude_rad, true);
+      positive(n, "mocap_latency_s", s.noise.mocap_latency_s, true);
+      positive(n, "wind_gust_N", s.noise.wind_gust_N, true);
+    }
+    return s;
+  }
+};
+
+}  // namespace
+
+ScenarioFile load_scenario_file(const std::filesystem::path& path) {
+  const ScenarioParser parser(path);
+  return parser.scenario(parser.load());
+}
+
+}  // namespace vbic::io

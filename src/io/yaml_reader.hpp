@@ -1,0 +1,146 @@
+#pragma once
+// Reading YAML files whose every value is checked against what its key expects, with the line
+// of each error (yaml-cpp's Mark), so a typo is found without guessing. Private to vbic_io.
+
+#include "vbic/geometry/se3.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <filesystem>
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace vbic::io::detail {
+
+constexpr double kPi = 3.14159265358979323846;
+
+class YamlReader {
+ public:
+  /// `kind` names the file in messages ("scene", "scenario").
+  YamlReader(std::string kind, std::filesystem::path path) : kind_(std::move(kind)), path_(std::move(path)) {}
+
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const { fail(at.Mark(), what); }
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& what) const {
+    std::string where = kind_ + " '" + path_.string() + "'";
+    if (mark.line >= 0) where += " line " + std::to_string(mark.line + 1);
+    throw std::runtime_error(where + ": " + what);
+  }
+
+  /// `node` must be a map whose keys are all in `allowed`.
+  void check_map(const YAML::Node& node, const std::string& what, std::initializer_list<const char*> allowed) const {
+    if (!node.IsMap()) fail(node, what + ": expected a map");
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      bool known = false;
+      std::string list;
+      for (const char* a : allowed) {
+        known = known || key == a;
+        list += list.empty() ? a : std::string(", ") + a;
+      }
+      if (!known) fail(it->first, "unknown key '" + key + "' in " + what + " (expected one of: " + list + ")");
+    }
+  }
+
+  double number(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, "'" + key + "': expected a number");
+    double value = 0;
+    try {
+      value = node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(node, "'" + key + "': expected a number, got '" + node.Scalar() + "'");
+    }
+    if (!std::isfinite(value)) fail(node, "'" + key + "': expected a finite number, got '" + node.Scalar() + "'");
+    return value;
+  }
+
+  double fraction(const YAML::Node& node, const std::string& key) const {
+    const double value = number(node, key);
+    if (value < 0 || value > 1) fail(node, "'" + key + "': expected a value in [0, 1], got " + node.Scalar());
+    return value;
+  }
+
+  template <int N>
+  Eigen::Matrix<double, N, 1> vector(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsSequence() || node.size() != N) {
+      fail(node, "'" + key + "': expected a list of " + std::to_string(N) + " numbers");
+    }
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) v[i] = number(node[i], key);
+    return v;
+  }
+
+  geometry::Posed pose(const YAML::Node& node) const {
+    check_map(node, "pose", {"position", "orientation_wxyz", "rpy_deg"});
+    geometry::Posed X = geometry::Posed::Identity();
+    if (node["position"]) X.translation() = vector<3>(node["position"], "position");
+    if (node["orientation_wxyz"] && node["rpy_deg"]) {
+      fail(node["rpy_deg"], "pose: give either 'orientation_wxyz' or 'rpy_deg', not both");
+    }
+    if (const YAML::Node q_node = node["orientation_wxyz"]) {
+      const Eigen::Vector4d wxyz = vector<4>(q_node, "orientation_wxyz");
+      if (std::abs(wxyz.norm() - 1) > 1e-3) {
+        fail(q_node, "'orientation_wxyz': expected a unit quaternion, got norm " + std::to_string(wxyz.norm()));
+      }
+      X.linear() = Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]).normalized().toRotationMatrix();
+    }
+    if (const YAML::Node rpy_node = node["rpy_deg"]) {
+      // Fixed axes x, y, z (REP-103): R = Rz(yaw) Ry(pitch) Rx(roll).
+      const Eigen::Vector3d rpy = vector<3>(rpy_node, "rpy_deg") * (kPi / 180);
+      X.linear() = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+                    Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+                       .toRotationMatrix();
+    }
+    return X;
+  }
+
+  std::string text(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, "'" + key + "': expected a string");
+    return node.Scalar();
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, "'" + key + "': expected true or false");
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(node, "'" + key + "': expected true or false, got '" + node.Scalar() + "'");
+    }
+  }
+
+  /// A file path relative to this file's folder, which must exist.
+  std::filesystem::path existing_file(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar() || node.Scalar().empty()) fail(node, "'" + key + "': expected a file path");
+    std::filesystem::path p(node.Scalar());
+    if (p.is_relative()) p = path_.parent_path() / p;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec)) fail(node, "'" + key + "': file '" + p.string() + "' not found");
+    return p;
+  }
+
+  /// Parses the file; syntax errors carry their line.
+  [[nodiscard]] YAML::Node load() const {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path_, ec)) fail(YAML::Mark::null_mark(), "no such file");
+    try {
+      return YAML::LoadFile(path_.string());
+    } catch (const YAML::ParserException& e) {
+      fail(e.mark, "YAML syntax error: " + e.msg);
+    } catch (const YAML::Exception& e) {
+      fail(e.mark, e.msg);
+    }
+  }
+
+ private:
+  std::string kind_;
+  std::filesystem::path path_;
+};
+
+}  // namespace vbic::io::detail
