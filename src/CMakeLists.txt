@@ -27,10 +27,8 @@ vbic_add_module(io SOURCES ${io_sources} PUBLIC_DEPS vbic::geometry
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 file(GLOB render_sources CONFIGURE_DEPENDS render/*.cpp)
-if(render_sources)
-  vbic_add_module(render SOURCES ${render_sources} PUBLIC_DEPS vbic::geometry vbic::io
-    PRIVATE_DEPS PkgConfig::OSMESA)
-endif()
+vbic_add_module(render SOURCES ${render_sources} PUBLIC_DEPS vbic::geometry vbic::io
+  PRIVATE_DEPS PkgConfig::OSMESA)
 
 # The simulated world: ODE rigid bodies and contact, private to src/.
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
@@ -38,7 +36,16 @@ file(GLOB sim_sources CONFIGURE_DEPENDS sim/*.cpp)
 vbic_add_module(sim SOURCES ${sim_sources} PUBLIC_DEPS vbic::geometry vbic::robot vbic::io
   PRIVATE_DEPS PkgConfig::ODE)
 
+# Feature mapping: ORB features, stereo/RGB-D front ends, tracking and Ceres bundle adjustment.
+# OpenCV and Ceres stay private to src/perception (no public header includes them).
+find_package(Ceres REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d)
+file(GLOB perception_sources CONFIGURE_DEPENDS perception/*.cpp)
+vbic_add_module(perception SOURCES ${perception_sources} PUBLIC_DEPS vbic::geometry vbic::io
+  PRIVATE_DEPS Ceres::ceres opencv_core opencv_imgproc opencv_features2d opencv_calib3d)
+
 # Ties the modules into missions: the closed loop in the simulated world, phases, metrics.
 file(GLOB scenario_sources CONFIGURE_DEPENDS scenario/*.cpp)
 vbic_add_module(scenario SOURCES ${scenario_sources}
-  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning vbic::io vbic::sim)
+  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning vbic::io vbic::sim
+  PRIVATE_DEPS vbic::render vbic::perception)

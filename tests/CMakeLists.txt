@@ -10,7 +10,7 @@ set_target_properties(vbic_test_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vbic_set_warnings(vbic_test_support)
 
 # One test program per module; a test file per public header, mirroring its path.
-foreach(module geometry planning robot control io render sim scenario)
+foreach(module geometry planning robot control io render sim scenario perception)
   file(GLOB_RECURSE module_tests CONFIGURE_DEPENDS ${module}/*_test.cpp)
   if(module_tests AND TARGET vbic::${module})
     add_executable(vbic_${module}_tests ${module_tests})
@@ -21,6 +21,11 @@ foreach(module geometry planning robot control io render sim scenario)
                          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endif()
 endforeach()
+
+# Perception tests render their image sequences in-process; the library itself never links render.
+if(TARGET vbic_perception_tests AND TARGET vbic::render)
+  target_link_libraries(vbic_perception_tests PRIVATE vbic::render vbic::io)
+endif()
 
 add_subdirectory(install)
 

@@ -1,0 +1,124 @@
+#pragma once
+/// \file
+/// Feature-based visual mapping (after ORB-SLAM2's tracking and local mapping, without loop
+/// closing): frames from the stereo or RGB-D front end in, camera poses and a sparse map out.
+///
+/// The map frame M is the first tracked camera's frame: X_MC of the first frame is the identity
+/// (so against ground truth, X_MC = X_WC0⁻¹ X_WC). Per frame, track():
+///  1. predicts the pose with a constant-velocity model (the last pose when lost),
+///  2. matches map points projected into the frame to its features (window search, Hamming),
+///  3. refines the pose by motion-only bundle adjustment (Huber; outliers dropped over 3 rounds),
+///  4. reports `lost` when fewer than `min_inliers` survive or the pose jumps implausibly: the
+///     frame then gets no pose and the map is not touched; the next frames retry from the last
+///     good pose with a wider window (the only relocalisation),
+///  5. decides on a keyframe (too few tracked points relative to the reference keyframe, too
+///     many new close points, or too long since the last one); a keyframe adds new points from
+///     its stereo depth, runs a local bundle adjustment of the last `local_window` keyframes
+///     (others that see their points held fixed, the first keyframe always fixed: the gauge)
+///     and culls points that are rarely re-observed.
+/// finish() runs a global bundle adjustment over every keyframe and point.
+///
+/// Everything runs in the calling thread (local BA is bounded by `local_ba_iterations`), so the
+/// results are deterministic. Not thread-safe.
+
+#include "vbic/geometry/se3.hpp"
+#include "vbic/perception/bundle_adjustment.hpp"
+#include "vbic/perception/frame.hpp"
+#include "vbic/perception/stereo_calibration.hpp"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace vbic::perception {
+
+struct MapperParams {
+  int min_initial_points = 100;     ///< stereo features needed to start the map
+  int min_inliers = 20;             ///< fewer after motion-only BA: lost
+  double search_radius_px = 12.0;   ///< window of search by projection with the motion model
+  double lost_search_radius_px = 40.0;
+  int max_descriptor_distance = 100;  ///< Hamming
+  double ratio = 0.9;               ///< best / second best descriptor distance
+  double keyframe_track_ratio = 0.75;  ///< new keyframe below this share of the reference's points
+  int max_frames_between_keyframes = 10;
+  int local_window = 8;             ///< keyframes optimised by local BA
+  int local_ba_iterations = 10;
+  int global_ba_iterations = 20;
+  double max_translation_per_frame_m = 0.3;  ///< beyond: a wild pose, treated as lost
+  double max_rotation_per_frame_deg = 30.0;
+  int min_output_observations = 2;  ///< keyframes a point must be seen in to be output
+  BaOptions ba;
+
+  /// Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
+enum class TrackingStatus { not_initialized, ok, lost };
+
+[[nodiscard]] const char* to_string(TrackingStatus status);
+
+struct TrackResult {
+  TrackingStatus status = TrackingStatus::not_initialized;
+  geometry::Posed X_MC = geometry::Posed::Identity();  ///< valid only when status == ok
+  int matches = 0;   ///< map points matched before motion-only BA
+  int inliers = 0;   ///< after
+  bool keyframe = false;
+  std::string message;
+};
+
+/// One frame of the camera trajectory; X_MC is re-derived from its reference keyframe, so it
+/// follows the keyframes through local and global bundle adjustment.
+struct TrajectoryPose {
+  double timestamp_s = 0.0;
+  TrackingStatus status = TrackingStatus::not_initialized;
+  geometry::Posed X_MC = geometry::Posed::Identity();  ///< meaningful only when status == ok
+};
+
+struct KeyframePose {
+  double timestamp_s = 0.0;
+  int frame_index = 0;
+  geometry::Posed X_MC = geometry::Posed::Identity();
+};
+
+/// A map point for output: position, in how many keyframes it was observed, and the mean unit
+/// direction from the observing cameras to it (the mean viewing direction), all in M.
+struct MappedPoint {
+  Eigen::Vector3d p_M = Eigen::Vector3d::Zero();
+  int observations = 0;
+  Eigen::Vector3d view_direction_M = Eigen::Vector3d::UnitZ();
+};
+
+struct MapperSummary {
+  bool ok = false;
+  std::string message;
+  int frames = 0, frames_ok = 0, frames_lost = 0, keyframes = 0, points = 0;
+  BaStatus global_ba_status = BaStatus::failed;
+};
+
+class FeatureMapper {
+ public:
+  /// Throws std::invalid_argument for an invalid calibration or params.
+  explicit FeatureMapper(const StereoCalibration& calib, const MapperParams& params = {});
+  ~FeatureMapper();
+  FeatureMapper(const FeatureMapper&) = delete;
+  FeatureMapper& operator=(const FeatureMapper&) = delete;
+
+  /// Tracks one frame (made with the same calibration), in time order.
+  TrackResult track(const Frame& frame);
+
+  /// Global bundle adjustment and a last culling; call once after the last frame.
+  MapperSummary finish();
+
+  [[nodiscard]] std::vector<TrajectoryPose> trajectory() const;
+  [[nodiscard]] std::vector<KeyframePose> keyframes() const;
+  /// Points seen in at least params.min_output_observations keyframes (or `min_observations`).
+  [[nodiscard]] std::vector<MappedPoint> map_points(int min_observations = -1) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace vbic::perception

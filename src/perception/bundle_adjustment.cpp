@@ -1,0 +1,205 @@
+#include "vbic/perception/bundle_adjustment.hpp"
+
+#include <ceres/ceres.h>
+#include <ceres/manifold.h>
+#include <ceres/rotation.h>
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace vbic::perception {
+
+namespace {
+
+// Residual of one observation; the BA functor idiom: the measurement held, a templated operator().
+struct ReprojectionResidual {
+  geometry::PinholeIntrinsics K;
+  double bf;
+  Eigen::Vector2d uv;
+  double u_right;
+  double inv_sigma;
+
+  template <typename T>
+  bool operator()(const T* pose_CW, const T* p_W, T* r) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q_CW(pose_CW);
+    const Eigen::Map<const Eigen::Vector3<T>> t_CW(pose_CW + 4);
+    const Eigen::Map<const Eigen::Vector3<T>> p(p_W);
+    const Eigen::Vector3<T> p_C = q_CW * p + t_CW;
+    if (!(p_C.z() > T(1e-6))) return false;  // behind the camera: reject the step
+    const Eigen::Vector2<T> px = K.project(p_C);
+    r[0] = (px.x() - T(uv.x())) * T(inv_sigma);
+    r[1] = (px.y() - T(uv.y())) * T(inv_sigma);
+    if (u_right >= 0.0) r[2] = (px.x() - T(bf) / p_C.z() - T(u_right)) * T(inv_sigma);
+    return true;
+  }
+};
+
+using PoseBlock = std::array<double, 7>;
+
+PoseBlock to_block(const geometry::Posed& X_WC) {
+  const geometry::Posed X_CW = X_WC.inverse();
+  const Eigen::Quaterniond q(X_CW.linear());
+  return {q.x(), q.y(), q.z(), q.w(), X_CW.translation().x(), X_CW.translation().y(), X_CW.translation().z()};
+}
+
+geometry::Posed from_block(const PoseBlock& b) {
+  const Eigen::Quaterniond q = Eigen::Quaterniond(b[3], b[0], b[1], b[2]).normalized();
+  geometry::Posed X_CW = geometry::Posed::Identity();
+  X_CW.linear() = q.toRotationMatrix();
+  X_CW.translation() = Eigen::Vector3d(b[4], b[5], b[6]);
+  return X_CW.inverse();
+}
+
+void check(const BaProblem& p) {
+  bool any_fixed_camera = false, any_free_point = false;
+  for (const auto& c : p.cameras) any_fixed_camera |= c.fixed;
+  for (const auto& x : p.points) any_free_point |= !x.fixed;
+  if (any_free_point && !any_fixed_camera) {
+    throw std::invalid_argument("solve_bundle_adjustment: free points need at least one fixed camera (the gauge)");
+  }
+  const int nc = static_cast<int>(p.cameras.size()), np = static_cast<int>(p.points.size());
+  for (std::size_t i = 0; i < p.observations.size(); ++i) {
+    const BaObservation& o = p.observations[i];
+    if (o.camera < 0 || o.camera >= nc || o.point < 0 || o.point >= np) {
+      throw std::invalid_argument("solve_bundle_adjustment: observation " + std::to_string(i) +
+                                  " refers to camera " + std::to_string(o.camera) + " / point " +
+                                  std::to_string(o.point) + ", have " + std::to_string(nc) + " / " +
+                                  std::to_string(np));
+    }
+    if (!(o.sigma_px > 0.0)) {
+      throw std::invalid_argument("solve_bundle_adjustment: observation " + std::to_string(i) +
+                                  " has sigma_px " + std::to_string(o.sigma_px) + ", need > 0");
+    }
+  }
+}
+
+}  // namespace
+
+double observation_chi2(const StereoCalibration& calib, const geometry::Posed& X_WC, const Eigen::Vector3d& p_W,
+                        const BaObservation& obs) {
+  const Eigen::Vector3d p_C = X_WC.inverse() * p_W;
+  if (!(p_C.z() > 1e-6)) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d px = calib.intrinsics.project(p_C);
+  double e = (px - obs.uv).squaredNorm();
+  if (obs.is_stereo()) {
+    const double er = px.x() - calib.bf() / p_C.z() - obs.u_right;
+    e += er * er;
+  }
+  return e / (obs.sigma_px * obs.sigma_px);
+}
+
+BaResult solve_bundle_adjustment(BaProblem& problem, const BaOptions& options) {
+  check(problem);
+  std::vector<PoseBlock> poses(problem.cameras.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = to_block(problem.cameras[i].X_WC);
+  std::vector<Eigen::Vector3d> points(problem.points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) points[i] = problem.points[i].p_W;
+
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem ceres_problem(problem_options);
+  ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>> pose_manifold;
+  std::vector<char> camera_used(poses.size(), 0), point_used(points.size(), 0);
+  for (const BaObservation& o : problem.observations) {
+    if (!o.enabled) continue;
+    auto* functor = new ReprojectionResidual{problem.calib.intrinsics, problem.calib.bf(), o.uv, o.u_right,
+                                                   1.0 / o.sigma_px};
+    ceres::CostFunction* cost = nullptr;
+    if (o.is_stereo()) {
+      cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 3, 7, 3>(functor);
+    } else {
+      cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 7, 3>(functor);
+    }
+    ceres::LossFunction* loss = new ceres::HuberLoss(o.is_stereo() ? options.huber_stereo : options.huber_mono);
+    double* pose = poses[static_cast<std::size_t>(o.camera)].data();
+    double* point = points[static_cast<std::size_t>(o.point)].data();
+    ceres_problem.AddResidualBlock(cost, loss, pose, point);
+    camera_used[static_cast<std::size_t>(o.camera)] = 1;
+    point_used[static_cast<std::size_t>(o.point)] = 1;
+  }
+
+  BaResult result;
+  int free_cameras = 0, free_points = 0;
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (!camera_used[i]) continue;
+    ceres_problem.SetManifold(poses[i].data(), &pose_manifold);
+    if (problem.cameras[i].fixed) {
+      ceres_problem.SetParameterBlockConstant(poses[i].data());
+    } else {
+      ++free_cameras;
+    }
+    ordering->AddElementToGroup(poses[i].data(), 1);
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!point_used[i]) continue;
+    if (problem.points[i].fixed) {
+      ceres_problem.SetParameterBlockConstant(points[i].data());
+    } else {
+      ++free_points;
+    }
+    ordering->AddElementToGroup(points[i].data(), 0);
+  }
+
+  if (ceres_problem.NumResidualBlocks() > 0 && free_cameras + free_points > 0) {
+    ceres::Solver::Options so;
+    so.max_num_iterations = options.max_iterations;
+    so.num_threads = options.num_threads;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    if (free_points == 0 || free_cameras == 0) {
+      so.linear_solver_type = ceres::DENSE_QR;
+      if (free_points > 0) so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    } else if (free_cameras <= options.max_dense_schur_cameras ||
+               !(ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
+                 ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE))) {
+      so.linear_solver_type = ceres::DENSE_SCHUR;
+      so.linear_solver_ordering = ordering;
+    } else {
+      so.linear_solver_type = ceres::SPARSE_SCHUR;
+      so.linear_solver_ordering = ordering;
+    }
+    std::string why;
+    if (!so.IsValid(&why)) {
+      result.message = "invalid solver options: " + why;
+      return result;
+    }
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &ceres_problem, &summary);
+    result.iterations = static_cast<int>(summary.iterations.size());
+    result.initial_cost = summary.initial_cost;
+    result.final_cost = summary.final_cost;
+    result.message = summary.message;
+    if (!summary.IsSolutionUsable()) {
+      result.status = BaStatus::failed;
+      result.chi2.assign(problem.observations.size(), std::numeric_limits<double>::infinity());
+      return result;  // leave the problem as it was
+    }
+    result.status = summary.termination_type == ceres::CONVERGENCE ? BaStatus::converged : BaStatus::no_convergence;
+  } else {
+    result.status = BaStatus::converged;
+    result.message = "nothing to optimise";
+  }
+
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (!problem.cameras[i].fixed && camera_used[i]) problem.cameras[i].X_WC = from_block(poses[i]);
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!problem.points[i].fixed && point_used[i]) problem.points[i].p_W = points[i];
+  }
+  result.chi2.resize(problem.observations.size());
+  for (std::size_t i = 0; i < problem.observations.size(); ++i) {
+    const BaObservation& o = problem.observations[i];
+    result.chi2[i] = observation_chi2(problem.calib, problem.cameras[static_cast<std::size_t>(o.camera)].X_WC,
+                                      problem.points[static_cast<std::size_t>(o.point)].p_W, o);
+  }
+  return result;
+}
+
+}  // namespace vbic::perception

@@ -1,0 +1,25 @@
+#pragma once
+// Private: io images as OpenCV matrices. OpenCV stays in src/perception (style: no OpenCV in
+// public headers).
+
+#include "vbic/io/image.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <stdexcept>
+#include <string>
+
+namespace vbic::perception::detail {
+
+inline void check_rgb(const io::RgbImage& image, const char* what) {
+  if (image.empty() || image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3) {
+    throw std::invalid_argument(std::string(what) + ": empty or inconsistent RGB image (" +
+                                std::to_string(image.width) + " x " + std::to_string(image.height) + ", " +
+                                std::to_string(image.rgb.size()) + " bytes)");
+  }
+}
+
+/// 8-bit grey copy (ITU-R BT.601 weights, as cv::cvtColor).
+cv::Mat to_grey(const io::RgbImage& image);
+
+}  // namespace vbic::perception::detail

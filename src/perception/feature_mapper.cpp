@@ -1,0 +1,189 @@
+#include "vbic/perception/feature_mapper.hpp"
+
+#include "mapper_state.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace vbic::perception {
+
+void MapperParams::validate() const {
+  const auto fail = [](const std::string& what, double got) {
+    throw std::invalid_argument("MapperParams: " + what + ", got " + std::to_string(got));
+  };
+  if (min_initial_points < 3) fail("min_initial_points must be >= 3", min_initial_points);
+  if (min_inliers < 3) fail("min_inliers must be >= 3", min_inliers);
+  if (!(search_radius_px > 0.0)) fail("search_radius_px must be > 0", search_radius_px);
+  if (!(lost_search_radius_px >= search_radius_px)) fail("lost_search_radius_px must be >= search_radius_px", lost_search_radius_px);
+  if (max_descriptor_distance < 0 || max_descriptor_distance > 256) fail("max_descriptor_distance must be in [0, 256]", max_descriptor_distance);
+  if (!(ratio > 0.0 && ratio <= 1.0)) fail("ratio must be in (0, 1]", ratio);
+  if (!(keyframe_track_ratio > 0.0 && keyframe_track_ratio <= 1.0)) fail("keyframe_track_ratio must be in (0, 1]", keyframe_track_ratio);
+  if (max_frames_between_keyframes < 1) fail("max_frames_between_keyframes must be >= 1", max_frames_between_keyframes);
+  if (local_window < 1) fail("local_window must be >= 1", local_window);
+  if (local_ba_iterations < 0 || global_ba_iterations < 0) fail("BA iterations must be >= 0", std::min(local_ba_iterations, global_ba_iterations));
+  if (!(max_translation_per_frame_m > 0.0)) fail("max_translation_per_frame_m must be > 0", max_translation_per_frame_m);
+  if (!(max_rotation_per_frame_deg > 0.0)) fail("max_rotation_per_frame_deg must be > 0", max_rotation_per_frame_deg);
+  if (min_output_observations < 1) fail("min_output_observations must be >= 1", min_output_observations);
+}
+
+const char* to_string(TrackingStatus status) {
+  switch (status) {
+    case TrackingStatus::not_initialized: return "not_initialized";
+    case TrackingStatus::ok: return "ok";
+    case TrackingStatus::lost: return "lost";
+  }
+  return "unknown";
+}
+
+FeatureMapper::FeatureMapper(const StereoCalibration& calib, const MapperParams& params)
+    : state_(std::make_unique<State>()) {
+  calib.validate();
+  params.validate();
+  state_->calib = calib;
+  state_->params = params;
+}
+
+FeatureMapper::~FeatureMapper() = default;
+
+TrackResult FeatureMapper::track(const Frame& frame) {
+  State& s = *state_;
+  const MapperParams& p = s.params;
+  const int frame_index = static_cast<int>(s.records.size());
+  TrackResult result;
+  FrameRecord record;
+  record.timestamp_s = frame.timestamp_s;
+
+  if (s.keyframes.empty()) {
+    const int stereo = frame.stereo_count();
+    if (stereo < p.min_initial_points) {
+      result.status = TrackingStatus::not_initialized;
+      result.message = "not initialised: " + std::to_string(stereo) + " features with depth, need " +
+                       std::to_string(p.min_initial_points);
+      s.records.push_back(record);
+      return result;
+    }
+    s.initialize(frame, frame_index);
+    record.status = TrackingStatus::ok;
+    record.reference_keyframe = 0;
+    s.records.push_back(record);
+    result.status = TrackingStatus::ok;
+    result.keyframe = true;
+    result.inliers = stereo;
+    result.message = "map initialised with " + std::to_string(s.points.size()) + " points";
+    return result;
+  }
+
+  const bool was_ok = !s.records.empty() && s.records.back().status == TrackingStatus::ok;
+  const geometry::Posed X_last = s.last_good_pose();
+  const geometry::Posed X_predicted = (was_ok && s.have_velocity) ? X_last * s.velocity : X_last;
+  const double radius = was_ok ? p.search_radius_px : p.lost_search_radius_px;
+  std::vector<int> point_of_feature = s.search_by_projection(frame, X_predicted, radius);
+  int matches = 0;
+  for (const int q : point_of_feature) matches += q >= 0 ? 1 : 0;
+  if (matches < 2 * p.min_inliers && radius < p.lost_search_radius_px) {
+    // The motion model may be off (a sudden stop or turn): search again around the last pose.
+    point_of_feature = s.search_by_projection(frame, X_last, p.lost_search_radius_px);
+    matches = 0;
+    for (const int q : point_of_feature) matches += q >= 0 ? 1 : 0;
+  }
+  result.matches = matches;
+  geometry::Posed X_WC = X_predicted;
+  const int inliers = s.optimize_pose(frame, X_WC, point_of_feature);
+  result.inliers = inliers;
+
+  const geometry::Posed step = X_last.inverse() * X_WC;
+  const double step_m = step.translation().norm();
+  const double step_deg = Eigen::AngleAxisd(step.linear()).angle() * 180.0 / std::numbers::pi;
+  if (inliers < p.min_inliers || step_m > p.max_translation_per_frame_m || step_deg > p.max_rotation_per_frame_deg) {
+    result.status = TrackingStatus::lost;
+    result.message = inliers < p.min_inliers
+                         ? "lost: " + std::to_string(inliers) + " inliers of " + std::to_string(matches) +
+                               " matches, need " + std::to_string(p.min_inliers)
+                         : "lost: implausible jump of " + std::to_string(step_m) + " m, " +
+                               std::to_string(step_deg) + " deg since the last good pose";
+    record.status = TrackingStatus::lost;
+    s.records.push_back(record);
+    s.have_velocity = false;
+    return result;
+  }
+  for (const int q : point_of_feature) {
+    if (q >= 0) ++s.points[static_cast<std::size_t>(q)].found;
+  }
+  s.velocity = step;
+  s.have_velocity = was_ok;
+  ++s.frames_since_keyframe;
+  result.status = TrackingStatus::ok;
+  result.X_MC = X_WC;
+  record.status = TrackingStatus::ok;
+  if (s.need_keyframe(frame, point_of_feature, inliers)) {
+    s.insert_keyframe(frame, frame_index, X_WC, point_of_feature);
+    result.keyframe = true;
+    result.X_MC = s.keyframes.back().X_WC;  // after local BA
+  }
+  record.reference_keyframe = static_cast<int>(s.keyframes.size()) - 1;
+  record.X_KC = s.keyframes.back().X_WC.inverse() * X_WC;
+  if (result.keyframe) record.X_KC = geometry::Posed::Identity();
+  s.records.push_back(record);
+  result.message = "tracked " + std::to_string(inliers) + " of " + std::to_string(matches) + " matches";
+  return result;
+}
+
+MapperSummary FeatureMapper::finish() {
+  State& s = *state_;
+  MapperSummary summary;
+  summary.frames = static_cast<int>(s.records.size());
+  for (const FrameRecord& r : s.records) {
+    summary.frames_ok += r.status == TrackingStatus::ok ? 1 : 0;
+    summary.frames_lost += r.status == TrackingStatus::lost ? 1 : 0;
+  }
+  if (s.keyframes.empty()) {
+    summary.message = "no map: the sequence never initialised (too few features with depth)";
+    return summary;
+  }
+  summary.global_ba_status =
+      s.keyframes.size() > 1 ? s.bundle_adjust({}, s.params.global_ba_iterations) : BaStatus::converged;
+  summary.keyframes = static_cast<int>(s.keyframes.size());
+  summary.points = static_cast<int>(map_points().size());
+  summary.ok = summary.global_ba_status != BaStatus::failed;
+  summary.message = std::to_string(summary.frames_ok) + " of " + std::to_string(summary.frames) + " frames tracked, " +
+                    std::to_string(summary.frames_lost) + " lost, " + std::to_string(summary.keyframes) +
+                    " keyframes, " + std::to_string(summary.points) + " map points";
+  return summary;
+}
+
+std::vector<TrajectoryPose> FeatureMapper::trajectory() const {
+  std::vector<TrajectoryPose> out;
+  out.reserve(state_->records.size());
+  for (const FrameRecord& r : state_->records) {
+    TrajectoryPose pose;
+    pose.timestamp_s = r.timestamp_s;
+    pose.status = r.status;
+    if (r.status == TrackingStatus::ok) {
+      pose.X_MC = state_->keyframes[static_cast<std::size_t>(r.reference_keyframe)].X_WC * r.X_KC;
+    }
+    out.push_back(pose);
+  }
+  return out;
+}
+
+std::vector<KeyframePose> FeatureMapper::keyframes() const {
+  std::vector<KeyframePose> out;
+  for (const KeyframeData& kf : state_->keyframes) {
+    out.push_back({state_->records[static_cast<std::size_t>(kf.frame_index)].timestamp_s, kf.frame_index, kf.X_WC});
+  }
+  return out;
+}
+
+std::vector<MappedPoint> FeatureMapper::map_points(int min_observations) const {
+  const int min_obs = min_observations > 0 ? min_observations : state_->params.min_output_observations;
+  std::vector<MappedPoint> out;
+  for (const MapPointData& mp : state_->points) {
+    if (mp.bad || static_cast<int>(mp.observations.size()) < min_obs) continue;
+    out.push_back({mp.p_W, static_cast<int>(mp.observations.size()), mp.view_direction_W});
+  }
+  return out;
+}
+
+}  // namespace vbic::perception

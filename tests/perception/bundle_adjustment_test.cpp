@@ -1,0 +1,109 @@
+#include "vbic/perception/bundle_adjustment.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace vbic::perception {
+namespace {
+
+StereoCalibration calibration() {
+  return {geometry::PinholeIntrinsics::from_horizontal_fov(640, 480, 1.2), 0.05};
+}
+
+// Points on a wavy wall 1–1.5 m ahead of five cameras on a short arc; exact stereo observations.
+BaProblem make_problem(std::mt19937_64& rng) {
+  BaProblem p;
+  p.calib = calibration();
+  std::uniform_real_distribution<double> u(-0.4, 0.4);
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::Vector3d c(0.1 * i - 0.2, 0.02 * i, 0.0);
+    p.cameras.push_back({geometry::look_at_camera_pose(c, Eigen::Vector3d(0, 0, 1.3), -Eigen::Vector3d::UnitY()), i == 0});
+  }
+  for (int j = 0; j < 150; ++j) {
+    const double x = u(rng), y = u(rng);
+    p.points.push_back({Eigen::Vector3d(x, y, 1.3 + 0.2 * std::sin(4 * x)), false});
+  }
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 150; ++j) {
+      const Eigen::Vector3d p_C = p.cameras[i].X_WC.inverse() * p.points[j].p_W;
+      BaObservation o;
+      o.camera = i, o.point = j;
+      o.uv = p.calib.intrinsics.project(p_C);
+      o.u_right = (j % 3 == 0) ? -1.0 : o.uv.x() - p.calib.bf() / p_C.z();  // a third mono
+      p.observations.push_back(o);
+    }
+  }
+  return p;
+}
+
+TEST(BundleAdjustment, RecoversPerturbedCamerasAndPoints) {
+  std::mt19937_64 rng(7);
+  const BaProblem truth = make_problem(rng);
+  BaProblem p = truth;
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (std::size_t i = 1; i < p.cameras.size(); ++i) {
+    const Eigen::Vector3d w(0.01 * n(rng), 0.01 * n(rng), 0.01 * n(rng));
+    p.cameras[i].X_WC.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * p.cameras[i].X_WC.linear();
+    p.cameras[i].X_WC.translation() += Eigen::Vector3d(0.02 * n(rng), 0.02 * n(rng), 0.02 * n(rng));
+  }
+  for (auto& x : p.points) x.p_W += Eigen::Vector3d(0.01 * n(rng), 0.01 * n(rng), 0.01 * n(rng));
+  BaOptions options;
+  options.max_iterations = 50;
+  const BaResult r = solve_bundle_adjustment(p, options);
+  ASSERT_NE(r.status, BaStatus::failed) << r.message;
+  EXPECT_LT(r.final_cost, 1e-12 + 1e-6 * r.initial_cost);
+  EXPECT_TRUE(p.cameras[0].X_WC.isApprox(truth.cameras[0].X_WC));  // the gauge did not move
+  for (std::size_t i = 0; i < p.cameras.size(); ++i) {
+    EXPECT_LT((p.cameras[i].X_WC.translation() - truth.cameras[i].X_WC.translation()).norm(), 1e-6);
+  }
+  for (std::size_t j = 0; j < p.points.size(); ++j) EXPECT_LT((p.points[j].p_W - truth.points[j].p_W).norm(), 1e-6);
+}
+
+TEST(BundleAdjustment, MotionOnlyWithAnOutlier) {
+  std::mt19937_64 rng(3);
+  BaProblem p = make_problem(rng);
+  // Keep camera 2 free, everything else fixed; corrupt one observation grossly.
+  for (auto& c : p.cameras) c.fixed = true;
+  for (auto& x : p.points) x.fixed = true;
+  p.cameras[2].fixed = false;
+  const geometry::Posed truth = p.cameras[2].X_WC;
+  p.cameras[2].X_WC.translation() += Eigen::Vector3d(0.03, -0.02, 0.01);
+  std::size_t bad = 0;
+  for (std::size_t k = 0; k < p.observations.size(); ++k) {
+    if (p.observations[k].camera == 2) {
+      bad = k;
+      break;
+    }
+  }
+  p.observations[bad].uv += Eigen::Vector2d(40.0, -30.0);
+  const BaResult r = solve_bundle_adjustment(p);
+  ASSERT_NE(r.status, BaStatus::failed) << r.message;
+  EXPECT_LT((p.cameras[2].X_WC.translation() - truth.translation()).norm(), 2e-3);  // Huber: the outlier barely pulls
+  EXPECT_GT(r.chi2[bad], outlier_chi2(p.observations[bad]));
+  EXPECT_DOUBLE_EQ(observation_chi2(p.calib, p.cameras[2].X_WC, p.points[0].p_W, p.observations[bad]), r.chi2[bad]);
+}
+
+TEST(BundleAdjustment, RejectsAProblemWithoutGaugeOrWithBadIndices) {
+  std::mt19937_64 rng(1);
+  BaProblem p = make_problem(rng);
+  p.cameras[0].fixed = false;
+  EXPECT_THROW((void)solve_bundle_adjustment(p), std::invalid_argument);
+  p = make_problem(rng);
+  p.observations[5].point = 1000;
+  EXPECT_THROW((void)solve_bundle_adjustment(p), std::invalid_argument);
+  p = make_problem(rng);
+  p.observations[5].sigma_px = 0.0;
+  EXPECT_THROW((void)solve_bundle_adjustment(p), std::invalid_argument);
+}
+
+TEST(BundleAdjustment, PointBehindCameraHasInfiniteChi2) {
+  const StereoCalibration c = calibration();
+  BaObservation o;
+  EXPECT_TRUE(std::isinf(observation_chi2(c, geometry::Posed::Identity(), Eigen::Vector3d(0, 0, -1), o)));
+}
+
+}  // namespace
+}  // namespace vbic::perception

@@ -1,0 +1,201 @@
+// Mapping rendered scans of the bundled targets, against their ground truth (issue 5's floors).
+#include "vbic/perception/feature_mapper.hpp"
+
+#include "perception/scan_fixture.hpp"
+#include "vbic/perception/front_end.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <random>
+#include <cstdio>
+
+namespace vbic::perception {
+namespace {
+
+enum class Sensor { stereo, rgbd };
+
+struct ScanCase {
+  std::string scene;
+  Eigen::Vector3d centre_W;
+  Eigen::Vector3d towards_W;
+  Sensor sensor = Sensor::stereo;
+  int frames = 40;
+  double distance_m = 1.0;
+  double sweep_deg = 50.0;
+};
+
+testing::ScanMetrics run_scan(const ScanCase& c, MapperSummary* summary_out = nullptr,
+                              std::vector<TrackResult>* results_out = nullptr) {
+  testing::SceneData scene = testing::load_scene(c.scene);
+  render::CameraRigParams rig_params;
+  rig_params.baseline_m = 0.05;
+  render::CameraRig rig(*scene.renderer, rig_params);
+  StereoCalibration calib{rig_params.intrinsics, rig_params.baseline_m};
+  if (c.sensor == Sensor::rgbd) calib.baseline_m = 0.08;  // virtual: fx b ≈ 37 px, as ORB-SLAM2's TUM setting
+  FeatureMapper mapper(calib);
+  const std::vector<geometry::Posed> poses = testing::arc_poses(c.centre_W, c.towards_W, c.distance_m, c.sweep_deg, c.frames);
+  double seconds = 0.0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const double t = 0.1 * static_cast<double>(i);
+    Frame frame;
+    if (c.sensor == Sensor::stereo) {
+      const render::StereoFrame images = rig.render_stereo(poses[i]);
+      const auto start = std::chrono::steady_clock::now();
+      frame = make_stereo_frame(images.left, images.right, calib, {}, t);
+      const TrackResult r = mapper.track(frame);
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (results_out) results_out->push_back(r);
+    } else {
+      const render::RgbdFrame images = rig.render_rgbd(poses[i]);
+      const auto start = std::chrono::steady_clock::now();
+      frame = make_rgbd_frame(images.colour, images.depth, calib, {}, t);
+      const TrackResult r = mapper.track(frame);
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (results_out) results_out->push_back(r);
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const MapperSummary summary = mapper.finish();
+  const double finish_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (summary_out) *summary_out = summary;
+  testing::ScanMetrics m = testing::evaluate(mapper, poses, scene.meshes);
+  m.seconds_per_frame = seconds / static_cast<double>(poses.size());
+  std::printf("[ info     ] %s %s: %d/%d ok, %d lost, %d kf, %d pts | ATE %.2f mm (aligned %.2f, max %.2f) | "
+              "map median %.2f mm, %.1f %% < 1 cm | %.1f ms/frame, global BA %.2f s | %s\n",
+              c.scene.c_str(), c.sensor == Sensor::stereo ? "stereo" : "rgbd", m.frames_ok, m.frames, m.frames_lost,
+              m.keyframes, m.points, 1e3 * m.ate_rmse_m, 1e3 * m.ate_aligned_rmse_m, 1e3 * m.max_position_error_m,
+              1e3 * m.median_map_error_m, 100.0 * m.fraction_within_1cm, 1e3 * m.seconds_per_frame, finish_s,
+              summary.message.c_str());
+  return m;
+}
+
+TEST(FeatureMapper, BoardStereoScan) {
+  const testing::ScanMetrics m =
+      run_scan({"board", {1.5, 0.0, 0.353553}, {-0.7071068, 0.0, 0.7071068}, Sensor::stereo});
+  EXPECT_EQ(m.frames_ok, m.frames);
+  EXPECT_LE(m.ate_rmse_m, 0.005);
+  EXPECT_LE(m.median_map_error_m, 0.003);
+  EXPECT_GE(m.fraction_within_1cm, 0.90);
+}
+
+
+TEST(FeatureMapper, HalfCylinderStereoScan) {
+  // Centred on the crest, at target (0, 0, 0.3): world (1.5, 0, 1.5), facing −x.
+  const testing::ScanMetrics m = run_scan({"half_cylinder", {1.5, 0.0, 1.5}, {-1.0, 0.0, 0.0}, Sensor::stereo});
+  EXPECT_EQ(m.frames_ok, m.frames);
+  EXPECT_LE(m.ate_rmse_m, 0.005);
+  EXPECT_LE(m.median_map_error_m, 0.003);
+  EXPECT_GE(m.fraction_within_1cm, 0.90);
+}
+
+TEST(FeatureMapper, FreeformRgbdScan) {
+  const testing::ScanMetrics m = run_scan({"freeform", {1.6, 0.0, 1.5}, {-1.0, 0.0, 0.0}, Sensor::rgbd});
+  EXPECT_EQ(m.frames_ok, m.frames);
+  EXPECT_LE(m.ate_rmse_m, 0.005);
+  EXPECT_LE(m.median_map_error_m, 0.003);
+  EXPECT_GE(m.fraction_within_1cm, 0.90);
+}
+
+TEST(FeatureMapper, FeaturelessBoardFailsCleanly) {
+  MapperSummary summary;
+  std::vector<TrackResult> results;
+  const testing::ScanMetrics m = run_scan(
+      {"board_featureless", {1.5, 0.0, 0.353553}, {-0.7071068, 0.0, 0.7071068}, Sensor::stereo, 20}, &summary,
+      &results);
+  // Either it never starts, or it loses track: never a confident wrong pose.
+  int not_ok = 0;
+  for (const TrackResult& r : results) not_ok += r.status != TrackingStatus::ok ? 1 : 0;
+  EXPECT_GT(not_ok, 0);
+  if (m.frames_ok > 0) {
+    EXPECT_LE(m.max_position_error_m, 0.05);
+  }
+  for (const TrackResult& r : results) {
+    if (r.status != TrackingStatus::ok) {
+      EXPECT_FALSE(r.message.empty());
+    }
+  }
+}
+
+
+// A synthetic world: points with random descriptors, projected exactly; no images needed.
+struct SyntheticWorld {
+  StereoCalibration calib{geometry::PinholeIntrinsics::from_horizontal_fov(640, 480, 1.2), 0.05};
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Descriptor> descriptors;
+  explicit SyntheticWorld(std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-0.6, 0.6);
+    std::uniform_int_distribution<int> byte(0, 255);
+    for (int i = 0; i < 600; ++i) {
+      points.emplace_back(u(rng), 0.75 * u(rng), 1.2 + 0.1 * u(rng));
+      Descriptor d;
+      for (auto& x : d) x = static_cast<std::uint8_t>(byte(rng));
+      descriptors.push_back(d);
+    }
+  }
+  Frame frame(const geometry::Posed& X_WC, double t) const {
+    Frame f;
+    f.timestamp_s = t;
+    f.level_scale = {1.0};
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector3d p_C = X_WC.inverse() * points[i];
+      const Eigen::Vector2d uv = calib.intrinsics.project(p_C);
+      if (p_C.z() < 0.1 || !calib.intrinsics.contains(uv.x(), uv.y())) continue;
+      Feature feature;
+      feature.uv = uv;
+      feature.descriptor = descriptors[i];
+      feature.depth_m = p_C.z();
+      feature.u_right = uv.x() - calib.bf() / p_C.z();
+      f.features.push_back(feature);
+    }
+    return f;
+  }
+};
+
+TEST(FeatureMapper, SyntheticTrackThenLostThenRecovered) {
+  const SyntheticWorld world(3);
+  FeatureMapper mapper(world.calib);
+  std::vector<geometry::Posed> truth;
+  for (int i = 0; i < 12; ++i) truth.push_back(geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.01 * i, 0, 0)));
+  for (int i = 0; i < 6; ++i) {
+    const TrackResult r = mapper.track(world.frame(truth[static_cast<std::size_t>(i)], 0.1 * i));
+    ASSERT_EQ(r.status, TrackingStatus::ok) << r.message;
+    EXPECT_LT((r.X_MC.translation() - truth[static_cast<std::size_t>(i)].translation()).norm(), 1e-6);
+  }
+  // The camera is covered: no features at all, then features that match nothing.
+  Frame empty;
+  empty.timestamp_s = 0.6;
+  const TrackResult lost = mapper.track(empty);
+  EXPECT_EQ(lost.status, TrackingStatus::lost);
+  EXPECT_NE(lost.message.find("lost"), std::string::npos);
+  Frame garbage = world.frame(truth[7], 0.7);
+  for (auto& f : garbage.features) f.descriptor.fill(0xAA);
+  EXPECT_EQ(mapper.track(garbage).status, TrackingStatus::lost);
+  // Back in view: found again around the last good pose.
+  const TrackResult back = mapper.track(world.frame(truth[8], 0.8));
+  EXPECT_EQ(back.status, TrackingStatus::ok) << back.message;
+  EXPECT_LT((back.X_MC.translation() - truth[8].translation()).norm(), 1e-4);
+  const MapperSummary summary = mapper.finish();
+  EXPECT_TRUE(summary.ok) << summary.message;
+  EXPECT_EQ(summary.frames_lost, 2);
+  const auto trajectory = mapper.trajectory();
+  ASSERT_EQ(trajectory.size(), 9u);
+  EXPECT_EQ(trajectory[6].status, TrackingStatus::lost);
+}
+
+TEST(FeatureMapper, RejectsBadParams) {
+  const SyntheticWorld world(1);
+  MapperParams p;
+  p.min_inliers = 0;
+  EXPECT_THROW(FeatureMapper(world.calib, p), std::invalid_argument);
+  StereoCalibration c = world.calib;
+  c.baseline_m = -1.0;
+  EXPECT_THROW(FeatureMapper{c}, std::invalid_argument);
+  FeatureMapper mapper(world.calib);
+  EXPECT_EQ(mapper.track(Frame{}).status, TrackingStatus::not_initialized);
+  EXPECT_FALSE(mapper.finish().ok);
+}
+
+}  // namespace
+}  // namespace vbic::perception
