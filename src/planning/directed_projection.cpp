@@ -17,24 +17,35 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument("ProjectionParams: " + message);
 }
 
-// Median nearest-neighbour distance over an evenly strided sample of the cloud: the scale
-// every derived default is expressed in.
+// The point spacing over an evenly strided sample of the cloud: the scale every derived default
+// is expressed in. The median nearest-neighbour distance, unless the points come in clusters
+// (a feature map has near-duplicates, one per detection scale): then the median distance to
+// the 8th neighbour, scaled so that both agree on an evenly random sampling (for a Poisson
+// process in the plane the medians are 0.470/√ρ and 1.563/√ρ, a ratio of 0.30), measures the
+// surface's density where the nearest neighbour does not.
 CloudScale estimate_scale(const detail::RayFrameIndex& index, const geometry::PointCloud& cloud) {
   CloudScale s;
   s.extent_m = geometry::bounds_of(cloud).diagonal();
   const std::size_t n = index.size();
   const std::size_t samples = std::min<std::size_t>(n, 2000);
-  std::vector<double> d;
+  std::vector<double> d, d8;
   d.reserve(samples);
   for (std::size_t k = 0; k < samples; ++k) {
-    const double v = index.nearest_neighbour_distance(static_cast<int>(k * n / samples));
+    const int i = static_cast<int>(k * n / samples);
+    const double v = index.nearest_neighbour_distance(i);
     if (std::isfinite(v)) d.push_back(v);
+    const double v8 = index.kth_neighbour_distance(i, 8);
+    if (std::isfinite(v8)) d8.push_back(v8);
   }
+  const auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
   if (d.empty()) {
     s.median_spacing_m = std::max(s.extent_m, 1e-3) * 1e-2;  // a single (repeated) point
   } else {
-    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
-    s.median_spacing_m = d[d.size() / 2];
+    s.median_spacing_m = median(d);
+    if (!d8.empty()) s.median_spacing_m = std::max(s.median_spacing_m, 0.30 * median(d8));
   }
   // Noise: the median thickness (spread across the least-squares plane) of neighbourhoods
   // around sampled points. A neighbourhood no wider than the noise is a round blob whose

@@ -42,6 +42,8 @@ class RayFrameIndex {
   void nearest(const Eigen::Vector3d& q_R, int k, double initial_radius, std::vector<int>& out) const;
   /// Distance from point i to its nearest other point in 3D, searched among 2D neighbours.
   [[nodiscard]] double nearest_neighbour_distance(int i) const;
+  /// Distance from point i to its k-th nearest other point (k ≤ 16), from the same 2D candidates.
+  [[nodiscard]] double kth_neighbour_distance(int i, int k) const;
 
  private:
   struct Tree;
