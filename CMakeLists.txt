@@ -39,6 +39,9 @@ endif()
 add_subdirectory(tools)
 
 install(DIRECTORY include/vbic DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The bundled targets, scenes and scenarios, and the figure script `vbic run` calls.
+install(DIRECTORY data/targets data/scenes data/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/vbic)
+install(PROGRAMS tools/plot_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/vbic)
 install(EXPORT vbicTargets NAMESPACE vbic:: FILE vbicTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vbic)
 configure_package_config_file(cmake/vbicConfig.cmake.in

@@ -7,7 +7,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 packages=(build-essential cmake ninja-build ccache pkg-config
           libeigen3-dev libnanoflann-dev libpcl-dev libcli11-dev
           libgtest-dev libgmock-dev libbenchmark-dev
-          libassimp-dev libopencv-dev libyaml-cpp-dev libode-dev libosmesa6-dev libceres-dev)
+          libassimp-dev libopencv-dev libyaml-cpp-dev libode-dev libosmesa6-dev libceres-dev
+          python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

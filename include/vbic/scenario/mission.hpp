@@ -1,0 +1,67 @@
+#pragma once
+/// \file
+/// The whole mission of the paper's experiment (Sec. III-B, IV-B) in the simulated world:
+/// take-off, autonomous scan with online mapping, global bundle adjustment, projection of the
+/// user's curve onto the map, approach to the first footpoint along its normal, contact with a
+/// force ramp, the slide, retreat. Each phase reports its outcome; a phase that fails (tracking
+/// lost, too few map points near the curve, a footpoint that is not ok, contact lost) stops the
+/// run with its status instead of flying on. Metrics compare against the ground truth the
+/// simulator has (the true mesh, the true camera poses, the true contact force).
+
+#include "vbic/io/scenario_file.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace vbic::scenario {
+
+struct MissionOptions {
+  std::filesystem::path out_dir;       ///< created if missing; every output is written atomically
+  int dump_every = 0;                  ///< camera frames as PNG every N scan frames (0: none)
+  std::function<void(const std::string&)> progress;  ///< one line per phase and during the scan
+};
+
+struct PhaseReport {
+  std::string name;
+  std::string status;   ///< "ok" or why not
+  std::string message;
+  double start_s = 0, end_s = 0;  ///< simulated time
+};
+
+struct MissionMetrics {
+  // mapping
+  double ate_rmse_m = NAN;          ///< camera positions, estimated vs true, in W (no alignment)
+  double map_median_err_m = NAN;    ///< map points' distance to the true mesh
+  double map_within_1cm = NAN;      ///< their fraction within 1 cm
+  int map_points = 0;
+  int frames = 0, frames_lost = 0, keyframes = 0;
+  // planning
+  double footpoint_rmse_m = NAN;    ///< ok footpoints' distance to the true mesh
+  double normal_mean_err_deg = NAN; ///< against the true normal at the closest point
+  double ok_fraction = NAN;
+  // interaction
+  double force_rmse_N = NAN;        ///< normal force against f_d during the slide
+  double contact_fraction = NAN;    ///< share of the slide's control ticks in contact
+  double path_rmse_m = NAN;         ///< tool tip to the desired footpoint, tangential part
+  double tank_min_J = NAN;
+  // timing
+  double wall_s = 0, sim_s = 0;
+};
+
+struct MissionResult {
+  std::string status;   ///< "ok" or the failed phase's status
+  std::string message;
+  std::vector<PhaseReport> phases;
+  MissionMetrics metrics;
+};
+
+/// Runs the scenario and writes its outputs into options.out_dir (docs/scenario.md lists
+/// them). Throws std::invalid_argument / std::runtime_error for a scenario that cannot be set
+/// up (bad mesh, bad parameters, unwritable folder); a mission that fails in flight returns
+/// its status instead.
+[[nodiscard]] MissionResult run_mission(const io::ScenarioFile& scenario, const MissionOptions& options);
+
+}  // namespace vbic::scenario

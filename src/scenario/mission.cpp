@@ -1,0 +1,509 @@
+// The mission's phases, in flight order. Each phase either ends in its goal state or returns
+// the status that stops the run; the ground-truth metrics are computed as the data arrive.
+#include "vbic/scenario/mission.hpp"
+
+#include "mission_log.hpp"
+#include "vbic/io/image.hpp"
+#include "vbic/io/triangle_mesh.hpp"
+#include "vbic/perception/front_end.hpp"
+#include "vbic/perception/map_output.hpp"
+#include "vbic/planning/curve_plane.hpp"
+#include "vbic/planning/curve_sampling.hpp"
+#include "vbic/planning/curve_spec.hpp"
+#include "vbic/planning/directed_projection.hpp"
+#include "vbic/planning/interaction_trajectory.hpp"
+#include "vbic/planning/projection_table.hpp"
+#include "vbic/render/camera_rig.hpp"
+#include "vbic/render/osmesa_renderer.hpp"
+#include "vbic/scenario/default_gains.hpp"
+#include "vbic/scenario/mesh_ground_truth.hpp"
+#include "vbic/scenario/robot_model.hpp"
+#include "vbic/scenario/scan_path.hpp"
+#include "vbic/io/atomic_file.hpp"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+
+namespace vbic::scenario {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Why a phase stopped the run.
+struct PhaseFailure {
+  std::string status;
+  std::string message;
+};
+
+class Mission {
+ public:
+  Mission(const io::ScenarioFile& scenario, const MissionOptions& options);
+  MissionResult run();
+
+ private:
+  std::optional<PhaseFailure> takeoff_and_scan();
+  std::optional<PhaseFailure> build_map();
+  std::optional<PhaseFailure> plan();
+  std::optional<PhaseFailure> approach();
+  std::optional<PhaseFailure> slide();
+  std::optional<PhaseFailure> retreat();
+  void third_person_view(const geometry::Posed& X_WB) const;
+
+  void fly(double duration_s);
+  void fly_ramp(const geometry::Posed& X_WD, double speed_mps, double settle_s, double force_from_N = 0,
+                double force_to_N = 0);
+  void say(const std::string& line) const {
+    if (options_.progress) options_.progress(line);
+  }
+  [[nodiscard]] double normal_force() const;
+
+  const io::ScenarioFile& sc_;
+  MissionOptions options_;
+  robot::MultirotorDescription robot_;
+  io::TriangleMesh mesh_;
+  std::unique_ptr<sim::World> world_;
+  std::unique_ptr<render::Renderer> renderer_;
+  std::unique_ptr<render::CameraRig> rig_;
+  perception::StereoCalibration calibration_;
+  std::unique_ptr<perception::FeatureMapper> mapper_;
+  std::unique_ptr<FlightLoop> loop_;
+  std::unique_ptr<MeshGroundTruth> truth_;
+  control::ImpedanceGains free_gains_, contact_gains_;
+
+  std::string phase_;
+  std::vector<detail::LogRow> log_;
+  std::vector<detail::CameraRecord> cameras_;
+  std::optional<geometry::Posed> X_WM_;  // the map frame: the first tracked camera, from the state estimate
+  geometry::PointCloud map_W_;
+  std::optional<planning::InteractionTrajectory> trajectory_;
+  std::optional<geometry::Posed> X_WB_mid_slide_;
+  MissionResult result_;
+};
+
+Mission::Mission(const io::ScenarioFile& sc, const MissionOptions& options) : sc_(sc), options_(options) {
+  robot::TiltedHexarotorParams hex;
+  hex.mass_kg = sc.robot.mass_kg;
+  hex.tilt_deg = sc.robot.tilt_deg;
+  hex.tool_length_m = sc.robot.tool_length_m;
+  hex.max_thrust_N = sc.robot.max_thrust_N;
+  robot_ = robot::make_tilted_hexarotor(hex);
+
+  mesh_ = io::load_mesh(sc.target.mesh);
+  truth_ = std::make_unique<MeshGroundTruth>(mesh_, sc.target.X_WT);
+
+  sim::WorldParams world;
+  world.contact.stiffness_N_per_m = sc.target.stiffness_N_per_m;
+  world.contact.damping_N_s_per_m = sc.target.damping_N_s_per_m;
+  world.contact.friction_coefficient = sc.target.friction;
+  world.wind.gust_force_std_N = sc.noise.wind_gust_N;
+  world.wind.seed = sc.seed;
+  world_ = std::make_unique<sim::World>(robot_, world);
+  world_->add_target(mesh_, sc.target.X_WT);
+
+  render::RendererParams render_params;
+  renderer_ = render::make_osmesa_renderer(render_params);
+  renderer_->add_mesh(mesh_, sc.target.X_WT);
+  render::CameraRigParams rig;
+  rig.intrinsics = geometry::PinholeIntrinsics::from_horizontal_fov(sc.camera.width, sc.camera.height, sc.camera.hfov_deg * kDeg);
+  rig.baseline_m = sc.camera.baseline_m;
+  rig.image_noise.sigma = sc.camera.image_noise_sigma;
+  rig.seed = sc.seed;
+  rig_ = std::make_unique<render::CameraRig>(*renderer_, rig);
+  calibration_.intrinsics = rig.intrinsics;
+  calibration_.baseline_m = sc.camera.baseline_m;
+  mapper_ = std::make_unique<perception::FeatureMapper>(calibration_);
+
+  GainChoice choice;
+  choice.translational_N_per_m = sc.gains.free_flight_N_per_m;
+  choice.rotational_N_m_per_rad = sc.gains.rotational_N_m_per_rad;
+  choice.normal_N_per_m = sc.gains.normal_N_per_m;
+  choice.tangential_N_per_m = sc.gains.tangential_N_per_m;
+  free_gains_ = free_flight_gains(robot_, choice);
+  contact_gains_ = interaction_gains(robot_, choice);
+
+  sim::BodyState start;
+  start.X_WB.translation() = sc.robot.start_position_W;
+  start.X_WB.linear() = Eigen::AngleAxisd(sc.robot.start_yaw_deg * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  geometry::Wrenchd W_g = geometry::Wrenchd::Zero();
+  W_g[5] = robot_.mass_kg * world.gravity_mps2;
+  world_->reset_robot(start, Eigen::MatrixXd(robot::wrench_map(robot_)).fullPivLu().solve(W_g));
+
+  FlightLoopParams loop;
+  loop.control_rate_hz = sc.gains.control_rate_hz;
+  loop.gains = free_gains_;
+  loop.mocap.position_noise_m = sc.noise.mocap_position_m;
+  loop.mocap.attitude_noise_rad = sc.noise.mocap_attitude_rad;
+  loop.mocap.latency_s = sc.noise.mocap_latency_s;
+  loop.mocap.seed = sc.seed + 1;
+  loop_ = std::make_unique<FlightLoop>(*world_, loop);
+  std::filesystem::create_directories(options_.out_dir);
+  if (options_.dump_every > 0) {
+    for (const char* sub : {"colour", "right", "depth"}) std::filesystem::create_directories(options_.out_dir / "frames" / sub);
+  }
+}
+
+double Mission::normal_force() const {
+  const sim::ContactReading& c = world_->contact();
+  return c.in_contact ? c.f_W.dot(c.n_W) : 0.0;
+}
+
+void Mission::fly(double duration_s) {
+  loop_->run_for(duration_s, [this](const LoopSample& s) { log_.push_back({s, phase_, normal_force()}); });
+}
+
+void Mission::fly_ramp(const geometry::Posed& X_WD, double speed_mps, double settle_s, double force_from_N,
+                       double force_to_N) {
+  const SetpointRamp ramp = make_setpoint_ramp(loop_->last().X_WD, X_WD, speed_mps, 0.3, force_from_N, force_to_N);
+  loop_->set_setpoint(ramp.source);
+  fly(ramp.duration_s + settle_s);
+}
+
+std::optional<PhaseFailure> Mission::takeoff_and_scan() {
+  ScanParams params;
+  params.standoff_m = sc_.scan.standoff_m;
+  params.arc_deg = sc_.scan.arc_deg;
+  params.passes = sc_.scan.passes;
+  params.speed_mps = sc_.scan.speed_mps;
+  const ScanPlan plan = plan_scan(sc_.target.box_centre_W, sc_.target.box_size, sc_.robot.start_position_W,
+                                  sc_.camera.X_BC, robot_.tool.X_BE, params);
+  phase_ = "takeoff";
+  fly(0.05);  // the first motion-capture samples arrive
+  fly_ramp(plan.X_WB.front() * robot_.tool.X_BE, sc_.scan.speed_mps, 2.0);
+  result_.phases.push_back({"takeoff", "ok", "at the first viewpoint", 0, world_->time_s()});
+
+  phase_ = "scan";
+  const double t0 = world_->time_s();
+  loop_->set_setpoint(plan.source);
+  const double period = 1.0 / sc_.camera.rate_hz;
+  const int frames = static_cast<int>(std::ceil(plan.duration_s / period)) + 1;
+  say("scan: " + std::to_string(frames) + " frames over " + std::to_string(static_cast<int>(plan.duration_s)) + " s");
+  int lost_in_a_row = 0;
+  for (int k = 0; k < frames; ++k) {
+    if (k > 0) fly(period);
+    const geometry::Posed X_WC = world_->body_state().X_WB * sc_.camera.X_BC;
+    const double t = world_->time_s();
+    perception::Frame frame;
+    if (sc_.camera.mode == "stereo") {
+      const render::StereoFrame images = rig_->render_stereo(X_WC);
+      frame = perception::make_stereo_frame(images.left, images.right, calibration_, {}, t);
+      if (options_.dump_every > 0 && k % options_.dump_every == 0) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%06d.png", k);
+        io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, images.left);
+        io::write_rgb_png(options_.out_dir / "frames" / "right" / name, images.right);
+        io::write_depth_png(options_.out_dir / "frames" / "depth" / name, images.left_depth);
+      }
+    } else {
+      const render::RgbdFrame images = rig_->render_rgbd(X_WC);
+      frame = perception::make_rgbd_frame(images.colour, images.depth, calibration_, {}, t);
+      if (options_.dump_every > 0 && k % options_.dump_every == 0) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%06d.png", k);
+        io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, images.colour);
+        io::write_depth_png(options_.out_dir / "frames" / "depth" / name, images.depth);
+      }
+    }
+    const perception::TrackResult tracked = mapper_->track(frame);
+    cameras_.push_back({t, X_WC, tracked.status});
+    if (tracked.status == perception::TrackingStatus::ok && !X_WM_) {
+      X_WM_ = loop_->last().X_WB_measured * sc_.camera.X_BC;  // what the robot knows, not the truth
+    }
+    lost_in_a_row = tracked.status == perception::TrackingStatus::ok ? 0 : lost_in_a_row + 1;
+    if (k % 10 == 0) {
+      say("scan: frame " + std::to_string(k + 1) + "/" + std::to_string(frames) + " " +
+          perception::to_string(tracked.status) + " (" + std::to_string(tracked.inliers) + " inliers)");
+    }
+    if (lost_in_a_row >= 10) {
+      result_.phases.push_back({"scan", "tracking_lost", tracked.message, t0, world_->time_s()});
+      return PhaseFailure{"tracking_lost", "scan: no pose for 10 frames in a row (" + tracked.message + ")"};
+    }
+  }
+  result_.phases.push_back({"scan", "ok", std::to_string(frames) + " frames", t0, world_->time_s()});
+  return std::nullopt;
+}
+
+std::optional<PhaseFailure> Mission::build_map() {
+  phase_ = "mapping";
+  const double t0 = world_->time_s();
+  const perception::MapperSummary summary = mapper_->finish();
+  MissionMetrics& m = result_.metrics;
+  m.frames = summary.frames;
+  m.frames_lost = summary.frames_lost;
+  m.keyframes = summary.keyframes;
+  if (!summary.ok || !X_WM_) {
+    result_.phases.push_back({"mapping", "mapping_failed", summary.message, t0, t0});
+    return PhaseFailure{"mapping_failed", "global bundle adjustment: " + summary.message};
+  }
+  // Camera trajectory against the truth, in W through the map's anchor (no alignment).
+  const std::vector<perception::TrajectoryPose> estimated = mapper_->trajectory();
+  double sum_sq = 0;
+  int n = 0;
+  std::vector<double> t_true, t_est;
+  std::vector<geometry::Posed> X_true, X_est;
+  for (std::size_t k = 0; k < cameras_.size(); ++k) {
+    t_true.push_back(cameras_[k].time_s);
+    X_true.push_back(cameras_[k].X_WC_true);
+    if (k < estimated.size() && estimated[k].status == perception::TrackingStatus::ok) {
+      const geometry::Posed X_WC = *X_WM_ * estimated[k].X_MC;
+      sum_sq += (X_WC.translation() - cameras_[k].X_WC_true.translation()).squaredNorm();
+      ++n;
+      t_est.push_back(estimated[k].timestamp_s);
+      X_est.push_back(X_WC);
+    }
+  }
+  m.ate_rmse_m = n ? std::sqrt(sum_sq / n) : NAN;
+  detail::write_tum(options_.out_dir / "trajectory_true.txt", t_true, X_true);
+  detail::write_tum(options_.out_dir / "trajectory_estimated.txt", t_est, X_est);
+
+  std::vector<perception::MappedPoint> points = mapper_->map_points();
+  std::vector<double> errors;
+  for (perception::MappedPoint& p : points) {
+    p.p_M = *X_WM_ * p.p_M;  // written in W, where the curve is given
+    p.view_direction_M = X_WM_->linear() * p.view_direction_M;
+    map_W_.points.push_back(p.p_M);
+    errors.push_back(truth_->closest(p.p_M).distance_m);
+  }
+  perception::write_map_ply(options_.out_dir / "map.ply", points);
+  m.map_points = static_cast<int>(points.size());
+  if (!errors.empty()) {
+    std::vector<double> sorted = errors;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    m.map_median_err_m = sorted[sorted.size() / 2];
+    m.map_within_1cm = static_cast<double>(std::count_if(errors.begin(), errors.end(), [](double e) { return e <= 0.01; })) /
+                       static_cast<double>(errors.size());
+  }
+  char line[160];
+  std::snprintf(line, sizeof line, "%d points, %d keyframes; ATE %.1f mm, map median error %.1f mm", m.map_points,
+                m.keyframes, 1e3 * m.ate_rmse_m, 1e3 * m.map_median_err_m);
+  result_.phases.push_back({"mapping", "ok", line, t0, world_->time_s()});
+  say(std::string("mapping: ") + line);
+  return std::nullopt;
+}
+
+std::optional<PhaseFailure> Mission::plan() {
+  phase_ = "plan";
+  const double t0 = world_->time_s();
+  const planning::CurvePlane plane = planning::make_curve_plane(sc_.curve.origin_W, sc_.curve.direction_W, sc_.curve.up_W);
+  const planning::CurveSpec spec = planning::parse_curve_spec(sc_.curve.spec);
+  std::vector<Eigen::Vector2d> polyline;
+  if (spec.kind == "polyline") {
+    std::filesystem::path p(spec.path);
+    if (p.is_relative()) p = sc_.path.parent_path() / p;
+    std::ifstream in(p);
+    if (!in) throw std::runtime_error("curve: cannot open polyline file '" + p.string() + "'");
+    polyline = planning::parse_polyline_csv(in, p.string());
+  }
+  const std::unique_ptr<planning::Curve> curve = planning::make_curve(spec, polyline);
+  const std::vector<planning::CurveSample> samples = planning::sample_by_count(*curve, sc_.curve.samples);
+  if (map_W_.size() < 50) {
+    result_.phases.push_back({"plan", "too_few_map_points", std::to_string(map_W_.size()) + " map points", t0, t0});
+    return PhaseFailure{"too_few_map_points", "the map has " + std::to_string(map_W_.size()) + " points"};
+  }
+  planning::ProjectionParams params;
+  params.method = planning::parse_projection_method(sc_.curve.method);
+  const planning::DirectedProjector projector(map_W_, plane.direction, params);
+  std::vector<double> theta;
+  std::vector<Eigen::Vector3d> starts;
+  std::vector<planning::Footpoint> footpoints;
+  for (const planning::CurveSample& s : samples) {
+    theta.push_back(s.theta);
+    starts.push_back(plane.to_world(s.xy));
+    footpoints.push_back(projector.project(starts.back()));
+  }
+  io::write_file_atomically(options_.out_dir / "projected.csv",
+                            [&](std::ostream& out) { planning::write_projection_table(out, theta, starts, footpoints); });
+  // Against the true mesh.
+  MissionMetrics& m = result_.metrics;
+  double sum_sq = 0, sum_angle = 0;
+  int ok = 0;
+  std::optional<std::size_t> first_bad;
+  for (std::size_t k = 0; k < footpoints.size(); ++k) {
+    const planning::Footpoint& f = footpoints[k];
+    if (f.status != planning::FootpointStatus::ok) {
+      if (!first_bad) first_bad = k;
+      continue;
+    }
+    const ClosestPoint c = truth_->closest(f.p_WF);
+    sum_sq += c.distance_m * c.distance_m;
+    sum_angle += std::acos(std::clamp(f.n_WF.dot(c.n_W), -1.0, 1.0)) / kDeg;
+    ++ok;
+  }
+  m.ok_fraction = static_cast<double>(ok) / static_cast<double>(footpoints.size());
+  m.footpoint_rmse_m = ok ? std::sqrt(sum_sq / ok) : NAN;
+  m.normal_mean_err_deg = ok ? sum_angle / ok : NAN;
+  if (first_bad) {
+    const std::string why = "footpoint " + std::to_string(*first_bad) + " is " +
+                            std::string(planning::to_string(footpoints[*first_bad].status)) + " (" + std::to_string(ok) + "/" +
+                            std::to_string(footpoints.size()) + " ok)";
+    result_.phases.push_back({"plan", "footpoint_not_ok", why, t0, t0});
+    return PhaseFailure{"footpoint_not_ok", why};
+  }
+  const double f0 = sc_.force.start_N, f1 = sc_.force.end_N;
+  const double th0 = theta.front(), th1 = theta.back();
+  planning::InteractionParams ip;
+  ip.stiffness_x_N_per_m = sc_.gains.normal_N_per_m;
+  ip.timing.speed_mps = sc_.timing.slide_speed_mps;
+  ip.timing.max_accel_mps2 = sc_.timing.max_accel_mps2;
+  trajectory_.emplace(theta, footpoints,
+                      [=](double th) { return th1 > th0 ? f0 + (f1 - f0) * (th - th0) / (th1 - th0) : f0; },
+                      planning::constant_profile(sc_.curve.roll_deg * kDeg), ip);
+  char line[160];
+  std::snprintf(line, sizeof line, "%zu footpoints ok, RMS error %.1f mm, normals %.1f deg; slide %.1f s",
+                footpoints.size(), 1e3 * m.footpoint_rmse_m, m.normal_mean_err_deg, trajectory_->duration());
+  result_.phases.push_back({"plan", "ok", line, t0, t0});
+  say(std::string("plan: ") + line);
+  return std::nullopt;
+}
+
+std::optional<PhaseFailure> Mission::approach() {
+  phase_ = "approach";
+  const double t0 = world_->time_s();
+  const planning::DesiredState first = trajectory_->at(0.0);
+  geometry::Posed standoff = first.X_WD;
+  standoff.translation() = first.p_WF + 0.15 * first.n_W;  // 15 cm out along the normal, no offset
+  fly_ramp(standoff, sc_.scan.speed_mps, 2.0);
+  if (!loop_->set_gains(contact_gains_)) {
+    result_.phases.push_back({"approach", "tank_empty", "cannot pay for the interaction gains", t0, world_->time_s()});
+    return PhaseFailure{"tank_empty", "the tank cannot pay for switching to the interaction gains"};
+  }
+  phase_ = "contact";
+  fly_ramp(first.X_WD, sc_.timing.approach_speed_mps, 2.0, 0.0, first.f_d);
+  int touching = 0, ticks = 0;
+  const std::size_t from = log_.size() > 200 ? log_.size() - 100 : 0;  // the last 0.5 s at 200 Hz
+  for (std::size_t k = from; k < log_.size(); ++k, ++ticks) touching += log_[k].sample.in_contact;
+  if (touching < ticks) {
+    const std::string why = "in contact " + std::to_string(touching) + " of the last " + std::to_string(ticks) + " ticks";
+    result_.phases.push_back({"approach", "no_contact", why, t0, world_->time_s()});
+    return PhaseFailure{"no_contact", "approach: the tool did not settle on the first footpoint (" + why + ")"};
+  }
+  char line[96];
+  std::snprintf(line, sizeof line, "pressing %.2f N (f_d %.2f N)", normal_force(), first.f_d);
+  result_.phases.push_back({"approach", "ok", line, t0, world_->time_s()});
+  say(std::string("approach: ") + line);
+  return std::nullopt;
+}
+
+std::optional<PhaseFailure> Mission::slide() {
+  phase_ = "slide";
+  const double t0 = world_->time_s();
+  const planning::InteractionTrajectory& traj = *trajectory_;
+  loop_->set_setpoint([&traj](double tau) {
+    const planning::DesiredState d = traj.at(tau);
+    SetpointSample s;
+    s.X_WD = d.X_WD;
+    const Eigen::Matrix3d R_DW = d.X_WD.linear().transpose();
+    s.V_D << R_DW * d.V_WD_W.head<3>(), R_DW * d.V_WD_W.tail<3>();  // W-frame twist to D's body twist
+    s.desired_force_N = d.f_d;
+    return s;
+  });
+  double force_sq = 0, path_sq = 0, tank_min = INFINITY;
+  int ticks = 0, contact = 0, out_of_contact = 0;
+  std::optional<PhaseFailure> failure;
+  const double limit_s = 2.0 * traj.duration() + 10.0;  // the tank may slow the setpoint
+  while (loop_->trajectory_time_s() < traj.duration() && world_->time_s() - t0 < limit_s && !failure) {
+    loop_->run_for(0.05, [&](const LoopSample& s) {
+      log_.push_back({s, phase_, normal_force()});
+      const planning::DesiredState d = traj.at(s.trajectory_time_s);
+      ++ticks;
+      contact += s.in_contact;
+      out_of_contact = s.in_contact ? 0 : out_of_contact + 1;
+      const double error = log_.back().normal_force_N - d.f_d;
+      force_sq += error * error;
+      Eigen::Vector3d e = s.X_WE.translation() - d.p_WF;
+      e -= e.dot(d.n_W) * d.n_W;
+      path_sq += e.squaredNorm();
+      tank_min = std::min(tank_min, s.tank_J);
+      if (!X_WB_mid_slide_ && s.trajectory_time_s >= 0.5 * traj.duration()) X_WB_mid_slide_ = s.X_WB;
+      if (out_of_contact > 0.25 * sc_.gains.control_rate_hz && !failure) {
+        failure = PhaseFailure{"contact_lost", "slide: out of contact for 0.25 s at θ-time " + std::to_string(s.trajectory_time_s)};
+      }
+    });
+  }
+  MissionMetrics& m = result_.metrics;
+  m.force_rmse_N = ticks ? std::sqrt(force_sq / ticks) : NAN;
+  m.path_rmse_m = ticks ? std::sqrt(path_sq / ticks) : NAN;
+  m.contact_fraction = ticks ? static_cast<double>(contact) / ticks : NAN;
+  m.tank_min_J = tank_min;
+  if (!failure && loop_->trajectory_time_s() < traj.duration()) {
+    failure = PhaseFailure{"slide_timeout", "the tank slowed the slide beyond twice its duration"};
+  }
+  char line[160];
+  std::snprintf(line, sizeof line, "force RMS error %.3f N, path RMS error %.1f mm, contact %.1f %%, tank min %.1f J",
+                m.force_rmse_N, 1e3 * m.path_rmse_m, 100 * m.contact_fraction, m.tank_min_J);
+  result_.phases.push_back({"slide", failure ? failure->status : "ok", failure ? failure->message : line, t0, world_->time_s()});
+  say(std::string("slide: ") + line);
+  return failure;
+}
+
+std::optional<PhaseFailure> Mission::retreat() {
+  phase_ = "retreat";
+  const double t0 = world_->time_s();
+  const planning::DesiredState last = trajectory_->at(trajectory_->duration());
+  geometry::Posed away = last.X_WD;
+  away.translation() = last.p_WF + 0.3 * last.n_W;
+  fly_ramp(away, sc_.timing.approach_speed_mps * 2, 1.0, last.f_d, 0.0);
+  const bool switched = loop_->set_gains(free_gains_);
+  fly(1.0);
+  result_.phases.push_back({"retreat", "ok", switched ? "clear of the surface" : "clear (kept the interaction gains)", t0,
+                            world_->time_s()});
+  return std::nullopt;
+}
+
+// The vehicle seen from behind and beside its tool, looking at the tip (the paper's Fig. 6a).
+void Mission::third_person_view(const geometry::Posed& X_WB) const {
+  render::RendererParams params;
+  params.background_rgb = Eigen::Vector3f(0.92f, 0.94f, 0.97f);
+  const std::unique_ptr<render::Renderer> renderer = render::make_osmesa_renderer(params);
+  renderer->add_mesh(mesh_, sc_.target.X_WT);
+  for (const io::TriangleMesh& part : make_robot_model(robot_)) renderer->add_mesh(part, X_WB);
+  const Eigen::Vector3d p_WE = (X_WB * robot_.tool.X_BE).translation();
+  const Eigen::Vector3d back = -(X_WB.linear() * Eigen::Vector3d::UnitX());
+  const Eigen::Vector3d side = X_WB.linear() * Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d p_WC = p_WE + 1.4 * back + 0.9 * side + Eigen::Vector3d(0, 0, 0.6);
+  const geometry::PinholeIntrinsics K = geometry::PinholeIntrinsics::from_horizontal_fov(960, 720, 55 * kDeg);
+  const render::RenderedView view =
+      renderer->render(K, geometry::look_at_camera_pose(p_WC, 0.5 * (p_WE + X_WB.translation())));
+  io::write_rgb_png(options_.out_dir / "figures" / "third_person.png", view.colour);
+}
+
+MissionResult Mission::run() {
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::optional<PhaseFailure> failure = takeoff_and_scan();
+  if (!failure) failure = build_map();
+  if (!failure) failure = plan();
+  if (!failure) failure = approach();
+  if (!failure) failure = slide();
+  if (!failure) failure = retreat();
+  result_.status = failure ? failure->status : "ok";
+  result_.message = failure ? failure->message : "mission complete";
+  result_.metrics.sim_s = world_->time_s();
+  result_.metrics.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const geometry::Posed X_WB_shown = X_WB_mid_slide_ ? *X_WB_mid_slide_ : world_->body_state().X_WB;
+  std::filesystem::create_directories(options_.out_dir / "figures");
+  third_person_view(X_WB_shown);
+  detail::write_log_csv(options_.out_dir / "log.csv", log_);
+  detail::write_metrics_json(options_.out_dir / "metrics.json", result_, sc_);
+  return result_;
+}
+
+}  // namespace
+
+MissionResult run_mission(const io::ScenarioFile& scenario, const MissionOptions& options) {
+  if (options.out_dir.empty()) throw std::invalid_argument("run_mission: out_dir must be given");
+  if (options.dump_every < 0) throw std::invalid_argument("run_mission: dump_every must be >= 0");
+  if (scenario.state_source != "mocap") {
+    throw std::invalid_argument("run_mission: state_source '" + scenario.state_source +
+                                "' is not supported yet (only 'mocap'); see docs/scenario.md");
+  }
+  Mission mission(scenario, options);
+  return mission.run();
+}
+
+}  // namespace vbic::scenario

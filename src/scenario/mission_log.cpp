@@ -1,0 +1,110 @@
+#include "mission_log.hpp"
+
+#include "vbic/io/atomic_file.hpp"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+namespace vbic::scenario::detail {
+namespace {
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+void pose_columns(std::ostream& out, const geometry::Posed& X) {
+  const Eigen::Quaterniond q(X.linear());
+  out << ',' << num(X.translation().x()) << ',' << num(X.translation().y()) << ',' << num(X.translation().z()) << ','
+      << num(q.w()) << ',' << num(q.x()) << ',' << num(q.y()) << ',' << num(q.z());
+}
+
+}  // namespace
+
+void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>& rows) {
+  io::write_file_atomically(path, [&](std::ostream& out) {
+    out << "t,phase,x,y,z,qw,qx,qy,qz,tip_x,tip_y,tip_z,des_x,des_y,des_z,des_qw,des_qx,des_qy,des_qz,"
+           "force_x_E,force_y_E,force_z_E,normal_force,desired_force,in_contact,tank_J,spring_J,kinetic_J,"
+           "granted_fraction,allocation_scale";
+    const std::size_t rotors = rows.empty() ? 0 : static_cast<std::size_t>(rows.front().sample.thrusts_N.size());
+    for (std::size_t i = 0; i < rotors; ++i) out << ",thrust_" << i;
+    out << '\n';
+    for (const LogRow& r : rows) {
+      const LoopSample& s = r.sample;
+      out << num(s.time_s) << ',' << r.phase;
+      pose_columns(out, s.X_WB);
+      out << ',' << num(s.X_WE.translation().x()) << ',' << num(s.X_WE.translation().y()) << ','
+          << num(s.X_WE.translation().z());
+      pose_columns(out, s.X_WD);
+      // The force the tool exerts on the surface is minus what the surface exerts on it.
+      out << ',' << num(-s.W_E_contact[3]) << ',' << num(-s.W_E_contact[4]) << ',' << num(-s.W_E_contact[5]) << ','
+          << num(r.normal_force_N) << ',' << num(s.desired_force_N) << ',' << (s.in_contact ? 1 : 0) << ','
+          << num(s.tank_J) << ',' << num(s.spring_J) << ',' << num(s.kinetic_J) << ',' << num(s.granted_fraction)
+          << ',' << num(s.allocation_scale);
+      for (Eigen::Index i = 0; i < s.thrusts_N.size(); ++i) out << ',' << num(s.thrusts_N[i]);
+      out << '\n';
+    }
+  });
+}
+
+void write_tum(const std::filesystem::path& path, const std::vector<double>& t, const std::vector<geometry::Posed>& X_WC) {
+  io::write_file_atomically(path, [&](std::ostream& out) {
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const Eigen::Quaterniond q(X_WC[k].linear());
+      const Eigen::Vector3d p = X_WC[k].translation();
+      out << num(t[k]) << ' ' << num(p.x()) << ' ' << num(p.y()) << ' ' << num(p.z()) << ' ' << num(q.x()) << ' '
+          << num(q.y()) << ' ' << num(q.z()) << ' ' << num(q.w()) << '\n';
+    }
+  });
+}
+
+void write_metrics_json(const std::filesystem::path& path, const MissionResult& r, const io::ScenarioFile& scenario) {
+  const MissionMetrics& m = r.metrics;
+  io::write_file_atomically(path, [&](std::ostream& out) {
+    out << "{\n  \"status\": " << json_string(r.status) << ",\n  \"message\": " << json_string(r.message)
+        << ",\n  \"scenario\": " << json_string(scenario.path.string()) << ",\n  \"seed\": " << scenario.seed
+        << ",\n  \"state_source\": " << json_string(scenario.state_source) << ",\n  \"phases\": [";
+    for (std::size_t k = 0; k < r.phases.size(); ++k) {
+      const PhaseReport& p = r.phases[k];
+      out << (k ? "," : "") << "\n    {\"name\": " << json_string(p.name) << ", \"status\": " << json_string(p.status)
+          << ", \"message\": " << json_string(p.message) << ", \"start_s\": " << num(p.start_s)
+          << ", \"end_s\": " << num(p.end_s) << "}";
+    }
+    out << "\n  ],\n";
+    out << "  \"mapping\": {\"ate_rmse_m\": " << num(m.ate_rmse_m) << ", \"map_median_err_m\": " << num(m.map_median_err_m)
+        << ", \"map_within_1cm\": " << num(m.map_within_1cm) << ", \"map_points\": " << m.map_points
+        << ", \"frames\": " << m.frames << ", \"frames_lost\": " << m.frames_lost << ", \"keyframes\": " << m.keyframes
+        << "},\n";
+    out << "  \"planning\": {\"footpoint_rmse_m\": " << num(m.footpoint_rmse_m)
+        << ", \"normal_mean_err_deg\": " << num(m.normal_mean_err_deg) << ", \"ok_fraction\": " << num(m.ok_fraction)
+        << "},\n";
+    out << "  \"interaction\": {\"force_rmse_N\": " << num(m.force_rmse_N) << ", \"contact_fraction\": "
+        << num(m.contact_fraction) << ", \"path_rmse_m\": " << num(m.path_rmse_m) << ", \"tank_min_J\": "
+        << num(m.tank_min_J) << "},\n";
+    out << "  \"timing\": {\"wall_s\": " << num(m.wall_s) << ", \"sim_s\": " << num(m.sim_s) << "}\n}\n";
+  });
+}
+
+}  // namespace vbic::scenario::detail

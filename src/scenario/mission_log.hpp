@@ -1,0 +1,33 @@
+#pragma once
+// What a mission records while it flies, and the writers of its output files (private).
+
+#include "vbic/perception/feature_mapper.hpp"
+#include "vbic/scenario/flight_loop.hpp"
+#include "vbic/scenario/mission.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace vbic::scenario::detail {
+
+struct LogRow {
+  LoopSample sample;
+  std::string phase;
+  double normal_force_N = 0;  ///< the true contact force along the surface normal
+};
+
+struct CameraRecord {
+  double time_s = 0;
+  geometry::Posed X_WC_true = geometry::Posed::Identity();
+  perception::TrackingStatus status = perception::TrackingStatus::not_initialized;
+};
+
+/// log.csv: one row per control tick.
+void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>& rows);
+/// TUM trajectory `t tx ty tz qx qy qz qw` of poses in W.
+void write_tum(const std::filesystem::path& path, const std::vector<double>& t, const std::vector<geometry::Posed>& X_WC);
+/// metrics.json: status, phases and metrics.
+void write_metrics_json(const std::filesystem::path& path, const MissionResult& result, const io::ScenarioFile& scenario);
+
+}  // namespace vbic::scenario::detail

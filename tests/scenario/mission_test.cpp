@@ -1,0 +1,107 @@
+// The whole mission on a short scenario: it must finish within the issues' floors, repeat
+// exactly, and stop with a clear status when a phase cannot succeed.
+#include "vbic/scenario/mission.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace vbic::scenario {
+namespace {
+
+const char* kQuick = "tests/scenario/data/quick_half_cylinder.yaml";
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("vbic_mission_test_" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Mission, QuickScenarioMeetsTheFloorsAndWritesItsOutputs) {
+  const io::ScenarioFile sc = io::load_scenario_file(kQuick);
+  MissionOptions options;
+  options.out_dir = scratch("quick");
+  options.dump_every = 5;
+  const MissionResult r = run_mission(sc, options);
+  ASSERT_EQ(r.status, "ok") << r.message;
+  const MissionMetrics& m = r.metrics;
+  EXPECT_LT(m.ate_rmse_m, 0.01);
+  EXPECT_LT(m.map_median_err_m, 0.003);
+  EXPECT_EQ(m.frames_lost, 0);
+  EXPECT_DOUBLE_EQ(m.ok_fraction, 1.0);
+  EXPECT_LT(m.footpoint_rmse_m, 0.003);
+  EXPECT_LT(m.normal_mean_err_deg, 5.0);
+  EXPECT_DOUBLE_EQ(m.contact_fraction, 1.0);
+  EXPECT_LT(m.force_rmse_N, 0.25);
+  EXPECT_LT(m.path_rmse_m, 0.01);
+  EXPECT_GE(m.tank_min_J, 5.0);
+  for (const char* name : {"metrics.json", "log.csv", "projected.csv", "map.ply", "trajectory_true.txt",
+                           "trajectory_estimated.txt", "figures/third_person.png", "frames/colour/000000.png",
+                           "frames/right/000005.png", "frames/depth/000010.png"}) {
+    EXPECT_TRUE(std::filesystem::is_regular_file(options.out_dir / name)) << name;
+  }
+  const std::string json = slurp(options.out_dir / "metrics.json");
+  for (const char* key : {"\"status\": \"ok\"", "\"ate_rmse_m\"", "\"map_median_err_m\"", "\"map_points\"",
+                          "\"footpoint_rmse_m\"", "\"normal_mean_err_deg\"", "\"ok_fraction\"", "\"force_rmse_N\"",
+                          "\"contact_fraction\"", "\"path_rmse_m\"", "\"tank_min_J\"", "\"wall_s\"", "\"sim_s\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+  std::filesystem::remove_all(options.out_dir);
+}
+
+TEST(Mission, TheSameScenarioAndSeedGiveTheSameRun) {
+  const io::ScenarioFile sc = io::load_scenario_file(kQuick);
+  MissionOptions a, b;
+  a.out_dir = scratch("repeat_a");
+  b.out_dir = scratch("repeat_b");
+  (void)run_mission(sc, a);
+  (void)run_mission(sc, b);
+  for (const char* name : {"log.csv", "projected.csv", "map.ply", "trajectory_estimated.txt"}) {
+    EXPECT_EQ(slurp(a.out_dir / name), slurp(b.out_dir / name)) << name;
+  }
+  std::filesystem::remove_all(a.out_dir);
+  std::filesystem::remove_all(b.out_dir);
+}
+
+TEST(Mission, AFeaturelessTargetStopsBeforeFlyingAtIt) {
+  io::ScenarioFile sc = io::load_scenario_file(kQuick);
+  sc.target.mesh = "data/targets/board_featureless/board_featureless.obj";
+  sc.target.X_WT = geometry::Posed::Identity();
+  // Standing upright, its face (+z_T) towards −x_W.
+  sc.target.X_WT.linear() = Eigen::Matrix3d(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()));
+  sc.target.X_WT.translation() = Eigen::Vector3d(1.5, 0, 1.5);
+  MissionOptions options;
+  options.out_dir = scratch("featureless");
+  const MissionResult r = run_mission(sc, options);
+  EXPECT_TRUE(r.status == "tracking_lost" || r.status == "mapping_failed") << r.status << ": " << r.message;
+  for (const PhaseReport& p : r.phases) EXPECT_NE(p.name, "approach") << "it must not fly at an unmapped target";
+  EXPECT_TRUE(std::filesystem::is_regular_file(options.out_dir / "metrics.json"));
+  std::filesystem::remove_all(options.out_dir);
+}
+
+TEST(Mission, ACurveBesideTheTargetStopsAtPlanning) {
+  io::ScenarioFile sc = io::load_scenario_file(kQuick);
+  sc.curve.origin_W = Eigen::Vector3d(0.8, 1.5, 1.5);  // 1.5 m to the side of the panel
+  MissionOptions options;
+  options.out_dir = scratch("beside");
+  const MissionResult r = run_mission(sc, options);
+  EXPECT_EQ(r.status, "footpoint_not_ok") << r.message;
+  EXPECT_EQ(r.phases.back().name, "plan");
+  std::filesystem::remove_all(options.out_dir);
+}
+
+}  // namespace
+}  // namespace vbic::scenario

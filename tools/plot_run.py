@@ -1,0 +1,139 @@
+#!/usr/bin/python3
+"""Figures of a `vbic run` output folder (matplotlib), written to RUN/figures/:
+
+  projection.png  the projected curve and normals on the map cloud (the paper's Fig. 7)
+  camera.png      estimated vs true camera position during the scan (Fig. 8)
+  force.png       normal force vs desired force during contact and slide
+  tank.png        the energy tank, the spring and the kinetic energy over the mission
+
+Usage: plot_run.py RUN_DIR
+Each figure is written to a temporary file and renamed, so a figure is never half-written.
+"""
+import csv
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_ascii_ply_xyz(path):
+    with open(path) as f:
+        count = 0
+        for line in f:
+            if line.startswith("element vertex"):
+                count = int(line.split()[2])
+            if line.startswith("end_header"):
+                break
+        rows = [f.readline().split()[:3] for _ in range(count)]
+    return np.array(rows, dtype=float).reshape(-1, 3)
+
+
+def read_tum(path):
+    data = np.loadtxt(path, ndmin=2) if os.path.getsize(path) > 0 else np.zeros((0, 8))
+    return data[:, 0], data[:, 1:4]
+
+
+def save(fig, out_dir, name):
+    os.makedirs(out_dir, exist_ok=True)
+    tmp = os.path.join(out_dir, "." + name + ".tmp.png")
+    fig.savefig(tmp, bbox_inches="tight")
+    os.replace(tmp, os.path.join(out_dir, name))
+    plt.close(fig)
+
+
+def projection_figure(run, out):
+    ply, table = os.path.join(run, "map.ply"), os.path.join(run, "projected.csv")
+    if not (os.path.exists(ply) and os.path.exists(table)):
+        return
+    cloud = read_ascii_ply_xyz(ply)
+    rows = list(csv.DictReader(open(table)))
+    ok = [r for r in rows if r["status"] == "ok"]
+    des = np.array([[float(r["des_x"]), float(r["des_y"]), float(r["des_z"])] for r in rows])
+    foot = np.array([[float(r["foot_x"]), float(r["foot_y"]), float(r["foot_z"])] for r in ok]).reshape(-1, 3)
+    normal = np.array([[float(r["normal_x"]), float(r["normal_y"]), float(r["normal_z"])] for r in ok]).reshape(-1, 3)
+    fig = plt.figure(figsize=(8, 7), dpi=100)
+    ax = fig.add_subplot(projection="3d")
+    ax.scatter(cloud[:, 0], cloud[:, 1], cloud[:, 2], s=0.5, c="0.55", alpha=0.5, label="map cloud")
+    ax.plot(des[:, 0], des[:, 1], des[:, 2], color="tab:green", lw=2, label="desired curve γ_d")
+    if len(foot):
+        ax.plot(foot[:, 0], foot[:, 1], foot[:, 2], ".", color="tab:blue", ms=3, label="projected curve γ_p")
+        every = max(1, len(foot) // 30)
+        ax.quiver(foot[::every, 0], foot[::every, 1], foot[::every, 2], normal[::every, 0], normal[::every, 1],
+                  normal[::every, 2], length=0.06, color="tab:red", lw=1, label="normals n_p")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.set_box_aspect(np.ptp(np.vstack([cloud, des]), axis=0) + 1e-3)
+    ax.view_init(elev=20, azim=-150)
+    ax.set_title(f"{len(ok)}/{len(rows)} footpoints ok, {len(cloud)} map points")
+    ax.legend(loc="upper left", fontsize=8)
+    save(fig, out, "projection.png")
+
+
+def camera_figure(run, out):
+    true_path, est_path = os.path.join(run, "trajectory_true.txt"), os.path.join(run, "trajectory_estimated.txt")
+    if not (os.path.exists(true_path) and os.path.exists(est_path)):
+        return
+    t_true, p_true = read_tum(true_path)
+    t_est, p_est = read_tum(est_path)
+    fig, axes = plt.subplots(4, 1, figsize=(8, 8), dpi=100, sharex=True)
+    for i, name in enumerate("xyz"):
+        axes[i].plot(t_true, p_true[:, i], color="0.3", lw=2, label="true")
+        axes[i].plot(t_est, p_est[:, i], "--", color="tab:orange", lw=1.5, label="estimated")
+        axes[i].set_ylabel(f"{name} (m)")
+    if len(t_est):
+        err = np.linalg.norm(p_est - np.array([p_true[np.searchsorted(t_true, t)] for t in t_est]), axis=1)
+        axes[3].plot(t_est, 1e3 * err, color="tab:red")
+    axes[3].set_ylabel("error (mm)")
+    axes[3].set_xlabel("time (s)")
+    axes[0].legend(fontsize=8)
+    axes[0].set_title("camera position: estimated (map frame anchored at the first camera) vs true")
+    save(fig, out, "camera.png")
+
+
+def log_figures(run, out):
+    path = os.path.join(run, "log.csv")
+    if not os.path.exists(path):
+        return
+    rows = list(csv.DictReader(open(path)))
+    t = np.array([float(r["t"]) for r in rows])
+    phase = [r["phase"] for r in rows]
+    contact = np.array([p in ("contact", "slide") for p in phase])
+    if contact.any():
+        fig, ax = plt.subplots(figsize=(8, 4), dpi=100)
+        ax.plot(t[contact], [float(r["normal_force"]) for r, c in zip(rows, contact) if c], label="normal force (true)")
+        ax.plot(t[contact], [float(r["desired_force"]) for r, c in zip(rows, contact) if c], "--", label="desired f_d")
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("force (N)")
+        ax.legend()
+        ax.set_title("contact and slide")
+        save(fig, out, "force.png")
+    fig, ax = plt.subplots(figsize=(8, 4), dpi=100)
+    ax.plot(t, [float(r["tank_J"]) for r in rows], label="tank")
+    ax.plot(t, [float(r["spring_J"]) for r in rows], label="spring")
+    ax.plot(t, [float(r["kinetic_J"]) for r in rows], label="kinetic")
+    for k in range(1, len(rows)):
+        if phase[k] != phase[k - 1]:
+            ax.axvline(t[k], color="0.8", lw=0.8)
+            ax.text(t[k], ax.get_ylim()[1] * 0.95, phase[k], rotation=90, fontsize=7, va="top")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("energy (J)")
+    ax.legend()
+    save(fig, out, "tank.png")
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    run = sys.argv[1]
+    out = os.path.join(run, "figures")
+    projection_figure(run, out)
+    camera_figure(run, out)
+    log_figures(run, out)
+
+
+if __name__ == "__main__":
+    main()
