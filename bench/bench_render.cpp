@@ -1,7 +1,9 @@
-// Speed of the OSMesa renderer: one 640 × 480 colour + depth view of a ~100 k-triangle sphere
-// with a 2048² mipmapped texture, its parts (colour only, empty scene = clear + readback), and
-// the simulated stereo pair and RGB-D frame. llvmpipe uses LP_NUM_THREADS rasterizer threads
-// (default: all CPUs), so numbers depend on the machine's load.
+// Speed of the OSMesa renderer: one 640 × 480 colour + depth view of ~100 k textured triangles
+// (2048² mipmapped texture): a closed sphere (its back faces culled by default) and an open panel
+// whose triangles all face the camera, at several anisotropies; its parts (colour only, empty
+// scene = clear + readback), and the simulated stereo pair and RGB-D frame. llvmpipe uses
+// LP_NUM_THREADS rasterizer threads (default: all CPUs), so numbers depend on the machine's load;
+// LP_NUM_THREADS=0 measures the whole cost on the calling thread. Results: docs/benchmarks.md.
 #include "vbic/render/camera_rig.hpp"
 #include "vbic/render/osmesa_renderer.hpp"
 
@@ -9,7 +11,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <numbers>
+#include <tuple>
 
 namespace {
 
@@ -55,37 +59,89 @@ io::RgbImage make_texture(int size) {
   return tex;
 }
 
+const float kDefaultAnisotropy = render::RendererParams{}.max_anisotropy;
+
 geometry::PinholeIntrinsics vga() { return geometry::PinholeIntrinsics::from_horizontal_fov(640, 480, 1.2112585); }
 geometry::Posed camera() { return geometry::look_at_camera_pose({-1.2, 0.3, 0.4}, Eigen::Vector3d::Zero()); }
 
-// Renderer with the sphere, made once per process (the texture upload and mipmaps take time).
-render::Renderer& sphere_scene(float max_anisotropy, bool cull = false) {
-  static std::unique_ptr<render::Renderer> renderers[4];
-  auto& r = renderers[(max_anisotropy > 1.0f ? 1 : 0) + (cull ? 2 : 0)];
+// A flat w × h panel of 2 · n · n triangles with uvs over [0, 1]²: an open mesh (both faces
+// drawn), the kind of target the simulator renders, facing +z.
+io::TriangleMesh make_panel(double w, double h, int n) {
+  io::TriangleMesh mesh;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      const float s = static_cast<float>(i) / n, t = static_cast<float>(j) / n;
+      mesh.positions.emplace_back(static_cast<float>(w * (s - 0.5)), static_cast<float>(h * (t - 0.5)), 0.0f);
+      mesh.normals.emplace_back(0.0f, 0.0f, 1.0f);
+      mesh.uvs.emplace_back(s, t);
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+      mesh.triangles.emplace_back(a, b, d);
+      mesh.triangles.emplace_back(a, d, c);
+    }
+  }
+  return mesh;
+}
+
+enum Mesh { kSphere = 0, kPanel = 1 };
+
+// Renderers with one mesh, made once per process (the texture upload and mipmaps take time),
+// keyed by mesh, max anisotropy and whether closed meshes may be culled.
+render::Renderer& scene(Mesh mesh, float max_anisotropy, bool cull_closed = true) {
+  // Never destroyed: the map is made before Mesa's first use, so its destructor would run after
+  // Mesa's own exit handler and make a context current in a torn-down library (a crash at exit).
+  static auto& renderers = *new std::map<std::tuple<int, float, bool>, std::unique_ptr<render::Renderer>>;
+  auto& r = renderers[{mesh, max_anisotropy, cull_closed}];
   if (!r) {
     render::RendererParams params;
     params.max_anisotropy = max_anisotropy;
-    params.cull_back_faces = cull;
+    params.cull_closed_meshes = cull_closed;
     params.background_rgb = Eigen::Vector3f(0.1f, 0.1f, 0.1f);
     r = render::make_osmesa_renderer(params);
-    io::TriangleMesh sphere = make_sphere(0.5, 256, 201);
-    sphere.texture = make_texture(2048);
-    (void)r->add_mesh(sphere);
+    // 102 400 and 100 352 triangles; the panel (1.6 × 1.2 m at 1.1 m, tilted 30°) fills the view.
+    io::TriangleMesh m = mesh == kSphere ? make_sphere(0.5, 256, 201) : make_panel(1.6, 1.2, 224);
+    m.texture = make_texture(2048);
+    const geometry::Posed X_WT =
+        mesh == kSphere ? geometry::Posed::Identity()
+                        : geometry::make_pose(Eigen::AngleAxisd(std::numbers::pi / 6, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+                                              Eigen::Vector3d::Zero());
+    (void)r->add_mesh(m, X_WT);
   }
   return *r;
 }
 
-// Args: max anisotropy, back-face culling.
-void BM_ColourAndDepth(benchmark::State& state) {
-  render::Renderer& r = sphere_scene(static_cast<float>(state.range(0)), state.range(1) != 0);
-  for (auto _ : state) benchmark::DoNotOptimize(r.render(vga(), camera()));
-  state.SetLabel("640x480 colour + depth, 100k triangles, anisotropy " + std::to_string(state.range(0)) +
-                 (state.range(1) != 0 ? ", back faces culled" : ""));
+geometry::Posed camera_for(Mesh mesh) {
+  return mesh == kSphere ? camera() : geometry::look_at_camera_pose({0.0, 0.0, 1.1}, Eigen::Vector3d::Zero(),
+                                                                    Eigen::Vector3d::UnitY());
 }
-BENCHMARK(BM_ColourAndDepth)->Args({8, 0})->Args({1, 0})->Args({8, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Args: mesh (0 sphere, 1 open panel), max anisotropy, culling of closed meshes (0 off, 1 on).
+void BM_ColourAndDepth(benchmark::State& state) {
+  const auto mesh = static_cast<Mesh>(state.range(0));
+  render::Renderer& r = scene(mesh, static_cast<float>(state.range(1)), state.range(2) != 0);
+  for (auto _ : state) benchmark::DoNotOptimize(r.render(vga(), camera_for(mesh)));
+  state.SetLabel(std::string("640x480 colour + depth, ") + (mesh == kSphere ? "closed sphere" : "open panel") +
+                 " ~100k triangles, anisotropy " + std::to_string(state.range(1)) +
+                 (state.range(2) == 0 ? ", no culling" : ""));
+}
+BENCHMARK(BM_ColourAndDepth)
+    ->Args({kSphere, 1, 1})
+    ->Args({kSphere, 2, 1})
+    ->Args({kSphere, 4, 1})
+    ->Args({kSphere, 8, 1})
+    ->Args({kSphere, 1, 0})
+    ->Args({kSphere, 8, 0})
+    ->Args({kPanel, 1, 1})
+    ->Args({kPanel, 4, 1})
+    ->Args({kPanel, 8, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_ColourOnly(benchmark::State& state) {
-  render::Renderer& r = sphere_scene(8.0f);
+  render::Renderer& r = scene(kSphere, kDefaultAnisotropy);
   for (auto _ : state) benchmark::DoNotOptimize(r.render(vga(), camera(), {}, render::RenderOutputs::colour_only));
 }
 BENCHMARK(BM_ColourOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -99,7 +155,7 @@ BENCHMARK(BM_EmptySceneClearAndReadback)->Unit(benchmark::kMillisecond)->UseReal
 void BM_StereoPair(benchmark::State& state) {
   render::CameraRigParams params;
   params.intrinsics = vga();
-  render::CameraRig rig(sphere_scene(8.0f), params);
+  render::CameraRig rig(scene(kSphere, kDefaultAnisotropy), params);
   for (auto _ : state) benchmark::DoNotOptimize(rig.render_stereo(camera()));
 }
 BENCHMARK(BM_StereoPair)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -107,7 +163,7 @@ BENCHMARK(BM_StereoPair)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_RgbdFrameWithDepthNoise(benchmark::State& state) {
   render::CameraRigParams params;
   params.intrinsics = vga();
-  render::CameraRig rig(sphere_scene(8.0f), params);
+  render::CameraRig rig(scene(kSphere, kDefaultAnisotropy), params);
   for (auto _ : state) benchmark::DoNotOptimize(rig.render_rgbd(camera()));
 }
 BENCHMARK(BM_RgbdFrameWithDepthNoise)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -2,10 +2,15 @@
 
 #include <GL/glext.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace vbic::render::detail {
 
@@ -79,6 +84,54 @@ Eigen::Matrix4d projection_matrix(const geometry::PinholeIntrinsics& K, const Cl
   return P;
 }
 
+bool is_closed_surface(const io::TriangleMesh& mesh) {
+  // Weld positions to a grid of 1e-6 of the mesh's size: uv seams and poles duplicate the
+  // vertices of a closed surface, not always bit for bit. Welding errs towards "open" (two copies
+  // rounded into neighbouring cells), which merely keeps culling off, or closes a crack narrower
+  // than a micrometre per metre, which no pixel sees through.
+  Eigen::Vector3f lo = mesh.positions.front(), hi = lo;
+  for (const Eigen::Vector3f& p : mesh.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double cell = std::max(1e-6 * static_cast<double>((hi - lo).norm()), 1e-12);
+  using Cell = std::array<std::int64_t, 3>;
+  struct CellHash {
+    std::size_t operator()(const Cell& c) const {
+      std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+      for (const std::int64_t x : c) h = (h ^ static_cast<std::uint64_t>(x)) * 1099511628211ull;
+      return static_cast<std::size_t>(h);
+    }
+  };
+  std::unordered_map<Cell, int, CellHash> first_in_cell;
+  first_in_cell.reserve(mesh.positions.size());
+  std::vector<int> weld(mesh.positions.size());
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    Cell c;
+    for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)] = std::llround((mesh.positions[i][k] - lo[k]) / cell);
+    weld[i] = first_in_cell.try_emplace(c, static_cast<int>(i)).first->second;
+  }
+  // Directed edges a→b: each must occur once and its reverse once.
+  std::unordered_map<std::uint64_t, int> directed;
+  directed.reserve(3 * mesh.triangles.size());
+  const auto edge = [](int a, int b) { return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b); };
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const int w[3] = {weld[static_cast<std::size_t>(t[0])], weld[static_cast<std::size_t>(t[1])],
+                      weld[static_cast<std::size_t>(t[2])]};
+    if (w[0] == w[1] || w[1] == w[2] || w[2] == w[0]) continue;
+    for (int k = 0; k < 3; ++k) {
+      if (++directed[edge(w[k], w[(k + 1) % 3])] > 1) return false;
+    }
+  }
+  if (directed.empty()) return false;
+  for (const auto& entry : directed) {
+    const std::uint64_t e = entry.first;
+    const auto a = static_cast<int>(e >> 32), b = static_cast<int>(e & 0xffffffffu);
+    if (directed.find(edge(b, a)) == directed.end()) return false;
+  }
+  return true;
+}
+
 double metric_depth(double z_b, const ClipRange& clip) {
   if (z_b >= 1.0) return 0.0;
   const double n = clip.near_m, f = clip.far_m;
@@ -89,6 +142,8 @@ double metric_depth(double z_b, const ClipRange& clip) {
 GlScene::GlScene(GlGetProc get_proc, const RendererParams& params)
     : gl_(std::make_unique<Functions>()),
       mipmaps_(params.mipmaps),
+      cull_all_(params.cull_back_faces),
+      cull_closed_(params.cull_closed_meshes),
       background_rgb_(params.background_rgb),
       light_(params.light) {
   load(get_proc, "glGenBuffers", gl_->GenBuffers);
@@ -116,13 +171,11 @@ GlScene::GlScene(GlGetProc get_proc, const RendererParams& params)
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_DITHER);  // exact colours: markers and tests threshold them
-  if (params.cull_back_faces) {
-    glEnable(GL_CULL_FACE);  // triangles are counter-clockwise seen from outside (io::TriangleMesh)
-    glCullFace(GL_BACK);
-    glFrontFace(GL_CCW);
-  } else {
-    glDisable(GL_CULL_FACE);
-  }
+  // Culling is switched per mesh in draw(); triangles are counter-clockwise seen from outside
+  // (io::TriangleMesh).
+  glDisable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
   glEnable(GL_LIGHTING);
   glEnable(GL_LIGHT0);
   const GLfloat no_global_ambient[4] = {0.0f, 0.0f, 0.0f, 1.0f};
@@ -212,6 +265,12 @@ void GlScene::add_mesh(const io::TriangleMesh& mesh, const geometry::Posed& X_WT
   GpuMesh gpu;
   gpu.index_count = static_cast<GLsizei>(3 * mesh.triangles.size());
   gpu.diffuse_rgb = mesh.diffuse_rgb;
+  gpu.closed = !cull_all_ && cull_closed_ && is_closed_surface(mesh);
+  gpu.box_min_T = gpu.box_max_T = mesh.positions.front();
+  for (const Eigen::Vector3f& p : mesh.positions) {
+    gpu.box_min_T = gpu.box_min_T.cwiseMin(p);
+    gpu.box_max_T = gpu.box_max_T.cwiseMax(p);
+  }
   gpu.X_WT = X_WT;
   gl_->GenBuffers(1, &gpu.vertex_buffer);
   gl_->GenBuffers(1, &gpu.index_buffer);
@@ -283,8 +342,28 @@ void GlScene::draw(const geometry::PinholeIntrinsics& K, const geometry::Posed& 
   glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
   glLightfv(GL_LIGHT0, GL_SPECULAR, black);
 
+  // A closed mesh's back faces are hidden behind its front faces unless the camera is inside
+  // it or the near plane cuts it open. Both need the camera within `reach` of the mesh's box:
+  // the farthest a near-plane point is from the camera centre.
+  const double reach = clip.near_m * std::hypot(1.0, std::max(K.cx + 0.5, K.width - 0.5 - K.cx) / K.fx,
+                                                std::max(K.cy + 0.5, K.height - 0.5 - K.cy) / K.fy);
+  bool culling = false;
   for (const GpuMesh& m : meshes_) {
     if (!m.visible) continue;
+    bool cull = cull_all_;
+    if (m.closed) {
+      const Eigen::Vector3d p_TC = m.X_WT.inverse() * X_WC.translation();
+      const Eigen::AlignedBox3d box(m.box_min_T.cast<double>(), m.box_max_T.cast<double>());
+      cull = box.exteriorDistance(p_TC) > 1.01 * reach + 1e-6;  // margin for float vertices
+    }
+    if (cull != culling) {
+      if (cull) {
+        glEnable(GL_CULL_FACE);
+      } else {
+        glDisable(GL_CULL_FACE);
+      }
+      culling = cull;
+    }
     const Eigen::Matrix4d X_GT = X_GW * m.X_WT.matrix();
     glLoadMatrixd(X_GT.data());
     gl_->BindBuffer(GL_ARRAY_BUFFER, m.vertex_buffer);
@@ -304,6 +383,7 @@ void GlScene::draw(const geometry::PinholeIntrinsics& K, const geometry::Posed& 
   }
   gl_->BindBuffer(GL_ARRAY_BUFFER, 0);
   gl_->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  glDisable(GL_CULL_FACE);
   throw_on_gl_error("drawing the scene");
 }
 
@@ -331,12 +411,15 @@ void GlScene::read_depth(int width, int height, const ClipRange& clip, io::Depth
   out.width = width;
   out.height = height;
   out.depth_m.resize(count);
+  const double f = clip.far_m, fn = clip.far_m * clip.near_m, f_minus_n = clip.far_m - clip.near_m;
   for (int r = 0; r < height; ++r) {
     const int v = pack_invert_ ? r : height - 1 - r;
     const float* src = depth_scratch_.data() + static_cast<std::size_t>(r) * width;
     float* dst = out.depth_m.data() + static_cast<std::size_t>(v) * width;
+    // metric_depth() inlined so the loop vectorises (it was ~4 % of a 100 k-triangle view).
     for (int u = 0; u < width; ++u) {
-      dst[u] = static_cast<float>(metric_depth(src[u], clip));  // the cleared 1.0 gives 0
+      const double z_b = src[u];
+      dst[u] = z_b >= 1.0 ? 0.0f : static_cast<float>(fn / (f - z_b * f_minus_n));  // the cleared 1.0 gives 0
     }
   }
 }

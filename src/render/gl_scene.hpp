@@ -22,6 +22,11 @@ using GlGetProc = GlProc (*)(const char* name);
 /// wants it. It maps GL eye coordinates (x right, y up, z backward) to clip coordinates.
 Eigen::Matrix4d projection_matrix(const geometry::PinholeIntrinsics& K, const ClipRange& clip);
 
+/// True when every edge of `mesh` (vertices welded to a grid of 1e-6 of its size, degenerate
+/// triangles ignored) is shared by exactly two triangles that traverse it in opposite directions: a
+/// closed, consistently wound surface, whose back faces a camera outside it cannot see.
+bool is_closed_surface(const io::TriangleMesh& mesh);
+
 /// Metric Z (metres) from a depth-buffer value z_b ∈ [0, 1) (equations.md); 0 for z_b ≥ 1.
 double metric_depth(double z_b, const ClipRange& clip);
 
@@ -53,6 +58,9 @@ class GlScene {
     GLuint texture = 0;  // 0: untextured
     GLsizei index_count = 0;
     Eigen::Vector3f diffuse_rgb;
+    bool closed = false;        // watertight and consistently wound: back faces hide behind front ones
+    Eigen::Vector3f box_min_T;  // bounding box in T, to tell whether the camera may be inside
+    Eigen::Vector3f box_max_T;
     geometry::Posed X_WT;
     bool visible = true;
   };
@@ -69,6 +77,8 @@ class GlScene {
   bool pack_invert_ = false;      // GL_MESA_pack_invert: rows come back top first for free
   float max_anisotropy_ = 1.0f;   // after clamping to the driver's limit
   bool mipmaps_ = true;
+  bool cull_all_ = false;         // RendererParams::cull_back_faces
+  bool cull_closed_ = true;       // RendererParams::cull_closed_meshes
   Eigen::Vector3f background_rgb_;
   DirectionalLight light_;
   std::vector<GpuMesh> meshes_;

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 
@@ -194,6 +196,79 @@ TEST(Renderer, MipmapsKeepDistantTextureFromAliasing) {
   EXPECT_GT(stddev[1], 40.0);
 }
 
+// Root-mean-square difference of two colour images over the pixels where `mask` is non-zero.
+double masked_rms(const io::RgbImage& a, const io::RgbImage& b, const io::DepthImage& mask) {
+  double sum_sq = 0.0;
+  std::size_t n = 0;
+  for (int v = 0; v < a.height; ++v) {
+    for (int u = 0; u < a.width; ++u) {
+      if (mask.at(u, v) <= 0.0f) continue;
+      for (int c = 0; c < 3; ++c) {
+        const double d = double(a.pixel(u, v)[c]) - double(b.pixel(u, v)[c]);
+        sum_sq += d * d;
+      }
+      n += 3;
+    }
+  }
+  return n > 0 ? std::sqrt(sum_sq / n) : 0.0;
+}
+
+TEST(Renderer, AnisotropyMattersAtGrazingIncidenceAndTheDefaultKeepsIt) {
+  // A bundled target's texture on the floor, seen from 0.5 m above it. The reference is the same
+  // view rendered 4 × 4 times larger (anisotropy 16) and box-filtered down: what an ideal filter
+  // gives. Isotropic mipmapping (max_anisotropy 1, twice as fast on llvmpipe) blurs along the
+  // view at grazing incidence and is near the reference elsewhere.
+  const io::RgbImage texture = io::read_rgb_image("data/targets/board/board.png");
+  const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
+  geometry::PinholeIntrinsics K4 = K;
+  K4.width *= 4;
+  K4.height *= 4;
+  K4.fx *= 4;
+  K4.fy *= 4;
+  K4.cx = 4 * (K.cx + 0.5) - 0.5;  // pixel u of K is the mean of pixels 4u … 4u + 3 of K4
+  K4.cy = 4 * (K.cy + 0.5) - 0.5;
+  const float default_anisotropy = RendererParams{}.max_anisotropy;
+  // Looking 20° down: incidence 70°–87° over the image; 50° down: 13°–67°.
+  for (const double down_deg : {20.0, 50.0}) {
+    const Posed X_WC = camera_at({-1.6, 0.0, 0.5}, {0.0, 0.0, 0.5 - 1.6 * std::tan(down_deg * kDeg)});
+    const auto render_with = [&](float anisotropy, const geometry::PinholeIntrinsics& k) {
+      RendererParams params = unlit_params();
+      params.max_anisotropy = anisotropy;
+      auto renderer = make_osmesa_renderer(params);
+      (void)renderer->add_mesh(testing::make_quad(3.0, texture));  // in the world x–y plane, facing up
+      return renderer->render(k, X_WC);
+    };
+    const RenderedView big = render_with(16.0f, K4);
+    io::RgbImage reference{K.width, K.height, std::vector<std::uint8_t>(3 * std::size_t(K.width) * K.height)};
+    for (int v = 0; v < K.height; ++v) {
+      for (int u = 0; u < K.width; ++u) {
+        for (int c = 0; c < 3; ++c) {
+          int sum = 0;
+          for (int j = 0; j < 4; ++j) {
+            for (int i = 0; i < 4; ++i) sum += big.colour.pixel(4 * u + i, 4 * v + j)[c];
+          }
+          reference.pixel(u, v)[c] = static_cast<std::uint8_t>((sum + 8) / 16);
+        }
+      }
+    }
+    const auto rms_with = [&](float anisotropy) {
+      const RenderedView view = render_with(anisotropy, K);
+      return masked_rms(view.colour, reference, view.depth);
+    };
+    const double rms_isotropic = rms_with(1.0f), rms_16 = rms_with(16.0f);
+    const double rms_default = default_anisotropy == 1.0f ? rms_isotropic : rms_with(default_anisotropy);
+    std::printf("[ info     ] board texture %.0f deg down: RMS to the supersampled reference %.2f (anisotropy 1), "
+                "%.2f (16), %.2f (default %g) grey levels\n",
+                down_deg, rms_isotropic, rms_16, rms_default, default_anisotropy);
+    EXPECT_LT(rms_default, 1.1 * rms_16);
+    if (down_deg < 30.0) {
+      EXPECT_GT(rms_isotropic, 2.0 * rms_16);  // the measure sees the blur anisotropy removes
+    } else {
+      EXPECT_LT(rms_isotropic, 1.3 * rms_16);  // and away from grazing there is little to remove
+    }
+  }
+}
+
 TEST(Renderer, LambertShadingFollowsTheLightDirection) {
   RendererParams params;
   params.light.ambient_rgb = Eigen::Vector3f::Constant(0.3f);
@@ -212,6 +287,82 @@ TEST(Renderer, LambertShadingFollowsTheLightDirection) {
     EXPECT_TRUE(view.depth.empty());
     const double expected = 255.0 * std::min(1.0, 0.3 + 0.7 * std::max(0.0, std::cos(angle)));
     EXPECT_NEAR(view.colour.pixel(320, 240)[0], expected, 1.5) << "light at " << angle / kDeg << " deg";
+  }
+}
+
+// An axis-aligned cube of side `side_m` centred at T's origin, 8 shared vertices, faces wound
+// counter-clockwise seen from outside: a closed surface.
+io::TriangleMesh make_cube(double side_m) {
+  io::TriangleMesh cube;
+  const float h = static_cast<float>(side_m / 2);
+  for (int k = 0; k < 8; ++k) cube.positions.emplace_back(k & 1 ? h : -h, k & 2 ? h : -h, k & 4 ? h : -h);
+  // Quads (a, b, c, d) counter-clockwise seen from outside: −x, +x, −y, +y, −z, +z.
+  const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& q : quads) {
+    cube.triangles.emplace_back(q[0], q[1], q[2]);
+    cube.triangles.emplace_back(q[0], q[2], q[3]);
+  }
+  cube.diffuse_rgb = Eigen::Vector3f(0.9f, 0.5f, 0.2f);
+  return cube;
+}
+
+TEST(Renderer, ClosedMeshesAreCulledOnlyWhereThatChangesNothing) {
+  const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
+  const Posed X_WT = geometry::make_pose(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(),
+                                         Eigen::Vector3d(2.0, 0.0, 1.0));
+  const auto render_cube = [&](bool cull_closed, const Posed& X_WC) {
+    RendererParams params;
+    params.cull_closed_meshes = cull_closed;
+    auto renderer = make_osmesa_renderer(params);
+    (void)renderer->add_mesh(make_cube(0.8), X_WT);
+    return renderer->render(K, X_WC);
+  };
+  // Outside: the same image whether the back faces are drawn or not.
+  const Posed outside = camera_at({0.3, 0.4, 1.5}, {2.0, 0.0, 1.0});
+  const RenderedView culled = render_cube(true, outside), drawn = render_cube(false, outside);
+  int seen = 0, differ = 0;
+  double worst_depth = 0.0;
+  for (int v = 0; v < K.height; ++v) {
+    for (int u = 0; u < K.width; ++u) {
+      seen += drawn.depth.at(u, v) > 0.0f ? 1 : 0;
+      const bool same = std::equal(culled.colour.pixel(u, v), culled.colour.pixel(u, v) + 3, drawn.colour.pixel(u, v));
+      differ += same ? 0 : 1;
+      worst_depth = std::max(worst_depth, double(std::abs(culled.depth.at(u, v) - drawn.depth.at(u, v))));
+    }
+  }
+  std::printf("[ info     ] cube seen from outside: %d of %d pixels differ, depth by up to %.3g m\n", differ, seen, worst_depth);
+  // Only silhouette pixels where a back face ties in depth with the front face it meets may differ.
+  EXPECT_LE(differ, seen / 5000 + 2);
+  EXPECT_LT(worst_depth, 1e-5);
+  EXPECT_GT(culled.depth.at(320, 240), 0.0f);
+  // Inside the cube, or so close that the near plane cuts it: only back faces are in view, and
+  // they must still be drawn.
+  for (const Posed& X_WC : {camera_at({2.0, 0.0, 1.0}, {3.0, 0.1, 1.0}),
+                            camera_at(X_WT * Eigen::Vector3d(-0.42, 0.0, 0.0), X_WT.translation())}) {
+    const RenderedView view = render_cube(true, X_WC);
+    EXPECT_GT(view.depth.at(320, 240), 0.0f) << "camera at " << X_WC.translation().transpose();
+  }
+}
+
+TEST(Renderer, ClosedMeshesAreRecognisedAcrossDuplicatedSeamVertices) {
+  // The cube with 4 vertices per face, as exporters write per-face normals and uvs, wound
+  // inside out: if (and only if) it is recognised as closed, its near faces are culled as back
+  // faces and the far face shows through, 0.8 m deeper.
+  const io::TriangleMesh shared = make_cube(0.8);
+  io::TriangleMesh split;
+  for (const Eigen::Vector3i& t : shared.triangles) {
+    const int base = static_cast<int>(split.positions.size());
+    for (int k = 2; k >= 0; --k) split.positions.push_back(shared.positions[static_cast<std::size_t>(t[k])]);
+    split.triangles.emplace_back(base, base + 1, base + 2);
+  }
+  const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
+  const Posed X_WC = camera_at({0.0, 0.0, 1.0}, {2.0, 0.0, 1.0});
+  for (const bool cull_closed : {false, true}) {
+    RendererParams params;
+    params.cull_closed_meshes = cull_closed;
+    auto renderer = make_osmesa_renderer(params);
+    (void)renderer->add_mesh(split, geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(2.0, 0.0, 1.0)));
+    EXPECT_NEAR(renderer->render(K, X_WC).depth.at(320, 240), cull_closed ? 2.4 : 1.6, 1e-4) << "cull " << cull_closed;
   }
 }
 

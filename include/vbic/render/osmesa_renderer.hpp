@@ -21,9 +21,14 @@
 /// LP_NUM_THREADS before the first renderer is made to limit them (0 = rasterize in the calling
 /// thread), e.g. when simulations already run one per core.
 ///
-/// Cost (llvmpipe, 2 cores): about 0.2–0.5 µs per triangle plus 2 ms to clear and read back a
-/// 640 × 480 view; anisotropic filtering adds up to ~60 % on textured grazing surfaces; see
-/// bench/bench_render.cpp.
+/// Cost (llvmpipe, 2 cores): about 0.25–0.5 µs of CPU per drawn triangle (setup and
+/// rasterization of small triangles, not vertex shading or fragments) plus 2 ms to clear and
+/// read back a 640 × 480 view; anisotropic filtering doubles it on textured meshes; back faces of
+/// closed meshes are culled (RendererParams). See docs/benchmarks.md "Rendering".
+///
+/// Lifetime: destroy renderers before the process exits. One held by a static object that was
+/// constructed before Mesa's first use (e.g. a static container filled later) is destroyed after
+/// Mesa's own exit handler, and crashes making its context current.
 ///
 /// OSMesa is removed from Mesa 25.1 on; callers should hold a Renderer, so that a surfaceless
 /// EGL backend can replace this one.

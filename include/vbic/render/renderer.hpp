@@ -46,13 +46,25 @@ struct DirectionalLight {
 /// Settings shared by every backend.
 struct RendererParams {
   /// Trilinear mipmapping keeps distant texture from aliasing; anisotropic filtering on top
-  /// keeps grazing texture sharp. 1 disables anisotropy; the value is clamped to the driver's
-  /// maximum (llvmpipe: 16).
+  /// keeps grazing texture sharp, as a real camera's pixel integrating its footprint does. 1
+  /// disables anisotropy; the value is clamped to the driver's maximum (llvmpipe: 16). The cost:
+  /// on llvmpipe (Mesa 22.3) any value above 1 doubles the time of a textured view and renders
+  /// as 16 does. What it buys, at grazing incidence only: RMS error to a supersampled reference
+  /// 13.8 → 5.2 grey levels at 70°–87°, 3.1 → 2.6 at 13°–67° (tests/render/renderer_test.cpp),
+  /// and the feature mapper's board scan depends on it. Set 1 where speed matters more
+  /// (docs/benchmarks.md "Rendering").
   bool mipmaps = true;
   float max_anisotropy = 8.0f;
-  /// Skip triangles seen from behind. Only for closed meshes (an open scan seen from its back
-  /// would vanish); halves the cost of a closed mesh on llvmpipe, which is triangle-bound.
+  /// Skip triangles seen from behind on every mesh. Only for closed meshes (an open scan seen
+  /// from its back would vanish); cull_closed_meshes does it where it is safe.
   bool cull_back_faces = false;
+  /// Skip triangles seen from behind on closed meshes (every edge, vertices welded by position,
+  /// shared by two triangles wound oppositely) while the camera is outside the mesh's bounding
+  /// box by more than the near plane reaches. There the back faces are hidden behind front faces,
+  /// so the image is the same (but for a rare silhouette pixel where a back face ties in depth
+  /// with the front face it meets), and a closed mesh costs about half on llvmpipe, whose cost is
+  /// per triangle. Open meshes (scans, the bundled targets) are always drawn from both sides.
+  bool cull_closed_meshes = true;
   Eigen::Vector3f background_rgb = Eigen::Vector3f::Zero();  ///< [0, 1]
   DirectionalLight light;
 
