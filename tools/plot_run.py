@@ -31,6 +31,17 @@ def read_ascii_ply_xyz(path):
     return np.array(rows, dtype=float).reshape(-1, 3)
 
 
+def read_binary_ply_xyz(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    header = data[:end].decode("ascii").splitlines()
+    count = next(int(l.split()[2]) for l in header if l.startswith("element vertex"))
+    double = any(l.startswith("property double x") for l in header)
+    dtype, size = ("<f8", 24) if double else ("<f4", 12)
+    return np.frombuffer(data[end:end + size * count], dtype=dtype).reshape(count, 3).astype(float)
+
+
 def read_tum(path):
     data = np.loadtxt(path, ndmin=2) if os.path.getsize(path) > 0 else np.zeros((0, 8))
     return data[:, 0], data[:, 1:4]
@@ -45,10 +56,13 @@ def save(fig, out_dir, name):
 
 
 def projection_figure(run, out):
-    ply, table = os.path.join(run, "map.ply"), os.path.join(run, "projected.csv")
+    ply, dense, table = (os.path.join(run, n) for n in ("map.ply", "dense.ply", "projected.csv"))
     if not (os.path.exists(ply) and os.path.exists(table)):
         return
-    cloud = read_ascii_ply_xyz(ply)
+    # The planner's cloud: the dense one when the run made it, else the feature map.
+    cloud = read_binary_ply_xyz(dense) if os.path.exists(dense) else read_ascii_ply_xyz(ply)
+    if len(cloud) > 20000:
+        cloud = cloud[np.random.default_rng(0).choice(len(cloud), 20000, replace=False)]
     rows = list(csv.DictReader(open(table)))
     ok = [r for r in rows if r["status"] == "ok"]
     des = np.array([[float(r["des_x"]), float(r["des_y"]), float(r["des_z"])] for r in rows])
@@ -56,7 +70,7 @@ def projection_figure(run, out):
     normal = np.array([[float(r["normal_x"]), float(r["normal_y"]), float(r["normal_z"])] for r in ok]).reshape(-1, 3)
     fig = plt.figure(figsize=(8, 7), dpi=100)
     ax = fig.add_subplot(projection="3d")
-    ax.scatter(cloud[:, 0], cloud[:, 1], cloud[:, 2], s=0.5, c="0.55", alpha=0.5, label="map cloud")
+    ax.scatter(cloud[:, 0], cloud[:, 1], cloud[:, 2], s=0.3, c="0.55", alpha=0.4, label="map cloud")
     ax.plot(des[:, 0], des[:, 1], des[:, 2], color="tab:green", lw=2, label="desired curve γ_d")
     if len(foot):
         ax.plot(foot[:, 0], foot[:, 1], foot[:, 2], ".", color="tab:blue", ms=3, label="projected curve γ_p")
@@ -68,7 +82,7 @@ def projection_figure(run, out):
     ax.set_zlabel("z (m)")
     ax.set_box_aspect(np.ptp(np.vstack([cloud, des]), axis=0) + 1e-3)
     ax.view_init(elev=20, azim=-150)
-    ax.set_title(f"{len(ok)}/{len(rows)} footpoints ok, {len(cloud)} map points")
+    ax.set_title(f"{len(ok)}/{len(rows)} footpoints ok")
     ax.legend(loc="upper left", fontsize=8)
     save(fig, out, "projection.png")
 

@@ -8,6 +8,8 @@ int main(int argc, char** argv) {
   CLI::App app{"vbic: vision-based impedance control for a fully-actuated aerial robot"};
   app.require_subcommand(1);
   const auto project = vbic::app::add_project_command(app);
+  const auto render = vbic::app::add_render_command(app);
+  const auto run = vbic::app::add_run_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -16,6 +18,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("project")) return project();
+    if (app.got_subcommand("render")) return render();
+    if (app.got_subcommand("run")) return run();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vbic: error: %s\n", e.what());
     return vbic::app::kExitBadInput;

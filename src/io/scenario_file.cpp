@@ -118,7 +118,8 @@ class ScenarioParser : public detail::YamlReader {
   }
 
   void curve(const YAML::Node& node, ScenarioFile::Curve& c) const {
-    check_map(node, "curve", {"spec", "origin", "direction", "up", "samples", "roll_deg", "method"});
+    check_map(node, "curve", {"spec", "origin", "direction", "up", "samples", "roll_deg", "method", "smoothing_m",
+                              "bridge_gaps_m"});
     if (const YAML::Node s = node["spec"]) c.spec = text(s, "spec");
     c.origin_W = required_vector(node, "origin", "curve");
     if (const YAML::Node d = node["direction"]) c.direction_W = vector<3>(d, "direction");
@@ -127,12 +128,14 @@ class ScenarioParser : public detail::YamlReader {
     whole(node, "samples", c.samples, 2, 100000);
     any_number(node, "roll_deg", c.roll_deg);
     choice(node, "method", c.method, {"fit", "dp", "dp_full"});
+    positive(node, "smoothing_m", c.smoothing_m, true);
+    positive(node, "bridge_gaps_m", c.bridge_gaps_m, true);
   }
 
   ScenarioFile scenario(const YAML::Node& root) const {
     if (!root.IsMap()) fail(root, "expected a map at the top level");
-    check_map(root, "the scenario", {"description", "seed", "target", "robot", "gains", "camera", "scan", "curve", "force",
-                                     "timing", "state_source", "noise"});
+    check_map(root, "the scenario", {"description", "seed", "target", "robot", "gains", "camera", "scan", "mapping",
+                                     "curve", "force", "timing", "state_source", "noise"});
     ScenarioFile s;
     s.path = path();
     if (const YAML::Node d = root["description"]) s.description = text(d, "description");
@@ -147,6 +150,10 @@ class ScenarioParser : public detail::YamlReader {
     if (const YAML::Node n = root["gains"]) gains(n, s.gains);
     if (const YAML::Node n = root["camera"]) camera(n, s.camera);
     if (const YAML::Node n = root["scan"]) scan(n, s.scan);
+    if (const YAML::Node n = root["mapping"]) {
+      check_map(n, "mapping", {"dense"});
+      if (const YAML::Node d = n["dense"]) s.mapping.dense = boolean(d, "dense");
+    }
     if (!root["curve"]) fail(root, "missing 'curve'");
     curve(root["curve"], s.curve);
     if (const YAML::Node n = root["force"]) {

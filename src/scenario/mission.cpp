@@ -5,12 +5,15 @@
 #include "mission_log.hpp"
 #include "vbic/io/image.hpp"
 #include "vbic/io/triangle_mesh.hpp"
+#include "vbic/io/point_cloud_io.hpp"
+#include "vbic/perception/dense_cloud.hpp"
 #include "vbic/perception/front_end.hpp"
 #include "vbic/perception/map_output.hpp"
 #include "vbic/planning/curve_plane.hpp"
 #include "vbic/planning/curve_sampling.hpp"
 #include "vbic/planning/curve_spec.hpp"
 #include "vbic/planning/directed_projection.hpp"
+#include "vbic/planning/footpoint_smoothing.hpp"
 #include "vbic/planning/interaction_trajectory.hpp"
 #include "vbic/planning/projection_table.hpp"
 #include "vbic/render/camera_rig.hpp"
@@ -27,6 +30,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -42,6 +46,37 @@ struct PhaseFailure {
   std::string message;
 };
 
+// Fills runs of failed footpoints no longer than `max_gap_m` (chord between their ok neighbours)
+// by interpolating the neighbours' depth along the ray and their normals; a gap at an end or a
+// longer one stays failed. Returns how many were filled. Off (0) by default: a scenario opts in.
+int bridge_gaps(const std::vector<Eigen::Vector3d>& starts, const Eigen::Vector3d& direction,
+                std::vector<planning::Footpoint>& footpoints, double max_gap_m) {
+  if (max_gap_m <= 0) return 0;
+  const Eigen::Vector3d d = direction.normalized();
+  int filled = 0;
+  for (std::size_t k = 0; k < footpoints.size(); ++k) {
+    if (footpoints[k].ok() || k == 0 || !footpoints[k - 1].ok()) continue;
+    std::size_t end = k;
+    while (end < footpoints.size() && !footpoints[end].ok()) ++end;
+    if (end == footpoints.size()) break;
+    const planning::Footpoint& a = footpoints[k - 1];
+    const planning::Footpoint& b = footpoints[end];
+    if ((b.p_WF - a.p_WF).norm() > max_gap_m) continue;
+    const double depth_a = (a.p_WF - starts[k - 1]).dot(d), depth_b = (b.p_WF - starts[end]).dot(d);
+    for (std::size_t j = k; j < end; ++j) {
+      const double w = double(j - (k - 1)) / double(end - (k - 1));
+      planning::Footpoint f = a;
+      f.p_WF = starts[j] + ((1 - w) * depth_a + w * depth_b) * d;
+      f.n_WF = ((1 - w) * a.n_WF + w * b.n_WF).normalized();
+      f.ray_parameter = NAN;
+      footpoints[j] = f;
+      ++filled;
+    }
+    k = end;
+  }
+  return filled;
+}
+
 class Mission {
  public:
   Mission(const io::ScenarioFile& scenario, const MissionOptions& options);
@@ -50,6 +85,7 @@ class Mission {
  private:
   std::optional<PhaseFailure> takeoff_and_scan();
   std::optional<PhaseFailure> build_map();
+  void build_dense_cloud();
   std::optional<PhaseFailure> plan();
   std::optional<PhaseFailure> approach();
   std::optional<PhaseFailure> slide();
@@ -81,7 +117,13 @@ class Mission {
   std::vector<detail::LogRow> log_;
   std::vector<detail::CameraRecord> cameras_;
   std::optional<geometry::Posed> X_WM_;  // the map frame: the first tracked camera, from the state estimate
-  geometry::PointCloud map_W_;
+  struct KeyframeImages {
+    io::RgbImage left, right;  // stereo
+    io::DepthImage depth;      // RGB-D
+  };
+  std::map<int, KeyframeImages> keyframe_images_;  // by frame index, for the dense cloud
+  geometry::PointCloud map_W_;    // the sparse feature map, in W
+  geometry::PointCloud dense_W_;  // the dense cloud from the keyframes, in W (empty without)
   std::optional<planning::InteractionTrajectory> trajectory_;
   std::optional<geometry::Posed> X_WB_mid_slide_;
   MissionResult result_;
@@ -190,9 +232,12 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
     const geometry::Posed X_WC = world_->body_state().X_WB * sc_.camera.X_BC;
     const double t = world_->time_s();
     perception::Frame frame;
+    KeyframeImages kept;
     if (sc_.camera.mode == "stereo") {
-      const render::StereoFrame images = rig_->render_stereo(X_WC);
+      render::StereoFrame images = rig_->render_stereo(X_WC);
       frame = perception::make_stereo_frame(images.left, images.right, calibration_, {}, t);
+      kept.left = images.left;
+      kept.right = images.right;
       if (options_.dump_every > 0 && k % options_.dump_every == 0) {
         char name[32];
         std::snprintf(name, sizeof name, "%06d.png", k);
@@ -201,8 +246,9 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
         io::write_depth_png(options_.out_dir / "frames" / "depth" / name, images.left_depth);
       }
     } else {
-      const render::RgbdFrame images = rig_->render_rgbd(X_WC);
+      render::RgbdFrame images = rig_->render_rgbd(X_WC);
       frame = perception::make_rgbd_frame(images.colour, images.depth, calibration_, {}, t);
+      kept.depth = images.depth;
       if (options_.dump_every > 0 && k % options_.dump_every == 0) {
         char name[32];
         std::snprintf(name, sizeof name, "%06d.png", k);
@@ -212,6 +258,7 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
     }
     const perception::TrackResult tracked = mapper_->track(frame);
     cameras_.push_back({t, X_WC, tracked.status});
+    if (tracked.keyframe && sc_.mapping.dense) keyframe_images_.emplace(k, std::move(kept));
     if (tracked.status == perception::TrackingStatus::ok && !X_WM_) {
       X_WM_ = loop_->last().X_WB_measured * sc_.camera.X_BC;  // what the robot knows, not the truth
     }
@@ -272,6 +319,7 @@ std::optional<PhaseFailure> Mission::build_map() {
   }
   perception::write_map_ply(options_.out_dir / "map.ply", points);
   m.map_points = static_cast<int>(points.size());
+  if (sc_.mapping.dense) build_dense_cloud();
   if (!errors.empty()) {
     std::vector<double> sorted = errors;
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
@@ -279,12 +327,47 @@ std::optional<PhaseFailure> Mission::build_map() {
     m.map_within_1cm = static_cast<double>(std::count_if(errors.begin(), errors.end(), [](double e) { return e <= 0.01; })) /
                        static_cast<double>(errors.size());
   }
-  char line[160];
-  std::snprintf(line, sizeof line, "%d points, %d keyframes; ATE %.1f mm, map median error %.1f mm", m.map_points,
-                m.keyframes, 1e3 * m.ate_rmse_m, 1e3 * m.map_median_err_m);
+  char line[200];
+  std::snprintf(line, sizeof line, "%d points, %d keyframes; ATE %.1f mm, map median error %.1f mm; dense %d points, %.1f mm",
+                m.map_points, m.keyframes, 1e3 * m.ate_rmse_m, 1e3 * m.map_median_err_m, m.dense_points,
+                1e3 * m.dense_median_err_m);
   result_.phases.push_back({"mapping", "ok", line, t0, world_->time_s()});
   say(std::string("mapping: ") + line);
   return std::nullopt;
+}
+
+// Stereo (or depth) points of every keyframe at its bundle-adjusted pose, fused in voxels: the
+// sparse feature map clusters on the texture's marks and leaves holes, which this fills.
+void Mission::build_dense_cloud() {
+  perception::DenseCloudParams params;
+  const std::vector<perception::KeyframePose> keyframes = mapper_->keyframes();
+  if (keyframes.size() < 2) params.min_views = 1;
+  perception::DenseCloudBuilder builder(params);
+  for (const perception::KeyframePose& kf : keyframes) {
+    const auto it = keyframe_images_.find(kf.frame_index);
+    if (it == keyframe_images_.end()) continue;
+    const KeyframeImages& images = it->second;
+    builder.add(sc_.camera.mode == "stereo" ? perception::stereo_points_C(images.left, images.right, calibration_, params)
+                                            : perception::depth_points_C(images.depth, calibration_, params),
+                kf.X_MC);
+  }
+  const geometry::PointCloud dense_M = builder.build();
+  geometry::PointCloud dense_W;
+  dense_W.points.reserve(dense_M.size());
+  std::vector<double> errors;
+  for (const Eigen::Vector3d& p : dense_M.points) {
+    dense_W.points.push_back(*X_WM_ * p);
+    errors.push_back(truth_->closest(dense_W.points.back()).distance_m);
+  }
+  keyframe_images_.clear();
+  if (!dense_W.empty()) io::write_point_cloud_ply(options_.out_dir / "dense.ply", dense_W);
+  MissionMetrics& m = result_.metrics;
+  m.dense_points = static_cast<int>(dense_W.size());
+  if (!errors.empty()) {
+    std::nth_element(errors.begin(), errors.begin() + static_cast<long>(errors.size() / 2), errors.end());
+    m.dense_median_err_m = errors[errors.size() / 2];
+  }
+  dense_W_ = std::move(dense_W);
 }
 
 std::optional<PhaseFailure> Mission::plan() {
@@ -308,18 +391,36 @@ std::optional<PhaseFailure> Mission::plan() {
   }
   planning::ProjectionParams params;
   params.method = planning::parse_projection_method(sc_.curve.method);
+  // The feature map first: its points are bundle-adjusted, its normals the better ones
+  // (measured: 0.5° against 1–10° from the dense cloud's stereo bumps). The dense cloud only
+  // fills the rays that fall into the feature map's holes.
   const planning::DirectedProjector projector(map_W_, plane.direction, params);
+  std::optional<planning::DirectedProjector> dense;
+  if (dense_W_.size() >= 50) dense.emplace(dense_W_, plane.direction, params);
   std::vector<double> theta;
   std::vector<Eigen::Vector3d> starts;
   std::vector<planning::Footpoint> footpoints;
+  int filled = 0;
   for (const planning::CurveSample& s : samples) {
     theta.push_back(s.theta);
     starts.push_back(plane.to_world(s.xy));
-    footpoints.push_back(projector.project(starts.back()));
+    planning::Footpoint f = projector.project(starts.back());
+    if (f.status != planning::FootpointStatus::ok && dense) {
+      planning::Footpoint g = dense->project(starts.back());
+      if (g.status == planning::FootpointStatus::ok) {
+        f = g;
+        ++filled;
+      }
+    }
+    footpoints.push_back(f);
   }
   io::write_file_atomically(options_.out_dir / "projected.csv",
                             [&](std::ostream& out) { planning::write_projection_table(out, theta, starts, footpoints); });
-  // Against the true mesh.
+  const auto raw_ok = std::count_if(footpoints.begin(), footpoints.end(), [](const planning::Footpoint& f) { return f.ok(); });
+  const int bridged = bridge_gaps(starts, plane.direction, footpoints, sc_.curve.bridge_gaps_m);
+  // What the trajectory follows: the footpoints smoothed along the path (the raw projection is
+  // in projected.csv); the metrics measure these against the true mesh.
+  footpoints = planning::smooth_along_path(starts, plane.direction, footpoints, sc_.curve.smoothing_m, curve->is_closed());
   MissionMetrics& m = result_.metrics;
   double sum_sq = 0, sum_angle = 0;
   int ok = 0;
@@ -335,7 +436,9 @@ std::optional<PhaseFailure> Mission::plan() {
     sum_angle += std::acos(std::clamp(f.n_WF.dot(c.n_W), -1.0, 1.0)) / kDeg;
     ++ok;
   }
-  m.ok_fraction = static_cast<double>(ok) / static_cast<double>(footpoints.size());
+  m.ok_fraction = static_cast<double>(raw_ok) / static_cast<double>(footpoints.size());  // of the projection itself
+  m.footpoints_from_dense = filled;
+  m.footpoints_bridged = bridged;
   m.footpoint_rmse_m = ok ? std::sqrt(sum_sq / ok) : NAN;
   m.normal_mean_err_deg = ok ? sum_angle / ok : NAN;
   if (first_bad) {
@@ -354,9 +457,10 @@ std::optional<PhaseFailure> Mission::plan() {
   trajectory_.emplace(theta, footpoints,
                       [=](double th) { return th1 > th0 ? f0 + (f1 - f0) * (th - th0) / (th1 - th0) : f0; },
                       planning::constant_profile(sc_.curve.roll_deg * kDeg), ip);
-  char line[160];
-  std::snprintf(line, sizeof line, "%zu footpoints ok, RMS error %.1f mm, normals %.1f deg; slide %.1f s",
-                footpoints.size(), 1e3 * m.footpoint_rmse_m, m.normal_mean_err_deg, trajectory_->duration());
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "%zu footpoints ok (%d from the dense cloud, %d bridged), RMS error %.1f mm, normals %.1f deg; slide %.1f s",
+                footpoints.size(), filled, bridged, 1e3 * m.footpoint_rmse_m, m.normal_mean_err_deg, trajectory_->duration());
   result_.phases.push_back({"plan", "ok", line, t0, t0});
   say(std::string("plan: ") + line);
   return std::nullopt;

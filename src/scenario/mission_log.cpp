@@ -95,10 +95,12 @@ void write_metrics_json(const std::filesystem::path& path, const MissionResult& 
     out << "\n  ],\n";
     out << "  \"mapping\": {\"ate_rmse_m\": " << num(m.ate_rmse_m) << ", \"map_median_err_m\": " << num(m.map_median_err_m)
         << ", \"map_within_1cm\": " << num(m.map_within_1cm) << ", \"map_points\": " << m.map_points
+        << ", \"dense_points\": " << m.dense_points << ", \"dense_median_err_m\": " << num(m.dense_median_err_m)
         << ", \"frames\": " << m.frames << ", \"frames_lost\": " << m.frames_lost << ", \"keyframes\": " << m.keyframes
         << "},\n";
     out << "  \"planning\": {\"footpoint_rmse_m\": " << num(m.footpoint_rmse_m)
         << ", \"normal_mean_err_deg\": " << num(m.normal_mean_err_deg) << ", \"ok_fraction\": " << num(m.ok_fraction)
+        << ", \"from_dense\": " << m.footpoints_from_dense << ", \"bridged\": " << m.footpoints_bridged
         << "},\n";
     out << "  \"interaction\": {\"force_rmse_N\": " << num(m.force_rmse_N) << ", \"contact_fraction\": "
         << num(m.contact_fraction) << ", \"path_rmse_m\": " << num(m.path_rmse_m) << ", \"tank_min_J\": "

@@ -67,6 +67,10 @@ struct ScenarioFile {
     double speed_mps = 0.15;
   } scan;
 
+  struct Mapping {
+    bool dense = true;          ///< plan on a dense cloud from the keyframes' stereo/depth (else the sparse feature map)
+  } mapping;
+
   struct Curve {
     std::string spec = "circle:r=0.1";  ///< as `vbic project --curve`
     Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();       ///< required
@@ -75,6 +79,8 @@ struct ScenarioFile {
     int samples = 100;
     double roll_deg = 0.0;      ///< ϕ of eq. (8)
     std::string method = "fit";
+    double smoothing_m = 0.01;  ///< σ of the footpoints' smoothing along the path (0: none)
+    double bridge_gaps_m = 0.0; ///< fill runs of failed footpoints up to this long from their neighbours (0: any failure stops)
   } curve;
 
   struct Force {

@@ -37,11 +37,15 @@ struct MissionMetrics {
   double map_median_err_m = NAN;    ///< map points' distance to the true mesh
   double map_within_1cm = NAN;      ///< their fraction within 1 cm
   int map_points = 0;
+  int dense_points = 0;             ///< the dense cloud the planner used (0: the sparse map)
+  double dense_median_err_m = NAN;  ///< its points' distance to the true mesh
   int frames = 0, frames_lost = 0, keyframes = 0;
   // planning
   double footpoint_rmse_m = NAN;    ///< ok footpoints' distance to the true mesh
   double normal_mean_err_deg = NAN; ///< against the true normal at the closest point
-  double ok_fraction = NAN;
+  double ok_fraction = NAN;         ///< of the projection, before any gap was bridged
+  int footpoints_from_dense = 0;    ///< rays the feature map missed and the dense cloud answered
+  int footpoints_bridged = 0;       ///< filled from their neighbours (curve.bridge_gaps_m)
   // interaction
   double force_rmse_N = NAN;        ///< normal force against f_d during the slide
   double contact_fraction = NAN;    ///< share of the slide's control ticks in contact

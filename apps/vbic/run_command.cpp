@@ -1,0 +1,104 @@
+// vbic run: the whole mission of a scenario file in the simulated world, with its outputs.
+#include "commands.hpp"
+#include "vbic/io/scenario_file.hpp"
+#include "vbic/scenario/mission.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace vbic::app {
+namespace {
+
+struct RunOptions {
+  std::string scenario;
+  std::string out;
+  int dump_every = 0;
+  long long seed = -1;
+  bool quiet = false;
+  bool figures = true;
+};
+
+// The bundled scenarios: next to the sources in a build tree, under share/vbic when installed.
+std::filesystem::path data_dir() {
+  for (const char* candidate : {VBIC_SOURCE_DATA_DIR, VBIC_INSTALL_DATA_DIR}) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(std::filesystem::path(candidate) / "scenarios", ec)) return candidate;
+  }
+  return VBIC_INSTALL_DATA_DIR;
+}
+
+// A new folder under runs/, named after the scenario and the time; never an existing one.
+std::filesystem::path fresh_run_dir(const std::filesystem::path& scenario) {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  const std::filesystem::path base = std::filesystem::path("runs") / (scenario.stem().string() + "-" + stamp);
+  std::filesystem::path dir = base;
+  for (int k = 2; std::filesystem::exists(dir); ++k) dir = base.string() + "-" + std::to_string(k);
+  return dir;
+}
+
+void print_metrics(const scenario::MissionResult& r, const std::filesystem::path& out) {
+  const scenario::MissionMetrics& m = r.metrics;
+  std::printf("status: %s (%s)\n", r.status.c_str(), r.message.c_str());
+  for (const scenario::PhaseReport& p : r.phases) {
+    std::printf("  %-9s %-18s %s\n", p.name.c_str(), p.status.c_str(), p.message.c_str());
+  }
+  std::printf("mapping:     ATE %.2f mm, map median error %.2f mm (%.1f %% within 1 cm), %d points, %d/%d frames lost\n",
+              1e3 * m.ate_rmse_m, 1e3 * m.map_median_err_m, 100 * m.map_within_1cm, m.map_points, m.frames_lost, m.frames);
+  std::printf("planning:    footpoint RMS error %.2f mm, normal error %.2f deg, %.1f %% ok\n", 1e3 * m.footpoint_rmse_m,
+              m.normal_mean_err_deg, 100 * m.ok_fraction);
+  std::printf("interaction: force RMS error %.3f N, contact %.1f %%, path RMS error %.2f mm, tank min %.1f J\n",
+              m.force_rmse_N, 100 * m.contact_fraction, 1e3 * m.path_rmse_m, m.tank_min_J);
+  std::printf("timing:      %.1f s simulated in %.1f s\noutputs:     %s\n", m.sim_s, m.wall_s, out.string().c_str());
+}
+
+int run(const RunOptions& o) {
+  const std::filesystem::path scenario_path =
+      o.scenario.empty() ? data_dir() / "scenarios" / "half_cylinder.yaml" : std::filesystem::path(o.scenario);
+  io::ScenarioFile scenario = io::load_scenario_file(scenario_path);
+  if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
+  scenario::MissionOptions options;
+  options.out_dir = o.out.empty() ? fresh_run_dir(scenario_path) : std::filesystem::path(o.out);
+  options.dump_every = o.dump_every;
+  if (!o.quiet) options.progress = [](const std::string& line) { std::fprintf(stderr, "vbic run: %s\n", line.c_str()); };
+  const scenario::MissionResult result = scenario::run_mission(scenario, options);
+  if (o.figures) {
+    // Figures through matplotlib (tools/plot_run.py); a missing Python is a note, not a failure.
+    const std::filesystem::path script = data_dir().parent_path() / "tools" / "plot_run.py";
+    const std::filesystem::path installed = std::filesystem::path(VBIC_INSTALL_DATA_DIR) / "plot_run.py";
+    const std::filesystem::path use = std::filesystem::exists(script) ? script : installed;
+    // Debian's interpreter carries python3-matplotlib; another python3 first in PATH may not.
+    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string command = python + " '" + use.string() + "' '" + options.out_dir.string() + "'";
+    if (!std::filesystem::exists(use) || std::system(command.c_str()) != 0) {
+      std::fprintf(stderr, "vbic run: note: figures not written (needs python3 with matplotlib and %s)\n",
+                   use.string().c_str());
+    }
+  }
+  print_metrics(result, options.out_dir);
+  return result.status == "ok" ? 0 : kExitMissionFailed;
+}
+
+}  // namespace
+
+std::function<int()> add_run_command(CLI::App& app) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a mission scenario in the simulator: scan, map, plan, approach, slide");
+  cmd->add_option("scenario", options->scenario, "Scenario file (YAML, docs/scenario.md); default: the half-cylinder one")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", options->out, "Output folder (default: a new folder under runs/)");
+  cmd->add_option("--dump-every", options->dump_every, "Write camera frames as PNG every N scan frames (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", options->seed, "Override the scenario's seed")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--quiet", options->quiet, "No progress lines");
+  cmd->add_flag("!--no-figures", options->figures, "Do not write the PNG figures");
+  return [options] { return run(*options); };
+}
+
+}  // namespace vbic::app

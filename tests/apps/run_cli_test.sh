@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# End-to-end checks of `vbic run`: a short mission succeeds with its outputs; a failing phase
+# exits 1 with its status; bad scenario files exit 2 with a message naming the key and line.
+set -u
+vbic="$1"; src="$2"
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+fail=0
+check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; else echo "ok: $1"; fi; }
+
+quick="$src/tests/scenario/data/quick_half_cylinder.yaml"
+"$vbic" run "$quick" --out "$work/run" --quiet --no-figures > "$work/out" 2>"$work/err"; rc=$?
+check "a good mission exits 0" "[ $rc -eq 0 ]"
+check "status ok in metrics.json" "grep -q '\"status\": \"ok\"' $work/run/metrics.json"
+check "summary on stdout" "grep -q '^status: ok' $work/out"
+for f in log.csv projected.csv map.ply trajectory_true.txt trajectory_estimated.txt figures/third_person.png; do
+  check "writes $f" "[ -s $work/run/$f ]"
+done
+check "the map is readable by vbic project" \
+  "\"$vbic\" project --cloud $work/run/map.ply --origin 0.8,0,1.5 --direction 1,0,0 --curve line:length=0.05 --samples 5 >/dev/null 2>&1"
+
+# A feature-poor target: the scan cannot map it, the run stops with its status and exit 1.
+sed -e "s|../../../data/targets/half_cylinder/half_cylinder.obj|$src/data/targets/board_featureless/board_featureless.obj|" \
+    -e 's|rpy_deg: \[90, 0, -90\]|rpy_deg: [0, -90, 0]|' "$quick" > "$work/featureless.yaml"
+"$vbic" run "$work/featureless.yaml" --out "$work/f" --quiet --no-figures > "$work/out" 2>&1; rc=$?
+check "a failed phase exits 1" "[ $rc -eq 1 ]"
+check "the status says why" "grep -q 'tracking_lost' $work/f/metrics.json"
+
+expect_error() {  # name, message fragment, scenario text
+  printf '%s\n' "$3" > "$work/bad.yaml"
+  "$vbic" run "$work/bad.yaml" --out "$work/bad" --quiet --no-figures > /dev/null 2>"$work/err"; local code=$?
+  check "$1: exit 2" "[ $code -eq 2 ]"
+  check "$1: message names it" "grep -q -- \"$2\" $work/err"
+  check "$1: nothing written" "[ ! -e $work/bad ]"
+}
+mesh="$src/data/targets/board/board.obj"
+box="bounding_box: {centre: [1.5, 0, 1.5], size: [0.2, 1, 1]}"
+expect_error "unknown key" "line 3: unknown key 'standof_m'" "target: {mesh: $mesh, $box}
+curve: {origin: [0.8, 0, 1.5]}
+scan: {standof_m: 1}"
+expect_error "wrong type" "'passes': expected a number" "target: {mesh: $mesh, $box}
+curve: {origin: [0.8, 0, 1.5]}
+scan: {passes: many}"
+expect_error "missing required key" "missing 'bounding_box'" "target: {mesh: $mesh}
+curve: {origin: [0.8, 0, 1.5]}"
+expect_error "missing mesh file" "not found" "target: {mesh: nope.obj, $box}
+curve: {origin: [0.8, 0, 1.5]}"
+expect_error "yaml syntax" "YAML syntax error" "target: {mesh: [unclosed"
+"$vbic" run "$work/does-not-exist.yaml" > /dev/null 2>&1; rc=$?
+check "a missing scenario file exits 2" "[ $rc -eq 2 ]"
+exit $fail
