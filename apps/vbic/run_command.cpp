@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace vbic::app {
 namespace {
@@ -21,6 +22,7 @@ struct RunOptions {
   long long seed = -1;
   bool quiet = false;
   bool figures = true;
+  std::vector<std::string> overrides;
 };
 
 // The bundled scenarios: next to the sources in a build tree, under share/vbic when installed.
@@ -61,7 +63,7 @@ void print_metrics(const scenario::MissionResult& r, const std::filesystem::path
 int run(const RunOptions& o) {
   const std::filesystem::path scenario_path =
       o.scenario.empty() ? data_dir() / "scenarios" / "half_cylinder.yaml" : std::filesystem::path(o.scenario);
-  io::ScenarioFile scenario = io::load_scenario_file(scenario_path);
+  io::ScenarioFile scenario = io::load_scenario_file(scenario_path, o.overrides);
   if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
   scenario::MissionOptions options;
   options.out_dir = o.out.empty() ? fresh_run_dir(scenario_path) : std::filesystem::path(o.out);
@@ -96,6 +98,7 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("--dump-every", options->dump_every, "Write camera frames as PNG every N scan frames (0: none)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", options->seed, "Override the scenario's seed")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--set", options->overrides, "Override a scenario key: dotted.key=value (YAML value), repeatable");
   cmd->add_flag("--quiet", options->quiet, "No progress lines");
   cmd->add_flag("!--no-figures", options->figures, "Do not write the PNG figures");
   return [options] { return run(*options); };

@@ -182,9 +182,41 @@ class ScenarioParser : public detail::YamlReader {
 
 }  // namespace
 
-ScenarioFile load_scenario_file(const std::filesystem::path& path) {
+ScenarioFile load_scenario_file(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   const ScenarioParser parser(path);
-  return parser.scenario(parser.load());
+  YAML::Node root = parser.load();
+  for (const std::string& text : overrides) {
+    const std::size_t eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw std::runtime_error("--set '" + text + "': expected dotted.key=value");
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(text.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw std::runtime_error("--set '" + text + "': the value is not valid YAML (" + e.msg + ")");
+    }
+    // Walk (and create) the maps down to the last key; the checks below then judge it.
+    std::vector<std::string> keys;
+    std::size_t from = 0;
+    const std::string dotted = text.substr(0, eq);
+    for (std::size_t dot; (dot = dotted.find('.', from)) != std::string::npos; from = dot + 1) keys.push_back(dotted.substr(from, dot - from));
+    keys.push_back(dotted.substr(from));
+    if (!root.IsMap()) throw std::runtime_error("--set '" + text + "': the scenario is not a map");
+    std::vector<YAML::Node> chain{root};
+    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+      if (keys[i].empty()) throw std::runtime_error("--set '" + text + "': empty key");
+      YAML::Node next = chain.back()[keys[i]];
+      if (!next.IsDefined() || next.IsNull()) {
+        chain.back()[keys[i]] = YAML::Node(YAML::NodeType::Map);
+        next = chain.back()[keys[i]];
+      }
+      if (!next.IsMap()) throw std::runtime_error("--set '" + text + "': '" + keys[i] + "' is not a section");
+      chain.push_back(next);
+    }
+    chain.back()[keys.back()] = value;
+  }
+  return parser.scenario(root);
 }
 
 }  // namespace vbic::io

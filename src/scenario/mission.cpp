@@ -96,7 +96,11 @@ class Mission {
   void fly_ramp(const geometry::Posed& X_WD, double speed_mps, double settle_s, double force_from_N = 0,
                 double force_to_N = 0);
   void say(const std::string& line) const {
-    if (options_.progress) options_.progress(line);
+    if (!options_.progress) return;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    char prefix[64];
+    std::snprintf(prefix, sizeof prefix, "[%6.1f s sim, x%.1f real time] ", world_->time_s(), world_->time_s() / std::max(wall, 1e-3));
+    options_.progress(prefix + line);
   }
   [[nodiscard]] double normal_force() const;
 
@@ -127,6 +131,7 @@ class Mission {
   std::optional<planning::InteractionTrajectory> trajectory_;
   std::optional<geometry::Posed> X_WB_mid_slide_;
   MissionResult result_;
+  std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
 };
 
 Mission::Mission(const io::ScenarioFile& sc, const MissionOptions& options) : sc_(sc), options_(options) {

@@ -45,6 +45,11 @@ curve: {origin: [0.8, 0, 1.5]}"
 expect_error "missing mesh file" "not found" "target: {mesh: nope.obj, $box}
 curve: {origin: [0.8, 0, 1.5]}"
 expect_error "yaml syntax" "YAML syntax error" "target: {mesh: [unclosed"
+"$vbic" run "$quick" --set scan.bogus=1 --out "$work/set" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
+check "--set with an unknown key: exit 2" "[ $rc -eq 2 ]"
+check "--set with an unknown key: message names it" "grep -q \"unknown key 'bogus' in scan\" $work/err"
+"$vbic" run "$quick" --set "curve.origin=[0.8, 1.5, 1.5]" --out "$work/set2" --quiet --no-figures > /dev/null 2>&1; rc=$?
+check "--set moves the curve off the target: the plan stops the run" "[ $rc -eq 1 ] && grep -q footpoint_not_ok $work/set2/metrics.json"
 "$vbic" run "$work/does-not-exist.yaml" > /dev/null 2>&1; rc=$?
 check "a missing scenario file exits 2" "[ $rc -eq 2 ]"
 exit $fail

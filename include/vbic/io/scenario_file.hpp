@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace vbic::io {
 
@@ -106,6 +107,9 @@ struct ScenarioFile {
 
 /// Reads and checks a scenario file. Throws std::runtime_error "scenario '<path>' line N: ..."
 /// naming the key for unknown keys, wrong types, out-of-range values and missing required keys.
-[[nodiscard]] ScenarioFile load_scenario_file(const std::filesystem::path& path);
+/// `overrides` are "dotted.key=value" texts applied before the checks (value in YAML syntax,
+/// e.g. "scan.passes=1", "curve.origin=[0.8, 0, 1.5]"); an error in one names "--set".
+[[nodiscard]] ScenarioFile load_scenario_file(const std::filesystem::path& path,
+                                              const std::vector<std::string>& overrides = {});
 
 }  // namespace vbic::io
