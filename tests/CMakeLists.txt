@@ -34,6 +34,8 @@ if(VBIC_BUILD_APPS)
                                     $<TARGET_FILE:vbic> $<TARGET_FILE:make_synthetic_cloud>)
   add_test(NAME cli.render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/render_cli_test.sh
                                    $<TARGET_FILE:vbic> ${PROJECT_SOURCE_DIR})
+  add_test(NAME cli.map COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/map_cli_test.sh
+                                $<TARGET_FILE:vbic> ${PROJECT_SOURCE_DIR})
   add_test(NAME cli.run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/run_cli_test.sh
                                 $<TARGET_FILE:vbic> ${PROJECT_SOURCE_DIR})
 endif()

@@ -1,5 +1,6 @@
 // vbic: vision-based impedance control — command-line front end.
 #include "commands.hpp"
+#include "map_command.hpp"
 
 #include <cstdio>
 #include <exception>
@@ -10,6 +11,7 @@ int main(int argc, char** argv) {
   const auto project = vbic::app::add_project_command(app);
   const auto render = vbic::app::add_render_command(app);
   const auto run = vbic::app::add_run_command(app);
+  const auto map = vbic::app::add_map_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -20,6 +22,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("project")) return project();
     if (app.got_subcommand("render")) return render();
     if (app.got_subcommand("run")) return run();
+    if (app.got_subcommand("map")) return map();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vbic: error: %s\n", e.what());
     return vbic::app::kExitBadInput;

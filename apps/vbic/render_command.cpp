@@ -1,5 +1,6 @@
 // vbic render: one view of a scene file (mono, stereo pair or RGB-D) dumped as a frame folder.
 #include "commands.hpp"
+#include "vbic/io/frame_folder.hpp"
 
 #include "vbic/geometry/pinhole_camera.hpp"
 #include "vbic/io/atomic_file.hpp"
@@ -134,33 +135,15 @@ void write_frame_folder(const std::filesystem::path& dir, const io::RgbImage& co
                         const io::DepthImage& depth, const geometry::Posed& X_WC,
                         const geometry::PinholeIntrinsics& K, double baseline_m, double depth_units_per_metre,
                         const char* mode) {
-  const std::string frame = "000000.png";
+  const std::string frame = io::frame_file_name(0);
   for (const char* sub : {"colour", "depth", "right"}) {
     if (std::string(sub) != "right" || right != nullptr) std::filesystem::create_directories(dir / sub);
   }
   io::write_rgb_png(dir / "colour" / frame, colour);
   if (right != nullptr) io::write_rgb_png(dir / "right" / frame, *right);
   io::write_depth_png(dir / "depth" / frame, depth, depth_units_per_metre);
-  const Eigen::Quaterniond q(X_WC.linear());
-  const Eigen::Vector3d& p = X_WC.translation();
-  io::write_file_atomically(dir / "poses.txt", [&](std::ostream& out) {
-    out << "# timestamp tx ty tz qx qy qz qw: X_WC of the colour (left) camera, metres, TUM RGB-D format\n"
-        << "0 " << number(p.x()) << ' ' << number(p.y()) << ' ' << number(p.z()) << ' ' << number(q.x()) << ' '
-        << number(q.y()) << ' ' << number(q.z()) << ' ' << number(q.w()) << '\n';
-  });
-  io::write_file_atomically(dir / "camera.yaml", [&](std::ostream& out) {
-    out << "# vbic render: pinhole camera of the colour (left) images; pixel centres at integers,\n"
-           "# rows top first, x right, y down, z forward (OpenCV convention)\n"
-        << "mode: " << mode << '\n'
-        << "width: " << K.width << '\n'
-        << "height: " << K.height << '\n'
-        << "fx: " << number(K.fx) << '\n'
-        << "fy: " << number(K.fy) << '\n'
-        << "cx: " << number(K.cx) << '\n'
-        << "cy: " << number(K.cy) << '\n'
-        << "baseline: " << number(baseline_m) << "   # metres, right camera at +x of the left; 0 without a pair\n"
-        << "depth_scale: " << number(depth_units_per_metre) << "   # depth PNG value per metre; a 0 pixel has no depth\n";
-  });
+  io::write_tum_poses(dir / "poses.txt", {0.0}, {X_WC});
+  io::write_camera_yaml(dir / "camera.yaml", {K, baseline_m, depth_units_per_metre, mode});
 }
 
 int run_render(const RenderOptions& o) {

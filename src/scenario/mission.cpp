@@ -3,6 +3,7 @@
 #include "vbic/scenario/mission.hpp"
 
 #include "mission_log.hpp"
+#include "vbic/io/frame_folder.hpp"
 #include "vbic/io/image.hpp"
 #include "vbic/io/triangle_mesh.hpp"
 #include "vbic/io/point_cloud_io.hpp"
@@ -126,6 +127,8 @@ class Mission {
     io::DepthImage depth;      // RGB-D
   };
   std::map<int, KeyframeImages> keyframe_images_;  // by frame index, for the dense cloud
+  std::vector<double> dumped_t_;                   // frames written with --dump-every
+  std::vector<geometry::Posed> dumped_X_WC_;
   geometry::PointCloud map_W_;    // the sparse feature map, in W
   geometry::PointCloud dense_W_;  // the dense cloud from the keyframes, in W (empty without)
   std::optional<planning::InteractionTrajectory> trajectory_;
@@ -244,8 +247,10 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
       kept.left = images.left;
       kept.right = images.right;
       if (options_.dump_every > 0 && k % options_.dump_every == 0) {
-        char name[32];
-        std::snprintf(name, sizeof name, "%06d.png", k);
+        // Numbered contiguously, so the n-th file goes with the n-th line of poses.txt.
+        const std::string name = io::frame_file_name(static_cast<int>(dumped_t_.size()));
+        dumped_t_.push_back(t);
+        dumped_X_WC_.push_back(X_WC);
         io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, images.left);
         io::write_rgb_png(options_.out_dir / "frames" / "right" / name, images.right);
         io::write_depth_png(options_.out_dir / "frames" / "depth" / name, images.left_depth);
@@ -255,8 +260,10 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
       frame = perception::make_rgbd_frame(images.colour, images.depth, calibration_, {}, t);
       kept.depth = images.depth;
       if (options_.dump_every > 0 && k % options_.dump_every == 0) {
-        char name[32];
-        std::snprintf(name, sizeof name, "%06d.png", k);
+        // Numbered contiguously, so the n-th file goes with the n-th line of poses.txt.
+        const std::string name = io::frame_file_name(static_cast<int>(dumped_t_.size()));
+        dumped_t_.push_back(t);
+        dumped_X_WC_.push_back(X_WC);
         io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, images.colour);
         io::write_depth_png(options_.out_dir / "frames" / "depth" / name, images.depth);
       }
@@ -276,6 +283,12 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
       result_.phases.push_back({"scan", "tracking_lost", tracked.message, t0, world_->time_s()});
       return PhaseFailure{"tracking_lost", "scan: no pose for 10 frames in a row (" + tracked.message + ")"};
     }
+  }
+  if (!dumped_t_.empty()) {  // the frame folder's pose list and calibration, as vbic render writes them
+    io::write_tum_poses(options_.out_dir / "frames" / "poses.txt", dumped_t_, dumped_X_WC_);
+    io::write_camera_yaml(options_.out_dir / "frames" / "camera.yaml",
+                          {calibration_.intrinsics, sc_.camera.mode == "stereo" ? sc_.camera.baseline_m : 0.0, 1000.0,
+                           sc_.camera.mode});
   }
   result_.phases.push_back({"scan", "ok", std::to_string(frames) + " frames", t0, world_->time_s()});
   return std::nullopt;
@@ -311,8 +324,8 @@ std::optional<PhaseFailure> Mission::build_map() {
     }
   }
   m.ate_rmse_m = n ? std::sqrt(sum_sq / n) : NAN;
-  detail::write_tum(options_.out_dir / "trajectory_true.txt", t_true, X_true);
-  detail::write_tum(options_.out_dir / "trajectory_estimated.txt", t_est, X_est);
+  io::write_tum_poses(options_.out_dir / "trajectory_true.txt", t_true, X_true);
+  io::write_tum_poses(options_.out_dir / "trajectory_estimated.txt", t_est, X_est);
 
   std::vector<perception::MappedPoint> points = mapper_->map_points();
   std::vector<double> errors;

@@ -69,17 +69,6 @@ void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>&
   });
 }
 
-void write_tum(const std::filesystem::path& path, const std::vector<double>& t, const std::vector<geometry::Posed>& X_WC) {
-  io::write_file_atomically(path, [&](std::ostream& out) {
-    for (std::size_t k = 0; k < t.size(); ++k) {
-      const Eigen::Quaterniond q(X_WC[k].linear());
-      const Eigen::Vector3d p = X_WC[k].translation();
-      out << num(t[k]) << ' ' << num(p.x()) << ' ' << num(p.y()) << ' ' << num(p.z()) << ' ' << num(q.x()) << ' '
-          << num(q.y()) << ' ' << num(q.z()) << ' ' << num(q.w()) << '\n';
-    }
-  });
-}
-
 void write_metrics_json(const std::filesystem::path& path, const MissionResult& r, const io::ScenarioFile& scenario) {
   const MissionMetrics& m = r.metrics;
   io::write_file_atomically(path, [&](std::ostream& out) {

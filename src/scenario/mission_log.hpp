@@ -25,8 +25,6 @@ struct CameraRecord {
 
 /// log.csv: one row per control tick.
 void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>& rows);
-/// TUM trajectory `t tx ty tz qx qy qz qw` of poses in W.
-void write_tum(const std::filesystem::path& path, const std::vector<double>& t, const std::vector<geometry::Posed>& X_WC);
 /// metrics.json: status, phases and metrics.
 void write_metrics_json(const std::filesystem::path& path, const MissionResult& result, const io::ScenarioFile& scenario);
 

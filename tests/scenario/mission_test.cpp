@@ -50,7 +50,7 @@ TEST(Mission, QuickScenarioMeetsTheFloorsAndWritesItsOutputs) {
   EXPECT_GE(m.tank_min_J, 5.0);
   for (const char* name : {"metrics.json", "log.csv", "projected.csv", "map.ply", "trajectory_true.txt",
                            "trajectory_estimated.txt", "figures/third_person.png", "frames/colour/000000.png",
-                           "frames/right/000005.png", "frames/depth/000010.png"}) {
+                           "frames/right/000001.png", "frames/depth/000002.png", "frames/poses.txt", "frames/camera.yaml"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(options.out_dir / name)) << name;
   }
   const std::string json = slurp(options.out_dir / "metrics.json");

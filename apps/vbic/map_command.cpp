@@ -1,0 +1,239 @@
+// vbic map: feature mapping of an image sequence on disk into a trajectory and a map cloud.
+#include "map_command.hpp"
+
+#include "commands.hpp"
+
+#include "vbic/geometry/pinhole_camera.hpp"
+#include "vbic/io/image.hpp"
+#include "vbic/io/image_sequence.hpp"
+#include "vbic/io/point_cloud_io.hpp"
+#include "vbic/perception/dense_cloud.hpp"
+#include "vbic/perception/feature_mapper.hpp"
+#include "vbic/perception/front_end.hpp"
+#include "vbic/perception/map_output.hpp"
+#include "vbic/perception/stereo_calibration.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace vbic::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct MapOptions {
+  std::string dataset;
+  std::string format;
+  std::string calib;
+  std::string out;
+  bool dense = false;
+  int max_frames = 0;  // 0: all
+  bool quiet = false;
+};
+
+// ORB-SLAM2's TUM setting, fx · b = 40 px: how much the bundle adjustment trusts RGB-D depth
+// relative to pixels when the calibration names no (virtual) baseline.
+constexpr double kRgbdVirtualBaselinePx = 40.0;
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+perception::StereoCalibration stereo_calibration(const io::CameraCalibration& c, bool stereo,
+                                                 const std::string& file) {
+  perception::StereoCalibration calib;
+  calib.intrinsics.fx = c.fx;
+  calib.intrinsics.fy = c.fy;
+  calib.intrinsics.cx = c.cx;
+  calib.intrinsics.cy = c.cy;
+  calib.intrinsics.width = c.width;
+  calib.intrinsics.height = c.height;
+  if (stereo) {
+    if (!c.baseline_m || *c.baseline_m <= 0) {
+      throw std::invalid_argument("calibration '" + file + "': a stereo dataset needs 'baseline' (metres, > 0)");
+    }
+    calib.baseline_m = *c.baseline_m;
+  } else {
+    calib.baseline_m = c.baseline_m && *c.baseline_m > 0 ? *c.baseline_m : kRgbdVirtualBaselinePx / c.fx;
+  }
+  try {
+    calib.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("calibration '" + file + "': " + e.what());
+  }
+  return calib;
+}
+
+// The images of one frame, as the front end and the dense cloud need them.
+struct FrameImages {
+  io::RgbImage colour, right;
+  io::DepthImage depth;
+};
+
+FrameImages load(const io::SequenceFrame& f, bool stereo, double depth_scale) {
+  FrameImages im;
+  im.colour = io::read_rgb_image(f.colour);
+  if (stereo) {
+    im.right = io::read_rgb_image(f.right);
+  } else {
+    im.depth = io::read_depth_png(f.depth, depth_scale);
+  }
+  return im;
+}
+
+// Before mapping anything: the first frame's images against the calibration, and its depth units.
+void check_first_frame(const FrameImages& im, const io::SequenceFrame& f, const perception::StereoCalibration& calib,
+                       bool stereo, double depth_scale) {
+  const auto size_check = [&](int w, int h, const fs::path& path) {
+    if (w != calib.intrinsics.width || h != calib.intrinsics.height) {
+      throw std::invalid_argument("image '" + path.string() + "' is " + std::to_string(w) + "x" + std::to_string(h) +
+                                  " but the calibration says " + std::to_string(calib.intrinsics.width) + "x" +
+                                  std::to_string(calib.intrinsics.height));
+    }
+  };
+  size_check(im.colour.width, im.colour.height, f.colour);
+  if (stereo) {
+    size_check(im.right.width, im.right.height, f.right);
+    return;
+  }
+  size_check(im.depth.width, im.depth.height, f.depth);
+  const std::string units = perception::check_depth_units(im.depth);
+  if (!units.empty()) {
+    throw std::invalid_argument("depth '" + f.depth.string() + "' read with depth_scale " + number(depth_scale) +
+                                " per metre: " + units + " (set 'depth_scale' in the calibration)");
+  }
+}
+
+int run_map(const MapOptions& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const io::SequenceFormat format = io::parse_sequence_format(o.format);
+  const io::CameraCalibration file_calib = io::read_camera_calibration(o.calib);
+  const io::ImageSequence seq = io::read_image_sequence(o.dataset, format);
+  const perception::StereoCalibration calib = stereo_calibration(file_calib, seq.stereo, o.calib);
+  const double depth_scale = file_calib.depth_scale.value_or(io::default_depth_scale(format));
+  const int n = o.max_frames > 0 ? std::min<int>(o.max_frames, static_cast<int>(seq.frames.size()))
+                                 : static_cast<int>(seq.frames.size());
+  if (!o.quiet) {
+    std::fprintf(stderr, "vbic map: %s %s, %d frame(s)%s, %dx%d, fx %.1f, baseline %.4f m%s\n", io::to_string(format),
+                 seq.stereo ? "stereo" : "RGB-D", n,
+                 seq.unmatched > 0 ? (" (" + std::to_string(seq.unmatched) + " without a partner image dropped)").c_str()
+                                   : "",
+                 calib.intrinsics.width, calib.intrinsics.height, calib.intrinsics.fx, calib.baseline_m,
+                 seq.stereo ? "" : (" (virtual), depth_scale " + number(depth_scale)).c_str());
+  }
+
+  perception::FeatureMapper mapper(calib);
+  const perception::FrontEndParams front_end;
+  // Only the keyframes' images are kept, for the dense cloud: a few per metre of scan, not all.
+  std::map<int, FrameImages> keyframe_images;
+  double total_ms = 0.0, track_ms = 0.0, window_ms = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const io::SequenceFrame& f = seq.frames[static_cast<std::size_t>(i)];
+    const auto t0 = std::chrono::steady_clock::now();
+    FrameImages im = load(f, seq.stereo, depth_scale);
+    if (i == 0) check_first_frame(im, f, calib, seq.stereo, depth_scale);
+    const auto t1 = std::chrono::steady_clock::now();
+    perception::Frame frame;
+    try {
+      frame = seq.stereo ? perception::make_stereo_frame(im.colour, im.right, calib, front_end, f.timestamp_s)
+                         : perception::make_rgbd_frame(im.colour, im.depth, calib, front_end, f.timestamp_s);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("frame " + std::to_string(i) + " ('" + f.colour.string() + "'): " + e.what());
+    }
+    const perception::TrackResult r = mapper.track(frame);
+    const auto t2 = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(t2 - t0).count();
+    total_ms += ms;
+    track_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    window_ms += ms;
+    if (o.dense && r.keyframe) keyframe_images.emplace(i, std::move(im));
+    if (!o.quiet && ((i + 1) % 10 == 0 || i + 1 == n)) {
+      const int in_window = (i % 10) + 1;
+      std::fprintf(stderr, "vbic map: frame %d/%d %s, %d inliers, %.1f ms/frame\n", i + 1, n,
+                   perception::to_string(r.status), r.inliers, window_ms / in_window);
+      window_ms = 0.0;
+    }
+  }
+
+  const auto t_ba = std::chrono::steady_clock::now();
+  const perception::MapperSummary summary = mapper.finish();
+  const auto t_done_ba = std::chrono::steady_clock::now();
+  const double ba_ms = std::chrono::duration<double, std::milli>(t_done_ba - t_ba).count();
+  if (!o.quiet || !summary.ok) {
+    std::fprintf(stderr, "vbic map: %s: %s | %.1f ms/frame (%.1f front end + tracking), global BA %.0f ms\n",
+                 summary.ok ? "done" : "mapping failed", summary.message.c_str(), total_ms / n, track_ms / n, ba_ms);
+  }
+  if (!summary.ok || summary.frames_ok == 0) return kExitMappingFailed;
+
+  const fs::path out(o.out);
+  fs::create_directories(out);
+  perception::write_tum_trajectory(out / "trajectory.txt", mapper.trajectory());
+  const std::vector<perception::KeyframePose> keyframes = mapper.keyframes();
+  perception::write_tum_keyframes(out / "keyframes.txt", keyframes);
+  const std::vector<perception::MappedPoint> points = mapper.map_points();
+  perception::write_map_ply(out / "map.ply", points);
+  if (points.empty()) {
+    // Not a failure (the poses are good), but the planner will have nothing to project onto.
+    std::fprintf(stderr, "vbic map: warning: map.ply is empty (no point seen in 2 keyframes: too short a scan?)\n");
+  }
+
+  std::size_t dense_points = 0;
+  if (o.dense) {
+    perception::DenseCloudBuilder builder;
+    for (const perception::KeyframePose& kf : keyframes) {
+      const auto it = keyframe_images.find(kf.frame_index);
+      if (it == keyframe_images.end()) continue;  // cannot happen: every keyframe was one when tracked
+      const FrameImages& im = it->second;
+      builder.add(seq.stereo ? perception::stereo_points_C(im.colour, im.right, calib)
+                             : perception::depth_points_C(im.depth, calib),
+                  kf.X_MC);
+    }
+    const geometry::PointCloud cloud = builder.build();
+    dense_points = cloud.size();
+    if (cloud.empty()) {
+      std::fprintf(stderr, "vbic map: warning: the dense cloud is empty (no view agreed on any surface)\n");
+    } else {
+      io::write_point_cloud_ply(out / "dense.ply", cloud);
+    }
+  }
+  if (!o.quiet) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    std::fprintf(stderr, "vbic map: wrote %s: %d of %d frames tracked, %zu keyframes, %zu map points%s | %.1f s\n",
+                 out.string().c_str(), summary.frames_ok, summary.frames, keyframes.size(), points.size(),
+                 o.dense ? (", " + std::to_string(dense_points) + " dense points").c_str() : "", s);
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> add_map_command(CLI::App& app) {
+  auto o = std::make_shared<MapOptions>();
+  CLI::App* cmd = app.add_subcommand("map", "Map an image sequence: camera trajectory and map point cloud");
+  cmd->add_option("--dataset", o->dataset, "Dataset folder")->required();
+  cmd->add_option("--format", o->format, "Layout: tum-rgbd (rgb.txt, depth.txt), euroc (mav0/cam0, cam1; rectified), "
+                                         "vbic (colour/, right/ or depth/, poses.txt)")
+      ->required()
+      ->check(CLI::IsMember({"tum-rgbd", "euroc", "vbic"}));
+  cmd->add_option("--calib", o->calib,
+                  "Calibration YAML: fx, fy, cx, cy, width, height (px), baseline (m, stereo), depth_scale "
+                  "(depth PNG value per metre; default 5000 for tum-rgbd, 1000 for vbic)")
+      ->required();
+  cmd->add_option("--out", o->out, "Output folder: trajectory.txt, keyframes.txt (TUM), map.ply [, dense.ply]")
+      ->required();
+  cmd->add_flag("--dense", o->dense, "Also a dense cloud from the keyframes' images (dense.ply)");
+  cmd->add_option("--max-frames", o->max_frames, "Map only the first N frames")->check(CLI::PositiveNumber);
+  cmd->add_flag("--quiet", o->quiet, "No progress lines (errors and a failure are still reported)");
+  return [o] { return run_map(*o); };
+}
+
+}  // namespace vbic::app

@@ -1,0 +1,213 @@
+#include "vbic/io/image_sequence.hpp"
+
+#include "vbic/io/image.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+namespace vbic::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ImageSequenceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("vbic_image_sequence_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  void text(const fs::path& rel, const std::string& content) const {
+    fs::create_directories((dir_ / rel).parent_path());
+    std::ofstream(dir_ / rel) << content;
+  }
+  // Tiny real PNGs: the readers only check that files exist, but the layouts are then loadable.
+  void rgb(const fs::path& rel) const {
+    fs::create_directories((dir_ / rel).parent_path());
+    write_rgb_png(dir_ / rel, RgbImage{2, 2, std::vector<std::uint8_t>(12, 128)});
+  }
+  void depth(const fs::path& rel) const {
+    fs::create_directories((dir_ / rel).parent_path());
+    write_depth_png(dir_ / rel, DepthImage{2, 2, std::vector<float>(4, 1.0f)}, 5000.0);
+  }
+  // The message of the runtime_error `f` throws ("" when it does not throw).
+  template <typename F>
+  static std::string error_of(F&& f) {
+    try {
+      f();
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "";
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ImageSequenceTest, TumAssociatesNearestDepthWithin20ms) {
+  // Colour at 30 Hz-ish, depth offset by a few ms; the last colour has no depth within 20 ms.
+  text("rgb.txt",
+       "# color images\n# file: 'x.bag'\n# timestamp filename\n"
+       "1.100 rgb/1.100.png\n1.000 rgb/1.000.png\n1.033 rgb/1.033.png\n2.000 rgb/2.000.png\n");
+  text("depth.txt", "# depth maps\n1.005 depth/1.005.png\n1.030 depth/1.030.png\n1.098 depth/1.098.png\n1.060 depth/1.060.png\n");
+  for (const char* t : {"1.000", "1.033", "1.100", "2.000"}) rgb(std::string("rgb/") + t + ".png");
+  for (const char* t : {"1.005", "1.030", "1.060", "1.098"}) depth(std::string("depth/") + t + ".png");
+
+  const ImageSequence seq = read_image_sequence(dir_, SequenceFormat::tum_rgbd);
+  EXPECT_FALSE(seq.stereo);
+  ASSERT_EQ(seq.frames.size(), 3u);
+  EXPECT_EQ(seq.unmatched, 1);
+  // Sorted by colour time, whatever order rgb.txt lists them in.
+  EXPECT_DOUBLE_EQ(seq.frames[0].timestamp_s, 1.000);
+  EXPECT_EQ(seq.frames[0].depth.filename(), "1.005.png");
+  EXPECT_DOUBLE_EQ(seq.frames[1].timestamp_s, 1.033);
+  EXPECT_EQ(seq.frames[1].depth.filename(), "1.030.png");
+  EXPECT_EQ(seq.frames[2].depth.filename(), "1.098.png");
+  EXPECT_EQ(seq.frames[2].colour, dir_ / "rgb/1.100.png");
+  EXPECT_TRUE(seq.frames[0].right.empty());
+}
+
+TEST_F(ImageSequenceTest, TumUsesEachDepthOnceClosestPairFirst) {
+  // Both colours are within 20 ms of the single depth; the closer one (1.010, 2 ms) gets it.
+  text("rgb.txt", "1.000 a.png\n1.010 b.png\n");
+  text("depth.txt", "1.012 d.png\n");
+  rgb("a.png");
+  rgb("b.png");
+  depth("d.png");
+  const ImageSequence seq = read_tum_rgbd_sequence(dir_);
+  ASSERT_EQ(seq.frames.size(), 1u);
+  EXPECT_DOUBLE_EQ(seq.frames[0].timestamp_s, 1.010);
+}
+
+TEST_F(ImageSequenceTest, TumErrorsNameFileAndLine) {
+  EXPECT_NE(error_of([&] { (void)read_tum_rgbd_sequence(dir_ / "nope"); }).find("not found"), std::string::npos);
+  EXPECT_NE(error_of([&] { (void)read_tum_rgbd_sequence(dir_); }).find("rgb.txt"), std::string::npos);
+
+  text("rgb.txt", "# header\n1.0 a.png\nabc a.png\n");
+  text("depth.txt", "1.0 d.png\n");
+  rgb("a.png");
+  depth("d.png");
+  const std::string bad_time = error_of([&] { (void)read_tum_rgbd_sequence(dir_); });
+  EXPECT_NE(bad_time.find("rgb.txt' line 3"), std::string::npos) << bad_time;
+  EXPECT_NE(bad_time.find("'abc'"), std::string::npos) << bad_time;
+
+  text("rgb.txt", "1.0 a.png extra\n");
+  EXPECT_NE(error_of([&] { (void)read_tum_rgbd_sequence(dir_); }).find("line 1"), std::string::npos);
+
+  text("rgb.txt", "1.0 missing.png\n");
+  const std::string missing = error_of([&] { (void)read_tum_rgbd_sequence(dir_); });
+  EXPECT_NE(missing.find("missing.png' not found"), std::string::npos) << missing;
+
+  text("rgb.txt", "# only comments\n\n");
+  EXPECT_NE(error_of([&] { (void)read_tum_rgbd_sequence(dir_); }).find("lists no images"), std::string::npos);
+
+  text("rgb.txt", "5.0 a.png\n");  // 4 s from the only depth
+  EXPECT_NE(error_of([&] { (void)read_tum_rgbd_sequence(dir_); }).find("empty sequence"), std::string::npos);
+}
+
+TEST_F(ImageSequenceTest, EurocPairsEqualTimestamps) {
+  text("mav0/cam0/data.csv",
+       "#timestamp [ns],filename\r\n1403636579763555584,1403636579763555584.png\r\n"
+       "1403636579813555456,1403636579813555456.png\r\n1403636579863555584,1403636579863555584.png\r\n");
+  // cam1 misses the middle frame and lists them out of order.
+  text("mav0/cam1/data.csv",
+       "#timestamp [ns],filename\n1403636579863555584,1403636579863555584.png\n"
+       "1403636579763555584,1403636579763555584.png\n");
+  for (const char* t : {"1403636579763555584", "1403636579813555456", "1403636579863555584"}) {
+    rgb(std::string("mav0/cam0/data/") + t + ".png");
+    rgb(std::string("mav0/cam1/data/") + t + ".png");
+  }
+  const ImageSequence seq = read_image_sequence(dir_, parse_sequence_format("euroc"));
+  EXPECT_TRUE(seq.stereo);
+  ASSERT_EQ(seq.frames.size(), 2u);
+  EXPECT_EQ(seq.unmatched, 1);
+  EXPECT_NEAR(seq.frames[0].timestamp_s, 1403636579.763555584, 1e-6);
+  EXPECT_EQ(seq.frames[1].right, dir_ / "mav0/cam1/data/1403636579863555584.png");
+  EXPECT_TRUE(seq.frames[0].depth.empty());
+
+  text("mav0/cam1/data.csv", "1403636579763555584;x.png\n");
+  const std::string bad = error_of([&] { (void)read_euroc_sequence(dir_); });
+  EXPECT_NE(bad.find("cam1/data.csv' line 1"), std::string::npos) << bad;
+  text("mav0/cam1/data.csv", "1403636579763555585,1403636579763555584.png\n");
+  EXPECT_NE(error_of([&] { (void)read_euroc_sequence(dir_); }).find("empty sequence"), std::string::npos);
+  fs::remove_all(dir_ / "mav0");
+  EXPECT_NE(error_of([&] { (void)read_euroc_sequence(dir_); }).find("mav0"), std::string::npos);
+}
+
+TEST_F(ImageSequenceTest, VbicFrameFolderStereoAndRgbd) {
+  text("poses.txt", "# timestamp tx ty tz qx qy qz qw\n0 0 0 0 0 0 0 1\n0.1 0.01 0 0 0 0 0 1\n");
+  for (const char* f : {"000000.png", "000001.png"}) {
+    rgb(fs::path("colour") / f);
+    rgb(fs::path("right") / f);
+    depth(fs::path("depth") / f);
+  }
+  const ImageSequence stereo = read_image_sequence(dir_, SequenceFormat::vbic);
+  EXPECT_TRUE(stereo.stereo);
+  ASSERT_EQ(stereo.frames.size(), 2u);
+  EXPECT_DOUBLE_EQ(stereo.frames[1].timestamp_s, 0.1);
+  EXPECT_EQ(stereo.frames[1].right, dir_ / "right/000001.png");
+
+  fs::remove_all(dir_ / "right");
+  const ImageSequence rgbd = read_vbic_sequence(dir_);
+  EXPECT_FALSE(rgbd.stereo);
+  EXPECT_EQ(rgbd.frames[0].depth, dir_ / "depth/000000.png");
+
+  text("poses.txt", "0 0 0 0 0 0 0 1\n0.1 0 0 0 0 0 1\n");
+  EXPECT_NE(error_of([&] { (void)read_vbic_sequence(dir_); }).find("poses.txt' line 2"), std::string::npos);
+  text("poses.txt", "0 0 0 0 0 0 0 1\n0 0 0 0 0 0 0 1\n");
+  EXPECT_NE(error_of([&] { (void)read_vbic_sequence(dir_); }).find("increase"), std::string::npos);
+  text("poses.txt", "0 0 0 0 0 0 0 1\n0.1 0 0 0 0 0 0 1\n0.2 0 0 0 0 0 0 1\n");
+  EXPECT_NE(error_of([&] { (void)read_vbic_sequence(dir_); }).find("000002.png' not found"), std::string::npos);
+  text("poses.txt", "# nothing\n");
+  EXPECT_NE(error_of([&] { (void)read_vbic_sequence(dir_); }).find("empty sequence"), std::string::npos);
+}
+
+TEST(SequenceFormat, ParsesNamesAndRejectsOthers) {
+  EXPECT_EQ(parse_sequence_format("tum-rgbd"), SequenceFormat::tum_rgbd);
+  EXPECT_EQ(parse_sequence_format("vbic"), SequenceFormat::vbic);
+  EXPECT_THROW((void)parse_sequence_format("kitti"), std::invalid_argument);
+  EXPECT_EQ(default_depth_scale(SequenceFormat::tum_rgbd), 5000.0);
+  EXPECT_EQ(default_depth_scale(SequenceFormat::vbic), 1000.0);
+}
+
+TEST_F(ImageSequenceTest, CalibrationYaml) {
+  text("cam.yaml", "mode: stereo\nwidth: 640\nheight: 480\nfx: 462.1\nfy: 462.1\ncx: 319.5\ncy: 239.5\nbaseline: 0.061\n");
+  const CameraCalibration c = read_camera_calibration(dir_ / "cam.yaml");
+  EXPECT_EQ(c.width, 640);
+  EXPECT_EQ(c.height, 480);
+  EXPECT_DOUBLE_EQ(c.fx, 462.1);
+  EXPECT_DOUBLE_EQ(c.cy, 239.5);
+  ASSERT_TRUE(c.baseline_m.has_value());
+  EXPECT_DOUBLE_EQ(*c.baseline_m, 0.061);
+  EXPECT_FALSE(c.depth_scale.has_value());
+
+  text("tum.yaml", "width: 640\nheight: 480\nfx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\ndepth_scale: 5000\n");
+  const CameraCalibration t = read_camera_calibration(dir_ / "tum.yaml");
+  EXPECT_FALSE(t.baseline_m.has_value());
+  EXPECT_DOUBLE_EQ(t.depth_scale.value_or(0), 5000.0);
+
+  text("nofx.yaml", "width: 640\nheight: 480\nfy: 525\ncx: 319.5\ncy: 239.5\n");
+  EXPECT_NE(error_of([&] { (void)read_camera_calibration(dir_ / "nofx.yaml"); }).find("missing 'fx'"), std::string::npos);
+  text("typo.yaml", "width: 640\nheight: 480\nfx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\nbasline: 0.1\n");
+  const std::string typo = error_of([&] { (void)read_camera_calibration(dir_ / "typo.yaml"); });
+  EXPECT_NE(typo.find("line 7"), std::string::npos) << typo;
+  EXPECT_NE(typo.find("unknown key 'basline'"), std::string::npos) << typo;
+  text("frac.yaml", "width: 640.5\nheight: 480\nfx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\n");
+  EXPECT_NE(error_of([&] { (void)read_camera_calibration(dir_ / "frac.yaml"); }).find("'width'"), std::string::npos);
+  text("neg.yaml", "width: 640\nheight: 480\nfx: -525\nfy: 525\ncx: 319.5\ncy: 239.5\n");
+  EXPECT_NE(error_of([&] { (void)read_camera_calibration(dir_ / "neg.yaml"); }).find("'fx'"), std::string::npos);
+  text("word.yaml", "width: 640\nheight: 480\nfx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\ndepth_scale: lots\n");
+  EXPECT_NE(error_of([&] { (void)read_camera_calibration(dir_ / "word.yaml"); }).find("line 7"), std::string::npos);
+  EXPECT_NE(error_of([&] { (void)read_camera_calibration(dir_ / "none.yaml"); }).find("no such file"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vbic::io
