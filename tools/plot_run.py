@@ -125,17 +125,22 @@ def log_figures(run, out):
         ax.legend()
         ax.set_title("contact and slide")
         save(fig, out, "force.png")
-    fig, ax = plt.subplots(figsize=(8, 4), dpi=100)
-    ax.plot(t, [float(r["tank_J"]) for r in rows], label="tank")
-    ax.plot(t, [float(r["spring_J"]) for r in rows], label="spring")
-    ax.plot(t, [float(r["kinetic_J"]) for r in rows], label="kinetic")
+    # The tank (≈ 100 J) on its own axis: the robot's energies are a few joules.
+    fig, (ax_tank, ax) = plt.subplots(2, 1, figsize=(8, 5), dpi=100, sharex=True)
+    ax_tank.plot(t, [float(r["tank_J"]) for r in rows], color="tab:blue")
+    ax_tank.axhline(5.0, color="tab:red", lw=0.8, ls="--", label="T_min")
+    ax_tank.set_ylabel("tank (J)")
+    ax_tank.legend(fontsize=8)
+    ax.plot(t, [float(r["spring_J"]) for r in rows], label="spring", color="tab:orange")
+    ax.plot(t, [float(r["kinetic_J"]) for r in rows], label="kinetic", color="tab:green")
     for k in range(1, len(rows)):
         if phase[k] != phase[k - 1]:
-            ax.axvline(t[k], color="0.8", lw=0.8)
+            for a in (ax_tank, ax):
+                a.axvline(t[k], color="0.8", lw=0.8)
             ax.text(t[k], ax.get_ylim()[1] * 0.95, phase[k], rotation=90, fontsize=7, va="top")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("energy (J)")
-    ax.legend()
+    ax.legend(fontsize=8)
     save(fig, out, "tank.png")
 
 
