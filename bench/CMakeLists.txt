@@ -24,5 +24,5 @@ endif()
 
 # Cost of one controller step and the simulated closed loop's real-time factor.
 add_executable(bench_control bench_control.cpp)
-target_link_libraries(bench_control PRIVATE vbic::scenario benchmark::benchmark)
+target_link_libraries(bench_control PRIVATE vbic::scenario vbic_test_support benchmark::benchmark)
 vbic_set_warnings(bench_control)

@@ -5,6 +5,7 @@
 //   target: the real-time factor is 1 ms divided by the step's time;
 // - one second of the closed loop in contact (controller at 200 Hz inside the 1 kHz world).
 // Run: build/bench/bench_control
+#include "support/test_meshes.hpp"
 #include "vbic/control/allocation.hpp"
 #include "vbic/control/impedance_controller.hpp"
 #include "vbic/control/motor_lag_compensator.hpp"
@@ -16,6 +17,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 
 #include <memory>
@@ -68,27 +70,13 @@ void BM_ControlStep(benchmark::State& state) {
 }
 BENCHMARK(BM_ControlStep);
 
-// A wall of 2 × cells² triangles at x = 1 m facing the vehicle.
-io::TriangleMesh wall(int cells) {
-  io::TriangleMesh mesh;
-  for (int i = 0; i <= cells; ++i) {
-    for (int j = 0; j <= cells; ++j) {
-      mesh.positions.emplace_back(1.0f, static_cast<float>(-0.5 + double(i) / cells), static_cast<float>(1.0 + double(j) / cells));
-    }
-  }
-  for (int i = 0; i < cells; ++i) {
-    for (int j = 0; j < cells; ++j) {
-      const int a = i * (cells + 1) + j;
-      mesh.triangles.emplace_back(a, a + cells + 2, a + cells + 1);
-      mesh.triangles.emplace_back(a, a + 1, a + cells + 2);
-    }
-  }
-  return mesh;
-}
-
 std::unique_ptr<sim::World> pressed_world(bool touching) {
   auto world = std::make_unique<sim::World>(hexarotor());
-  world->add_target(wall(100), geometry::Posed::Identity());  // 20 k triangles
+  // A 1 m wall of 20 k triangles at x = 1 m, facing the vehicle.
+  geometry::Posed X_WT = geometry::Posed::Identity();
+  X_WT.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_WT.translation() = Eigen::Vector3d(1.0, 0.0, 1.5);
+  world->add_target(testing::wall_facing_plus_x(1.0, 100), X_WT);
   sim::BodyState start;
   start.X_WB.translation() = Eigen::Vector3d(touching ? 1.0 - 0.55 + 0.0005 : 0.2, 0, 1.5);
   world->reset_robot(start, hover_thrusts());

@@ -5,7 +5,7 @@ include(GoogleTest)
 file(GLOB support_sources CONFIGURE_DEPENDS support/*.cpp)
 add_library(vbic_test_support STATIC ${support_sources})
 target_include_directories(vbic_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vbic_test_support PUBLIC vbic::geometry)
+target_link_libraries(vbic_test_support PUBLIC vbic::geometry vbic::io)
 set_target_properties(vbic_test_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vbic_set_warnings(vbic_test_support)
 

@@ -2,6 +2,7 @@
 // happens when the surface ends, retreats or pushes back.
 #include "vbic/scenario/flight_loop.hpp"
 
+#include "support/test_meshes.hpp"
 #include "vbic/scenario/default_gains.hpp"
 #include "vbic/scenario/setpoint_ramp.hpp"
 
@@ -24,33 +25,15 @@ constexpr double kWallX = 1.0;        // the wall is the plane x_W = 1, facing �
 constexpr double kHeight = 1.5;
 constexpr double kStiffness = 1.0e4;  // environment stiffness (N/m) at the tip
 
-// A grid over u ∈ [−a, a], v ∈ [−b, b] mapped onto a surface by `point(u, v)`; its triangles
-// face ∂v × ∂u (the side the tool comes from: ODE's mesh contacts are one-sided).
-template <typename Point>
-io::TriangleMesh grid_mesh(double a, double b, int nu, int nv, Point point) {
-  io::TriangleMesh mesh;
-  for (int i = 0; i <= nu; ++i) {
-    for (int j = 0; j <= nv; ++j) mesh.positions.push_back(point(-a + 2 * a * i / nu, -b + 2 * b * j / nv).template cast<float>());
-  }
-  auto at = [nv](int i, int j) { return i * (nv + 1) + j; };
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      mesh.triangles.emplace_back(at(i, j), at(i + 1, j + 1), at(i + 1, j));
-      mesh.triangles.emplace_back(at(i, j), at(i, j + 1), at(i + 1, j + 1));
-    }
-  }
-  return mesh;
-}
-
 // The wall, 1 m wide (y) and 1 m high (z) around (kWallX, 0, kHeight).
 io::TriangleMesh wall() {
-  return grid_mesh(0.5, 0.5, 20, 20, [](double u, double v) { return Eigen::Vector3d(kWallX, u, kHeight + v); });
+  return testing::grid_mesh(0.5, 0.5, 20, 20, [](double u, double v) { return Eigen::Vector3d(kWallX, u, kHeight + v); });
 }
 
 // A half-cylinder panel, axis vertical through (c, 0), radius r, convex side towards −x.
 constexpr double kCylinderCentreX = 1.3, kRadius = 0.3;
 io::TriangleMesh half_cylinder() {
-  return grid_mesh(std::numbers::pi / 2, 0.4, 180, 16, [](double phi, double v) {
+  return testing::grid_mesh(std::numbers::pi / 2, 0.4, 180, 16, [](double phi, double v) {
     return Eigen::Vector3d(kCylinderCentreX - kRadius * std::cos(phi), kRadius * std::sin(phi), kHeight + v);
   });
 }

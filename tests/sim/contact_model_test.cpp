@@ -1,6 +1,7 @@
 // The contact law as the simulated world realises it: stiffness, read-back force, friction.
 #include "vbic/sim/contact_model.hpp"
 
+#include "support/test_meshes.hpp"
 #include "vbic/sim/world.hpp"
 
 #include <gtest/gtest.h>
@@ -15,24 +16,6 @@ namespace {
 
 using geometry::Posed;
 using geometry::Wrenchd;
-
-io::TriangleMesh grid_in_yz_plane(double size_m, int cells) {
-  io::TriangleMesh mesh;
-  for (int i = 0; i <= cells; ++i) {
-    for (int j = 0; j <= cells; ++j) {
-      mesh.positions.emplace_back(0.0f, static_cast<float>(size_m * (i / double(cells) - 0.5)),
-                                  static_cast<float>(size_m * (j / double(cells) - 0.5)));
-    }
-  }
-  auto at = [cells](int i, int j) { return i * (cells + 1) + j; };
-  for (int i = 0; i < cells; ++i) {
-    for (int j = 0; j < cells; ++j) {
-      mesh.triangles.emplace_back(at(i, j), at(i + 1, j), at(i + 1, j + 1));
-      mesh.triangles.emplace_back(at(i, j), at(i + 1, j + 1), at(i, j + 1));
-    }
-  }
-  return mesh;
-}
 
 TEST(ContactModel, ErpCfmFollowTheOdeManual) {
   ContactParameters c;
@@ -64,7 +47,7 @@ class PressedTool : public ::testing::Test {
     Posed X_WT = Posed::Identity();
     X_WT.linear() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     X_WT.translation() = Eigen::Vector3d(1.0, 0.0, 1.0);
-    world.add_target(grid_in_yz_plane(2.0, 40), X_WT);
+    world.add_target(testing::wall_facing_plus_x(2.0, 40), X_WT);
     BodyState start;
     start.X_WB.translation() = Eigen::Vector3d(1.0 - robot_.tool.X_BE.translation().x(), 0.013, 1.0);
     world.reset_robot(start, Eigen::VectorXd::Zero(6));

@@ -1,5 +1,6 @@
 #include "vbic/sim/world.hpp"
 
+#include "support/test_meshes.hpp"
 #include "vbic/geometry/so3.hpp"
 
 #include <gtest/gtest.h>
@@ -17,24 +18,7 @@ namespace {
 using geometry::Posed;
 using geometry::Wrenchd;
 
-// A square grid in the plane x_T = 0 (normal +x_T), side `size_m`, centred at T's origin.
-io::TriangleMesh wall_mesh(double size_m, int cells) {
-  io::TriangleMesh mesh;
-  for (int i = 0; i <= cells; ++i) {
-    for (int j = 0; j <= cells; ++j) {
-      mesh.positions.emplace_back(0.0f, static_cast<float>(size_m * (i / double(cells) - 0.5)),
-                                  static_cast<float>(size_m * (j / double(cells) - 0.5)));
-    }
-  }
-  auto at = [cells](int i, int j) { return i * (cells + 1) + j; };
-  for (int i = 0; i < cells; ++i) {
-    for (int j = 0; j < cells; ++j) {
-      mesh.triangles.emplace_back(at(i, j), at(i + 1, j), at(i + 1, j + 1));
-      mesh.triangles.emplace_back(at(i, j), at(i + 1, j + 1), at(i, j + 1));
-    }
-  }
-  return mesh;
-}
+io::TriangleMesh wall_mesh(double size_m, int cells) { return testing::wall_facing_plus_x(size_m, cells); }
 
 // A wall facing the tool: the plane x_W = x_wall with its normal towards −x_W.
 Posed wall_facing_minus_x(double x_wall) {
