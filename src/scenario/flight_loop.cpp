@@ -38,6 +38,13 @@ FlightLoop::FlightLoop(sim::World& world, const FlightLoopParams& params)
   next_tick_s_ = world.time_s();
 }
 
+void FlightLoop::set_state_source(std::function<void(double, const sim::BodyState&)> on_physics_step,
+                                  std::function<std::optional<sim::BodyState>(double)> state) {
+  if (!on_physics_step || !state) throw std::invalid_argument("FlightLoop::set_state_source: both functions are needed");
+  on_physics_step_ = std::move(on_physics_step);
+  state_ = std::move(state);
+}
+
 void FlightLoop::set_setpoint(SetpointSource source, double start_s) {
   if (!source) throw std::invalid_argument("FlightLoop::set_setpoint: empty source");
   if (!std::isfinite(start_s)) throw std::invalid_argument("FlightLoop::set_setpoint: start_s must be finite");
@@ -58,7 +65,7 @@ bool FlightLoop::set_gains(const control::ImpedanceGains& gains) {
     throw std::invalid_argument("FlightLoop::set_gains: mass and tool must stay the robot's");
   }
   // The spring's energy at the elongation the controller sees now, before and after.
-  const auto measured = mocap_.latest(world_.time_s());
+  const auto measured = state_ ? state_(world_.time_s()) : mocap_.latest(world_.time_s());
   const sim::BodyState state = measured ? *measured : world_.body_state();
   const geometry::Posed X_DE =
       geometry::inverse(source_(trajectory_time_).X_WD) * state.X_WB * params_.gains.X_BE;
@@ -73,7 +80,7 @@ bool FlightLoop::set_gains(const control::ImpedanceGains& gains) {
 bool FlightLoop::control_tick() {
   const double t = world_.time_s();
   const double dt = 1.0 / params_.control_rate_hz;
-  const auto measured = mocap_.latest(t);
+  const auto measured = state_ ? state_(t) : mocap_.latest(t);
   if (!measured) return false;  // nothing delivered yet: the motors keep their last command
   SetpointSample sp = source_(trajectory_time_);
   control::ImpedanceCommand cmd = control::impedance_wrench(measured->X_WB, measured->V_B, sp.X_WD, sp.V_D, params_.gains);
@@ -114,7 +121,11 @@ void FlightLoop::run_for(double duration_s, const std::function<void(const LoopS
   const long steps = std::lround(duration_s / h);
   for (long k = 0; k < steps; ++k) {
     const double t = world_.time_s();
-    mocap_.observe(t, world_.body_state());
+    if (on_physics_step_) {
+      on_physics_step_(t, world_.body_state());
+    } else {
+      mocap_.observe(t, world_.body_state());
+    }
     if (t + 1e-9 >= next_tick_s_) {
       const bool ticked = control_tick();
       next_tick_s_ += 1.0 / params_.control_rate_hz;

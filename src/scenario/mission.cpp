@@ -93,7 +93,13 @@ class Mission {
   std::optional<PhaseFailure> retreat();
   void third_person_view(const geometry::Posed& X_WB) const;
 
-  void fly(double duration_s);
+  void fly(double duration_s, const std::function<void(const LoopSample&)>& per_tick = {});
+  void capture_frame();
+  [[nodiscard]] bool capturing() const { return phase_ == "scan"; }
+  /// Where the robot believes it is now: its state estimate, or the start before any.
+  [[nodiscard]] geometry::Posed believed_X_WB() const {
+    return log_.empty() ? start_X_WB_ : loop_->last().X_WB_measured;
+  }
   void fly_ramp(const geometry::Posed& X_WD, double speed_mps, double settle_s, double force_from_N = 0,
                 double force_to_N = 0);
   void say(const std::string& line) const {
@@ -127,6 +133,13 @@ class Mission {
     io::DepthImage depth;      // RGB-D
   };
   std::map<int, KeyframeImages> keyframe_images_;  // by frame index, for the dense cloud
+  // Camera frames during the scan.
+  geometry::Posed start_X_WB_ = geometry::Posed::Identity();
+  double frame_period_s_ = 0.1;
+  double next_frame_s_ = 0.0;
+  int lost_in_a_row_ = 0;
+  bool map_built_ = false;
+  std::string last_track_message_;
   std::vector<double> dumped_t_;                   // frames written with --dump-every
   std::vector<geometry::Posed> dumped_X_WC_;
   geometry::PointCloud map_W_;    // the sparse feature map, in W
@@ -184,6 +197,7 @@ Mission::Mission(const io::ScenarioFile& sc, const MissionOptions& options) : sc
   geometry::Wrenchd W_g = geometry::Wrenchd::Zero();
   W_g[5] = robot_.mass_kg * world.gravity_mps2;
   world_->reset_robot(start, Eigen::MatrixXd(robot::wrench_map(robot_)).fullPivLu().solve(W_g));
+  start_X_WB_ = start.X_WB;
 
   FlightLoopParams loop;
   loop.control_rate_hz = sc.gains.control_rate_hz;
@@ -193,6 +207,7 @@ Mission::Mission(const io::ScenarioFile& sc, const MissionOptions& options) : sc
   loop.mocap.latency_s = sc.noise.mocap_latency_s;
   loop.mocap.seed = sc.seed + 1;
   loop_ = std::make_unique<FlightLoop>(*world_, loop);
+  frame_period_s_ = 1.0 / sc.camera.rate_hz;
   std::filesystem::create_directories(options_.out_dir);
   if (options_.dump_every > 0) {
     for (const char* sub : {"colour", "right", "depth"}) std::filesystem::create_directories(options_.out_dir / "frames" / sub);
@@ -204,8 +219,76 @@ double Mission::normal_force() const {
   return c.in_contact ? c.f_W.dot(c.n_W) : 0.0;
 }
 
-void Mission::fly(double duration_s) {
-  loop_->run_for(duration_s, [this](const LoopSample& s) { log_.push_back({s, phase_, normal_force()}); });
+// Flies for `duration_s`, taking a camera frame whenever one is due (capturing()).
+void Mission::fly(double duration_s, const std::function<void(const LoopSample&)>& per_tick) {
+  const auto on_tick = [&](const LoopSample& s) {
+    log_.push_back({s, phase_, normal_force()});
+    if (per_tick) per_tick(s);
+  };
+  if (!capturing()) {
+    loop_->run_for(duration_s, on_tick);
+    return;
+  }
+  // Counted in physics steps, so a remainder shorter than a step cannot stall the loop.
+  const double h = world_->step_s();
+  const double end = world_->time_s() + duration_s;
+  while (std::lround((end - world_->time_s()) / h) > 0 && lost_in_a_row_ < 10) {
+    if (world_->time_s() + 0.5 * h >= next_frame_s_) {
+      capture_frame();
+      next_frame_s_ += frame_period_s_;
+      continue;
+    }
+    const double chunk = std::min(end, next_frame_s_) - world_->time_s();
+    loop_->run_for(std::max(h, h * std::round(chunk / h)), on_tick);
+  }
+}
+
+// Renders the cameras at the true pose and tracks the frame; keeps the keyframes' images for
+// the dense cloud and dumps frames.
+void Mission::capture_frame() {
+  const int k = static_cast<int>(cameras_.size());
+  const geometry::Posed X_WC = world_->body_state().X_WB * sc_.camera.X_BC;
+  const double t = world_->time_s();
+  const bool dump = options_.dump_every > 0 && k % options_.dump_every == 0;
+  const std::string name = io::frame_file_name(static_cast<int>(dumped_t_.size()));  // contiguous: n-th file, n-th pose
+  perception::Frame frame;
+  KeyframeImages kept;
+  if (sc_.camera.mode == "stereo") {
+    render::StereoFrame images = rig_->render_stereo(X_WC);
+    frame = perception::make_stereo_frame(images.left, images.right, calibration_, {}, t);
+    if (dump) {
+      io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, images.left);
+      io::write_rgb_png(options_.out_dir / "frames" / "right" / name, images.right);
+      io::write_depth_png(options_.out_dir / "frames" / "depth" / name, images.left_depth);
+    }
+    kept.left = std::move(images.left);
+    kept.right = std::move(images.right);
+  } else {
+    render::RgbdFrame images = rig_->render_rgbd(X_WC);
+    frame = perception::make_rgbd_frame(images.colour, images.depth, calibration_, {}, t);
+    if (dump) {
+      io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, images.colour);
+      io::write_depth_png(options_.out_dir / "frames" / "depth" / name, images.depth);
+    }
+    kept.depth = std::move(images.depth);
+  }
+  if (dump) {
+    dumped_t_.push_back(t);
+    dumped_X_WC_.push_back(X_WC);
+  }
+  const perception::TrackResult tracked = mapper_->track(frame);
+  cameras_.push_back({t, X_WC, tracked.status});
+  if (tracked.keyframe && sc_.mapping.dense && !map_built_) keyframe_images_.emplace(k, std::move(kept));
+  if (tracked.status == perception::TrackingStatus::ok) {
+    // The map frame: the first tracked camera where the robot believes it is (not the truth).
+    if (!X_WM_) X_WM_ = believed_X_WB() * sc_.camera.X_BC;
+  }
+  lost_in_a_row_ = tracked.status == perception::TrackingStatus::ok ? 0 : lost_in_a_row_ + 1;
+  last_track_message_ = tracked.message;
+  if (k % 10 == 0) {
+    say(phase_ + ": frame " + std::to_string(k + 1) + " " + perception::to_string(tracked.status) + " (" +
+        std::to_string(tracked.inliers) + " inliers)");
+  }
 }
 
 void Mission::fly_ramp(const geometry::Posed& X_WD, double speed_mps, double settle_s, double force_from_N,
@@ -231,58 +314,13 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
   phase_ = "scan";
   const double t0 = world_->time_s();
   loop_->set_setpoint(plan.source);
-  const double period = 1.0 / sc_.camera.rate_hz;
-  const int frames = static_cast<int>(std::ceil(plan.duration_s / period)) + 1;
-  say("scan: " + std::to_string(frames) + " frames over " + std::to_string(static_cast<int>(plan.duration_s)) + " s");
-  int lost_in_a_row = 0;
-  for (int k = 0; k < frames; ++k) {
-    if (k > 0) fly(period);
-    const geometry::Posed X_WC = world_->body_state().X_WB * sc_.camera.X_BC;
-    const double t = world_->time_s();
-    perception::Frame frame;
-    KeyframeImages kept;
-    if (sc_.camera.mode == "stereo") {
-      render::StereoFrame images = rig_->render_stereo(X_WC);
-      frame = perception::make_stereo_frame(images.left, images.right, calibration_, {}, t);
-      kept.left = images.left;
-      kept.right = images.right;
-      if (options_.dump_every > 0 && k % options_.dump_every == 0) {
-        // Numbered contiguously, so the n-th file goes with the n-th line of poses.txt.
-        const std::string name = io::frame_file_name(static_cast<int>(dumped_t_.size()));
-        dumped_t_.push_back(t);
-        dumped_X_WC_.push_back(X_WC);
-        io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, images.left);
-        io::write_rgb_png(options_.out_dir / "frames" / "right" / name, images.right);
-        io::write_depth_png(options_.out_dir / "frames" / "depth" / name, images.left_depth);
-      }
-    } else {
-      render::RgbdFrame images = rig_->render_rgbd(X_WC);
-      frame = perception::make_rgbd_frame(images.colour, images.depth, calibration_, {}, t);
-      kept.depth = images.depth;
-      if (options_.dump_every > 0 && k % options_.dump_every == 0) {
-        // Numbered contiguously, so the n-th file goes with the n-th line of poses.txt.
-        const std::string name = io::frame_file_name(static_cast<int>(dumped_t_.size()));
-        dumped_t_.push_back(t);
-        dumped_X_WC_.push_back(X_WC);
-        io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, images.colour);
-        io::write_depth_png(options_.out_dir / "frames" / "depth" / name, images.depth);
-      }
-    }
-    const perception::TrackResult tracked = mapper_->track(frame);
-    cameras_.push_back({t, X_WC, tracked.status});
-    if (tracked.keyframe && sc_.mapping.dense) keyframe_images_.emplace(k, std::move(kept));
-    if (tracked.status == perception::TrackingStatus::ok && !X_WM_) {
-      X_WM_ = loop_->last().X_WB_measured * sc_.camera.X_BC;  // what the robot knows, not the truth
-    }
-    lost_in_a_row = tracked.status == perception::TrackingStatus::ok ? 0 : lost_in_a_row + 1;
-    if (k % 10 == 0) {
-      say("scan: frame " + std::to_string(k + 1) + "/" + std::to_string(frames) + " " +
-          perception::to_string(tracked.status) + " (" + std::to_string(tracked.inliers) + " inliers)");
-    }
-    if (lost_in_a_row >= 10) {
-      result_.phases.push_back({"scan", "tracking_lost", tracked.message, t0, world_->time_s()});
-      return PhaseFailure{"tracking_lost", "scan: no pose for 10 frames in a row (" + tracked.message + ")"};
-    }
+  next_frame_s_ = world_->time_s();
+  say("scan: " + std::to_string(static_cast<int>(std::ceil(plan.duration_s / frame_period_s_)) + 1) + " frames over " +
+      std::to_string(static_cast<int>(plan.duration_s)) + " s");
+  fly(plan.duration_s + 1e-3);
+  if (lost_in_a_row_ >= 10) {
+    result_.phases.push_back({"scan", "tracking_lost", last_track_message_, t0, world_->time_s()});
+    return PhaseFailure{"tracking_lost", "scan: no pose for 10 frames in a row (" + last_track_message_ + ")"};
   }
   if (!dumped_t_.empty()) {  // the frame folder's pose list and calibration, as vbic render writes them
     io::write_tum_poses(options_.out_dir / "frames" / "poses.txt", dumped_t_, dumped_X_WC_);
@@ -290,12 +328,13 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
                           {calibration_.intrinsics, sc_.camera.mode == "stereo" ? sc_.camera.baseline_m : 0.0, 1000.0,
                            sc_.camera.mode});
   }
-  result_.phases.push_back({"scan", "ok", std::to_string(frames) + " frames", t0, world_->time_s()});
+  result_.phases.push_back({"scan", "ok", std::to_string(cameras_.size()) + " frames", t0, world_->time_s()});
   return std::nullopt;
 }
 
 std::optional<PhaseFailure> Mission::build_map() {
   phase_ = "mapping";
+  map_built_ = true;
   const double t0 = world_->time_s();
   const perception::MapperSummary summary = mapper_->finish();
   MissionMetrics& m = result_.metrics;
@@ -530,8 +569,7 @@ std::optional<PhaseFailure> Mission::slide() {
   std::optional<PhaseFailure> failure;
   const double limit_s = 2.0 * traj.duration() + 10.0;  // the tank may slow the setpoint
   while (loop_->trajectory_time_s() < traj.duration() && world_->time_s() - t0 < limit_s && !failure) {
-    loop_->run_for(0.05, [&](const LoopSample& s) {
-      log_.push_back({s, phase_, normal_force()});
+    fly(0.05, [&](const LoopSample& s) {
       const planning::DesiredState d = traj.at(s.trajectory_time_s);
       ++ticks;
       contact += s.in_contact;
@@ -621,6 +659,8 @@ MissionResult run_mission(const io::ScenarioFile& scenario, const MissionOptions
   if (options.out_dir.empty()) throw std::invalid_argument("run_mission: out_dir must be given");
   if (options.dump_every < 0) throw std::invalid_argument("run_mission: dump_every must be >= 0");
   if (scenario.state_source != "mocap") {
+    // The estimator (scenario/visual_inertial_estimator.hpp) and the IMU model exist and are
+    // tested; flying the whole mission on them is not finished.
     throw std::invalid_argument("run_mission: state_source '" + scenario.state_source +
                                 "' is not supported yet (only 'mocap'); see docs/scenario.md");
   }

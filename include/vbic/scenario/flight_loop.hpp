@@ -80,6 +80,13 @@ class FlightLoop {
   /// tank (or returned to it). Returns false, keeping the old gains, when the tank cannot pay.
   bool set_gains(const control::ImpedanceGains& gains);
 
+  /// Replaces motion capture as the controller's state source: `on_physics_step(t, truth)` is
+  /// called before every physics step (to feed a simulated sensor such as an IMU: the truth
+  /// goes to the sensor model, never to the controller) and `state(t)` gives the estimate at a
+  /// control tick (nothing: the motors keep their last command).
+  void set_state_source(std::function<void(double t_s, const sim::BodyState& truth)> on_physics_step,
+                        std::function<std::optional<sim::BodyState>(double t_s)> state);
+
   /// Runs for `duration_s` of simulated time, calling `on_tick` after every control tick.
   void run_for(double duration_s, const std::function<void(const LoopSample&)>& on_tick = {});
 
@@ -98,6 +105,8 @@ class FlightLoop {
   sim::MotionCapture mocap_;
   control::MotorLagCompensator motors_;
   SetpointSource source_;
+  std::function<void(double, const sim::BodyState&)> on_physics_step_;
+  std::function<std::optional<sim::BodyState>(double)> state_;
   double trajectory_time_ = 0;
   double next_tick_s_ = 0;
   LoopSample last_;

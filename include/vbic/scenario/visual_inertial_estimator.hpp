@@ -1,0 +1,56 @@
+#pragma once
+/// \file
+/// The state source for closing the loop on vision (the paper's future work, Sec. VI): a
+/// strapdown integration of the IMU at the physics rate, corrected by the camera's pose
+/// estimates when they arrive (at the camera rate, after a latency). A complementary filter:
+/// each pose measured at time t_m is compared with the estimate the filter had at t_m (kept in
+/// a short history), and the difference corrects the present state: position and velocity by a
+/// second-order law of natural frequency ω and damping ζ, attitude by a first-order one.
+/// Biases are not estimated: a constant accelerometer bias b leaves about b / ω² of position
+/// error, a gyro bias β about β T / k_θ of attitude error.
+
+#include "vbic/geometry/se3.hpp"
+#include "vbic/sim/body_state.hpp"
+#include "vbic/sim/imu.hpp"
+
+#include <deque>
+
+namespace vbic::scenario {
+
+struct VisualInertialParams {
+  double position_frequency_radps = 3.0;  ///< ω of the position/velocity correction
+  double position_damping = 0.9;          ///< ζ
+  double attitude_gain = 0.3;             ///< share of the attitude difference applied per pose
+  double gravity_mps2 = 9.81;
+  double history_s = 1.0;                 ///< the longest latency a pose may arrive with
+
+  void validate() const;
+};
+
+class VisualInertialEstimator {
+ public:
+  /// Starts at `initial` (the take-off state the robot knows). Throws for invalid params.
+  VisualInertialEstimator(const sim::BodyState& initial, double t_s, const VisualInertialParams& params = {});
+
+  /// Integrates one IMU sample over dt (s).
+  void propagate(const sim::ImuSample& imu, double dt_s);
+  /// A pose of the body measured for time `t_measured_s` (≤ now), `period_s` after the previous
+  /// one. Older than the history: ignored (returns false).
+  bool correct(double t_measured_s, const geometry::Posed& X_WB_measured, double period_s);
+
+  [[nodiscard]] sim::BodyState estimate() const;
+  [[nodiscard]] double time_s() const { return now_.t; }
+
+ private:
+  struct Entry {
+    double t = 0;
+    Eigen::Vector3d p_W = Eigen::Vector3d::Zero(), v_W = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();
+  };
+  VisualInertialParams params_;
+  Entry now_;
+  std::deque<Entry> history_;
+};
+
+}  // namespace vbic::scenario

@@ -1,0 +1,57 @@
+#include "vbic/scenario/visual_inertial_estimator.hpp"
+
+#include "vbic/geometry/so3.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <deque>
+
+namespace vbic::scenario {
+namespace {
+
+// A body on a circle at 0.5 m/s, turning with it, sensed by a biased IMU and by poses every
+// 0.1 s that arrive 50 ms late: the estimate must stay within a few millimetres.
+TEST(VisualInertialEstimator, TracksACircleFromABiasedImuAndLatePoses) {
+  const double r = 1.0, w = 0.5, h = 1e-3, period = 0.1, latency = 0.05;
+  auto truth = [&](double t) {
+    sim::BodyState s;
+    s.X_WB.linear() = geometry::exp_so3(Eigen::Vector3d(0, 0, w * t));
+    s.X_WB.translation() = Eigen::Vector3d(r * std::cos(w * t), r * std::sin(w * t), 1.5);
+    s.V_B << 0, 0, w, 0, r * w, 0;  // in B: forward along y_B... the tangent is y_B here
+    return s;
+  };
+  sim::ImuParams ip;
+  sim::Imu imu(ip);
+  VisualInertialEstimator est(truth(0), 0.0);
+  std::deque<std::pair<double, geometry::Posed>> pending;
+  double worst = 0, worst_angle = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double t = k * h;
+    est.propagate(imu.measure(t, truth(t), h), h);
+    if (k % 100 == 0) pending.emplace_back(t, truth(t).X_WB);
+    while (!pending.empty() && pending.front().first + latency <= t + 1e-9) {
+      EXPECT_TRUE(est.correct(pending.front().first, pending.front().second, period));
+      pending.pop_front();
+    }
+    if (t > 2.0) {
+      const sim::BodyState e = est.estimate(), s = truth(est.time_s());
+      worst = std::max(worst, (e.X_WB.translation() - s.X_WB.translation()).norm());
+      worst_angle = std::max(worst_angle, geometry::log_so3(Eigen::Matrix3d(e.X_WB.linear().transpose() * s.X_WB.linear())).norm());
+    }
+  }
+  EXPECT_LT(worst, 0.01);
+  EXPECT_LT(worst_angle, 0.005);
+  EXPECT_FALSE(est.correct(-5.0, truth(0).X_WB, period)) << "older than the history";
+}
+
+TEST(VisualInertialEstimator, RejectsBadInput) {
+  VisualInertialParams p;
+  p.attitude_gain = 2.0;
+  EXPECT_THROW(VisualInertialEstimator(sim::BodyState{}, 0.0, p), std::invalid_argument);
+  VisualInertialEstimator e(sim::BodyState{}, 0.0);
+  EXPECT_THROW(e.propagate(sim::ImuSample{}, 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vbic::scenario
