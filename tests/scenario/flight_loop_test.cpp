@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <numbers>
 
 namespace vbic::scenario {
@@ -187,6 +188,27 @@ TEST(FlightLoop, GainChangesArePaidByTheTank) {
   huge.stiffness.K_t *= 1e4;
   EXPECT_FALSE(loop.set_gains(huge));
   EXPECT_EQ(loop.gains().stiffness.K_t, stiffer.stiffness.K_t);
+}
+
+// Another state source replaces motion capture: fed the truth through the hook (as a sensor
+// model would be), the loop hovers and the hook sees every physics step.
+TEST(FlightLoop, TakesItsStateFromAnotherSource) {
+  Rig rig;
+  const Posed X_WB_goal = rig.world.body_state().X_WB;
+  FlightLoop loop(rig.world, rig.params);
+  int steps = 0;
+  std::optional<sim::BodyState> latest;
+  loop.set_state_source([&](double, const sim::BodyState& truth) { ++steps, latest = truth; },
+                        [&](double) { return latest; });
+  loop.hold(rig.tool_at(X_WB_goal));
+  double worst = 0;
+  loop.run_for(2.0, [&](const LoopSample& s) {
+    worst = std::max(worst, (s.X_WB.translation() - X_WB_goal.translation()).norm());
+    EXPECT_TRUE(s.X_WB_measured.isApprox(s.X_WB, 1e-2)) << "the source, not motion capture";
+  });
+  EXPECT_EQ(steps, 2000);
+  EXPECT_LT(worst, 0.002);
+  EXPECT_THROW(loop.set_state_source({}, [](double) { return std::optional<sim::BodyState>(); }), std::invalid_argument);
 }
 
 TEST(FlightLoop, RejectsGainsOfAnotherRobot) {
