@@ -2,6 +2,7 @@
 // Private: io images as OpenCV matrices. OpenCV stays in src/perception (style: no OpenCV in
 // public headers).
 
+#include "vbic/geometry/pinhole_camera.hpp"
 #include "vbic/io/image.hpp"
 
 #include <opencv2/core.hpp>
@@ -21,5 +22,14 @@ inline void check_rgb(const io::RgbImage& image, const char* what) {
 
 /// 8-bit grey copy (ITU-R BT.601 weights, as cv::cvtColor).
 cv::Mat to_grey(const io::RgbImage& image);
+
+/// Throws std::invalid_argument naming `what` when an image's size differs from the intrinsics'.
+inline void check_image_size(const geometry::PinholeIntrinsics& K, int width, int height, const char* what) {
+  if (width != K.width || height != K.height) {
+    throw std::invalid_argument(std::string(what) + ": image is " + std::to_string(width) + " x " +
+                                std::to_string(height) + ", the intrinsics say " + std::to_string(K.width) + " x " +
+                                std::to_string(K.height));
+  }
+}
 
 }  // namespace vbic::perception::detail

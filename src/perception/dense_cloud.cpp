@@ -53,14 +53,6 @@ DisparityRange DenseCloudParams::disparity_range(const StereoCalibration& calib)
 
 namespace {
 
-void check_size(const geometry::PinholeIntrinsics& K, int width, int height, const char* what) {
-  if (width != K.width || height != K.height) {
-    throw std::invalid_argument(std::string(what) + ": image is " + std::to_string(width) + " x " +
-                                std::to_string(height) + ", the intrinsics say " + std::to_string(K.width) + " x " +
-                                std::to_string(K.height));
-  }
-}
-
 // Refines the disparity d of left pixel (u, v) by Gauss–Newton on the zero-mean SSD between the
 // (2h+1)² left patch and the right patch at u − d, the right image and its u-gradient interpolated
 // along the rows (rectified: the match is on the same row). Zero-mean so that a brightness offset
@@ -128,8 +120,8 @@ std::vector<Eigen::Vector3d> stereo_points_C(const io::RgbImage& left, const io:
   detail::check_rgb(left, "stereo_points_C (left)");
   detail::check_rgb(right, "stereo_points_C (right)");
   const geometry::PinholeIntrinsics& K = calib.intrinsics;
-  check_size(K, left.width, left.height, "stereo_points_C (left)");
-  check_size(K, right.width, right.height, "stereo_points_C (right)");
+  detail::check_image_size(K, left.width, left.height, "stereo_points_C (left)");
+  detail::check_image_size(K, right.width, right.height, "stereo_points_C (right)");
 
   const cv::Mat grey_left = detail::to_grey(left), grey_right = detail::to_grey(right);
   const int bs = params.block_size;
@@ -182,7 +174,7 @@ std::vector<Eigen::Vector3d> depth_points_C(const io::DepthImage& depth, const S
                                 " x " + std::to_string(depth.height) + ", " + std::to_string(depth.depth_m.size()) +
                                 " values)");
   }
-  check_size(K, depth.width, depth.height, "depth_points_C");
+  detail::check_image_size(K, depth.width, depth.height, "depth_points_C");
   if (const std::string problem = check_depth_units(depth); !problem.empty()) {
     throw std::invalid_argument("depth_points_C: " + problem);
   }

@@ -28,14 +28,6 @@ void FrontEndParams::validate() const {
 
 namespace {
 
-void check_size(const geometry::PinholeIntrinsics& K, int width, int height, const char* what) {
-  if (width != K.width || height != K.height) {
-    throw std::invalid_argument(std::string(what) + ": image is " + std::to_string(width) + " x " +
-                                std::to_string(height) + ", the intrinsics say " + std::to_string(K.width) + " x " +
-                                std::to_string(K.height));
-  }
-}
-
 // Sum of absolute differences of the (2w+1)² patches at (uL, v) and (uR, v), each patch minus its
 // centre pixel so that a brightness offset between the cameras does not matter (ORB-SLAM2).
 float patch_sad(const cv::Mat& L, const cv::Mat& R, int uL, int uR, int v, int w) {
@@ -128,8 +120,8 @@ Frame make_stereo_frame(const io::RgbImage& left, const io::RgbImage& right, con
   params.validate();
   detail::check_rgb(left, "make_stereo_frame (left)");
   detail::check_rgb(right, "make_stereo_frame (right)");
-  check_size(calib.intrinsics, left.width, left.height, "make_stereo_frame (left)");
-  check_size(calib.intrinsics, right.width, right.height, "make_stereo_frame (right)");
+  detail::check_image_size(calib.intrinsics, left.width, left.height, "make_stereo_frame (left)");
+  detail::check_image_size(calib.intrinsics, right.width, right.height, "make_stereo_frame (right)");
   Frame frame;
   frame.timestamp_s = timestamp_s;
   frame.level_scale = level_scales(params.orb);
@@ -145,8 +137,8 @@ Frame make_rgbd_frame(const io::RgbImage& colour, const io::DepthImage& depth, c
   calib.validate();
   params.validate();
   detail::check_rgb(colour, "make_rgbd_frame (colour)");
-  check_size(calib.intrinsics, colour.width, colour.height, "make_rgbd_frame (colour)");
-  check_size(calib.intrinsics, depth.width, depth.height, "make_rgbd_frame (depth)");
+  detail::check_image_size(calib.intrinsics, colour.width, colour.height, "make_rgbd_frame (colour)");
+  detail::check_image_size(calib.intrinsics, depth.width, depth.height, "make_rgbd_frame (depth)");
   if (depth.depth_m.size() != static_cast<std::size_t>(depth.width) * depth.height) {
     throw std::invalid_argument("make_rgbd_frame: depth image holds " + std::to_string(depth.depth_m.size()) +
                                 " values for " + std::to_string(depth.width) + " x " + std::to_string(depth.height));
