@@ -8,8 +8,14 @@
 namespace vbic::io {
 namespace {
 
+// One file per test: ctest runs the tests of this file in parallel processes.
+std::filesystem::path scratch_file() {
+  return std::filesystem::temp_directory_path() /
+         (std::string("vbic_scenario_file_") + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml");
+}
+
 std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  const auto path = std::filesystem::temp_directory_path() / "vbic_scenario_file_test.yaml";
+  const auto path = scratch_file();
   std::ofstream(path) << text;
   try {
     (void)load_scenario_file(path, overrides);
@@ -39,7 +45,7 @@ TEST(ScenarioFile, BundledScenariosLoad) {
 
 TEST(ScenarioFile, DefaultsFillWhatIsNotGiven) {
   EXPECT_EQ(error_of(kMinimal), "");
-  const auto path = std::filesystem::temp_directory_path() / "vbic_scenario_file_test.yaml";
+  const auto path = scratch_file();
   const ScenarioFile s = load_scenario_file(path);
   EXPECT_EQ(s.camera.mode, "stereo");
   EXPECT_EQ(s.scan.passes, 2);
@@ -62,7 +68,7 @@ TEST(ScenarioFile, ErrorsNameTheKeyAndTheLine) {
 }
 
 TEST(ScenarioFile, OverridesApplyBeforeTheChecks) {
-  const auto path = std::filesystem::temp_directory_path() / "vbic_scenario_file_test.yaml";
+  const auto path = scratch_file();
   std::ofstream(path) << kMinimal;
   const ScenarioFile s = load_scenario_file(path, {"scan.passes=3", "curve.origin=[0.5, 0.1, 1.2]", "seed=9"});
   EXPECT_EQ(s.scan.passes, 3);
