@@ -32,10 +32,9 @@ CloudScale estimate_scale(const detail::RayFrameIndex& index, const geometry::Po
   d.reserve(samples);
   for (std::size_t k = 0; k < samples; ++k) {
     const int i = static_cast<int>(k * n / samples);
-    const double v = index.nearest_neighbour_distance(i);
-    if (std::isfinite(v)) d.push_back(v);
-    const double v8 = index.kth_neighbour_distance(i, 8);
-    if (std::isfinite(v8)) d8.push_back(v8);
+    const auto v = index.neighbour_distances(i, 8);  // one query for both
+    if (std::isfinite(v.nearest)) d.push_back(v.nearest);
+    if (std::isfinite(v.kth)) d8.push_back(v.kth);
   }
   const auto median = [](std::vector<double>& v) {
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());

@@ -95,7 +95,9 @@ void RayFrameIndex::nearest(const Eigen::Vector3d& q_R, int k, double initial_ra
   out.resize(want);
 }
 
-double RayFrameIndex::kth_neighbour_distance(int i, int k) const {
+RayFrameIndex::NeighbourDistances RayFrameIndex::neighbour_distances(int i, int k) const {
+  // The 2D neighbours of a point contain its 3D neighbours unless the surface is seen edge-on
+  // or layered; taking the best of 24 keeps the estimate close to the true 3D distances.
   constexpr std::size_t candidates = 24;
   int idx[candidates];
   double d2[candidates];
@@ -104,30 +106,17 @@ double RayFrameIndex::kth_neighbour_distance(int i, int k) const {
   const std::size_t found = tree_->tree.knnSearch(query, candidates, idx, d2);
   std::vector<double> d;
   d.reserve(found);
-  for (std::size_t j = 0; j < found; ++j) {
-    if (idx[j] != i) d.push_back((q_[static_cast<std::size_t>(idx[j])] - p).norm());
-  }
-  if (k < 1 || static_cast<std::size_t>(k) > d.size()) return std::numeric_limits<double>::infinity();
-  std::nth_element(d.begin(), d.begin() + (k - 1), d.end());
-  return d[static_cast<std::size_t>(k - 1)];
-}
-
-double RayFrameIndex::nearest_neighbour_distance(int i) const {
-  // The 2D neighbours of a point contain its 3D neighbours unless the surface is seen edge-on
-  // or layered; taking the best of 16 keeps the estimate close to the true 3D distance.
-  constexpr std::size_t k = 16;
-  int idx[k];
-  double d2[k];
-  const Eigen::Vector3d& p = q_[static_cast<std::size_t>(i)];
-  const double query[2] = {p.x(), p.y()};
-  const std::size_t found = tree_->tree.knnSearch(query, k, idx, d2);
-  double best = std::numeric_limits<double>::infinity();
+  NeighbourDistances out{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   for (std::size_t j = 0; j < found; ++j) {
     if (idx[j] == i) continue;
-    const double d = (q_[static_cast<std::size_t>(idx[j])] - p).norm();
-    if (d > 0) best = std::min(best, d);
+    d.push_back((q_[static_cast<std::size_t>(idx[j])] - p).norm());
+    if (d.back() > 0) out.nearest = std::min(out.nearest, d.back());
   }
-  return best;
+  if (k >= 1 && static_cast<std::size_t>(k) <= d.size()) {
+    std::nth_element(d.begin(), d.begin() + (k - 1), d.end());
+    out.kth = d[static_cast<std::size_t>(k - 1)];
+  }
+  return out;
 }
 
 }  // namespace vbic::planning::detail

@@ -41,9 +41,14 @@ class RayFrameIndex {
   /// found by growing a ball from `initial_radius`.
   void nearest(const Eigen::Vector3d& q_R, int k, double initial_radius, std::vector<int>& out) const;
   /// Distance from point i to its nearest other point in 3D, searched among 2D neighbours.
-  [[nodiscard]] double nearest_neighbour_distance(int i) const;
-  /// Distance from point i to its k-th nearest other point (k ≤ 16), from the same 2D candidates.
-  [[nodiscard]] double kth_neighbour_distance(int i, int k) const;
+  [[nodiscard]] double nearest_neighbour_distance(int i) const { return neighbour_distances(i, 1).nearest; }
+  /// From one query of 2D candidates: the distance from point i to its nearest other point at
+  /// a distance > 0, and to its k-th nearest other point (k ≤ 16; infinity when fewer).
+  struct NeighbourDistances {
+    double nearest;
+    double kth;
+  };
+  [[nodiscard]] NeighbourDistances neighbour_distances(int i, int k) const;
 
  private:
   struct Tree;
