@@ -170,11 +170,16 @@ class ScenarioParser : public detail::YamlReader {
     }
     choice(root, "state_source", s.state_source, {"mocap", "visual"});
     if (const YAML::Node n = root["noise"]) {
-      check_map(n, "noise", {"mocap_position_m", "mocap_attitude_rad", "mocap_latency_s", "wind_gust_N"});
+      check_map(n, "noise", {"mocap_position_m", "mocap_attitude_rad", "mocap_latency_s", "wind_gust_N",
+                             "imu_accel_bias_mps2", "imu_gyro_bias_radps", "vision_latency_s"});
       positive(n, "mocap_position_m", s.noise.mocap_position_m, true);
       positive(n, "mocap_attitude_rad", s.noise.mocap_attitude_rad, true);
       positive(n, "mocap_latency_s", s.noise.mocap_latency_s, true);
       positive(n, "wind_gust_N", s.noise.wind_gust_N, true);
+      positive(n, "imu_accel_bias_mps2", s.noise.imu_accel_bias_mps2, true);
+      positive(n, "imu_gyro_bias_radps", s.noise.imu_gyro_bias_radps, true);
+      positive(n, "vision_latency_s", s.noise.vision_latency_s, true);
+      if (s.noise.vision_latency_s > 0.5) fail(n["vision_latency_s"], "'vision_latency_s': expected at most 0.5 s");
     }
     return s;
   }

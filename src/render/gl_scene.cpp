@@ -31,6 +31,24 @@ struct GlScene::Functions {
   PFNGLBINDRENDERBUFFERPROC BindRenderbuffer = nullptr;
   PFNGLRENDERBUFFERSTORAGEPROC RenderbufferStorage = nullptr;
   PFNGLFRAMEBUFFERRENDERBUFFERPROC FramebufferRenderbuffer = nullptr;
+  // GLSL, for the anisotropic filter
+  PFNGLCREATESHADERPROC CreateShader = nullptr;
+  PFNGLSHADERSOURCEPROC ShaderSource = nullptr;
+  PFNGLCOMPILESHADERPROC CompileShader = nullptr;
+  PFNGLGETSHADERIVPROC GetShaderiv = nullptr;
+  PFNGLGETSHADERINFOLOGPROC GetShaderInfoLog = nullptr;
+  PFNGLDELETESHADERPROC DeleteShader = nullptr;
+  PFNGLCREATEPROGRAMPROC CreateProgram = nullptr;
+  PFNGLATTACHSHADERPROC AttachShader = nullptr;
+  PFNGLLINKPROGRAMPROC LinkProgram = nullptr;
+  PFNGLGETPROGRAMIVPROC GetProgramiv = nullptr;
+  PFNGLGETPROGRAMINFOLOGPROC GetProgramInfoLog = nullptr;
+  PFNGLDELETEPROGRAMPROC DeleteProgram = nullptr;
+  PFNGLUSEPROGRAMPROC UseProgram = nullptr;
+  PFNGLGETUNIFORMLOCATIONPROC GetUniformLocation = nullptr;
+  PFNGLUNIFORM1IPROC Uniform1i = nullptr;
+  PFNGLUNIFORM1FPROC Uniform1f = nullptr;
+  PFNGLUNIFORM2FPROC Uniform2f = nullptr;
 };
 
 namespace {
@@ -58,6 +76,56 @@ constexpr int kFloatsPerVertex = 8;
 constexpr GLsizei kStride = kFloatsPerVertex * sizeof(float);
 
 const void* byte_offset(std::size_t bytes) { return reinterpret_cast<const void*>(bytes); }
+
+// The fixed-function pipeline's two-sided Lambert shading with colour material, per vertex as
+// there, and an anisotropic texture filter of our own: llvmpipe's (GL_EXT_texture_filter_
+// anisotropic) costs twice a plain view at any setting and was seen to stall for minutes on
+// some views, so the footprint is instead split along its major axis into at most
+// `max_probes` trilinear probes, each with the gradients of its share (the usual method of
+// hardware filters, here with a hard bound).
+constexpr const char* kVertexShader = R"(#version 130
+out vec2 uv;
+out vec3 shade_front;
+out vec3 shade_back;
+void main() {
+  gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex;
+  vec3 n = normalize(gl_NormalMatrix * gl_Normal);
+  vec3 l = normalize(gl_LightSource[0].position.xyz);  // directional: towards the light, eye frame
+  vec3 ambient = gl_LightSource[0].ambient.rgb, diffuse = gl_LightSource[0].diffuse.rgb;
+  shade_front = clamp(gl_Color.rgb * (ambient + diffuse * max(dot(n, l), 0.0)), 0.0, 1.0);
+  shade_back = clamp(gl_Color.rgb * (ambient + diffuse * max(dot(-n, l), 0.0)), 0.0, 1.0);
+  uv = gl_MultiTexCoord0.xy;
+}
+)";
+constexpr const char* kFragmentShader = R"(#version 130
+in vec2 uv;
+in vec3 shade_front;
+in vec3 shade_back;
+uniform sampler2D texture_rgb;
+uniform bool textured;
+uniform vec2 texture_size;
+uniform float max_probes;
+void main() {
+  vec3 colour = vec3(1.0);
+  if (textured) {
+    vec2 dx = dFdx(uv), dy = dFdy(uv);
+    float lx = length(dx * texture_size), ly = length(dy * texture_size);
+    float major = max(lx, ly), minor = min(lx, ly);
+    // Probes: the footprint's aspect ratio, bounded; 1 where it is degenerate or not finite.
+    float n = (major < 1e30 && minor > 1e-6 * major) ? clamp(ceil(major / minor), 1.0, max_probes) : 1.0;
+    vec2 axis = lx >= ly ? dx : dy;
+    vec2 gx = lx >= ly ? dx / n : dx;
+    vec2 gy = lx >= ly ? dy : dy / n;
+    vec3 sum = vec3(0.0);
+    int probes = int(n);
+    for (int i = 0; i < probes; ++i) {
+      sum += textureGrad(texture_rgb, uv + ((float(i) + 0.5) / n - 0.5) * axis, gx, gy).rgb;
+    }
+    colour = sum / n;
+  }
+  gl_FragColor = vec4(colour * (gl_FrontFacing ? shade_front : shade_back), 1.0);
+}
+)";
 
 // Area-weighted smooth normals, for meshes that came without any.
 std::vector<Eigen::Vector3f> vertex_normals(const io::TriangleMesh& mesh) {
@@ -161,11 +229,26 @@ GlScene::GlScene(GlGetProc get_proc, const RendererParams& params)
   load(get_proc, "glRenderbufferStorage", gl_->RenderbufferStorage);
   load(get_proc, "glFramebufferRenderbuffer", gl_->FramebufferRenderbuffer);
   pack_invert_ = has_extension("GL_MESA_pack_invert");
-  if (params.max_anisotropy > 1.0f &&
-      (has_extension("GL_EXT_texture_filter_anisotropic") || has_extension("GL_ARB_texture_filter_anisotropic"))) {
-    GLfloat driver_max = 1.0f;
-    glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY_EXT, &driver_max);
-    max_anisotropy_ = std::min(params.max_anisotropy, driver_max);
+  if (params.max_anisotropy > 1.0f && params.mipmaps) {
+    load(get_proc, "glCreateShader", gl_->CreateShader);
+    load(get_proc, "glShaderSource", gl_->ShaderSource);
+    load(get_proc, "glCompileShader", gl_->CompileShader);
+    load(get_proc, "glGetShaderiv", gl_->GetShaderiv);
+    load(get_proc, "glGetShaderInfoLog", gl_->GetShaderInfoLog);
+    load(get_proc, "glDeleteShader", gl_->DeleteShader);
+    load(get_proc, "glCreateProgram", gl_->CreateProgram);
+    load(get_proc, "glAttachShader", gl_->AttachShader);
+    load(get_proc, "glLinkProgram", gl_->LinkProgram);
+    load(get_proc, "glGetProgramiv", gl_->GetProgramiv);
+    load(get_proc, "glGetProgramInfoLog", gl_->GetProgramInfoLog);
+    load(get_proc, "glDeleteProgram", gl_->DeleteProgram);
+    load(get_proc, "glUseProgram", gl_->UseProgram);
+    load(get_proc, "glGetUniformLocation", gl_->GetUniformLocation);
+    load(get_proc, "glUniform1i", gl_->Uniform1i);
+    load(get_proc, "glUniform1f", gl_->Uniform1f);
+    load(get_proc, "glUniform2f", gl_->Uniform2f);
+    max_anisotropy_ = std::min(params.max_anisotropy, 16.0f);
+    make_anisotropic_program();
   }
 
   glEnable(GL_DEPTH_TEST);
@@ -198,6 +281,58 @@ GlScene::GlScene(GlGetProc get_proc, const RendererParams& params)
 GlScene::~GlScene() {
   for (const GpuMesh& m : meshes_) release(m);
   release_framebuffer();
+  if (program_ != 0) gl_->DeleteProgram(program_);
+}
+
+void GlScene::make_anisotropic_program() {
+  const auto compile = [this](GLenum kind, const char* source) {
+    const GLuint shader = gl_->CreateShader(kind);
+    gl_->ShaderSource(shader, 1, &source, nullptr);
+    gl_->CompileShader(shader);
+    GLint ok = GL_FALSE;
+    gl_->GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (ok != GL_TRUE) {
+      std::string log(4096, '\0');
+      GLsizei length = 0;
+      gl_->GetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), &length, log.data());
+      gl_->DeleteShader(shader);
+      throw std::runtime_error("OpenGL: the anisotropic filter's shader does not compile: " + log.substr(0, static_cast<std::size_t>(length)));
+    }
+    return shader;
+  };
+  const GLuint vertex = compile(GL_VERTEX_SHADER, kVertexShader);
+  GLuint fragment = 0;
+  try {
+    fragment = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+  } catch (...) {
+    gl_->DeleteShader(vertex);
+    throw;
+  }
+  program_ = gl_->CreateProgram();
+  gl_->AttachShader(program_, vertex);
+  gl_->AttachShader(program_, fragment);
+  gl_->LinkProgram(program_);
+  gl_->DeleteShader(vertex);  // flagged: freed with the program
+  gl_->DeleteShader(fragment);
+  GLint linked = GL_FALSE;
+  gl_->GetProgramiv(program_, GL_LINK_STATUS, &linked);
+  if (linked != GL_TRUE) {
+    std::string log(4096, '\0');
+    GLsizei length = 0;
+    gl_->GetProgramInfoLog(program_, static_cast<GLsizei>(log.size()), &length, log.data());
+    gl_->DeleteProgram(program_);
+    program_ = 0;
+    throw std::runtime_error("OpenGL: the anisotropic filter's program does not link: " + log.substr(0, static_cast<std::size_t>(length)));
+  }
+  uniform_texture_ = gl_->GetUniformLocation(program_, "texture_rgb");
+  uniform_textured_ = gl_->GetUniformLocation(program_, "textured");
+  uniform_texture_size_ = gl_->GetUniformLocation(program_, "texture_size");
+  uniform_max_probes_ = gl_->GetUniformLocation(program_, "max_probes");
+  gl_->UseProgram(program_);
+  gl_->Uniform1i(uniform_texture_, 0);
+  gl_->Uniform1f(uniform_max_probes_, max_anisotropy_);
+  gl_->UseProgram(0);
+  throw_on_gl_error("making the anisotropic filter's program");
 }
 
 void GlScene::release_framebuffer() {
@@ -305,6 +440,8 @@ void GlScene::upload_texture(const io::RgbImage& texture, GpuMesh& gpu) {
                              std::to_string(texture.height) + " exceeds GL_MAX_TEXTURE_SIZE " + std::to_string(max_size));
   }
   glGenTextures(1, &gpu.texture);
+  gpu.texture_width = texture.width;
+  gpu.texture_height = texture.height;
   glBindTexture(GL_TEXTURE_2D, gpu.texture);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, texture.width, texture.height, 0, GL_RGB, GL_UNSIGNED_BYTE,
                texture.rgb.data());
@@ -313,7 +450,6 @@ void GlScene::upload_texture(const io::RgbImage& texture, GpuMesh& gpu) {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-  if (max_anisotropy_ > 1.0f) glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, max_anisotropy_);
   glBindTexture(GL_TEXTURE_2D, 0);
   throw_on_gl_error("uploading the mesh's texture");
 }
@@ -348,6 +484,7 @@ void GlScene::draw(const geometry::PinholeIntrinsics& K, const geometry::Posed& 
   const double reach = clip.near_m * std::hypot(1.0, std::max(K.cx + 0.5, K.width - 0.5 - K.cx) / K.fx,
                                                 std::max(K.cy + 0.5, K.height - 0.5 - K.cy) / K.fy);
   bool culling = false;
+  if (program_ != 0) gl_->UseProgram(program_);
   for (const GpuMesh& m : meshes_) {
     if (!m.visible) continue;
     bool cull = cull_all_;
@@ -371,6 +508,10 @@ void GlScene::draw(const geometry::PinholeIntrinsics& K, const geometry::Posed& 
     glVertexPointer(3, GL_FLOAT, kStride, byte_offset(0));
     glNormalPointer(GL_FLOAT, kStride, byte_offset(3 * sizeof(float)));
     glTexCoordPointer(2, GL_FLOAT, kStride, byte_offset(6 * sizeof(float)));
+    if (program_ != 0) {
+      gl_->Uniform1i(uniform_textured_, m.texture != 0 ? 1 : 0);
+      gl_->Uniform2f(uniform_texture_size_, static_cast<float>(m.texture_width), static_cast<float>(m.texture_height));
+    }
     if (m.texture != 0) {
       glEnable(GL_TEXTURE_2D);
       glBindTexture(GL_TEXTURE_2D, m.texture);
@@ -383,6 +524,7 @@ void GlScene::draw(const geometry::PinholeIntrinsics& K, const geometry::Posed& 
   }
   gl_->BindBuffer(GL_ARRAY_BUFFER, 0);
   gl_->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  if (program_ != 0) gl_->UseProgram(0);
   glDisable(GL_CULL_FACE);
   throw_on_gl_error("drawing the scene");
 }

@@ -56,6 +56,7 @@ class GlScene {
     GLuint vertex_buffer = 0;
     GLuint index_buffer = 0;
     GLuint texture = 0;  // 0: untextured
+    int texture_width = 0, texture_height = 0;
     GLsizei index_count = 0;
     Eigen::Vector3f diffuse_rgb;
     bool closed = false;        // watertight and consistently wound: back faces hide behind front ones
@@ -72,10 +73,14 @@ class GlScene {
   void release_framebuffer();
   void upload_texture(const io::RgbImage& texture, GpuMesh& gpu);
   void throw_on_gl_error(const char* during) const;
+  void make_anisotropic_program();
 
   std::unique_ptr<Functions> gl_;
   bool pack_invert_ = false;      // GL_MESA_pack_invert: rows come back top first for free
-  float max_anisotropy_ = 1.0f;   // after clamping to the driver's limit
+  float max_anisotropy_ = 1.0f;   // probes per pixel at most (1: the fixed-function pipeline)
+  // The shader program that filters anisotropically with a bounded number of probes (0: none).
+  GLuint program_ = 0;
+  GLint uniform_textured_ = -1, uniform_texture_size_ = -1, uniform_max_probes_ = -1, uniform_texture_ = -1;
   bool mipmaps_ = true;
   bool cull_all_ = false;         // RendererParams::cull_back_faces
   bool cull_closed_ = true;       // RendererParams::cull_closed_meshes

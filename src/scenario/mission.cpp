@@ -20,9 +20,12 @@
 #include "vbic/render/camera_rig.hpp"
 #include "vbic/render/osmesa_renderer.hpp"
 #include "vbic/scenario/default_gains.hpp"
+#include "vbic/scenario/imu_rest_calibration.hpp"
 #include "vbic/scenario/mesh_ground_truth.hpp"
 #include "vbic/scenario/robot_model.hpp"
 #include "vbic/scenario/scan_path.hpp"
+#include "vbic/scenario/visual_inertial_estimator.hpp"
+#include "vbic/sim/imu.hpp"
 #include "vbic/io/atomic_file.hpp"
 
 #include <Eigen/LU>
@@ -30,6 +33,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <deque>
 #include <fstream>
 #include <map>
 #include <numbers>
@@ -46,6 +50,17 @@ struct PhaseFailure {
   std::string status;
   std::string message;
 };
+
+// Thrown out of a flight when the visual state source has had no camera pose for too long:
+// the controller would fly blind on the IMU alone.
+struct VisionLost {
+  std::string message;
+};
+
+// Seconds at rest before take-off in which the IMU's biases are measured (state_source visual).
+constexpr double kImuCalibrationS = 2.0;
+// Frames in a row without a pose that stop the run: 1 s at the default 10 Hz.
+constexpr int kMaxFramesWithoutPose = 10;
 
 // Fills runs of failed footpoints no longer than `max_gap_m` (chord between their ok neighbours)
 // by interpolating the neighbours' depth along the ray and their normals; a gap at an end or a
@@ -95,9 +110,13 @@ class Mission {
 
   void fly(double duration_s, const std::function<void(const LoopSample&)>& per_tick = {});
   void capture_frame();
-  [[nodiscard]] bool capturing() const { return phase_ == "scan"; }
+  void start_visual_state_source();
+  /// The camera runs during the scan; with the visual state source it runs all flight long,
+  /// since the controller's state depends on it.
+  [[nodiscard]] bool capturing() const { return estimator_ || phase_ == "scan"; }
   /// Where the robot believes it is now: its state estimate, or the start before any.
   [[nodiscard]] geometry::Posed believed_X_WB() const {
+    if (estimator_) return estimator_->estimate().X_WB;
     return log_.empty() ? start_X_WB_ : loop_->last().X_WB_measured;
   }
   void fly_ramp(const geometry::Posed& X_WD, double speed_mps, double settle_s, double force_from_N = 0,
@@ -123,6 +142,15 @@ class Mission {
   std::unique_ptr<FlightLoop> loop_;
   std::unique_ptr<MeshGroundTruth> truth_;
   control::ImpedanceGains free_gains_, contact_gains_;
+  // The visual state source (empty with motion capture): IMU, estimator, and the camera poses
+  // on their way to it (they arrive noise.vision_latency_s after their frame).
+  std::optional<sim::Imu> imu_;
+  std::optional<VisualInertialEstimator> estimator_;
+  struct PendingPose {
+    double arrives_s, measured_s;
+    geometry::Posed X_WB;
+  };
+  std::deque<PendingPose> pending_poses_;
 
   std::string phase_;
   std::vector<detail::LogRow> log_;
@@ -232,7 +260,7 @@ void Mission::fly(double duration_s, const std::function<void(const LoopSample&)
   // Counted in physics steps, so a remainder shorter than a step cannot stall the loop.
   const double h = world_->step_s();
   const double end = world_->time_s() + duration_s;
-  while (std::lround((end - world_->time_s()) / h) > 0 && lost_in_a_row_ < 10) {
+  while (std::lround((end - world_->time_s()) / h) > 0 && lost_in_a_row_ < kMaxFramesWithoutPose) {
     if (world_->time_s() + 0.5 * h >= next_frame_s_) {
       capture_frame();
       next_frame_s_ += frame_period_s_;
@@ -241,6 +269,45 @@ void Mission::fly(double duration_s, const std::function<void(const LoopSample&)
     const double chunk = std::min(end, next_frame_s_) - world_->time_s();
     loop_->run_for(std::max(h, h * std::round(chunk / h)), on_tick);
   }
+  // The scan reports its own loss (the map may simply never start); elsewhere a flight on the
+  // visual state source cannot go on without poses.
+  if (estimator_ && lost_in_a_row_ >= kMaxFramesWithoutPose && phase_ != "scan") {
+    throw VisionLost{"no camera pose for " + std::to_string(lost_in_a_row_) + " frames in a row (" + last_track_message_ + ")"};
+  }
+}
+
+// The IMU's biases are measured at rest before take-off (the vehicle's state then is known), then
+// the estimator integrates the IMU at every physics step and takes each camera pose when it
+// arrives; the controller sees only the estimate.
+void Mission::start_visual_state_source() {
+  sim::ImuParams imu;
+  imu.accel_bias_std = sc_.noise.imu_accel_bias_mps2;
+  imu.gyro_bias_std = sc_.noise.imu_gyro_bias_radps;
+  imu.seed = sc_.seed + 2;
+  imu_.emplace(imu);
+  const double h = world_->step_s();
+  const sim::BodyState at_rest = world_->body_state();
+  ImuRestCalibration calibration(start_X_WB_.linear(), imu.gravity_mps2);
+  const long samples = std::lround(kImuCalibrationS / h);
+  for (long k = 0; k < samples; ++k) calibration.add(imu_->measure(world_->time_s() + (k - samples) * h, at_rest, h));
+  const ImuBiases biases = calibration.biases();
+  sim::BodyState start;
+  start.X_WB = start_X_WB_;
+  estimator_.emplace(start, world_->time_s());
+  estimator_->set_imu_biases(biases.gyro_B, biases.accel_B);
+  loop_->set_state_source(
+      [this, h](double t, const sim::BodyState& truth) {
+        estimator_->propagate(imu_->measure(t, truth, h), h);
+        while (!pending_poses_.empty() && pending_poses_.front().arrives_s <= t + 1e-9) {
+          (void)estimator_->correct(pending_poses_.front().measured_s, pending_poses_.front().X_WB, frame_period_s_);
+          pending_poses_.pop_front();
+        }
+      },
+      [this](double) { return std::optional<sim::BodyState>(estimator_->estimate()); });
+  char line[160];
+  std::snprintf(line, sizeof line, "visual state source: IMU biases measured at rest (%.4f m/s2, %.5f rad/s; residual %.4f m/s2)",
+                biases.accel_B.norm(), biases.gyro_B.norm(), (biases.accel_B - imu_->accel_bias()).norm());
+  say(line);
 }
 
 // Renders the cameras at the true pose and tracks the frame; keeps the keyframes' images for
@@ -282,8 +349,14 @@ void Mission::capture_frame() {
   if (tracked.status == perception::TrackingStatus::ok) {
     // The map frame: the first tracked camera where the robot believes it is (not the truth).
     if (!X_WM_) X_WM_ = believed_X_WB() * sc_.camera.X_BC;
+    if (estimator_) {
+      const geometry::Posed X_WB_seen = *X_WM_ * tracked.X_MC * geometry::inverse(sc_.camera.X_BC);
+      pending_poses_.push_back({t + sc_.noise.vision_latency_s, t, X_WB_seen});
+    }
   }
-  lost_in_a_row_ = tracked.status == perception::TrackingStatus::ok ? 0 : lost_in_a_row_ + 1;
+  // On the way to the first viewpoint the target may not be in view yet: no map is no failure.
+  const bool counts = !(phase_ == "takeoff" && tracked.status == perception::TrackingStatus::not_initialized);
+  lost_in_a_row_ = tracked.status == perception::TrackingStatus::ok ? 0 : lost_in_a_row_ + (counts ? 1 : 0);
   last_track_message_ = tracked.message;
   if (k % 10 == 0) {
     say(phase_ + ": frame " + std::to_string(k + 1) + " " + perception::to_string(tracked.status) + " (" +
@@ -307,6 +380,10 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
   const ScanPlan plan = plan_scan(sc_.target.box_centre_W, sc_.target.box_size, sc_.robot.start_position_W,
                                   sc_.camera.X_BC, robot_.tool.X_BE, params);
   phase_ = "takeoff";
+  if (sc_.state_source == "visual") {
+    start_visual_state_source();
+    next_frame_s_ = world_->time_s();
+  }
   fly(0.05);  // the first motion-capture samples arrive
   fly_ramp(plan.X_WB.front() * robot_.tool.X_BE, sc_.scan.speed_mps, 2.0);
   result_.phases.push_back({"takeoff", "ok", "at the first viewpoint", 0, world_->time_s()});
@@ -314,7 +391,7 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
   phase_ = "scan";
   const double t0 = world_->time_s();
   loop_->set_setpoint(plan.source);
-  next_frame_s_ = world_->time_s();
+  if (!estimator_) next_frame_s_ = world_->time_s();  // else the camera keeps its cadence
   say("scan: " + std::to_string(static_cast<int>(std::ceil(plan.duration_s / frame_period_s_)) + 1) + " frames over " +
       std::to_string(static_cast<int>(plan.duration_s)) + " s");
   fly(plan.duration_s + 1e-3);
@@ -635,12 +712,34 @@ void Mission::third_person_view(const geometry::Posed& X_WB) const {
 
 MissionResult Mission::run() {
   const auto wall0 = std::chrono::steady_clock::now();
-  std::optional<PhaseFailure> failure = takeoff_and_scan();
-  if (!failure) failure = build_map();
-  if (!failure) failure = plan();
-  if (!failure) failure = approach();
-  if (!failure) failure = slide();
-  if (!failure) failure = retreat();
+  std::optional<PhaseFailure> failure;
+  double phase_start_s = world_->time_s();
+  try {
+    failure = takeoff_and_scan();
+    phase_start_s = world_->time_s();
+    if (!failure) failure = build_map();
+    if (!failure) failure = plan();
+    phase_start_s = world_->time_s();
+    if (!failure) failure = approach();
+    phase_start_s = world_->time_s();
+    if (!failure) failure = slide();
+    phase_start_s = world_->time_s();
+    if (!failure) failure = retreat();
+  } catch (const VisionLost& lost) {
+    failure = PhaseFailure{"tracking_lost", phase_ + ": " + lost.message};
+    result_.phases.push_back({phase_, "tracking_lost", lost.message, phase_start_s, world_->time_s()});
+  }
+  // What the controller was told against the truth, at every control tick.
+  double position_sq = 0, attitude_sq = 0;
+  for (const detail::LogRow& row : log_) {
+    const geometry::Posed e = geometry::inverse(row.sample.X_WB) * row.sample.X_WB_measured;
+    position_sq += (row.sample.X_WB_measured.translation() - row.sample.X_WB.translation()).squaredNorm();
+    attitude_sq += std::pow(Eigen::AngleAxisd(e.linear()).angle() / kDeg, 2);
+  }
+  if (!log_.empty()) {
+    result_.metrics.state_position_rmse_m = std::sqrt(position_sq / static_cast<double>(log_.size()));
+    result_.metrics.state_attitude_rmse_deg = std::sqrt(attitude_sq / static_cast<double>(log_.size()));
+  }
   result_.status = failure ? failure->status : "ok";
   result_.message = failure ? failure->message : "mission complete";
   result_.metrics.sim_s = world_->time_s();
@@ -658,11 +757,8 @@ MissionResult Mission::run() {
 MissionResult run_mission(const io::ScenarioFile& scenario, const MissionOptions& options) {
   if (options.out_dir.empty()) throw std::invalid_argument("run_mission: out_dir must be given");
   if (options.dump_every < 0) throw std::invalid_argument("run_mission: dump_every must be >= 0");
-  if (scenario.state_source != "mocap") {
-    // The estimator (scenario/visual_inertial_estimator.hpp) and the IMU model exist and are
-    // tested; flying the whole mission on them is not finished.
-    throw std::invalid_argument("run_mission: state_source '" + scenario.state_source +
-                                "' is not supported yet (only 'mocap'); see docs/scenario.md");
+  if (scenario.state_source != "mocap" && scenario.state_source != "visual") {
+    throw std::invalid_argument("run_mission: state_source must be 'mocap' or 'visual', got '" + scenario.state_source + "'");
   }
   Mission mission(scenario, options);
   return mission.run();

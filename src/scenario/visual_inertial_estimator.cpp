@@ -28,17 +28,26 @@ VisualInertialEstimator::VisualInertialEstimator(const sim::BodyState& initial, 
   history_.push_back(now_);
 }
 
+void VisualInertialEstimator::set_imu_biases(const Eigen::Vector3d& gyro_B, const Eigen::Vector3d& accel_B) {
+  if (!gyro_B.allFinite() || !accel_B.allFinite()) {
+    throw std::invalid_argument("VisualInertialEstimator::set_imu_biases: biases must be finite");
+  }
+  gyro_bias_B_ = gyro_B;
+  accel_bias_B_ = accel_B;
+}
+
 void VisualInertialEstimator::propagate(const sim::ImuSample& imu, double dt_s) {
   if (!(std::isfinite(dt_s) && dt_s > 0) || !imu.gyro_B.allFinite() || !imu.accel_B.allFinite()) {
     throw std::invalid_argument("VisualInertialEstimator::propagate: needs a finite sample and dt > 0");
   }
   // Strapdown: attitude by the gyro's rotation over the step, velocity by the specific force
   // turned to W plus gravity, position by the mean velocity.
-  const Eigen::Vector3d a_W = now_.R_WB * imu.accel_B - Eigen::Vector3d(0, 0, params_.gravity_mps2);
+  const Eigen::Vector3d gyro_B = imu.gyro_B - gyro_bias_B_;
+  const Eigen::Vector3d a_W = now_.R_WB * (imu.accel_B - accel_bias_B_) - Eigen::Vector3d(0, 0, params_.gravity_mps2);
   now_.p_W += dt_s * now_.v_W + 0.5 * dt_s * dt_s * a_W;
   now_.v_W += dt_s * a_W;
-  now_.R_WB = now_.R_WB * geometry::exp_so3(Eigen::Vector3d(dt_s * imu.gyro_B));
-  now_.omega_B = imu.gyro_B;
+  now_.R_WB = now_.R_WB * geometry::exp_so3(Eigen::Vector3d(dt_s * gyro_B));
+  now_.omega_B = gyro_B;
   now_.t += dt_s;
   history_.push_back(now_);
   while (history_.size() > 2 && history_.front().t < now_.t - params_.history_s) history_.pop_front();

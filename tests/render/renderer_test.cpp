@@ -216,8 +216,8 @@ double masked_rms(const io::RgbImage& a, const io::RgbImage& b, const io::DepthI
 TEST(Renderer, AnisotropyMattersAtGrazingIncidenceAndTheDefaultKeepsIt) {
   // A bundled target's texture on the floor, seen from 0.5 m above it. The reference is the same
   // view rendered 4 × 4 times larger (anisotropy 16) and box-filtered down: what an ideal filter
-  // gives. Isotropic mipmapping (max_anisotropy 1, twice as fast on llvmpipe) blurs along the
-  // view at grazing incidence and is near the reference elsewhere.
+  // gives. Isotropic mipmapping (max_anisotropy 1) blurs along the view, most at grazing
+  // incidence.
   const io::RgbImage texture = io::read_rgb_image("data/targets/board/board.png");
   const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
   geometry::PinholeIntrinsics K4 = K;
@@ -261,11 +261,10 @@ TEST(Renderer, AnisotropyMattersAtGrazingIncidenceAndTheDefaultKeepsIt) {
                 "%.2f (16), %.2f (default %g) grey levels\n",
                 down_deg, rms_isotropic, rms_16, rms_default, default_anisotropy);
     EXPECT_LT(rms_default, 1.1 * rms_16);
-    if (down_deg < 30.0) {
-      EXPECT_GT(rms_isotropic, 2.0 * rms_16);  // the measure sees the blur anisotropy removes
-    } else {
-      EXPECT_LT(rms_isotropic, 1.3 * rms_16);  // and away from grazing there is little to remove
-    }
+    EXPECT_GT(rms_isotropic, 2.0 * rms_16);  // the measure sees the blur anisotropy removes
+    // Measured 1.6 (20° down) and 0.8 (50°) grey levels with the bounded filter of gl_scene.cpp;
+    // llvmpipe's own anisotropic filter gave 5.2 and 2.6.
+    EXPECT_LT(rms_default, down_deg < 30.0 ? 2.5 : 1.2);
   }
 }
 

@@ -56,9 +56,32 @@ TEST(Mission, QuickScenarioMeetsTheFloorsAndWritesItsOutputs) {
   const std::string json = slurp(options.out_dir / "metrics.json");
   for (const char* key : {"\"status\": \"ok\"", "\"ate_rmse_m\"", "\"map_median_err_m\"", "\"map_points\"",
                           "\"footpoint_rmse_m\"", "\"normal_mean_err_deg\"", "\"ok_fraction\"", "\"force_rmse_N\"",
-                          "\"contact_fraction\"", "\"path_rmse_m\"", "\"tank_min_J\"", "\"wall_s\"", "\"sim_s\""}) {
+                          "\"contact_fraction\"", "\"path_rmse_m\"", "\"tank_min_J\"", "\"position_rmse_m\"",
+                          "\"wall_s\"", "\"sim_s\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
+  std::filesystem::remove_all(options.out_dir);
+}
+
+// The controller flies on the IMU and the feature mapper's camera poses alone, from take-off
+// (where the camera already sees the target, so the map is anchored at the known start) to the
+// retreat. Measured: ATE 3.8 mm, state error 3 mm / 0.15°, force RMS 0.38 N, contact 100 %.
+TEST(Mission, TheVisualStateSourceClosesTheLoopOnTheCamera) {
+  const io::ScenarioFile sc =
+      io::load_scenario_file(kQuick, {"state_source=visual", "robot.start_position=[0.55, 0, 1.3]"});
+  MissionOptions options;
+  options.out_dir = scratch("visual");
+  const MissionResult r = run_mission(sc, options);
+  ASSERT_EQ(r.status, "ok") << r.message;
+  const MissionMetrics& m = r.metrics;
+  EXPECT_LT(m.ate_rmse_m, 0.01);
+  EXPECT_LT(m.map_median_err_m, 0.003);
+  EXPECT_LT(m.footpoint_rmse_m, 0.003);
+  EXPECT_DOUBLE_EQ(m.contact_fraction, 1.0);
+  EXPECT_LT(m.force_rmse_N, 0.6);
+  EXPECT_LT(m.path_rmse_m, 0.01);
+  EXPECT_LT(m.state_position_rmse_m, 0.01);
+  EXPECT_LT(m.state_attitude_rmse_deg, 0.5);
   std::filesystem::remove_all(options.out_dir);
 }
 

@@ -45,6 +45,29 @@ TEST(VisualInertialEstimator, TracksACircleFromABiasedImuAndLatePoses) {
   EXPECT_FALSE(est.correct(-5.0, truth(0).X_WB, period)) << "older than the history";
 }
 
+// Dead reckoning at rest for 3 s without any pose: a 0.05 m/s² bias alone would carry the
+// estimate b t²/2 ≈ 0.2 m away; subtracting the known biases leaves the white noise's random
+// walk (σ ≈ q t^{3/2} / √3 ≈ 6 mm per axis).
+TEST(VisualInertialEstimator, SubtractsKnownBiases) {
+  sim::ImuParams ip;
+  ip.accel_bias_std = 0.05;
+  ip.seed = 3;
+  sim::BodyState rest;
+  rest.X_WB.translation() = Eigen::Vector3d(0, 0, 1);
+  const auto drift = [&](bool subtract) {
+    sim::Imu imu(ip);
+    VisualInertialEstimator est(rest, 0.0);
+    if (subtract) est.set_imu_biases(imu.gyro_bias(), imu.accel_bias());
+    const double h = 1e-3;
+    for (int k = 0; k < 3000; ++k) est.propagate(imu.measure(k * h, rest, h), h);
+    return (est.estimate().X_WB.translation() - rest.X_WB.translation()).norm();
+  };
+  EXPECT_GT(drift(false), 0.1);
+  EXPECT_LT(drift(true), 0.03);
+  VisualInertialEstimator e(rest, 0.0);
+  EXPECT_THROW(e.set_imu_biases(Eigen::Vector3d::Constant(NAN), Eigen::Vector3d::Zero()), std::invalid_argument);
+}
+
 TEST(VisualInertialEstimator, RejectsBadInput) {
   VisualInertialParams p;
   p.attitude_gain = 2.0;

@@ -95,13 +95,17 @@ struct ScenarioFile {
     double approach_speed_mps = 0.05;
   } timing;
 
-  std::string state_source = "mocap";  ///< mocap | visual
+  std::string state_source = "mocap";  ///< mocap | visual (IMU + the feature mapper's camera poses)
 
   struct Noise {
     double mocap_position_m = 2.0e-4;
     double mocap_attitude_rad = 1.0e-3;
     double mocap_latency_s = 0.005;
     double wind_gust_N = 0.0;
+    // state_source: visual only
+    double imu_accel_bias_mps2 = 2.0e-2;  ///< σ of the accelerometer bias, drawn once per run
+    double imu_gyro_bias_radps = 1.0e-3;  ///< σ of the gyro bias
+    double vision_latency_s = 0.05;       ///< a camera pose reaches the estimator this long after its frame
   } noise;
 };
 

@@ -46,13 +46,14 @@ struct DirectionalLight {
 /// Settings shared by every backend.
 struct RendererParams {
   /// Trilinear mipmapping keeps distant texture from aliasing; anisotropic filtering on top
-  /// keeps grazing texture sharp, as a real camera's pixel integrating its footprint does. 1
-  /// disables anisotropy; the value is clamped to the driver's maximum (llvmpipe: 16). The cost:
-  /// on llvmpipe (Mesa 22.3) any value above 1 doubles the time of a textured view and renders
-  /// as 16 does. What it buys, at grazing incidence only: RMS error to a supersampled reference
-  /// 13.8 → 5.2 grey levels at 70°–87°, 3.1 → 2.6 at 13°–67° (tests/render/renderer_test.cpp),
-  /// and the feature mapper's board scan depends on it. Set 1 where speed matters more
-  /// (docs/benchmarks.md "Rendering").
+  /// keeps grazing texture sharp, as a real camera's pixel integrating its footprint does.
+  /// `max_anisotropy` bounds the trilinear probes per pixel (1 disables it; clamped to 16). It is
+  /// the renderer's own filter (a GLSL program: the footprint split along its major axis), not
+  /// the driver's: llvmpipe's GL_EXT_texture_filter_anisotropic was seen to stall for minutes
+  /// on some views. What it buys: RMS error to a supersampled reference 14.1 → 1.6 grey levels
+  /// at 70°–87° incidence, 2.9 → 0.8 at 13°–67° (tests/render/renderer_test.cpp); the feature
+  /// mapper's board scan depends on it. Its cost: 1.6–2.2× a view at 1 (docs/benchmarks.md
+  /// "Rendering"); set 1 where speed matters more.
   bool mipmaps = true;
   float max_anisotropy = 8.0f;
   /// Skip triangles seen from behind on every mesh. Only for closed meshes (an open scan seen

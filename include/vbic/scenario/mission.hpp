@@ -51,6 +51,10 @@ struct MissionMetrics {
   double contact_fraction = NAN;    ///< share of the slide's control ticks in contact
   double path_rmse_m = NAN;         ///< tool tip to the desired footpoint, tangential part
   double tank_min_J = NAN;
+  // state: what the controller was given (motion capture or the visual estimate) vs the truth,
+  // over every control tick of the flight
+  double state_position_rmse_m = NAN;
+  double state_attitude_rmse_deg = NAN;
   // timing
   double wall_s = 0, sim_s = 0;
 };

@@ -6,8 +6,9 @@
 /// each pose measured at time t_m is compared with the estimate the filter had at t_m (kept in
 /// a short history), and the difference corrects the present state: position and velocity by a
 /// second-order law of natural frequency ω and damping ζ, attitude by a first-order one.
-/// Biases are not estimated: a constant accelerometer bias b leaves about b / ω² of position
-/// error, a gyro bias β about β T / k_θ of attitude error.
+/// Biases are not estimated online: known ones (a rest calibration, imu_rest_calibration.hpp)
+/// are subtracted from every sample; what remains, a constant accelerometer bias b, leaves
+/// about b / ω² of position error, a gyro bias β about β T / k_θ of attitude error.
 
 #include "vbic/geometry/se3.hpp"
 #include "vbic/sim/body_state.hpp"
@@ -32,6 +33,8 @@ class VisualInertialEstimator {
   /// Starts at `initial` (the take-off state the robot knows). Throws for invalid params.
   VisualInertialEstimator(const sim::BodyState& initial, double t_s, const VisualInertialParams& params = {});
 
+  /// Biases subtracted from every later sample (zero until set). Throws for non-finite ones.
+  void set_imu_biases(const Eigen::Vector3d& gyro_B, const Eigen::Vector3d& accel_B);
   /// Integrates one IMU sample over dt (s).
   void propagate(const sim::ImuSample& imu, double dt_s);
   /// A pose of the body measured for time `t_measured_s` (≤ now), `period_s` after the previous
@@ -51,6 +54,7 @@ class VisualInertialEstimator {
   VisualInertialParams params_;
   Entry now_;
   std::deque<Entry> history_;
+  Eigen::Vector3d gyro_bias_B_ = Eigen::Vector3d::Zero(), accel_bias_B_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace vbic::scenario
