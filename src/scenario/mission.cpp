@@ -103,6 +103,7 @@ class Mission {
   std::optional<PhaseFailure> build_map();
   void build_dense_cloud();
   std::optional<PhaseFailure> plan();
+  std::optional<PhaseFailure> rescan_holes();
   std::optional<PhaseFailure> approach();
   std::optional<PhaseFailure> slide();
   std::optional<PhaseFailure> retreat();
@@ -113,7 +114,7 @@ class Mission {
   void start_visual_state_source();
   /// The camera runs during the scan; with the visual state source it runs all flight long,
   /// since the controller's state depends on it.
-  [[nodiscard]] bool capturing() const { return estimator_ || phase_ == "scan"; }
+  [[nodiscard]] bool capturing() const { return estimator_ || phase_ == "scan" || phase_ == "rescan"; }
   /// Where the robot believes it is now: its state estimate, or the start before any.
   [[nodiscard]] geometry::Posed believed_X_WB() const {
     if (estimator_) return estimator_->estimate().X_WB;
@@ -161,6 +162,12 @@ class Mission {
     io::DepthImage depth;      // RGB-D
   };
   std::map<int, KeyframeImages> keyframe_images_;  // by frame index, for the dense cloud
+  // Frames taken while looking again at the curve's holes, with their tracked poses.
+  std::vector<std::pair<KeyframeImages, geometry::Posed>> rescan_views_;
+  // Where the surface is expected under each run of failed footpoints (from its ok neighbours'
+  // depth along the ray): what rescan_holes() looks at. Empty when nothing is worth a look.
+  std::vector<Eigen::Vector3d> hole_points_W_;
+  bool rescanned_ = false;
   // Camera frames during the scan.
   geometry::Posed start_X_WB_ = geometry::Posed::Identity();
   double frame_period_s_ = 0.1;
@@ -345,7 +352,11 @@ void Mission::capture_frame() {
   }
   const perception::TrackResult tracked = mapper_->track(frame);
   cameras_.push_back({t, X_WC, tracked.status});
-  if (tracked.keyframe && sc_.mapping.dense && !map_built_) keyframe_images_.emplace(k, std::move(kept));
+  if (phase_ == "rescan" && tracked.status == perception::TrackingStatus::ok) {
+    rescan_views_.emplace_back(std::move(kept), tracked.X_MC);
+  } else if (tracked.keyframe && sc_.mapping.dense && !map_built_) {
+    keyframe_images_.emplace(k, std::move(kept));
+  }
   if (tracked.status == perception::TrackingStatus::ok) {
     // The map frame: the first tracked camera where the robot believes it is (not the truth).
     if (!X_WM_) X_WM_ = believed_X_WB() * sc_.camera.X_BC;
@@ -575,6 +586,35 @@ std::optional<PhaseFailure> Mission::plan() {
   m.footpoints_bridged = bridged;
   m.footpoint_rmse_m = ok ? std::sqrt(sum_sq / ok) : NAN;
   m.normal_mean_err_deg = ok ? sum_angle / ok : NAN;
+  hole_points_W_.clear();
+  if (first_bad && ok > 0 && sc_.mapping.dense) {
+    // One point per run of misses and holes (the statuses that more views can change), at the
+    // depth of the nearest ok footpoints along the ray. Edges, grazing rays and a curve off the
+    // target are not holes to look into.
+    const Eigen::Vector3d d = plane.direction.normalized();
+    const auto missing = [&](std::size_t k) {
+      return footpoints[k].status == planning::FootpointStatus::miss || footpoints[k].status == planning::FootpointStatus::hole;
+    };
+    const std::size_t n = footpoints.size();
+    bool only_holes = true;
+    for (std::size_t k = 0; k < n; ++k) only_holes &= footpoints[k].ok() || missing(k);
+    for (std::size_t k = 0; only_holes && k < n; ++k) {
+      if (!missing(k) || (k > 0 && missing(k - 1))) continue;
+      std::size_t end = k;
+      while (end < n && missing(end)) ++end;
+      double depth_sum = 0;
+      int depths = 0;
+      for (const std::size_t j : {k > 0 ? k - 1 : n, end < n ? end : n}) {
+        if (j < n && footpoints[j].ok()) {
+          depth_sum += (footpoints[j].p_WF - starts[j]).dot(d);
+          ++depths;
+        }
+      }
+      if (depths == 0) continue;  // a run at the open curve's end: no neighbour to go by
+      hole_points_W_.push_back(starts[(k + end) / 2] + depth_sum / depths * d);
+    }
+    if (hole_points_W_.size() > 3) hole_points_W_.clear();  // scattered failures: not a few holes
+  }
   if (first_bad) {
     const std::string why = "footpoint " + std::to_string(*first_bad) + " is " +
                             std::string(planning::to_string(footpoints[*first_bad].status)) + " (" + std::to_string(ok) + "/" +
@@ -597,6 +637,55 @@ std::optional<PhaseFailure> Mission::plan() {
                 footpoints.size(), filled, bridged, 1e3 * m.footpoint_rmse_m, m.normal_mean_err_deg, trajectory_->duration());
   result_.phases.push_back({"plan", "ok", line, t0, t0});
   say(std::string("plan: ") + line);
+  return std::nullopt;
+}
+
+// A closer look at each hole the curve fell into: the vehicle flies level to face it along the
+// projection direction at 60 % of the scan's standoff, holds for a second while the camera
+// tracks, and the dense points of those frames (at their tracked poses) join the dense cloud.
+std::optional<PhaseFailure> Mission::rescan_holes() {
+  phase_ = "rescan";
+  rescanned_ = true;
+  const double t0 = world_->time_s();
+  const Eigen::Vector3d n = planning::make_curve_plane(sc_.curve.origin_W, sc_.curve.direction_W, sc_.curve.up_W).direction;
+  Eigen::Vector3d look(n.x(), n.y(), 0.0);
+  if (look.norm() < 0.3) look = (sc_.target.box_centre_W - world_->body_state().X_WB.translation()).cwiseProduct(Eigen::Vector3d(1, 1, 0));
+  look.normalize();
+  const double standoff = 0.6 * sc_.scan.standoff_m;
+  const std::size_t views_before = rescan_views_.size();
+  for (const Eigen::Vector3d& p : hole_points_W_) {
+    // The camera (looking along x_B, mounted at X_BC) faces p from `standoff` away, the body level.
+    const Eigen::Matrix3d R_WB = Eigen::AngleAxisd(std::atan2(look.y(), look.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d p_WC = p - standoff * look;
+    const geometry::Posed X_WB = geometry::make_pose(R_WB, Eigen::Vector3d(p_WC - R_WB * sc_.camera.X_BC.translation()));
+    const std::size_t before = rescan_views_.size();
+    fly_ramp(X_WB * robot_.tool.X_BE, sc_.scan.speed_mps, 1.0);
+    // Only the views from the second spent at the viewpoint; those on the way add little.
+    const std::size_t keep = static_cast<std::size_t>(std::ceil(sc_.camera.rate_hz));
+    if (rescan_views_.size() > before + keep) {
+      rescan_views_.erase(rescan_views_.begin() + static_cast<std::ptrdiff_t>(before),
+                          rescan_views_.end() - static_cast<std::ptrdiff_t>(keep));
+    }
+    if (lost_in_a_row_ >= kMaxFramesWithoutPose) break;
+  }
+  perception::DenseCloudParams params;
+  perception::DenseCloudBuilder builder(params);
+  for (std::size_t k = views_before; k < rescan_views_.size(); ++k) {
+    const KeyframeImages& images = rescan_views_[k].first;
+    builder.add(sc_.camera.mode == "stereo" ? perception::stereo_points_C(images.left, images.right, calibration_, params)
+                                            : perception::depth_points_C(images.depth, calibration_, params),
+                rescan_views_[k].second);
+  }
+  const geometry::PointCloud added_M = builder.build();
+  for (const Eigen::Vector3d& p : added_M.points) dense_W_.points.push_back(*X_WM_ * p);
+  result_.metrics.dense_points = static_cast<int>(dense_W_.size());
+  const std::size_t frames = rescan_views_.size() - views_before;
+  rescan_views_.clear();
+  char line[160];
+  std::snprintf(line, sizeof line, "%zu hole(s) looked at from %.2f m: %zu frames used, %zu dense points added",
+                hole_points_W_.size(), standoff, frames, added_M.size());
+  result_.phases.push_back({"rescan", added_M.empty() ? "nothing_seen" : "ok", line, t0, world_->time_s()});
+  say(std::string("rescan: ") + line);
   return std::nullopt;
 }
 
@@ -719,6 +808,11 @@ MissionResult Mission::run() {
     phase_start_s = world_->time_s();
     if (!failure) failure = build_map();
     if (!failure) failure = plan();
+    if (failure && failure->status == "footpoint_not_ok" && !hole_points_W_.empty() && !rescanned_) {
+      phase_start_s = world_->time_s();
+      failure = rescan_holes();
+      if (!failure) failure = plan();
+    }
     phase_start_s = world_->time_s();
     if (!failure) failure = approach();
     phase_start_s = world_->time_s();
