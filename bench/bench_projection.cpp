@@ -1,6 +1,7 @@
 // Cost of the directed projection: index build against cloud size, and cost per footpoint of
 // the default method, the paper's DP (selection cylinder) and the full-cloud DP, on the same
-// half-cylinder clouds (σ = 2 mm) and the same rays. Run: build/bench/bench_projection
+// half-cylinder clouds (σ = 2 mm) and the same rays (the full-cloud DP, O(N) per iteration, on
+// 16 of them). Run: build/bench/bench_projection; per-footpoint costs are CPU time on one core.
 #include "support/synthetic_surfaces.hpp"
 #include "vbic/planning/directed_projection.hpp"
 
@@ -68,7 +69,7 @@ void BM_FootpointDpFull(benchmark::State& s) { footpoints(s, planning::Projectio
 BENCHMARK(BM_IndexBuild)->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Arg(2'000'000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FootpointFit)->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Arg(2'000'000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FootpointDp)->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Arg(2'000'000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_FootpointDpFull)->Arg(10'000)->Arg(100'000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FootpointDpFull)->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Arg(2'000'000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

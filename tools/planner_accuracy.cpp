@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
                     m.rms_along_ray_m * 1e3, m.max_along_ray_m * 1e3, m.normal_mean_deg, m.normal_max_deg,
                     m.seconds_per_footpoint * 1e6);
         if (std::getenv("VBIC_VERBOSE")) {
-          std::printf("|   | iterations %.1f |", m.mean_iterations);
+          std::printf("|   | iterations %.1f | spacing %.2f mm, noise %.2f mm |", m.mean_iterations,
+                      m.scale.median_spacing_m * 1e3, m.scale.noise_m * 1e3);
           for (const auto& [k, v] : m.status_counts) std::printf(" %s=%d", k.c_str(), v);
           std::printf("\n");
         }

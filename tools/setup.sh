@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 packages=(build-essential cmake ninja-build ccache pkg-config
-          libeigen3-dev libnanoflann-dev libpcl-dev libcli11-dev
+          libeigen3-dev libpcl-dev libcli11-dev
           libgtest-dev libgmock-dev libbenchmark-dev
           libassimp-dev libopencv-dev libyaml-cpp-dev libode-dev libosmesa6-dev libceres-dev
           python3-matplotlib)

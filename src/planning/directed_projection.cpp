@@ -30,9 +30,13 @@ CloudScale estimate_scale(const detail::RayFrameIndex& index, const geometry::Po
   const std::size_t samples = std::min<std::size_t>(n, 2000);
   std::vector<double> d, d8;
   d.reserve(samples);
+  // Sample points are drawn in the cloud's order (the index stores its own), so the scale
+  // depends on the cloud alone.
+  const auto sample_point = [&](std::size_t k, std::size_t count) -> Eigen::Vector3d {
+    return index.R_RW() * cloud.points[k * n / count];
+  };
   for (std::size_t k = 0; k < samples; ++k) {
-    const int i = static_cast<int>(k * n / samples);
-    const auto v = index.neighbour_distances(i, 8);  // one query for both
+    const auto v = index.neighbour_distances(sample_point(k, samples), 8);  // one query for both
     if (std::isfinite(v.nearest)) d.push_back(v.nearest);
     if (std::isfinite(v.kth)) d8.push_back(v.kth);
   }
@@ -55,19 +59,18 @@ CloudScale estimate_scale(const detail::RayFrameIndex& index, const geometry::Po
   const auto median_thickness = [&](double radius) {
     std::vector<double> thickness;
     for (std::size_t k = 0; k < patches; ++k) {
-      const Eigen::Vector3d& q = P[k * n / patches];
+      const Eigen::Vector3d q = sample_point(k, patches);
       if (radius > 0) {
-        index.ball(q, radius, nb);
+        (void)index.ball_sample(q, radius, 400, nb);  // a subsample caps the cost
       } else {
         index.nearest(q, 24, 3.0 * s.median_spacing_m, nb);
       }
       if (nb.size() < 8) continue;
-      const std::size_t stride = std::max<std::size_t>(1, nb.size() / 400);  // cap the cost
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
       double count = 0;
-      for (std::size_t j = 0; j < nb.size(); j += stride) {
-        const Eigen::Vector3d& x = P[static_cast<std::size_t>(nb[j])];
+      for (int j : nb) {
+        const Eigen::Vector3d& x = P[static_cast<std::size_t>(j)];
         c += x;
         C += x * x.transpose();
         count += 1;

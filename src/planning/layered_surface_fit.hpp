@@ -46,4 +46,22 @@ struct LayeredFitOptions {
 [[nodiscard]] LayeredFit fit_layers(const std::vector<Eigen::Vector3d>& points_L, double radius,
                                     const LayeredFitOptions& options);
 
+/// The verdict of `fit_single_sheet` on its residuals.
+enum class SheetVerdict {
+  one_sheet,  ///< one sheet with the cloud's noise and no structure
+  undecided,  ///< only the residuals' shape is off: one sheet or two, more points would tell
+  structured, ///< too few points in the band, scatter, skew, or more points in front than in it
+};
+struct SingleSheetFit {
+  SurfaceLayer layer;  ///< responsibilities are 1 for the band's points, 0 for the others
+  SheetVerdict verdict = SheetVerdict::structured;
+};
+
+/// The clean case, cheaply: one quadric height field fitted by least squares to the points
+/// within a band of `noise_sigma` (the cloud's noise) around it, refined from the plane z = 0
+/// of the local frame, and a test of its residuals (see `test_residuals` in the source). Only
+/// a `one_sheet` verdict makes the fit usable; otherwise the mixture of `fit_layers` is needed.
+[[nodiscard]] SingleSheetFit fit_single_sheet(const std::vector<Eigen::Vector3d>& points_L, double radius,
+                                              double noise_sigma);
+
 }  // namespace vbic::planning::detail

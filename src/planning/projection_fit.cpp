@@ -1,5 +1,7 @@
-// The default projection: selection cylinder, first surface layer along the ray, robust local
-// quadric fit intersected with the ray (the footpoint stays on its ray, eq. (1)).
+// The default projection: selection cylinder, first surface layer along the ray, local quadric
+// fit intersected with the ray (the footpoint stays on its ray, eq. (1)). Each layer is tried
+// first as a clean single sheet (a trimmed least-squares quadric with a residual test, tens of
+// microseconds), and only when that test fails with the robust mixture fit.
 #include "layered_surface_fit.hpp"
 #include "projection_methods.hpp"
 
@@ -8,9 +10,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
-#include <cstdint>
 
 namespace vbic::planning::detail {
 namespace {
@@ -35,18 +37,23 @@ struct Plane {
   Eigen::Vector3d normal;
 };
 Plane fit_plane(const std::vector<Eigen::Vector3d>& P, const std::vector<int>& ids) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (int i : ids) c += P[static_cast<std::size_t>(i)];
-  c /= static_cast<double>(ids.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  // One pass, in coordinates relative to the first point (no cancellation far from the origin).
+  const Eigen::Vector3d o = P[static_cast<std::size_t>(ids.front())];
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
   for (int i : ids) {
-    const Eigen::Vector3d d = P[static_cast<std::size_t>(i)] - c;
-    C += d * d.transpose();
+    const Eigen::Vector3d d = P[static_cast<std::size_t>(i)] - o;
+    s += d;
+    S.noalias() += d * d.transpose();
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+  const double count = static_cast<double>(ids.size());
+  const Eigen::Matrix3d C = S - s * s.transpose() / count;
+  // The closed form suits a start plane: the smallest eigenvalue of a sheet is well apart.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(C);
   Eigen::Vector3d n = eig.eigenvectors().col(0);
   if (n.z() > 0) n = -n;
-  return {c, n};
+  return {o + s / count, n};
 }
 
 // Crossing of the ray τ d_L (through the local origin) with the layer; nullopt if none.
@@ -76,49 +83,42 @@ enum class Support { ok, hole, edge };
 Support check_support(const std::vector<Eigen::Vector2d>& xy, double radius) {
   if (xy.size() < 8) return Support::hole;
   const double density = static_cast<double>(xy.size()) / (std::numbers::pi * radius * radius);
-  // Hole: the third-nearest point is far beyond where a sampled surface would put it (with
-  // Poisson sampling, fewer than 3 points in a disc holding 27 on average: p < 1e-8).
-  std::vector<double> d(xy.size());
-  for (std::size_t i = 0; i < xy.size(); ++i) d[i] = xy[i].norm();
-  std::nth_element(d.begin(), d.begin() + 2, d.end());
-  if (d[2] > 3.0 * std::sqrt(3.0 / (std::numbers::pi * density))) return Support::hole;
-  // Edge: a run of near-empty 30° sectors spanning 150° or more around the crossing.
+  // Edge: some 150° wedge around the crossing (five consecutive 30° sectors) holds less than
+  // a quarter of its share. Counted over the whole wedge, not sector by sector, so a few
+  // points scattered past the edge (noise, strays) cannot break it up.
   constexpr int kSectors = 12;
+  constexpr int kWedge = 5;
   const double ring = std::min(radius, 6.0 / std::sqrt(density));
   int count[kSectors] = {};
+  // Hole: the third-nearest point is far beyond where a sampled surface would put it (with
+  // Poisson sampling, fewer than 3 points in a disc holding 27 on average: p < 1e-8).
+  double nearest[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                       std::numeric_limits<double>::infinity()};
   for (const auto& p : xy) {
     const double n = p.norm();
+    if (n < nearest[2]) {
+      nearest[2] = n;
+      if (nearest[2] < nearest[1]) std::swap(nearest[1], nearest[2]);
+      if (nearest[1] < nearest[0]) std::swap(nearest[0], nearest[1]);
+    }
     if (n > ring || n < 1e-12) continue;
     const double a = std::atan2(p.y(), p.x()) + std::numbers::pi;
     count[std::min(kSectors - 1, static_cast<int>(a / (2.0 * std::numbers::pi) * kSectors))]++;
   }
+  if (nearest[2] > 3.0 * std::sqrt(3.0 / (std::numbers::pi * density))) return Support::hole;
   const double expected = density * std::numbers::pi * ring * ring / kSectors;
-  int run = 0, longest = 0;
-  for (int k = 0; k < 2 * kSectors; ++k) {
-    run = count[k % kSectors] < 0.25 * expected ? run + 1 : 0;
-    longest = std::max(longest, run);
+  for (int first = 0; first < kSectors; ++first) {
+    int wedge = 0;
+    for (int k = first; k < first + kWedge; ++k) wedge += count[k % kSectors];
+    if (wedge < 0.25 * kWedge * expected) return Support::edge;
   }
-  return longest >= 5 ? Support::edge : Support::ok;
+  return Support::ok;
 }
 
-// Neighbourhoods larger than this are thinned: the normal's precision is then held by a
-// larger radius instead (see the radius rule below), and the cost per footpoint stays flat
-// however dense the cloud.
+// Neighbourhoods larger than this are subsampled (RayFrameIndex::ball_sample): the normal's
+// precision is then held by a larger radius instead (see the radius rule below), and the cost
+// per footpoint stays flat however dense the cloud.
 constexpr std::size_t kMaxNeighbourhood = 800;
-
-// Keeps about `cap` of the indices, chosen by a hash of the cloud index: deterministic, the
-// same point kept or dropped whichever neighbourhood it appears in, and blind to the order
-// of the cloud.
-void thin_out(std::vector<int>& ids, std::size_t cap) {
-  if (ids.size() <= cap) return;
-  const auto threshold = static_cast<std::uint64_t>(static_cast<double>(cap) / static_cast<double>(ids.size()) * 4294967296.0);
-  ids.erase(std::remove_if(ids.begin(), ids.end(),
-                           [&](int i) {
-                             const std::uint64_t h = (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) >> 32;
-                             return h >= threshold;
-                           }),
-            ids.end());
-}
 
 // The largest neighbourhood radius a quadric height field is trusted over: well inside the
 // radius of curvature the fit measured.
@@ -135,25 +135,237 @@ struct Attempt {
   bool surface_found = false;  // false: this cluster is not a surface; try the next one
 };
 
-// Refines a footpoint from the plane of one t-cluster of the selection cylinder.
+// Neighbourhood radii of one attempt, from the cloud's scale and the start density (points
+// per unit area of the surface).
+struct RadiusLimits {
+  double min = 0;
+  double cap = 0;
+  double points = 0;  // holds neighbourhood_points at the start density
+};
+RadiusLimits radius_limits(const ProjectionContext& ctx, double density) {
+  const double spacing = ctx.scale.median_spacing_m;
+  RadiusLimits lim;
+  lim.min = 2.0 * spacing;
+  // A local fit stays local: at most 30 spacings, and a tenth of the cloud's extent (a
+  // sparse cloud's spacing would otherwise let one neighbourhood span the whole object).
+  lim.cap = std::min(30.0 * spacing, 0.1 * ctx.scale.extent_m);
+  lim.points = std::sqrt(static_cast<double>(ctx.params.neighbourhood_points) / (std::numbers::pi * density));
+  return lim;
+}
+
+// The radius at which the normal's noise meets the target: a plane fit's slope has std
+// 2σ / (r² √(πλ)) over a disc of density λ; past the subsample cap the count stops growing
+// with r, and the std is 2σ / (r √cap).
+double radius_for_normal_noise(double sigma, double lambda, double target_deg) {
+  const double theta = target_deg * kDeg;
+  const double r = std::sqrt(2.0 * sigma / (theta * std::sqrt(std::numbers::pi * lambda)));
+  if (std::numbers::pi * lambda * r * r > static_cast<double>(kMaxNeighbourhood)) {
+    return 2.0 * sigma / (theta * std::sqrt(static_cast<double>(kMaxNeighbourhood)));
+  }
+  return r;
+}
+
+// Is a fitted layer a surface? Thin against the ball (checked by the caller), sampled about
+// as densely as the cloud (a far sparser sheet is a chance alignment of strays), and spread
+// across the ball (a uniform disc has variance r²/4 per axis; half a disc, an edge, passes).
+bool is_surface_sheet(const ProjectionContext& ctx, const SurfaceLayer& layer, const std::vector<Eigen::Vector3d>& local,
+                      double r, double thinning) {
+  double wsum = 0;
+  Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    const double w = layer.responsibility[k];
+    wsum += w;
+    S += w * local[k].head<2>() * local[k].head<2>().transpose();
+  }
+  if (wsum < ctx.params.min_points) return false;
+  const double spacing = ctx.scale.median_spacing_m;
+  if (wsum * thinning < std::numbers::pi * r * r / (16.0 * spacing * spacing)) return false;
+  S /= wsum;
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues()[0] >= 0.015 * r * r;
+}
+
+double responsibility_sum(const SurfaceLayer& layer) {
+  double sum = 0;
+  for (double w : layer.responsibility) sum += w;
+  return sum;
+}
+
+// Where an attempt starts: the crossing of the ray with the run's plane, and its normal. The
+// start plane of a small run can be far off; the fits correct it. Only a plane nearly along
+// the ray is useless as a start: begin at the run's centroid, facing the ray, then.
+void start_from_plane(const Plane& start, const Eigen::Vector3d& q_S, Eigen::Vector3d& m, double& t) {
+  m = start.normal;
+  t = std::abs(m.z()) > 0.1 ? (start.centroid - q_S).dot(m) / m.z() : start.centroid.z() - q_S.z();
+  if (std::abs(m.z()) <= 0.1) m = -Eigen::Vector3d::UnitZ();
+}
+
+// The last step of an attempt: is the crossing surrounded by the layer's points (tested in the
+// tangent plane at the footpoint)? Sets the footpoint's status, and its point and normal if ok.
+void finish_footpoint(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, double t, const Eigen::Vector3d& m,
+                      const std::vector<int>& nb, const SurfaceLayer& layer, double r, Footpoint& fp) {
+  const auto& P = ctx.index.points();
+  const Eigen::Vector3d f_R = q_S + t * Eigen::Vector3d::UnitZ();
+  const Eigen::Matrix3d T = frame_from_normal(m);
+  std::vector<Eigen::Vector2d> xy;
+  xy.reserve(nb.size());
+  for (std::size_t k = 0; k < nb.size(); ++k) {
+    if (layer.responsibility[k] <= 0.5) continue;
+    const Eigen::Vector3d d = T.transpose() * (P[static_cast<std::size_t>(nb[k])] - f_R);
+    xy.emplace_back(d.x(), d.y());
+  }
+  fp.points_used = static_cast<int>(xy.size());
+  switch (check_support(xy, r)) {
+    case Support::hole: fp.status = FootpointStatus::hole; return;
+    case Support::edge: fp.status = FootpointStatus::edge; return;
+    case Support::ok: break;
+  }
+  fp.status = FootpointStatus::ok;
+  fp.p_WF = f_R;  // ray frame; the caller maps it to the world
+  fp.n_WF = m;
+  fp.ray_parameter = t;
+}
+
+// The points of `nb` in the local frame F centred at p0.
+void to_local(const std::vector<Eigen::Vector3d>& P, const std::vector<int>& nb, const Eigen::Matrix3d& F,
+              const Eigen::Vector3d& p0, std::vector<Eigen::Vector3d>& local) {
+  local.resize(nb.size());
+  for (std::size_t k = 0; k < nb.size(); ++k) local[k] = F.transpose() * (P[static_cast<std::size_t>(nb[k])] - p0);
+}
+
+// Does the sheet fill the whole disc around the crossing (centre c, radius r)? Sixteen cells
+// of equal area (8 sectors, inside and outside r/√2) must each hold a fair share of its
+// points. An edge, a hole or a gap anywhere in the ball fails, and with it the fast path:
+// only a fully sampled disc makes the density that the hole and edge tests rely on true.
+bool fills_the_disc(const std::vector<Eigen::Vector3d>& local, const SurfaceLayer& layer, const Eigen::Vector2d& c,
+                    double r) {
+  int count[16] = {};
+  int total = 0;
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    if (layer.responsibility[k] <= 0.5) continue;
+    const Eigen::Vector2d p = local[k].head<2>() - c;
+    const double x = p.x(), y = p.y();
+    // Octant from signs and the larger coordinate, without a trigonometric call.
+    const int octant = (x < 0 ? 4 : 0) + (y < 0 ? 2 : 0) + (std::abs(x) < std::abs(y) ? 1 : 0);
+    ++count[octant + (p.squaredNorm() > 0.5 * r * r ? 8 : 0)];
+    ++total;
+  }
+  // 3.3 standard deviations below the mean count: all 16 of a sampled disc's cells pass 98
+  // times in 100; a cell left empty by an edge or a hole fails once the disc holds 200 points.
+  const double mean = static_cast<double>(total) / 16.0;
+  const double least = std::max(1.0, mean - 3.3 * std::sqrt(mean));
+  return std::all_of(std::begin(count), std::end(count), [&](int n) { return static_cast<double>(n) >= least; });
+}
+
+// The clean case, cheaply: one sheet with the cloud's noise around the ray. A trimmed
+// least-squares quadric (fit_single_sheet) at the radius the normal-noise target asks for,
+// refitted at its crossing until that stays put. Gives up as soon as anything looks unusual
+// (residuals with structure, a sparse or lopsided sheet, a grazing ray, a hole or an edge),
+// leaving the decision to the robust mixture fit (`refine`).
+std::optional<Footpoint> refine_clean_sheet(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const Plane& start,
+                                            double density) {
+  const double sigma = ctx.scale.noise_m;
+  if (!(sigma > 0)) return std::nullopt;
+  const ProjectionParams& prm = ctx.params;
+  const double cos_max = std::cos(prm.max_incidence_deg * kDeg);
+  const RadiusLimits lim = radius_limits(ctx, density);
+  const auto radius_for = [&](double layer_sigma, double lambda) {
+    return std::clamp(std::max(lim.points, radius_for_normal_noise(layer_sigma, lambda, prm.target_normal_noise_deg)),
+                      lim.min, lim.cap);
+  };
+  Eigen::Vector3d m;
+  double t = 0;
+  start_from_plane(start, q_S, m, t);
+  double r = radius_for(sigma, density);
+  bool grown_for_evidence = false;
+  std::size_t sample_cap = kMaxNeighbourhood;
+  std::vector<int> nb;
+  std::vector<Eigen::Vector3d> local;
+  constexpr int kMaxFits = 4;
+  for (int fit_count = 1; fit_count <= kMaxFits; ++fit_count) {
+    Eigen::Vector3d p0 = q_S + t * Eigen::Vector3d::UnitZ();
+    const double thinning = 1.0 / ctx.index.ball_sample(p0, r, sample_cap, nb);
+    if (fit_count == 1) {
+      // The run's plane rests on the few points of a thin cylinder, which the noise can tilt
+      // by tens of degrees; the ball's principal plane is a far better start, and exact
+      // enough for the trimming band when the ball holds one sheet (else the fit fails).
+      if (static_cast<int>(nb.size()) < prm.min_points) return std::nullopt;
+      const Plane ball_plane = fit_plane(ctx.index.points(), nb);
+      if (std::abs(ball_plane.normal.z()) < cos_max) return std::nullopt;
+      m = ball_plane.normal;
+      t = (ball_plane.centroid - q_S).dot(m) / m.z();
+      p0 = q_S + t * Eigen::Vector3d::UnitZ();
+    }
+    const Eigen::Matrix3d F = frame_from_normal(m);
+    to_local(ctx.index.points(), nb, F, p0, local);
+    const SingleSheetFit fit = fit_single_sheet(local, r, sigma);
+    const SurfaceLayer& layer = fit.layer;
+    if (fit.verdict == SheetVerdict::undecided && !grown_for_evidence) {
+      // One sheet or two? Twice the radius brings up to four times the points, as long as
+      // the quadric still holds there; the normal only gains from it. A ball that cannot grow
+      // but was subsampled brings twice the points at the same radius.
+      const double r_grown = std::min({2.0 * r, lim.cap, curvature_radius_limit(layer, r)});
+      if (r_grown > 1.3 * r || thinning > 1.5) {
+        grown_for_evidence = true;
+        if (r_grown > 1.3 * r) {
+          r = r_grown;
+        } else {
+          sample_cap = 2 * kMaxNeighbourhood;
+        }
+        continue;
+      }
+    }
+    if (fit.verdict != SheetVerdict::one_sheet) return std::nullopt;
+    if (!is_surface_sheet(ctx, layer, local, r, thinning)) return std::nullopt;
+    const Eigen::Vector3d d_L = F.transpose() * Eigen::Vector3d::UnitZ();
+    const std::optional<double> tau = ray_crossing(layer, d_L, r);
+    if (!tau || std::abs(*tau) > 0.5 * r) return std::nullopt;
+    if (!fills_the_disc(local, layer, *tau * d_L.head<2>(), r)) return std::nullopt;
+    t += *tau;
+    const Eigen::Vector2d g = layer.gradient(*tau * d_L.x(), *tau * d_L.y(), r);
+    Eigen::Vector3d m_new = (F * Eigen::Vector3d(-g.x(), -g.y(), 1.0)).normalized();
+    if (m_new.z() > 0) m_new = -m_new;
+    if (std::abs(m_new.z()) < cos_max) return std::nullopt;
+    // The radius the measured density and scatter ask for, well inside the curvature radius
+    // (kept once grown for evidence, within the curvature limit it was grown to).
+    const double lambda = responsibility_sum(layer) * thinning / (std::numbers::pi * r * r);
+    const double r_new = grown_for_evidence ? r
+                                            : std::min(radius_for(layer.sigma, lambda),
+                                                       std::max(curvature_radius_limit(layer, r), std::min(lim.points, r)));
+    // Settled when refitting would not change the neighbourhood: the crossing moved by less
+    // than the noise, the normal by a few degrees, and the radius is the one asked for. (The
+    // quadric is exact at any point of the patch; recentring only matters once it is far.)
+    const bool settled = std::abs(*tau) <= std::max(prm.tolerance_m, sigma) && m_new.dot(m) > std::cos(5.0 * kDeg) &&
+                         r_new > 0.85 * r && r_new < 1.15 * r;
+    m = m_new;
+    if (settled) {
+      Footpoint fp;
+      fp.iterations = fit_count;
+      finish_footpoint(ctx, q_S, t, m, nb, layer, r, fp);
+      if (fp.ok()) return fp;
+      return std::nullopt;
+    }
+    r = r_new;
+  }
+  return std::nullopt;
+}
+
+// The robust path: a mixture of one or two quadric sheets and a uniform background
+// (fit_layers), from the plane of one run of the selection cylinder.
 Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const Plane& start, double density) {
   const auto& P = ctx.index.points();
   const ProjectionParams& prm = ctx.params;
   const double cos_max = std::cos(prm.max_incidence_deg * kDeg);
   const double spacing = ctx.scale.median_spacing_m;
-  // A local fit stays local: at most 30 spacings, and a tenth of the cloud's extent (a
-  // sparse cloud's spacing would otherwise let one neighbourhood span the whole object).
-  const double r_cap = std::min(30.0 * spacing, 0.1 * ctx.scale.extent_m);
-  const double r_points = std::sqrt(static_cast<double>(prm.neighbourhood_points) / (std::numbers::pi * density));
+  const RadiusLimits lim = radius_limits(ctx, density);
+  const double r_cap = lim.cap;
+  const double r_points = lim.points;
 
   Attempt out;
   Footpoint& fp = out.footpoint;
-  // The start plane of a small cluster can be far off; the fits below correct it. Only a
-  // plane nearly along the ray is useless as a start: begin at the cluster's centroid then.
-  Eigen::Vector3d m = start.normal;
-  double t = std::abs(m.z()) > 0.1 ? (start.centroid - q_S).dot(m) / m.z() : start.centroid.z() - q_S.z();
-  if (std::abs(m.z()) <= 0.1) m = -Eigen::Vector3d::UnitZ();
-  double r = std::clamp(r_points, 2.0 * spacing, r_cap);
+  Eigen::Vector3d m;
+  double t = 0;
+  start_from_plane(start, q_S, m, t);
+  double r = std::clamp(r_points, lim.min, r_cap);
   bool radius_settled = false;
   bool curvature_checked = false;
   int layer_growths = 0;
@@ -167,18 +379,18 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
   int it = 0;
   for (; it < prm.max_iterations; ++it) {
     const Eigen::Vector3d p0 = q_S + t * Eigen::Vector3d::UnitZ();
-    ctx.index.ball(p0, r, nb);
-    const double thinning = static_cast<double>(nb.size());
-    thin_out(nb, kMaxNeighbourhood);
-    const double kept = static_cast<double>(std::max<std::size_t>(nb.size(), 1));
+    // Counts of the subsample, scaled by this, are counts of the whole neighbourhood.
+    const double thinning = 1.0 / ctx.index.ball_sample(p0, r, kMaxNeighbourhood, nb);
+    // In cloud order: the mixture's subset and seeds are drawn by position in the list, so
+    // the fit then depends on the cloud alone, not on how the index stores it.
+    std::sort(nb.begin(), nb.end(), [&](int a, int b) { return ctx.index.cloud_index(a) < ctx.index.cloud_index(b); });
     if (static_cast<int>(nb.size()) < prm.min_points) {
       fp.status = FootpointStatus::too_few_points;
       out.surface_found = true;
       return out;
     }
     F = frame_from_normal(m);
-    local.resize(nb.size());
-    for (std::size_t k = 0; k < nb.size(); ++k) local[k] = F.transpose() * (P[static_cast<std::size_t>(nb[k])] - p0);
+    to_local(P, nb, F, p0, local);
     LayeredFitOptions fit_options;
     fit_options.prior_sigma = ctx.scale.noise_m;
     fit = fit_layers(local, r, fit_options);
@@ -200,27 +412,13 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
     }
     const Eigen::Vector3d d_L = F.transpose() * Eigen::Vector3d::UnitZ();
     // First layer along the ray that is a surface: thin against the ball and spread across it.
-    layer = nullptr;
     std::optional<double> best;
     bool grazing_seen = false;
     // A sheet much thicker than the cloud's noise is a cluster of outliers, not a surface.
     const double max_sigma = std::min(0.2 * r, 3.0 * ctx.scale.noise_m + 0.1 * spacing);
     for (const auto& l : fit.layers) {
       if (l.sigma > max_sigma) continue;
-      double wsum = 0;
-      Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
-      for (std::size_t k = 0; k < local.size(); ++k) {
-        const double w = l.responsibility[k];
-        wsum += w;
-        S += w * local[k].head<2>() * local[k].head<2>().transpose();
-      }
-      if (wsum < prm.min_points) continue;
-      // A surface is sampled about as densely as the cloud is: a sheet far sparser than
-      // the cloud's typical spacing is a chance alignment of strays, not a surface.
-      if (wsum * thinning / kept < std::numbers::pi * r * r / (16.0 * spacing * spacing)) continue;
-      S /= wsum;
-      // A uniform disc has variance r²/4 per axis; half a disc (an edge) still passes.
-      if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues()[0] < 0.015 * r * r) continue;
+      if (!is_surface_sheet(ctx, l, local, r, thinning)) continue;
       const Eigen::Vector2d g0 = l.gradient(0.0, 0.0, r);
       if (std::abs((F * Eigen::Vector3d(-g0.x(), -g0.y(), 1.0)).normalized().z()) < cos_max) {
         grazing_seen = true;  // a surface, but seen edge-on
@@ -260,21 +458,13 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       return out;
     }
     if (!radius_settled) {
-      // Grow the neighbourhood until the normal's noise meets the target: a plane fit's
-      // slope has std 2σ / (r² √(πλ)) over a disc of density λ. Then, with the curvature
-      // now measured over the larger disc, stay well inside the curvature radius so the
-      // quadric height field holds.
+      // Grow the neighbourhood until the normal's noise meets the target. Then, with the
+      // curvature now measured over the larger disc, stay well inside the curvature radius
+      // so the quadric height field holds.
       radius_settled = true;
-      double inliers = 0;
-      for (double w : layer->responsibility) inliers += w;
-      const double lambda = std::max(inliers, 1.0) / (std::numbers::pi * r * r) * (thinning / kept);
-      const double theta = prm.target_normal_noise_deg * kDeg;
-      double r_noise = std::sqrt(2.0 * layer->sigma / (theta * std::sqrt(std::numbers::pi * lambda)));
-      // Past the thinning cap the count stops growing with r: std = 2σ / (r √cap).
-      if (std::numbers::pi * lambda * r_noise * r_noise > static_cast<double>(kMaxNeighbourhood)) {
-        r_noise = 2.0 * layer->sigma / (theta * std::sqrt(static_cast<double>(kMaxNeighbourhood)));
-      }
-      const double r_new = std::clamp(std::max(r_points, r_noise), 2.0 * spacing, r_cap);
+      const double lambda = std::max(responsibility_sum(*layer), 1.0) / (std::numbers::pi * r * r) * thinning;
+      const double r_noise = radius_for_normal_noise(layer->sigma, lambda, prm.target_normal_noise_deg);
+      const double r_new = std::clamp(std::max(r_points, r_noise), lim.min, r_cap);
       if (r_new > 1.15 * r || r_new < 0.85 * r) {
         r = r_new;
         continue;
@@ -288,9 +478,7 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       }
     }
     // Settled once recentring moves the crossing by less than half its standard error.
-    double inliers = 0;
-    for (double w : layer->responsibility) inliers += w;
-    if (std::abs(tau) <= std::max(prm.tolerance_m, 0.5 * layer->sigma / std::sqrt(std::max(inliers, 1.0)))) {
+    if (std::abs(tau) <= std::max(prm.tolerance_m, 0.5 * layer->sigma / std::sqrt(std::max(responsibility_sum(*layer), 1.0)))) {
       converged = true;
       break;
     }
@@ -303,27 +491,7 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
     fp.status = FootpointStatus::no_convergence;
     return out;
   }
-  // Support of the crossing, in the tangent plane at the footpoint.
-  const Eigen::Vector3d f_R = q_S + t * Eigen::Vector3d::UnitZ();
-  const Eigen::Matrix3d T = frame_from_normal(m);
-  std::vector<Eigen::Vector2d> xy;
-  double used = 0;
-  for (std::size_t k = 0; k < nb.size(); ++k) {
-    if (layer->responsibility[k] <= 0.5) continue;
-    used += 1;
-    const Eigen::Vector3d d = T.transpose() * (P[static_cast<std::size_t>(nb[k])] - f_R);
-    xy.emplace_back(d.x(), d.y());
-  }
-  fp.points_used = static_cast<int>(used);
-  switch (check_support(xy, r)) {
-    case Support::hole: fp.status = FootpointStatus::hole; return out;
-    case Support::edge: fp.status = FootpointStatus::edge; return out;
-    case Support::ok: break;
-  }
-  fp.status = FootpointStatus::ok;
-  fp.p_WF = f_R;  // ray frame; the caller maps it to the world
-  fp.n_WF = m;
-  fp.ray_parameter = t;
+  finish_footpoint(ctx, q_S, t, m, nb, *layer, r, fp);
   return out;
 }
 
@@ -352,8 +520,10 @@ Footpoint project_fit(const ProjectionContext& ctx, const Eigen::Vector3d& q_S) 
     fp.status = FootpointStatus::miss;
     return fp;
   }
-  std::stable_sort(cand.begin(), cand.end(),
-                   [&](int a, int b) { return P[static_cast<std::size_t>(a)].z() < P[static_cast<std::size_t>(b)].z(); });
+  std::sort(cand.begin(), cand.end(), [&](int a, int b) {
+    const double za = P[static_cast<std::size_t>(a)].z(), zb = P[static_cast<std::size_t>(b)].z();
+    return za != zb ? za < zb : a < b;  // ties by index: the same order however sorted
+  });
   // Layers along the ray: runs of points with no gap wider than the cylinder radius, tried in
   // order along the ray. A run that is not a surface (stray outliers, a cluster of them) is
   // rejected by the local fit, and the next one is tried; a sparse front surface is not
@@ -382,6 +552,9 @@ Footpoint project_fit(const ProjectionContext& ctx, const Eigen::Vector3d& q_S) 
           return fp;
         }
       }
+      // The clean sheet answers only when sure; every other outcome (a second sheet, outliers,
+      // a hole, an edge, grazing, not a surface at all) is the mixture fit's to decide.
+      if (std::optional<Footpoint> clean = refine_clean_sheet(ctx, q_S, plane, density)) return *clean;
       Attempt a = refine(ctx, q_S, plane, density);
       if (a.surface_found) return a.footpoint;
     }

@@ -158,12 +158,20 @@ class DenseAccuracy : public ::testing::TestWithParam<Condition> {};
 //    (one in 30 with 5 % uniform outliers) still lands between the faces or on the far one;
 //  - clusters of outliers in front of strongly curved or steep surfaces: one or two rays in
 //    225 lock onto a cluster (wrong normal) or are rejected.
+// Where the default does better than the floors (every single-sheet surface without clusters
+// of outliers: the clean-sheet fit takes nearly every ray there), its measured level is pinned
+// too, with a margin.
 struct Floors {
   double rms_m = 0.6e-3, normal_mean_deg = 1.5, normal_max_deg = 6.0, ok_fraction = 0.99;
   int back_side = 0;
 };
 Floors floors_for(const std::string& surface, const std::string& condition) {
   Floors f;
+  if (surface != "thin_plate" && condition != "clustered_outliers") {
+    f.rms_m = 0.4e-3;
+    f.normal_mean_deg = 0.6;
+    f.normal_max_deg = 3.0;
+  }
   if (surface == "thin_plate") {
     f.rms_m = condition == "uniform_outliers" ? 1.5e-3 : 1.0e-3;
     f.back_side = condition == "clustered_outliers" ? 8 : (condition == "uniform_outliers" ? 8 : 2);

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <iterator>
 #include <random>
 
 namespace vbic::planning::detail {
@@ -60,6 +61,69 @@ TEST(RayFrameIndex, QueriesMatchBruteForce) {
                        (index.points()[static_cast<std::size_t>(all[k])] - q).norm());
     }
   }
+}
+
+// A subsample of a ball is a deterministic share of it, drawn by rank: the same point is kept
+// in every neighbourhood it falls in, and the returned fraction scales counts back.
+TEST(RayFrameIndex, BallSamplesAreNestedSharesOfTheBall) {
+  const geometry::PointCloud cloud = random_cloud(200000, 5);
+  const RayFrameIndex index(cloud, -Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d q(0.1, -0.2, 0.0);
+  for (const double radius : {0.05, 0.2, 0.5}) {
+    std::vector<int> all, some;
+    index.ball(q, radius, all);
+    const double fraction = index.ball_sample(q, radius, 800, some);
+    SCOPED_TRACE(radius);
+    ASSERT_GT(fraction, 0.0);
+    EXPECT_LE(fraction, 1.0);
+    EXPECT_TRUE(std::includes(all.begin(), all.end(), some.begin(), some.end()));  // ascending, a subset
+    if (all.size() <= 800) {
+      EXPECT_EQ(some, all);
+      EXPECT_EQ(fraction, 1.0);
+    } else {
+      EXPECT_GT(some.size(), 400u);
+      EXPECT_LT(some.size(), 1200u);
+      EXPECT_NEAR(static_cast<double>(some.size()) / fraction, static_cast<double>(all.size()), 0.15 * static_cast<double>(all.size()));
+    }
+    // A point kept around q is kept around a nearby centre too, if the share there is no smaller.
+    std::vector<int> shifted;
+    const double fraction_shifted = index.ball_sample(q + Eigen::Vector3d(0.01, 0, 0), radius, 800, shifted);
+    if (fraction_shifted >= fraction) {
+      std::vector<int> both;
+      std::set_intersection(some.begin(), some.end(), shifted.begin(), shifted.end(), std::back_inserter(both));
+      std::vector<int> some_in_shifted_ball;
+      for (int i : some) {
+        if ((index.points()[static_cast<std::size_t>(i)] - q - Eigen::Vector3d(0.01, 0, 0)).norm() <= radius) some_in_shifted_ball.push_back(i);
+      }
+      EXPECT_EQ(both, some_in_shifted_ball);
+    }
+  }
+  // Each index position maps back to a distinct cloud point.
+  std::vector<int> ids(index.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = index.cloud_index(static_cast<int>(i));
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end());
+  EXPECT_EQ(ids.front(), 0);
+  EXPECT_EQ(ids.back(), static_cast<int>(cloud.size()) - 1);
+}
+
+// Far outliers sit in the grid's border cells; queries there still find them.
+TEST(RayFrameIndex, FindsPointsFarOutsideTheBulk) {
+  geometry::PointCloud cloud = random_cloud(20000, 6);
+  cloud.points.emplace_back(50.0, -40.0, 0.0);
+  cloud.points.emplace_back(-30.0, 80.0, 1.0);
+  const RayFrameIndex index(cloud, -Eigen::Vector3d::UnitZ());
+  std::vector<int> got;
+  for (const auto& p : {cloud.points[20000], cloud.points[20001]}) {
+    const Eigen::Vector3d q_R = index.R_RW() * p;
+    index.ball(q_R, 0.5, got);
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_LT((index.points()[static_cast<std::size_t>(got[0])] - q_R).norm(), 1e-12);
+    index.cylinder(q_R.x() + 0.3, q_R.y(), 0.5, got);
+    EXPECT_EQ(got.size(), 1u);
+  }
+  index.cylinder(0, 0, 200.0, got);
+  EXPECT_EQ(got.size(), cloud.size());
 }
 
 TEST(RayFrameIndex, NearestNeighbourDistanceOnAGrid) {

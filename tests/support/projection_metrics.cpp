@@ -41,6 +41,7 @@ ProjectionMetrics measure_projection(const Surface& surface, const geometry::Poi
   const std::vector<planning::Footpoint> fps = projector.project(starts);
   const auto t2 = clock::now();
   m.build_seconds = std::chrono::duration<double>(t1 - t0).count();
+  m.scale = projector.scale();
   m.seconds_per_footpoint = std::chrono::duration<double>(t2 - t1).count() / static_cast<double>(starts.size());
 
   double sum_sq = 0, sum_angle = 0;

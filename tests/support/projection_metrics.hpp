@@ -23,6 +23,7 @@ struct ProjectionMetrics {
   double seconds_per_footpoint = 0;
   double build_seconds = 0;
   double mean_iterations = 0;
+  planning::CloudScale scale;    // what the projector derived from the cloud
   std::map<std::string, int> status_counts;  // over hitting rays
   [[nodiscard]] double ok_fraction() const { return hitting_rays ? double(hitting_ok) / hitting_rays : 0; }
 };

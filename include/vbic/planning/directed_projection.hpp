@@ -19,8 +19,10 @@ namespace vbic::planning {
 /// How a footpoint is found along its ray.
 enum class ProjectionMethod {
   /// Default. Selection cylinder around the ray, first surface-like layer along it, then a
-  /// robust local quadric fit (a mixture with a uniform background and an optional second
-  /// sheet) intersected with the ray; the normal is the fitted surface's. Scales from the data.
+  /// local quadric fit intersected with the ray; the normal is the fitted surface's. The fit is
+  /// a trimmed least-squares quadric when its residuals show one clean sheet with the cloud's
+  /// noise around the ray, else a robust mixture (a uniform background and an optional second
+  /// sheet). Scales from the data.
   fit,
   /// The paper's method as written: Azariadis-Sapidis iteration, eqs. (1)-(6), on the points
   /// of the selection cylinder (re-initialised with the whole cloud when empty), with the
@@ -71,8 +73,8 @@ struct CloudScale {
 };
 
 /// Projects points along one direction onto one cloud. Construction copies the cloud into a
-/// frame aligned with the direction and indexes it (O(N log N)); each projection then costs
-/// about that of a few local queries. Immutable after construction: `project` may be called
+/// frame aligned with the direction and buckets it in a 2D grid across the ray (O(N)); each
+/// projection then costs about that of a few local queries. Immutable after construction: `project` may be called
 /// from several threads at once.
 class DirectedProjector {
  public:
