@@ -26,3 +26,13 @@ endif()
 add_executable(bench_control bench_control.cpp)
 target_link_libraries(bench_control PRIVATE vbic::scenario vbic_test_support benchmark::benchmark)
 vbic_set_warnings(bench_control)
+
+# Per-frame cost of the feature mapping by stage (front end, tracking, local BA), on a scan
+# rendered in-process (docs/benchmarks.md "Feature mapping").
+if(TARGET vbic::perception AND TARGET vbic::render)
+  add_executable(bench_mapping bench_mapping.cpp)
+  target_link_libraries(bench_mapping PRIVATE vbic::perception vbic::render vbic::io vbic_test_support
+                        benchmark::benchmark)
+  target_compile_definitions(bench_mapping PRIVATE VBIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  vbic_set_warnings(bench_mapping)
+endif()

@@ -16,3 +16,12 @@ endif()
 add_executable(make_targets make_targets.cpp target_texture.cpp)
 target_link_libraries(make_targets PRIVATE vbic::io)
 vbic_set_warnings(make_targets)
+
+# Renders a scan sequence around a bundled target into a vbic frame folder (the input of
+# `vbic map`, tools/colmap_compare.sh and the mapping benchmarks; docs/mapping.md).
+if(TARGET vbic::render)
+  find_package(CLI11 REQUIRED)
+  add_executable(render_scan render_scan.cpp)
+  target_link_libraries(render_scan PRIVATE vbic::render vbic::io CLI11::CLI11)
+  vbic_set_warnings(render_scan)
+endif()

@@ -136,6 +136,10 @@ int run_map(const MapOptions& o) {
   // Only the keyframes' images are kept, for the dense cloud: a few per metre of scan, not all.
   std::map<int, FrameImages> keyframe_images;
   double total_ms = 0.0, track_ms = 0.0, window_ms = 0.0;
+  // Per stage (ms, summed over frames): image reading, front end, tracking, keyframe insertion,
+  // waiting for the background local BA, and that BA's own solve time in its thread.
+  double load_ms = 0.0, front_ms = 0.0, tracking_ms = 0.0, mapping_ms = 0.0, wait_ms = 0.0, local_ba_ms = 0.0;
+  double max_frame_ms = 0.0;
   for (int i = 0; i < n; ++i) {
     const io::SequenceFrame& f = seq.frames[static_cast<std::size_t>(i)];
     const auto t0 = std::chrono::steady_clock::now();
@@ -149,11 +153,19 @@ int run_map(const MapOptions& o) {
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument("frame " + std::to_string(i) + " ('" + f.colour.string() + "'): " + e.what());
     }
+    const auto t_front = std::chrono::steady_clock::now();
     const perception::TrackResult r = mapper.track(frame);
     const auto t2 = std::chrono::steady_clock::now();
     const double ms = std::chrono::duration<double, std::milli>(t2 - t0).count();
     total_ms += ms;
     track_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    max_frame_ms = std::max(max_frame_ms, std::chrono::duration<double, std::milli>(t2 - t1).count());
+    load_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    front_ms += std::chrono::duration<double, std::milli>(t_front - t1).count();
+    tracking_ms += r.tracking_ms;
+    mapping_ms += r.mapping_ms;
+    wait_ms += r.ba_wait_ms;
+    local_ba_ms += r.background_ba_ms;
     window_ms += ms;
     if (o.dense && r.keyframe) keyframe_images.emplace(i, std::move(im));
     if (!o.quiet && ((i + 1) % 10 == 0 || i + 1 == n)) {
@@ -169,8 +181,15 @@ int run_map(const MapOptions& o) {
   const auto t_done_ba = std::chrono::steady_clock::now();
   const double ba_ms = std::chrono::duration<double, std::milli>(t_done_ba - t_ba).count();
   if (!o.quiet || !summary.ok) {
-    std::fprintf(stderr, "vbic map: %s: %s | %.1f ms/frame (%.1f front end + tracking), global BA %.0f ms\n",
-                 summary.ok ? "done" : "mapping failed", summary.message.c_str(), total_ms / n, track_ms / n, ba_ms);
+    std::fprintf(stderr, "vbic map: %s: %s | %.1f ms/frame (%.1f front end + tracking, max %.0f), global BA %.0f ms\n",
+                 summary.ok ? "done" : "mapping failed", summary.message.c_str(), total_ms / n, track_ms / n,
+                 max_frame_ms, ba_ms);
+  }
+  if (!o.quiet) {
+    std::fprintf(stderr,
+                 "vbic map: per frame: read %.1f, front end %.1f, tracking %.1f, keyframe insertion %.1f, "
+                 "local BA wait %.1f ms; local BA in the background %.1f ms/frame\n",
+                 load_ms / n, front_ms / n, tracking_ms / n, mapping_ms / n, wait_ms / n, local_ba_ms / n);
   }
   if (!summary.ok || summary.frames_ok == 0) return kExitMappingFailed;
 

@@ -40,11 +40,67 @@ struct ReprojectionResidual {
   }
 };
 
+// The same residual with analytic Jacobians (N = 3 stereo, 2 mono): Ceres' AutoDiff of the
+// functor above cost about a third of each local BA. With the pose block (q_x, q_y, q_z, q_w, t)
+// and Eigen's q * p = p + 2w (v × p) + 2 v × (v × p) (v the vector part, w the scalar):
+// ∂/∂w = 2 (v × p), ∂/∂v = −2w [p]× + 2 ((v·p) I + v pᵀ − 2 p vᵀ), ∂/∂t = I, ∂/∂p = R(q);
+// the test checks it against the AutoDiff functor.
+template <int N>
+class ReprojectionCost final : public ceres::SizedCostFunction<N, 7, 3> {
+ public:
+  explicit ReprojectionCost(const ReprojectionResidual& r) : r_(r) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* x = parameters[0];
+    const Eigen::Map<const Eigen::Quaterniond> q(x);
+    const Eigen::Map<const Eigen::Vector3d> t(x + 4);
+    const Eigen::Map<const Eigen::Vector3d> p_W(parameters[1]);
+    const Eigen::Vector3d p_C = q * p_W + t;
+    if (!(p_C.z() > 1e-6)) return false;  // behind the camera: reject the step
+    const double iz = 1.0 / p_C.z();
+    const double u = r_.K.fx * p_C.x() * iz + r_.K.cx;
+    const double s = r_.inv_sigma;
+    residuals[0] = (u - r_.uv.x()) * s;
+    residuals[1] = (r_.K.fy * p_C.y() * iz + r_.K.cy - r_.uv.y()) * s;
+    if constexpr (N == 3) residuals[2] = (u - r_.bf * iz - r_.u_right) * s;
+    if (jacobians == nullptr || (jacobians[0] == nullptr && jacobians[1] == nullptr)) return true;
+    // d(residual)/d(p_C), N × 3, already divided by σ.
+    Eigen::Matrix<double, N, 3> D;
+    D.row(0) << r_.K.fx * iz * s, 0.0, -r_.K.fx * p_C.x() * iz * iz * s;
+    D.row(1) << 0.0, r_.K.fy * iz * s, -r_.K.fy * p_C.y() * iz * iz * s;
+    if constexpr (N == 3) D.row(2) << r_.K.fx * iz * s, 0.0, (-r_.K.fx * p_C.x() + r_.bf) * iz * iz * s;
+    if (jacobians[0] != nullptr) {
+      const Eigen::Vector3d v = q.vec();
+      const double w = q.w();
+      Eigen::Matrix3d p_cross;
+      p_cross << 0.0, -p_W.z(), p_W.y(), p_W.z(), 0.0, -p_W.x(), -p_W.y(), p_W.x(), 0.0;
+      Eigen::Matrix<double, 3, 7> dp;
+      dp.leftCols<3>() = -2.0 * w * p_cross +
+                         2.0 * (v.dot(p_W) * Eigen::Matrix3d::Identity() + v * p_W.transpose() - 2.0 * p_W * v.transpose());
+      dp.col(3) = 2.0 * v.cross(p_W);
+      dp.rightCols<3>().setIdentity();
+      Eigen::Map<Eigen::Matrix<double, N, 7, Eigen::RowMajor>> J_pose(jacobians[0]);
+      J_pose = D * dp;
+    }
+    if (jacobians[1] != nullptr) {
+      Eigen::Map<Eigen::Matrix<double, N, 3, Eigen::RowMajor>> J_point(jacobians[1]);
+      J_point = D * q.toRotationMatrix();
+    }
+    return true;
+  }
+
+ private:
+  ReprojectionResidual r_;
+};
+
 using PoseBlock = std::array<double, 7>;
 
 PoseBlock to_block(const geometry::Posed& X_WC) {
   const geometry::Posed X_CW = X_WC.inverse();
-  const Eigen::Quaterniond q(X_CW.linear());
+  // Normalised: a rotation matrix a little off orthonormal gives a quaternion off unit length,
+  // and q * p in the residual assumes unit length (the cost Ceres minimises and the pose written
+  // back would disagree).
+  const Eigen::Quaterniond q = Eigen::Quaterniond(X_CW.linear()).normalized();
   return {q.x(), q.y(), q.z(), q.w(), X_CW.translation().x(), X_CW.translation().y(), X_CW.translation().z()};
 }
 
@@ -108,13 +164,19 @@ BaResult solve_bundle_adjustment(BaProblem& problem, const BaOptions& options) {
   std::vector<char> camera_used(poses.size(), 0), point_used(points.size(), 0);
   for (const BaObservation& o : problem.observations) {
     if (!o.enabled) continue;
-    auto* functor = new ReprojectionResidual{problem.calib.intrinsics, problem.calib.bf(), o.uv, o.u_right,
-                                                   1.0 / o.sigma_px};
+    const ReprojectionResidual residual{problem.calib.intrinsics, problem.calib.bf(), o.uv, o.u_right, 1.0 / o.sigma_px};
     ceres::CostFunction* cost = nullptr;
-    if (o.is_stereo()) {
-      cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 3, 7, 3>(functor);
+    if (options.autodiff) {
+      auto* functor = new ReprojectionResidual(residual);
+      if (o.is_stereo()) {
+        cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 3, 7, 3>(functor);
+      } else {
+        cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 7, 3>(functor);
+      }
+    } else if (o.is_stereo()) {
+      cost = new ReprojectionCost<3>(residual);
     } else {
-      cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 7, 3>(functor);
+      cost = new ReprojectionCost<2>(residual);
     }
     ceres::LossFunction* loss = new ceres::HuberLoss(o.is_stereo() ? options.huber_stereo : options.huber_mono);
     double* pose = poses[static_cast<std::size_t>(o.camera)].data();

@@ -4,11 +4,14 @@
 
 #include "vbic/geometry/pinhole_camera.hpp"
 #include "vbic/io/image.hpp"
+#include "vbic/perception/frame.hpp"
+#include "vbic/perception/orb_features.hpp"
 
 #include <opencv2/core.hpp>
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace vbic::perception::detail {
 
@@ -22,6 +25,9 @@ inline void check_rgb(const io::RgbImage& image, const char* what) {
 
 /// 8-bit grey copy (ITU-R BT.601 weights, as cv::cvtColor).
 cv::Mat to_grey(const io::RgbImage& image);
+
+/// extract_orb on an 8-bit grey image (params already validated).
+std::vector<Feature> extract_orb_grey(const cv::Mat& grey, const OrbParams& params);
 
 /// Throws std::invalid_argument naming `what` when an image's size differs from the intrinsics'.
 inline void check_image_size(const geometry::PinholeIntrinsics& K, int width, int height, const char* what) {

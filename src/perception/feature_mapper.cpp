@@ -2,6 +2,7 @@
 
 #include "mapper_state.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -22,6 +23,9 @@ void MapperParams::validate() const {
   if (!(keyframe_track_ratio > 0.0 && keyframe_track_ratio <= 1.0)) fail("keyframe_track_ratio must be in (0, 1]", keyframe_track_ratio);
   if (max_frames_between_keyframes < 1) fail("max_frames_between_keyframes must be >= 1", max_frames_between_keyframes);
   if (local_window < 1) fail("local_window must be >= 1", local_window);
+  if (!(redundant_ratio > 0.0 && redundant_ratio <= 1.0)) fail("redundant_ratio must be in (0, 1]", redundant_ratio);
+  if (redundant_observers < 1) fail("redundant_observers must be >= 1", redundant_observers);
+  if (local_ba_delay_frames < 0) fail("local_ba_delay_frames must be >= 0", local_ba_delay_frames);
   if (local_ba_iterations < 0 || global_ba_iterations < 0) fail("BA iterations must be >= 0", std::min(local_ba_iterations, global_ba_iterations));
   if (!(max_translation_per_frame_m > 0.0)) fail("max_translation_per_frame_m must be > 0", max_translation_per_frame_m);
   if (!(max_rotation_per_frame_deg > 0.0)) fail("max_rotation_per_frame_deg must be > 0", max_rotation_per_frame_deg);
@@ -54,6 +58,14 @@ TrackResult FeatureMapper::track(const Frame& frame) {
   TrackResult result;
   FrameRecord record;
   record.timestamp_s = frame.timestamp_s;
+  if (s.pending_job && frame_index >= s.pending_apply_frame) {
+    result.ba_wait_ms = s.finish_pending_ba();
+    result.background_ba_ms = s.last_ba_applied ? s.last_ba_ms : 0.0;
+  }
+  const auto t_start = std::chrono::steady_clock::now();
+  const auto ms_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+  };
 
   if (s.keyframes.empty()) {
     const int stereo = frame.stereo_count();
@@ -72,6 +84,7 @@ TrackResult FeatureMapper::track(const Frame& frame) {
     result.keyframe = true;
     result.inliers = stereo;
     result.message = "map initialised with " + std::to_string(s.points.size()) + " points";
+    result.mapping_ms = ms_since(t_start);
     return result;
   }
 
@@ -106,6 +119,7 @@ TrackResult FeatureMapper::track(const Frame& frame) {
     record.status = TrackingStatus::lost;
     s.records.push_back(record);
     s.have_velocity = false;
+    result.tracking_ms = ms_since(t_start);
     return result;
   }
   for (const int q : point_of_feature) {
@@ -117,10 +131,30 @@ TrackResult FeatureMapper::track(const Frame& frame) {
   result.status = TrackingStatus::ok;
   result.X_MC = X_WC;
   record.status = TrackingStatus::ok;
-  if (s.need_keyframe(frame, point_of_feature, inliers)) {
+  const bool keyframe = s.need_keyframe(frame, point_of_feature, inliers);
+  result.tracking_ms = ms_since(t_start);
+  if (keyframe) {
+    const auto t_mapping = std::chrono::steady_clock::now();
+    if (s.pending_job) {  // only with a delay > 1: the map must be complete before it grows
+      result.ba_wait_ms += s.finish_pending_ba();
+      result.background_ba_ms += s.last_ba_applied ? s.last_ba_ms : 0.0;
+      // The pose was found against the map before that BA: find it again against the map the
+      // keyframe's new points will join (points culled meanwhile dropped), so they agree with it.
+      for (int& q : point_of_feature) {
+        if (q >= 0 && s.points[static_cast<std::size_t>(q)].bad) q = -1;
+      }
+      geometry::Posed X_refined = X_WC;
+      std::vector<int> refined_points = point_of_feature;
+      if (s.optimize_pose(frame, X_refined, refined_points) >= p.min_inliers) {
+        X_WC = X_refined;
+        point_of_feature = std::move(refined_points);
+        result.X_MC = X_WC;
+      }
+    }
     s.insert_keyframe(frame, frame_index, X_WC, point_of_feature);
     result.keyframe = true;
-    result.X_MC = s.keyframes.back().X_WC;  // after local BA
+    result.X_MC = s.keyframes.back().X_WC;  // after local BA when it runs in track()
+    result.mapping_ms = ms_since(t_mapping);
   }
   record.reference_keyframe = static_cast<int>(s.keyframes.size()) - 1;
   record.X_KC = s.keyframes.back().X_WC.inverse() * X_WC;
@@ -132,6 +166,7 @@ TrackResult FeatureMapper::track(const Frame& frame) {
 
 MapperSummary FeatureMapper::finish() {
   State& s = *state_;
+  (void)s.finish_pending_ba();
   MapperSummary summary;
   summary.frames = static_cast<int>(s.records.size());
   for (const FrameRecord& r : s.records) {
@@ -144,12 +179,13 @@ MapperSummary FeatureMapper::finish() {
   }
   summary.global_ba_status =
       s.keyframes.size() > 1 ? s.bundle_adjust({}, s.params.global_ba_iterations) : BaStatus::converged;
-  summary.keyframes = static_cast<int>(s.keyframes.size());
+  summary.keyframes = static_cast<int>(keyframes().size());
+  summary.keyframes_culled = s.keyframes_culled;
   summary.points = static_cast<int>(map_points().size());
   summary.ok = summary.global_ba_status != BaStatus::failed;
   summary.message = std::to_string(summary.frames_ok) + " of " + std::to_string(summary.frames) + " frames tracked, " +
                     std::to_string(summary.frames_lost) + " lost, " + std::to_string(summary.keyframes) +
-                    " keyframes, " + std::to_string(summary.points) + " map points";
+                    " keyframes (" + std::to_string(summary.keyframes_culled) + " more culled), " + std::to_string(summary.points) + " map points";
   return summary;
 }
 
@@ -161,7 +197,7 @@ std::vector<TrajectoryPose> FeatureMapper::trajectory() const {
     pose.timestamp_s = r.timestamp_s;
     pose.status = r.status;
     if (r.status == TrackingStatus::ok) {
-      pose.X_MC = state_->keyframes[static_cast<std::size_t>(r.reference_keyframe)].X_WC * r.X_KC;
+      pose.X_MC = state_->keyframe_pose(r.reference_keyframe) * r.X_KC;
     }
     out.push_back(pose);
   }
@@ -171,6 +207,7 @@ std::vector<TrajectoryPose> FeatureMapper::trajectory() const {
 std::vector<KeyframePose> FeatureMapper::keyframes() const {
   std::vector<KeyframePose> out;
   for (const KeyframeData& kf : state_->keyframes) {
+    if (kf.bad) continue;
     out.push_back({state_->records[static_cast<std::size_t>(kf.frame_index)].timestamp_s, kf.frame_index, kf.X_WC});
   }
   return out;

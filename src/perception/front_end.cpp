@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -125,10 +126,30 @@ Frame make_stereo_frame(const io::RgbImage& left, const io::RgbImage& right, con
   Frame frame;
   frame.timestamp_s = timestamp_s;
   frame.level_scale = level_scales(params.orb);
-  frame.features = extract_orb(left, params.orb);
-  const std::vector<Feature> right_features = extract_orb(right, params.orb);
-  match_stereo(frame.features, right_features, detail::to_grey(left), detail::to_grey(right), calib, params,
-               frame.level_scale);
+  // The two images are independent: their grey conversion and ORB extraction run in two threads
+  // (as ORB-SLAM2 does), each as deterministic as alone, so the frame does not depend on timing.
+  cv::Mat grey_left, grey_right;
+  std::vector<Feature> right_features;
+  const auto right_side = [&] {
+    grey_right = detail::to_grey(right);
+    right_features = detail::extract_orb_grey(grey_right, params.orb);
+  };
+  if (params.parallel_stereo_extraction) {
+    std::future<void> done = std::async(std::launch::async, right_side);
+    try {
+      grey_left = detail::to_grey(left);
+      frame.features = detail::extract_orb_grey(grey_left, params.orb);
+    } catch (...) {
+      done.wait();
+      throw;
+    }
+    done.get();  // rethrows the right side's exception, if any
+  } else {
+    grey_left = detail::to_grey(left);
+    frame.features = detail::extract_orb_grey(grey_left, params.orb);
+    right_side();
+  }
+  match_stereo(frame.features, right_features, grey_left, grey_right, calib, params, frame.level_scale);
   return frame;
 }
 
@@ -149,7 +170,7 @@ Frame make_rgbd_frame(const io::RgbImage& colour, const io::DepthImage& depth, c
   Frame frame;
   frame.timestamp_s = timestamp_s;
   frame.level_scale = level_scales(params.orb);
-  frame.features = extract_orb(colour, params.orb);
+  frame.features = detail::extract_orb_grey(detail::to_grey(colour), params.orb);
   const double max_depth = params.max_depth(calib);
   for (Feature& f : frame.features) {
     const int u = static_cast<int>(std::lround(f.uv.x())), v = static_cast<int>(std::lround(f.uv.y()));

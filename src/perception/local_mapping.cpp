@@ -1,8 +1,10 @@
 // Mapping steps of FeatureMapper: the first keyframe, keyframe decisions and insertion, new points
-// from stereo depth, local and global bundle adjustment, point culling.
+// from stereo depth, local (in the background or not) and global bundle adjustment, point and
+// keyframe culling.
 #include "mapper_state.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <map>
 #include <set>
 
@@ -79,20 +81,27 @@ void FeatureMapper::State::insert_keyframe(const Frame& frame, int frame_index, 
     }
   }
   frames_since_keyframe = 0;
-  if (k > 0) {
-    std::vector<int> window;
-    for (int i = std::max(1, k - params.local_window + 1); i <= k; ++i) window.push_back(i);
-    (void)bundle_adjust(window, params.local_ba_iterations);
+  if (k == 0) return;
+  if (params.local_ba_delay_frames == 0) {
+    (void)bundle_adjust(local_window(), params.local_ba_iterations);
     cull_points();
+    cull_keyframes();
+    return;
   }
+  // In the background, on a snapshot: applied by finish_pending_ba() at a fixed later frame.
+  auto job = std::make_unique<BaJob>();
+  if (!make_ba_job(local_window(), params.local_ba_iterations, *job)) {
+    cull_points();
+    cull_keyframes();
+    return;
+  }
+  BaJob* raw = job.get();
+  pending_job = std::move(job);
+  pending_apply_frame = frame_index + params.local_ba_delay_frames;
+  pending_worker = std::async(std::launch::async, [raw] { raw->run(); });
 }
 
-BaStatus FeatureMapper::State::bundle_adjust(const std::vector<int>& free_keyframes, int iterations) {
-  std::vector<int> free = free_keyframes;
-  if (free.empty()) {
-    for (int i = 1; i < static_cast<int>(keyframes.size()); ++i) free.push_back(i);
-  }
-  if (free.empty()) return BaStatus::converged;
+bool FeatureMapper::State::make_ba_job(const std::vector<int>& free, int iterations, BaJob& job) const {
   const std::set<int> free_set(free.begin(), free.end());
   // The points seen by the free keyframes, and every keyframe that sees them (fixed if not free).
   std::set<int> point_set;
@@ -101,68 +110,83 @@ BaStatus FeatureMapper::State::bundle_adjust(const std::vector<int>& free_keyfra
       if (p >= 0 && !points[static_cast<std::size_t>(p)].bad) point_set.insert(p);
     }
   }
-  BaProblem problem;
+  BaProblem& problem = job.problem;
+  problem = BaProblem{};
   problem.calib = calib;
-  std::map<int, int> camera_of_keyframe, index_of_point;
-  std::vector<int> keyframe_of_camera, point_of_index;
-  std::vector<std::pair<int, int>> source;  // (point, observation index in the point) per BA observation
+  job.keyframe_of_camera.clear();
+  job.point_of_index.clear();
+  job.source.clear();
+  std::map<int, int> camera_of_keyframe;
   for (const int p : point_set) {
-    index_of_point[p] = static_cast<int>(problem.points.size());
-    point_of_index.push_back(p);
+    const int point_index = static_cast<int>(problem.points.size());
+    job.point_of_index.push_back(p);
     problem.points.push_back({points[static_cast<std::size_t>(p)].p_W, false});
     const MapPointData& mp = points[static_cast<std::size_t>(p)];
     for (std::size_t o = 0; o < mp.observations.size(); ++o) {
       const auto [k, f] = mp.observations[o];
-      if (!camera_of_keyframe.count(k)) {
-        camera_of_keyframe[k] = static_cast<int>(problem.cameras.size());
-        keyframe_of_camera.push_back(k);
+      auto it = camera_of_keyframe.find(k);
+      if (it == camera_of_keyframe.end()) {
+        it = camera_of_keyframe.emplace(k, static_cast<int>(problem.cameras.size())).first;
+        job.keyframe_of_camera.push_back(k);
         // Keyframe 0 defines the map frame: always fixed (the gauge).
         problem.cameras.push_back({keyframes[static_cast<std::size_t>(k)].X_WC, k == 0 || !free_set.count(k)});
       }
       const KeyframeData& kf = keyframes[static_cast<std::size_t>(k)];
       const Feature& feature = kf.frame.features[static_cast<std::size_t>(f)];
       BaObservation obs;
-      obs.camera = camera_of_keyframe[k];
-      obs.point = index_of_point[p];
+      obs.camera = it->second;
+      obs.point = point_index;
       obs.uv = feature.uv;
       obs.u_right = feature.has_stereo() ? feature.u_right : -1.0;
       obs.sigma_px = feature_sigma(kf.frame, feature);
       problem.observations.push_back(obs);
-      source.emplace_back(p, static_cast<int>(o));
+      job.source.emplace_back(p, static_cast<int>(o));
     }
   }
   bool any_fixed = false;
   for (const BaCamera& c : problem.cameras) any_fixed |= c.fixed;
-  if (!any_fixed || problem.observations.empty()) return BaStatus::converged;
+  if (!any_fixed || problem.observations.empty()) return false;
+  job.iterations = iterations;
+  job.options = params.ba;
+  return true;
+}
 
+void BaJob::run() {
+  const auto start = std::chrono::steady_clock::now();
   // Two passes as ORB-SLAM2: a first solve with the Huber kernel, then outliers out and again.
-  BaOptions options = params.ba;
-  options.max_iterations = std::max(1, iterations / 2);
-  BaResult result = solve_bundle_adjustment(problem, options);
-  if (result.status == BaStatus::failed) return result.status;
-  for (std::size_t i = 0; i < problem.observations.size(); ++i) {
-    problem.observations[i].enabled = result.chi2[i] <= outlier_chi2(problem.observations[i]);
+  BaOptions o = options;
+  o.max_iterations = std::max(1, iterations / 2);
+  result = solve_bundle_adjustment(problem, o);
+  if (result.status != BaStatus::failed) {
+    for (std::size_t i = 0; i < problem.observations.size(); ++i) {
+      problem.observations[i].enabled = result.chi2[i] <= outlier_chi2(problem.observations[i]);
+    }
+    o.max_iterations = std::max(1, iterations - iterations / 2);
+    result = solve_bundle_adjustment(problem, o);
   }
-  options.max_iterations = std::max(1, iterations - iterations / 2);
-  result = solve_bundle_adjustment(problem, options);
-  if (result.status == BaStatus::failed) return result.status;
+  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
+BaStatus FeatureMapper::State::apply_ba_job(const BaJob& job) {
+  const BaProblem& problem = job.problem;
+  const BaResult& result = job.result;
+  if (result.status == BaStatus::failed) return result.status;
   for (std::size_t c = 0; c < problem.cameras.size(); ++c) {
-    keyframes[static_cast<std::size_t>(keyframe_of_camera[c])].X_WC = problem.cameras[c].X_WC;
+    if (!problem.cameras[c].fixed) keyframes[static_cast<std::size_t>(job.keyframe_of_camera[c])].X_WC = problem.cameras[c].X_WC;
   }
   for (std::size_t i = 0; i < problem.points.size(); ++i) {
-    points[static_cast<std::size_t>(point_of_index[i])].p_W = problem.points[i].p_W;
+    points[static_cast<std::size_t>(job.point_of_index[i])].p_W = problem.points[i].p_W;
   }
   // Remove outlier observations (from the back, so observation indices stay valid).
   for (std::size_t i = problem.observations.size(); i-- > 0;) {
     if (result.chi2[i] <= outlier_chi2(problem.observations[i])) continue;
-    const auto [p, o] = source[i];
+    const auto [p, o] = job.source[i];
     MapPointData& mp = points[static_cast<std::size_t>(p)];
     const auto [k, f] = mp.observations[static_cast<std::size_t>(o)];
     keyframes[static_cast<std::size_t>(k)].point_of_feature[static_cast<std::size_t>(f)] = -1;
     mp.observations.erase(mp.observations.begin() + o);
   }
-  for (const int p : point_set) {
+  for (const int p : job.point_of_index) {
     if (points[static_cast<std::size_t>(p)].observations.empty()) {
       mark_bad(p);
     } else {
@@ -170,6 +194,113 @@ BaStatus FeatureMapper::State::bundle_adjust(const std::vector<int>& free_keyfra
     }
   }
   return result.status;
+}
+
+BaStatus FeatureMapper::State::bundle_adjust(const std::vector<int>& free_keyframes, int iterations) {
+  std::vector<int> free = free_keyframes;
+  if (free.empty()) {
+    for (int i = 1; i < static_cast<int>(keyframes.size()); ++i) {
+      if (!keyframes[static_cast<std::size_t>(i)].bad) free.push_back(i);
+    }
+  }
+  if (free.empty()) return BaStatus::converged;
+  BaJob job;
+  if (!make_ba_job(free, iterations, job)) return BaStatus::converged;
+  job.run();
+  return apply_ba_job(job);
+}
+
+std::vector<int> FeatureMapper::State::local_window() const {
+  // The newest `local_window` keyframes that were not culled, oldest first (never keyframe 0).
+  std::vector<int> window;
+  for (int i = static_cast<int>(keyframes.size()) - 1; i >= 1 && static_cast<int>(window.size()) < params.local_window;
+       --i) {
+    if (!keyframes[static_cast<std::size_t>(i)].bad) window.push_back(i);
+  }
+  std::reverse(window.begin(), window.end());
+  return window;
+}
+
+geometry::Posed FeatureMapper::State::keyframe_pose(int k) const {
+  geometry::Posed X_KC = geometry::Posed::Identity();  // the culled chain walked so far
+  while (keyframes[static_cast<std::size_t>(k)].bad) {
+    const KeyframeData& kf = keyframes[static_cast<std::size_t>(k)];
+    X_KC = kf.X_PK * X_KC;
+    k = kf.parent;
+  }
+  return keyframes[static_cast<std::size_t>(k)].X_WC * X_KC;
+}
+
+void FeatureMapper::State::remove_keyframe(int k) {
+  KeyframeData& kf = keyframes[static_cast<std::size_t>(k)];
+  int parent = k - 1;
+  while (keyframes[static_cast<std::size_t>(parent)].bad) --parent;  // keyframe 0 is never culled
+  kf.parent = parent;
+  kf.X_PK = keyframes[static_cast<std::size_t>(parent)].X_WC.inverse() * kf.X_WC;
+  kf.bad = true;
+  for (int f = 0; f < static_cast<int>(kf.point_of_feature.size()); ++f) {
+    const int p = kf.point_of_feature[static_cast<std::size_t>(f)];
+    if (p < 0) continue;
+    kf.point_of_feature[static_cast<std::size_t>(f)] = -1;
+    MapPointData& mp = points[static_cast<std::size_t>(p)];
+    std::erase(mp.observations, std::pair<int, int>{k, f});
+    if (mp.observations.empty()) {
+      mark_bad(p);
+    } else {
+      update_view_direction(p);
+    }
+  }
+  kf.frame.features.clear();
+  kf.frame.features.shrink_to_fit();
+  kf.point_of_feature.clear();
+  kf.point_of_feature.shrink_to_fit();
+  ++keyframes_culled;
+}
+
+void FeatureMapper::State::cull_keyframes() {
+  if (!params.keyframe_culling) return;
+  const int newest = static_cast<int>(keyframes.size()) - 1;
+  for (const int k : local_window()) {
+    if (k == 0 || k == newest) continue;
+    const KeyframeData& kf = keyframes[static_cast<std::size_t>(k)];
+    // Of its points with stereo depth (ORB-SLAM2 counts only close points for stereo), how many
+    // are seen by >= redundant_observers other keyframes at the same or a finer scale (octave at
+    // most one above)?
+    int close = 0, redundant = 0;
+    for (int f = 0; f < static_cast<int>(kf.point_of_feature.size()); ++f) {
+      const int p = kf.point_of_feature[static_cast<std::size_t>(f)];
+      const Feature& feature = kf.frame.features[static_cast<std::size_t>(f)];
+      if (p < 0 || !feature.has_stereo()) continue;
+      ++close;
+      const MapPointData& mp = points[static_cast<std::size_t>(p)];
+      if (static_cast<int>(mp.observations.size()) <= params.redundant_observers) continue;
+      int others = 0;
+      for (const auto& [k2, f2] : mp.observations) {
+        if (k2 == k) continue;
+        if (keyframes[static_cast<std::size_t>(k2)].frame.features[static_cast<std::size_t>(f2)].octave <= feature.octave + 1) {
+          ++others;
+        }
+      }
+      if (others >= params.redundant_observers) ++redundant;
+    }
+    if (close > 0 && redundant > params.redundant_ratio * close) remove_keyframe(k);
+  }
+}
+
+double FeatureMapper::State::finish_pending_ba() {
+  last_ba_applied = false;
+  if (!pending_job) return 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  pending_worker.get();  // rethrows what the worker threw
+  const double wait_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const std::unique_ptr<BaJob> job = std::move(pending_job);
+  pending_apply_frame = -1;
+  (void)apply_ba_job(*job);
+  cull_points();
+  cull_keyframes();
+  last_ba_ms = 1e3 * job->seconds;
+  last_ba_applied = true;
+  return wait_ms;
 }
 
 void FeatureMapper::State::cull_points() {

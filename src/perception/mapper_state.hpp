@@ -5,6 +5,8 @@
 
 #include "vbic/perception/feature_mapper.hpp"
 
+#include <future>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -26,6 +28,11 @@ struct KeyframeData {
   geometry::Posed X_WC = geometry::Posed::Identity();
   Frame frame;
   std::vector<int> point_of_feature;  // map point index or −1
+  // Culled as redundant: no observations any more, features dropped; its pose follows the
+  // parent keyframe's (X_WC = X_W,parent · X_parent,K), for the frames that refer to it.
+  bool bad = false;
+  int parent = -1;
+  geometry::Posed X_PK = geometry::Posed::Identity();
 };
 
 struct FrameRecord {
@@ -49,6 +56,22 @@ class FeatureGrid {
   std::vector<std::vector<int>> cells_;
 };
 
+// One bundle adjustment, detached from the map: a snapshot of the cameras, points and
+// observations it covers and where they came from, so that it can be solved in another thread
+// while tracking goes on, and its result written back later.
+struct BaJob {
+  BaProblem problem;
+  std::vector<int> keyframe_of_camera, point_of_index;
+  std::vector<std::pair<int, int>> source;  // (point, observation index in the point) per BA observation
+  int iterations = 0;
+  BaOptions options;
+  BaResult result;
+  double seconds = 0.0;  // wall time of run()
+
+  // The two passes (Huber solve, outliers out, solve again); touches nothing but the job.
+  void run();
+};
+
 struct FeatureMapper::State {
   StereoCalibration calib;
   MapperParams params;
@@ -58,6 +81,14 @@ struct FeatureMapper::State {
   geometry::Posed velocity = geometry::Posed::Identity();  // X_{C(k−1) C(k)}
   bool have_velocity = false;
   int frames_since_keyframe = 0;
+
+  // Background local BA (params.local_ba_delay_frames > 0): the job, the frame it must be
+  // applied at, and the worker (declared after the job: destroyed first, it waits for the worker).
+  std::unique_ptr<BaJob> pending_job;
+  int pending_apply_frame = -1;
+  std::future<void> pending_worker;
+  double last_ba_ms = 0.0;     // worker time of the last applied background BA
+  bool last_ba_applied = false;
 
   // tracking.cpp
   [[nodiscard]] geometry::Posed last_good_pose() const;
@@ -74,7 +105,21 @@ struct FeatureMapper::State {
                        const std::vector<int>& point_of_feature);
   // BA over `free_keyframes` (and, if empty, all but the first); returns the last solve's status.
   BaStatus bundle_adjust(const std::vector<int>& free_keyframes, int iterations);
+  // The snapshot of a BA over `free` (non-empty); false when there is nothing to optimise.
+  [[nodiscard]] bool make_ba_job(const std::vector<int>& free, int iterations, BaJob& job) const;
+  // Writes a solved job back: poses, points, outlier observations removed; returns its status.
+  BaStatus apply_ba_job(const BaJob& job);
+  // The local BA window of the newest keyframe.
+  [[nodiscard]] std::vector<int> local_window() const;
+  // A background local BA, if one runs: waits for it, applies it and culls. Returns the wait (ms).
+  double finish_pending_ba();
   void cull_points();
+  // ORB-SLAM2's keyframe culling over the local window (never keyframe 0 or the newest).
+  void cull_keyframes();
+  void remove_keyframe(int k);
+  // X_WC of keyframe k, through its parents when it was culled.
+  [[nodiscard]] geometry::Posed keyframe_pose(int k) const;
+  int keyframes_culled = 0;
   void mark_bad(int point);
   void update_view_direction(int point);
 };

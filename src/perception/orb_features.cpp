@@ -48,31 +48,38 @@ std::vector<double> level_scales(const OrbParams& params) {
 
 namespace {
 
-void detect(const cv::Mat& grey, const OrbParams& p, int fast_threshold, std::vector<cv::KeyPoint>& keypoints,
-            cv::Mat& descriptors) {
+cv::Ptr<cv::ORB> make_orb(const OrbParams& p, int fast_threshold) {
   // patchSize 31 as ORB-SLAM2; the edge threshold keeps the descriptor patch inside the image.
-  auto orb = cv::ORB::create(p.num_features * p.oversampling, static_cast<float>(p.scale_factor), p.num_levels,
-                             p.edge_threshold_px, 0, 2, cv::ORB::HARRIS_SCORE, 31, fast_threshold);
-  keypoints.clear();
-  orb->detectAndCompute(grey, cv::noArray(), keypoints, descriptors);
+  return cv::ORB::create(p.num_features * p.oversampling, static_cast<float>(p.scale_factor), p.num_levels,
+                         p.edge_threshold_px, 0, 2, cv::ORB::HARRIS_SCORE, 31, fast_threshold);
 }
 
 }  // namespace
 
 std::vector<Feature> extract_orb(const io::RgbImage& image, const OrbParams& params) {
   params.validate();
-  const cv::Mat grey = detail::to_grey(image);
+  return detail::extract_orb_grey(detail::to_grey(image), params);
+}
+
+namespace detail {
+std::vector<Feature> extract_orb_grey(const cv::Mat& grey, const OrbParams& params) {
+  const cv::Size size = grey.size();
+  // Keypoints first, descriptors only for the ones kept after bucketing: the same descriptors as
+  // detectAndCompute gives (OpenCV computes them on the same blurred pyramid), for a third of the
+  // work.
   std::vector<cv::KeyPoint> keypoints;
-  cv::Mat descriptors;
-  detect(grey, params, params.fast_threshold, keypoints, descriptors);
+  cv::Ptr<cv::ORB> orb = make_orb(params, params.fast_threshold);
+  orb->detect(grey, keypoints);
   if (static_cast<int>(keypoints.size()) < params.num_features / 2) {
-    detect(grey, params, params.fast_threshold_min, keypoints, descriptors);
+    orb = make_orb(params, params.fast_threshold_min);
+    keypoints.clear();
+    orb->detect(grey, keypoints);
   }
 
   // Bucket by grid cell, strongest first within a cell; then take round-robin over the cells so
   // that every textured cell contributes before any cell gives its second best.
-  const int cols = (image.width + params.cell_size_px - 1) / params.cell_size_px;
-  const int rows = (image.height + params.cell_size_px - 1) / params.cell_size_px;
+  const int cols = (size.width + params.cell_size_px - 1) / params.cell_size_px;
+  const int rows = (size.height + params.cell_size_px - 1) / params.cell_size_px;
   std::vector<std::vector<int>> cells(static_cast<std::size_t>(cols * rows));
   for (int i = 0; i < static_cast<int>(keypoints.size()); ++i) {
     const int cx = std::clamp(static_cast<int>(keypoints[i].pt.x) / params.cell_size_px, 0, cols - 1);
@@ -99,10 +106,31 @@ std::vector<Feature> extract_orb(const io::RgbImage& image, const OrbParams& par
     if (!any) break;
   }
 
+  // ORB::compute groups the keypoints by level (keeping their order within a level): hand them
+  // over sorted by level, and map the rows back to the order chosen above.
+  std::vector<int> by_level(chosen.size());
+  for (std::size_t j = 0; j < by_level.size(); ++j) by_level[j] = static_cast<int>(j);
+  std::stable_sort(by_level.begin(), by_level.end(), [&](int a, int b) {
+    return keypoints[static_cast<std::size_t>(chosen[static_cast<std::size_t>(a)])].octave <
+           keypoints[static_cast<std::size_t>(chosen[static_cast<std::size_t>(b)])].octave;
+  });
+  std::vector<cv::KeyPoint> kept;
+  kept.reserve(chosen.size());
+  for (const int j : by_level) kept.push_back(keypoints[static_cast<std::size_t>(chosen[static_cast<std::size_t>(j)])]);
+  cv::Mat descriptors;
+  if (!kept.empty()) orb->compute(grey, kept, descriptors);
+  if (kept.size() != chosen.size() || descriptors.rows != static_cast<int>(kept.size())) {
+    throw std::logic_error("extract_orb: ORB::compute dropped keypoints (" + std::to_string(chosen.size()) + " -> " +
+                           std::to_string(kept.size()) + ")");
+  }
+  std::vector<int> row_of_chosen(chosen.size());
+  for (std::size_t r = 0; r < by_level.size(); ++r) row_of_chosen[static_cast<std::size_t>(by_level[r])] = static_cast<int>(r);
+
   std::vector<Feature> features;
-  features.reserve(chosen.size());
-  for (const int i : chosen) {
-    const cv::KeyPoint& k = keypoints[static_cast<std::size_t>(i)];
+  features.reserve(kept.size());
+  for (std::size_t j = 0; j < chosen.size(); ++j) {
+    const int i = row_of_chosen[j];
+    const cv::KeyPoint& k = kept[static_cast<std::size_t>(i)];
     Feature f;
     // OpenCV scales level-l corners by s = 1.2^l, but its pyramid maps pixel centres as
     // x_0 = (x_l + ½) s − ½; without this shift features of level 7 sit 1.3 px off.
@@ -116,5 +144,6 @@ std::vector<Feature> extract_orb(const io::RgbImage& image, const OrbParams& par
   }
   return features;
 }
+}  // namespace detail
 
 }  // namespace vbic::perception

@@ -39,6 +39,38 @@ BaProblem make_problem(std::mt19937_64& rng) {
   return p;
 }
 
+// The analytic Jacobians against Ceres' automatic differentiation of the same residual: the
+// same steps from the same start, on noisy observations (so the residuals do not vanish).
+TEST(BundleAdjustment, AnalyticJacobiansMatchAutoDiff) {
+  std::mt19937_64 rng(11);
+  BaProblem start = make_problem(rng);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (auto& o : start.observations) {
+    o.uv += Eigen::Vector2d(0.5 * n(rng), 0.5 * n(rng));
+    if (o.is_stereo()) o.u_right += 0.5 * n(rng);
+  }
+  for (std::size_t i = 1; i < start.cameras.size(); ++i) start.cameras[i].X_WC.translation() += Eigen::Vector3d(0.01, -0.005, 0.008);
+  for (auto& x : start.points) x.p_W += Eigen::Vector3d(0.005 * n(rng), 0.005 * n(rng), 0.005 * n(rng));
+  BaProblem analytic = start, autodiff = start;
+  BaOptions options;
+  options.max_iterations = 8;
+  const BaResult ra = solve_bundle_adjustment(analytic, options);
+  options.autodiff = true;
+  const BaResult rb = solve_bundle_adjustment(autodiff, options);
+  ASSERT_NE(ra.status, BaStatus::failed);
+  ASSERT_NE(rb.status, BaStatus::failed);
+  EXPECT_NEAR(ra.final_cost, rb.final_cost, 1e-9 * rb.final_cost);
+  EXPECT_EQ(ra.iterations, rb.iterations);
+  for (std::size_t i = 0; i < start.cameras.size(); ++i) {
+    EXPECT_LT((analytic.cameras[i].X_WC.translation() - autodiff.cameras[i].X_WC.translation()).norm(), 1e-9);
+    EXPECT_LT(Eigen::AngleAxisd(analytic.cameras[i].X_WC.linear().transpose() * autodiff.cameras[i].X_WC.linear()).angle(),
+              1e-9);
+  }
+  for (std::size_t j = 0; j < start.points.size(); ++j) {
+    EXPECT_LT((analytic.points[j].p_W - autodiff.points[j].p_W).norm(), 1e-9);
+  }
+}
+
 TEST(BundleAdjustment, RecoversPerturbedCamerasAndPoints) {
   std::mt19937_64 rng(7);
   const BaProblem truth = make_problem(rng);

@@ -118,6 +118,47 @@ TEST(FeatureMapper, FeaturelessBoardFailsCleanly) {
 }
 
 
+// Local BA in the background (the default) is written into the map at fixed frames, so the
+// output does not depend on thread timing; with a delay of one frame it is the synchronous map.
+TEST(FeatureMapper, BackgroundLocalBaIsDeterministicAndMatchesSynchronous) {
+  testing::SceneData scene = testing::load_scene("half_cylinder");
+  render::CameraRigParams rig_params;
+  rig_params.baseline_m = 0.05;
+  render::CameraRig rig(*scene.renderer, rig_params);
+  const StereoCalibration calib{rig_params.intrinsics, rig_params.baseline_m};
+  std::vector<Frame> frames;
+  const auto poses = testing::arc_poses({1.5, 0.0, 1.5}, {-1.0, 0.0, 0.0}, 1.0, 25.0, 20);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const render::StereoFrame images = rig.render_stereo(poses[i]);
+    frames.push_back(make_stereo_frame(images.left, images.right, calib, {}, 0.1 * static_cast<double>(i)));
+  }
+  const auto run = [&](int delay) {
+    MapperParams params;
+    params.local_ba_delay_frames = delay;
+    FeatureMapper mapper(calib, params);
+    for (const Frame& f : frames) (void)mapper.track(f);
+    (void)mapper.finish();
+    return std::make_pair(mapper.trajectory(), mapper.map_points());
+  };
+  const auto sync = run(0), background = run(1), again = run(1), later = run(3);
+  const auto same = [](const auto& a, const auto& b) {
+    if (a.first.size() != b.first.size() || a.second.size() != b.second.size()) return false;
+    for (std::size_t i = 0; i < a.first.size(); ++i) {
+      if (a.first[i].status != b.first[i].status || !a.first[i].X_MC.matrix().isApprox(b.first[i].X_MC.matrix(), 0.0)) {
+        return false;
+      }
+    }
+    for (std::size_t i = 0; i < a.second.size(); ++i) {
+      if (a.second[i].p_M != b.second[i].p_M || a.second[i].observations != b.second[i].observations) return false;
+    }
+    return true;
+  };
+  EXPECT_TRUE(same(background, again));
+  EXPECT_TRUE(same(background, sync));
+  EXPECT_EQ(later.first.size(), sync.first.size());  // a longer delay: another map, as good
+  for (const TrajectoryPose& p : later.first) EXPECT_EQ(p.status, TrackingStatus::ok);
+}
+
 // A synthetic world: points with random descriptors, projected exactly; no images needed.
 struct SyntheticWorld {
   StereoCalibration calib{geometry::PinholeIntrinsics::from_horizontal_fov(640, 480, 1.2), 0.05};
@@ -182,6 +223,50 @@ TEST(FeatureMapper, SyntheticTrackThenLostThenRecovered) {
   const auto trajectory = mapper.trajectory();
   ASSERT_EQ(trajectory.size(), 9u);
   EXPECT_EQ(trajectory[6].status, TrackingStatus::lost);
+}
+
+// A camera creeping along in front of the same points: a keyframe every 10 frames, each seeing
+// everything the others see. ORB-SLAM2's rule culls them as redundant; the frames that referred
+// to a culled keyframe keep their poses.
+TEST(FeatureMapper, CullsRedundantKeyframes) {
+  const SyntheticWorld world(5);
+  const auto run = [&](bool culling, MapperSummary& summary, double& max_error_m) {
+    MapperParams params;
+    params.keyframe_culling = culling;
+    FeatureMapper mapper(world.calib, params);
+    std::vector<geometry::Posed> truth;
+    for (int i = 0; i < 80; ++i) {
+      truth.push_back(geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.001 * i, 0.0005 * i, 0)));
+      const TrackResult r = mapper.track(world.frame(truth.back(), 0.1 * i));
+      EXPECT_EQ(r.status, TrackingStatus::ok) << r.message;
+    }
+    summary = mapper.finish();
+    EXPECT_TRUE(summary.ok) << summary.message;
+    max_error_m = 0.0;
+    const std::vector<TrajectoryPose> trajectory = mapper.trajectory();
+    EXPECT_EQ(trajectory.size(), truth.size());
+    for (std::size_t i = 0; i < trajectory.size(); ++i) {
+      EXPECT_EQ(trajectory[i].status, TrackingStatus::ok);
+      max_error_m = std::max(max_error_m, (trajectory[i].X_MC.translation() - truth[i].translation()).norm());
+    }
+    EXPECT_EQ(static_cast<int>(mapper.keyframes().size()), summary.keyframes);
+    for (const KeyframePose& kf : mapper.keyframes()) {
+      EXPECT_LT((kf.X_MC.translation() - truth[static_cast<std::size_t>(kf.frame_index)].translation()).norm(), 1e-4);
+    }
+  };
+  MapperSummary with, without;
+  double error_with = 0.0, error_without = 0.0;
+  run(true, with, error_with);
+  run(false, without, error_without);
+  std::printf("[ info     ] with culling %d keyframes kept, %d culled (max error %.2g m); without %d\n", with.keyframes,
+              with.keyframes_culled, error_with, without.keyframes);
+  EXPECT_EQ(without.keyframes_culled, 0);
+  EXPECT_EQ(without.keyframes, 8);  // frames 0, 10, 20, ..., 70
+  EXPECT_GT(with.keyframes_culled, 0);
+  EXPECT_EQ(with.keyframes + with.keyframes_culled, without.keyframes);
+  EXPECT_LT(error_with, 1e-4);
+  EXPECT_LT(error_without, 1e-4);
+  EXPECT_EQ(with.points, without.points);  // every point is still seen by the kept keyframes
 }
 
 TEST(FeatureMapper, RejectsBadParams) {

@@ -56,6 +56,9 @@ struct BaOptions {
   double huber_mono = 2.4477;    ///< √5.991
   int max_dense_schur_cameras = 40;
   int num_threads = 1;
+  /// Jacobians by Ceres' automatic differentiation instead of the analytic ones (same result to
+  /// rounding, slower; kept to check the analytic ones).
+  bool autodiff = false;
 };
 
 enum class BaStatus { converged, no_convergence, failed };

@@ -15,11 +15,12 @@
 ///     many new close points, or too long since the last one); a keyframe adds new points from
 ///     its stereo depth, runs a local bundle adjustment of the last `local_window` keyframes
 ///     (others that see their points held fixed, the first keyframe always fixed: the gauge)
-///     and culls points that are rarely re-observed.
+///     culls points that are rarely re-observed, and (optionally) redundant keyframes.
 /// finish() runs a global bundle adjustment over every keyframe and point.
 ///
-/// Everything runs in the calling thread (local BA is bounded by `local_ba_iterations`), so the
-/// results are deterministic. Not thread-safe.
+/// Local BA runs in a background thread by default (MapperParams::local_ba_delay_frames), its
+/// result written into the map at fixed points of the frame sequence, so the results are
+/// deterministic; everything else runs in the calling thread. Not thread-safe.
 
 #include "vbic/geometry/se3.hpp"
 #include "vbic/perception/bundle_adjustment.hpp"
@@ -44,7 +45,26 @@ struct MapperParams {
   double keyframe_track_ratio = 0.75;  ///< new keyframe below this share of the reference's points
   int max_frames_between_keyframes = 10;
   int local_window = 8;             ///< keyframes optimised by local BA
+  /// ORB-SLAM2's keyframe culling, after each local BA over its window (never keyframe 0 or
+  /// the newest): a keyframe is redundant, and removed, when more than `redundant_ratio` of its
+  /// map points with stereo depth are seen by at least `redundant_observers` other keyframes at
+  /// the same or a finer scale. Frames that referred to it follow its pose relative to the
+  /// keyframe before it; it is no longer output by keyframes(). Off by default: on the bundled
+  /// scans it removes 0–4 keyframes of 9–31 and changes the error by ±1 mm either way (the
+  /// half-cylinder mission: 4.5 → 5.2 mm ATE); it bounds the keyframes of a long, slow scan.
+  bool keyframe_culling = false;
+  double redundant_ratio = 0.9;
+  int redundant_observers = 3;
   int local_ba_iterations = 10;
+  /// 0: a keyframe's local BA runs inside track(). N >= 1: it runs in a background thread on a
+  /// snapshot of its window while the caller goes on (reading images, the front end, tracking),
+  /// and its result is written into the map at the start of the N-th following track() call
+  /// (waiting for the thread if it is not done), before the next keyframe, or in finish(). The
+  /// map changes only at those points, so the same input gives the same output whatever the
+  /// timing. With 1, every frame is tracked against the same map as with 0 (the output is
+  /// identical), but on 2 cores the tracking thread still waits ~15 ms a frame for it; with 4
+  /// (a keyframe comes every 4–5 frames) it hardly ever waits, for an equally accurate map.
+  int local_ba_delay_frames = 4;
   int global_ba_iterations = 20;
   double max_translation_per_frame_m = 0.3;  ///< beyond: a wild pose, treated as lost
   double max_rotation_per_frame_deg = 30.0;
@@ -66,6 +86,12 @@ struct TrackResult {
   int inliers = 0;   ///< after
   bool keyframe = false;
   std::string message;
+  /// Wall times of this call (milliseconds), for profiling; not part of the result proper.
+  double tracking_ms = 0.0;  ///< search by projection, motion-only BA, keyframe decision
+  double mapping_ms = 0.0;   ///< keyframe insertion, and its local BA when it runs in track()
+  double ba_wait_ms = 0.0;   ///< waiting for a background local BA to finish
+  /// The background local BA applied in this call (if any): its solve time in its own thread.
+  double background_ba_ms = 0.0;
 };
 
 /// One frame of the camera trajectory; X_MC is re-derived from its reference keyframe, so it
@@ -94,6 +120,7 @@ struct MapperSummary {
   bool ok = false;
   std::string message;
   int frames = 0, frames_ok = 0, frames_lost = 0, keyframes = 0, points = 0;
+  int keyframes_culled = 0;  ///< removed as redundant (not counted in `keyframes`)
   BaStatus global_ba_status = BaStatus::failed;
 };
 

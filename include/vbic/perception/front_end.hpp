@@ -26,6 +26,8 @@ struct FrontEndParams {
   int max_descriptor_distance = 75;  ///< Hamming, of 256 bits, for a left–right match
   int patch_half_size_px = 5;
   int sad_search_px = 5;
+  /// Stereo: extract the left and right features in two threads (same result as one thread).
+  bool parallel_stereo_extraction = true;
 
   [[nodiscard]] double max_depth(const StereoCalibration& calib) const {
     return max_depth_m > 0.0 ? max_depth_m : 40.0 * calib.baseline_m;

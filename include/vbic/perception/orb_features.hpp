@@ -5,7 +5,8 @@
 /// OpenCV's ORB detects FAST corners on a scale pyramid and keeps the best by Harris score, which
 /// piles them up on the most contrasted texture. Mapping wants them spread out, so we ask OpenCV
 /// for `oversampling` times the wanted number and keep the best few of every grid cell, round by
-/// round, until `num_features` are kept (the grid bucketing of ORB-SLAM2's extractor, simplified).
+/// round, until `num_features` are kept (the grid bucketing of ORB-SLAM2's extractor, simplified);
+/// descriptors are computed for the kept keypoints only.
 /// When fewer than half the wanted number pass the FAST threshold, detection is redone with the
 /// lower `fast_threshold_min` (ORB-SLAM2's fallback of 20 → 7).
 
