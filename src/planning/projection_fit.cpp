@@ -375,6 +375,7 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
   const SurfaceLayer* layer = nullptr;
   Eigen::Matrix3d F;
   double tau = 0;
+  double previous_tau = 0;
   bool converged = false;
   int it = 0;
   for (; it < prm.max_iterations; ++it) {
@@ -448,6 +449,11 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
     }
     out.surface_found = true;
     tau = *best;
+    // Two interpretations of the same patch (e.g. two maps of one surface a fraction of a
+    // millimetre apart) can make recentring alternate between them forever: when the step
+    // flips sign without shrinking, take half of it, so the centre settles between the two.
+    if (tau * previous_tau < 0 && std::abs(tau) > 0.5 * std::abs(previous_tau)) tau *= 0.5;
+    previous_tau = tau;
     t += tau;
     const Eigen::Vector3d x_L = tau * d_L;
     const Eigen::Vector2d g = layer->gradient(x_L.x(), x_L.y(), r);

@@ -679,6 +679,7 @@ std::optional<PhaseFailure> Mission::rescan_holes() {
   const geometry::PointCloud added_M = builder.build();
   for (const Eigen::Vector3d& p : added_M.points) dense_W_.points.push_back(*X_WM_ * p);
   result_.metrics.dense_points = static_cast<int>(dense_W_.size());
+  if (!added_M.empty()) io::write_point_cloud_ply(options_.out_dir / "dense.ply", dense_W_);  // what the planner uses
   const std::size_t frames = rescan_views_.size() - views_before;
   rescan_views_.clear();
   char line[160];
