@@ -648,14 +648,17 @@ std::optional<PhaseFailure> Mission::rescan_holes() {
   rescanned_ = true;
   const double t0 = world_->time_s();
   const Eigen::Vector3d n = planning::make_curve_plane(sc_.curve.origin_W, sc_.curve.direction_W, sc_.curve.up_W).direction;
+  // The camera looks along x_B with the body level: along the projection direction's
+  // horizontal part, or (a direction near vertical) the way the vehicle faces now.
   Eigen::Vector3d look(n.x(), n.y(), 0.0);
-  if (look.norm() < 0.3) look = (sc_.target.box_centre_W - world_->body_state().X_WB.translation()).cwiseProduct(Eigen::Vector3d(1, 1, 0));
+  if (look.norm() < 0.3) look = world_->body_state().X_WB.linear().col(0).cwiseProduct(Eigen::Vector3d(1, 1, 0));
+  if (look.norm() < 1e-6) look = Eigen::Vector3d::UnitX();
   look.normalize();
+  const Eigen::Matrix3d R_WB = Eigen::AngleAxisd(std::atan2(look.y(), look.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const double standoff = 0.6 * sc_.scan.standoff_m;
   const std::size_t views_before = rescan_views_.size();
   for (const Eigen::Vector3d& p : hole_points_W_) {
-    // The camera (looking along x_B, mounted at X_BC) faces p from `standoff` away, the body level.
-    const Eigen::Matrix3d R_WB = Eigen::AngleAxisd(std::atan2(look.y(), look.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    // The camera (mounted at X_BC) faces p from `standoff` away.
     const Eigen::Vector3d p_WC = p - standoff * look;
     const geometry::Posed X_WB = geometry::make_pose(R_WB, Eigen::Vector3d(p_WC - R_WB * sc_.camera.X_BC.translation()));
     const std::size_t before = rescan_views_.size();
