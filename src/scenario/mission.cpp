@@ -656,7 +656,6 @@ std::optional<PhaseFailure> Mission::rescan_holes() {
   look.normalize();
   const Eigen::Matrix3d R_WB = Eigen::AngleAxisd(std::atan2(look.y(), look.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const double standoff = 0.6 * sc_.scan.standoff_m;
-  const std::size_t views_before = rescan_views_.size();
   for (const Eigen::Vector3d& p : hole_points_W_) {
     // The camera (mounted at X_BC) faces p from `standoff` away.
     const Eigen::Vector3d p_WC = p - standoff * look;
@@ -673,17 +672,16 @@ std::optional<PhaseFailure> Mission::rescan_holes() {
   }
   perception::DenseCloudParams params;
   perception::DenseCloudBuilder builder(params);
-  for (std::size_t k = views_before; k < rescan_views_.size(); ++k) {
-    const KeyframeImages& images = rescan_views_[k].first;
+  for (const auto& [images, X_MC] : rescan_views_) {
     builder.add(sc_.camera.mode == "stereo" ? perception::stereo_points_C(images.left, images.right, calibration_, params)
                                             : perception::depth_points_C(images.depth, calibration_, params),
-                rescan_views_[k].second);
+                X_MC);
   }
   const geometry::PointCloud added_M = builder.build();
   for (const Eigen::Vector3d& p : added_M.points) dense_W_.points.push_back(*X_WM_ * p);
   result_.metrics.dense_points = static_cast<int>(dense_W_.size());
   if (!added_M.empty()) io::write_point_cloud_ply(options_.out_dir / "dense.ply", dense_W_);  // what the planner uses
-  const std::size_t frames = rescan_views_.size() - views_before;
+  const std::size_t frames = rescan_views_.size();
   rescan_views_.clear();
   char line[160];
   std::snprintf(line, sizeof line, "%zu hole(s) looked at from %.2f m: %zu frames used, %zu dense points added",
@@ -838,6 +836,7 @@ MissionResult Mission::run() {
     result_.metrics.state_position_rmse_m = std::sqrt(position_sq / static_cast<double>(log_.size()));
     result_.metrics.state_attitude_rmse_deg = std::sqrt(attitude_sq / static_cast<double>(log_.size()));
   }
+  result_.metrics.camera_frames = static_cast<int>(cameras_.size());
   result_.status = failure ? failure->status : "ok";
   result_.message = failure ? failure->message : "mission complete";
   result_.metrics.sim_s = world_->time_s();

@@ -95,7 +95,7 @@ void write_metrics_json(const std::filesystem::path& path, const MissionResult& 
         << num(m.contact_fraction) << ", \"path_rmse_m\": " << num(m.path_rmse_m) << ", \"tank_min_J\": "
         << num(m.tank_min_J) << "},\n";
     out << "  \"state\": {\"position_rmse_m\": " << num(m.state_position_rmse_m) << ", \"attitude_rmse_deg\": "
-        << num(m.state_attitude_rmse_deg) << "},\n";
+        << num(m.state_attitude_rmse_deg) << ", \"camera_frames\": " << m.camera_frames << "},\n";
     out << "  \"timing\": {\"wall_s\": " << num(m.wall_s) << ", \"sim_s\": " << num(m.sim_s) << "}\n}\n";
   });
 }

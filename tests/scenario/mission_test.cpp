@@ -48,6 +48,7 @@ TEST(Mission, QuickScenarioMeetsTheFloorsAndWritesItsOutputs) {
   EXPECT_LT(m.force_rmse_N, 0.25);
   EXPECT_LT(m.path_rmse_m, 0.01);
   EXPECT_GE(m.tank_min_J, 5.0);
+  EXPECT_EQ(m.camera_frames, m.frames) << "with motion capture the camera runs during the scan only";
   for (const char* name : {"metrics.json", "log.csv", "projected.csv", "map.ply", "trajectory_true.txt",
                            "trajectory_estimated.txt", "figures/third_person.png", "frames/colour/000000.png",
                            "frames/right/000001.png", "frames/depth/000002.png", "frames/poses.txt", "frames/camera.yaml"}) {
@@ -65,7 +66,7 @@ TEST(Mission, QuickScenarioMeetsTheFloorsAndWritesItsOutputs) {
 
 // The controller flies on the IMU and the feature mapper's camera poses alone, from take-off
 // (where the camera already sees the target, so the map is anchored at the known start) to the
-// retreat. Measured: ATE 3.8 mm, state error 3 mm / 0.15°, force RMS 0.38 N, contact 100 %.
+// retreat. Measured when added: ATE 3.8 mm, state error 3 mm / 0.15°, force RMS 0.38 N, contact 100 %.
 TEST(Mission, TheVisualStateSourceClosesTheLoopOnTheCamera) {
   const io::ScenarioFile sc =
       io::load_scenario_file(kQuick, {"state_source=visual", "robot.start_position=[0.55, 0, 1.3]"});
@@ -82,6 +83,9 @@ TEST(Mission, TheVisualStateSourceClosesTheLoopOnTheCamera) {
   EXPECT_LT(m.path_rmse_m, 0.01);
   EXPECT_LT(m.state_position_rmse_m, 0.01);
   EXPECT_LT(m.state_attitude_rmse_deg, 0.5);
+  // The camera kept running after the scan (approach, contact, slide, retreat), as the state
+  // source needs; with motion capture it stops when the scan ends.
+  EXPECT_GT(m.camera_frames, m.frames + 50);
   std::filesystem::remove_all(options.out_dir);
 }
 

@@ -55,6 +55,7 @@ struct MissionMetrics {
   // over every control tick of the flight
   double state_position_rmse_m = NAN;
   double state_attitude_rmse_deg = NAN;
+  int camera_frames = 0;            ///< every frame the camera took (the scan's, or all flight long with `visual`)
   // timing
   double wall_s = 0, sim_s = 0;
 };
