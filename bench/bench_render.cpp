@@ -5,7 +5,7 @@
 // LP_NUM_THREADS rasterizer threads (default: all CPUs), so numbers depend on the machine's load;
 // LP_NUM_THREADS=0 measures the whole cost on the calling thread. Results: docs/benchmarks.md.
 #include "vbic/render/camera_rig.hpp"
-#include "vbic/render/osmesa_renderer.hpp"
+#include "vbic/render/renderer_backend.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <map>
 #include <numbers>
+#include <thread>
 #include <tuple>
 
 namespace {
@@ -89,18 +90,20 @@ io::TriangleMesh make_panel(double w, double h, int n) {
 enum Mesh { kSphere = 0, kPanel = 1 };
 
 // Renderers with one mesh, made once per process (the texture upload and mipmaps take time),
-// keyed by mesh, max anisotropy and whether closed meshes may be culled.
-render::Renderer& scene(Mesh mesh, float max_anisotropy, bool cull_closed = true) {
+// keyed by mesh, max anisotropy, whether closed meshes may be culled, backend and a copy number
+// (two copies of one scene render a stereo pair concurrently).
+render::Renderer& scene(Mesh mesh, float max_anisotropy, bool cull_closed = true,
+                        render::RendererBackend backend = render::RendererBackend::osmesa, int copy = 0) {
   // Never destroyed: the map is made before Mesa's first use, so its destructor would run after
   // Mesa's own exit handler and make a context current in a torn-down library (a crash at exit).
-  static auto& renderers = *new std::map<std::tuple<int, float, bool>, std::unique_ptr<render::Renderer>>;
-  auto& r = renderers[{mesh, max_anisotropy, cull_closed}];
+  static auto& renderers = *new std::map<std::tuple<int, float, bool, int, int>, std::unique_ptr<render::Renderer>>;
+  auto& r = renderers[{mesh, max_anisotropy, cull_closed, static_cast<int>(backend), copy}];
   if (!r) {
     render::RendererParams params;
     params.max_anisotropy = max_anisotropy;
     params.cull_closed_meshes = cull_closed;
     params.background_rgb = Eigen::Vector3f(0.1f, 0.1f, 0.1f);
-    r = render::make_osmesa_renderer(params);
+    r = render::make_renderer(backend, params);
     // 102 400 and 100 352 triangles; the panel (1.6 × 1.2 m at 1.1 m, tilted 30°) fills the view.
     io::TriangleMesh m = mesh == kSphere ? make_sphere(0.5, 256, 201) : make_panel(1.6, 1.2, 224);
     m.texture = make_texture(2048);
@@ -118,25 +121,30 @@ geometry::Posed camera_for(Mesh mesh) {
                                                                     Eigen::Vector3d::UnitY());
 }
 
-// Args: mesh (0 sphere, 1 open panel), max anisotropy, culling of closed meshes (0 off, 1 on).
+// Args: mesh (0 sphere, 1 open panel), max anisotropy, culling of closed meshes (0 off, 1 on),
+// backend (0 OSMesa, 1 surfaceless EGL).
 void BM_ColourAndDepth(benchmark::State& state) {
   const auto mesh = static_cast<Mesh>(state.range(0));
-  render::Renderer& r = scene(mesh, static_cast<float>(state.range(1)), state.range(2) != 0);
+  const auto backend = state.range(3) == 0 ? render::RendererBackend::osmesa : render::RendererBackend::egl;
+  render::Renderer& r = scene(mesh, static_cast<float>(state.range(1)), state.range(2) != 0, backend);
   for (auto _ : state) benchmark::DoNotOptimize(r.render(vga(), camera_for(mesh)));
-  state.SetLabel(std::string("640x480 colour + depth, ") + (mesh == kSphere ? "closed sphere" : "open panel") +
-                 " ~100k triangles, anisotropy " + std::to_string(state.range(1)) +
-                 (state.range(2) == 0 ? ", no culling" : ""));
+  state.SetLabel(std::string(to_string(backend)) + ", 640x480 colour + depth, " +
+                 (mesh == kSphere ? "closed sphere" : "open panel") + " ~100k triangles, anisotropy " +
+                 std::to_string(state.range(1)) + (state.range(2) == 0 ? ", no culling" : ""));
 }
 BENCHMARK(BM_ColourAndDepth)
-    ->Args({kSphere, 1, 1})
-    ->Args({kSphere, 2, 1})
-    ->Args({kSphere, 4, 1})
-    ->Args({kSphere, 8, 1})
-    ->Args({kSphere, 1, 0})
-    ->Args({kSphere, 8, 0})
-    ->Args({kPanel, 1, 1})
-    ->Args({kPanel, 4, 1})
-    ->Args({kPanel, 8, 1})
+    ->Args({kSphere, 1, 1, 0})
+    ->Args({kSphere, 2, 1, 0})
+    ->Args({kSphere, 4, 1, 0})
+    ->Args({kSphere, 8, 1, 0})
+    ->Args({kSphere, 1, 0, 0})
+    ->Args({kSphere, 8, 0, 0})
+    ->Args({kPanel, 1, 1, 0})
+    ->Args({kPanel, 4, 1, 0})
+    ->Args({kPanel, 8, 1, 0})
+    ->Args({kSphere, 1, 1, 1})
+    ->Args({kSphere, 8, 1, 1})
+    ->Args({kPanel, 1, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -147,7 +155,7 @@ void BM_ColourOnly(benchmark::State& state) {
 BENCHMARK(BM_ColourOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_EmptySceneClearAndReadback(benchmark::State& state) {
-  static auto r = render::make_osmesa_renderer();
+  static auto r = render::make_renderer(render::RendererBackend::osmesa);
   for (auto _ : state) benchmark::DoNotOptimize(r->render(vga(), camera()));
 }
 BENCHMARK(BM_EmptySceneClearAndReadback)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -159,6 +167,24 @@ void BM_StereoPair(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(rig.render_stereo(camera()));
 }
 BENCHMARK(BM_StereoPair)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same stereo pair from two EGL renderers of the scene, left and right drawn at the same time
+// in two threads (OSMesa serializes its renderers; EGL contexts do not wait for each other).
+void BM_StereoPairConcurrentEgl(benchmark::State& state) {
+  render::Renderer& left = scene(kSphere, kDefaultAnisotropy, true, render::RendererBackend::egl, 0);
+  render::Renderer& right = scene(kSphere, kDefaultAnisotropy, true, render::RendererBackend::egl, 1);
+  const geometry::Posed X_WL = camera();
+  geometry::Posed X_WR = X_WL;
+  X_WR.translation() += X_WL.linear().col(0) * 0.061;
+  for (auto _ : state) {
+    render::RenderedView right_view;
+    std::thread t([&] { right_view = right.render(vga(), X_WR, {}, render::RenderOutputs::colour_only); });
+    benchmark::DoNotOptimize(left.render(vga(), X_WL));
+    t.join();
+    benchmark::DoNotOptimize(right_view);
+  }
+}
+BENCHMARK(BM_StereoPairConcurrentEgl)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RgbdFrameWithDepthNoise(benchmark::State& state) {
   render::CameraRigParams params;

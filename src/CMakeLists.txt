@@ -20,12 +20,15 @@ file(GLOB io_sources CONFIGURE_DEPENDS io/*.cpp)
 vbic_add_module(io SOURCES ${io_sources} PUBLIC_DEPS vbic::geometry
   PRIVATE_DEPS assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
 
-# Off-screen rendering of textured meshes behind an interface; OSMesa is the first backend.
+# Off-screen rendering of textured meshes behind an interface, with two backends: OSMesa, and
+# surfaceless EGL (OSMesa leaves Mesa in 25.1). The GL code loads every entry point from the
+# context, so it links neither libGL nor libOpenGL.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 file(GLOB render_sources CONFIGURE_DEPENDS render/*.cpp)
 vbic_add_module(render SOURCES ${render_sources} PUBLIC_DEPS vbic::geometry vbic::io
-  PRIVATE_DEPS PkgConfig::OSMESA)
+  PRIVATE_DEPS PkgConfig::OSMESA PkgConfig::EGL)
 
 # The simulated world: ODE rigid bodies and contact, private to src/.
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)

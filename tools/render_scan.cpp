@@ -16,7 +16,7 @@
 #include "vbic/io/scene_file.hpp"
 #include "vbic/io/triangle_mesh.hpp"
 #include "vbic/render/camera_rig.hpp"
-#include "vbic/render/osmesa_renderer.hpp"
+#include "vbic/render/renderer_backend.hpp"
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   int frames = 40;
   bool stereo = false, rgbd = false, out_and_back = false;
   float anisotropy = vbic::render::RendererParams{}.max_anisotropy;
+  std::string backend = "osmesa";
   app.add_option("--scene", scene_file, "Scene file (YAML)")->required();
   app.add_option("--centre", centre_text, "Point looked at, x,y,z in W (m)")->required();
   app.add_option("--towards", towards_text, "Direction from the centre to the camera at mid-arc (default -1,0,0)");
@@ -67,6 +68,8 @@ int main(int argc, char** argv) {
   app.add_option("--image-noise", image_noise, "Gaussian image noise (grey levels, default 0)");
   app.add_option("--anisotropy", anisotropy, "Max anisotropic filtering (default 8, 1 = off)")
       ->check(CLI::Range(1.0f, 16.0f));
+  app.add_option("--backend", backend, "Renderer: osmesa (default) or egl (same images)")
+      ->check(CLI::IsMember({"osmesa", "egl"}));
   app.add_option("--out", out, "Output folder")->required();
   CLI11_PARSE(app, argc, argv);
   if (!stereo && !rgbd) stereo = true;
@@ -82,7 +85,7 @@ int main(int argc, char** argv) {
     params.light.direction_W = scene.light.direction_W;
     params.light.ambient_rgb = Eigen::Vector3f::Constant(static_cast<float>(scene.light.ambient));
     params.light.diffuse_rgb = Eigen::Vector3f::Constant(static_cast<float>(scene.light.diffuse));
-    const auto renderer = vbic::render::make_osmesa_renderer(params);
+    const auto renderer = vbic::render::make_renderer(vbic::render::parse_renderer_backend(backend), params);
     for (const vbic::io::SceneTarget& t : scene.targets) (void)renderer->add_mesh(vbic::io::load_mesh(t.mesh), t.X_WT);
 
     vbic::render::CameraRigParams rig_params;

@@ -7,7 +7,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 packages=(build-essential cmake ninja-build ccache pkg-config
           libeigen3-dev libpcl-dev libcli11-dev
           libgtest-dev libgmock-dev libbenchmark-dev
-          libassimp-dev libopencv-dev libyaml-cpp-dev libode-dev libosmesa6-dev libceres-dev
+          libassimp-dev libopencv-dev libyaml-cpp-dev libode-dev libosmesa6-dev libegl-dev libegl-mesa0 libceres-dev
           python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do

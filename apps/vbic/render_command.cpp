@@ -8,7 +8,7 @@
 #include "vbic/io/scene_file.hpp"
 #include "vbic/io/triangle_mesh.hpp"
 #include "vbic/render/camera_rig.hpp"
-#include "vbic/render/osmesa_renderer.hpp"
+#include "vbic/render/renderer_backend.hpp"
 
 #include <Eigen/Geometry>
 
@@ -47,6 +47,7 @@ struct RenderOptions {
   std::uint64_t seed = 1;
   double depth_units_per_metre = 1000.0;
   float max_anisotropy = render::RendererParams{}.max_anisotropy;
+  std::string backend = "osmesa";
 };
 
 // Comma-separated finite numbers, as many as one of `counts`; the message names the option.
@@ -167,7 +168,7 @@ int run_render(const RenderOptions& o) {
   params.light.direction_W = scene.light.direction_W;
   params.light.ambient_rgb = Eigen::Vector3f::Constant(static_cast<float>(scene.light.ambient));
   params.light.diffuse_rgb = Eigen::Vector3f::Constant(static_cast<float>(scene.light.diffuse));
-  const std::unique_ptr<render::Renderer> renderer = render::make_osmesa_renderer(params);
+  const std::unique_ptr<render::Renderer> renderer = render::make_renderer(render::parse_renderer_backend(o.backend), params);
   std::size_t triangles = 0;
   for (const io::SceneTarget& target : scene.targets) {
     const io::TriangleMesh mesh = io::load_mesh(target.mesh);
@@ -251,6 +252,8 @@ std::function<int()> add_render_command(CLI::App& app) {
   cmd->add_option("--anisotropy", o->max_anisotropy,
                   "Max anisotropic texture filtering (default 8; 1 = off, twice as fast on llvmpipe)")
       ->check(CLI::Range(1.0f, 16.0f));
+  cmd->add_option("--backend", o->backend, "Renderer: osmesa (default) or egl (surfaceless EGL, same images)")
+      ->check(CLI::IsMember({"osmesa", "egl"}));
   cmd->add_option("--seed", o->seed, "Seed of the depth and image noise (default 1)");
   cmd->add_option("--depth-units-per-metre", o->depth_units_per_metre,
                   "Depth PNG value per metre (default 1000: millimetres; 5000: TUM)")

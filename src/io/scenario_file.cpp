@@ -96,8 +96,10 @@ class ScenarioParser : public detail::YamlReader {
   }
 
   void camera(const YAML::Node& node, ScenarioFile::Camera& c) const {
-    check_map(node, "camera", {"mode", "width", "height", "hfov_deg", "baseline_m", "rate_hz", "mount", "image_noise_sigma"});
+    check_map(node, "camera", {"mode", "width", "height", "hfov_deg", "baseline_m", "rate_hz", "mount", "image_noise_sigma",
+                               "renderer"});
     choice(node, "mode", c.mode, {"stereo", "rgbd"});
+    choice(node, "renderer", c.renderer, {"osmesa", "egl"});
     whole(node, "width", c.width, 16, 8192);
     whole(node, "height", c.height, 16, 8192);
     positive(node, "hfov_deg", c.hfov_deg);

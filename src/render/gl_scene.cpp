@@ -14,9 +14,49 @@
 
 namespace vbic::render::detail {
 
-// Entry points beyond GL 1.1 are fetched from the context rather than linked, so the same code
-// runs on any loader (OSMesa exports them, EGL's libGL may not).
+// Every entry point is fetched from the context rather than linked, so that this code runs on any
+// loader: OSMesa's and EGL's libraries both export the GL 1.1 functions, and a process linking
+// both must not let the linker pick one library's glClear for the other's context.
+#define VBIC_GL_1_1_FUNCTIONS(X) \
+  X(BindTexture)\
+  X(Clear)\
+  X(ClearColor)\
+  X(ClearDepth)\
+  X(Color3f)\
+  X(ColorMaterial)\
+  X(CullFace)\
+  X(DeleteTextures)\
+  X(DepthFunc)\
+  X(Disable)\
+  X(DrawElements)\
+  X(Enable)\
+  X(EnableClientState)\
+  X(FrontFace)\
+  X(GenTextures)\
+  X(GetError)\
+  X(GetIntegerv)\
+  X(GetString)\
+  X(Hint)\
+  X(LightModelfv)\
+  X(LightModeli)\
+  X(Lightfv)\
+  X(LoadMatrixd)\
+  X(MatrixMode)\
+  X(NormalPointer)\
+  X(PixelStorei)\
+  X(ReadPixels)\
+  X(ShadeModel)\
+  X(TexCoordPointer)\
+  X(TexEnvi)\
+  X(TexImage2D)\
+  X(TexParameteri)\
+  X(VertexPointer)\
+  X(Viewport)
+
 struct GlScene::Functions {
+#define VBIC_GL_DECLARE(name) decltype(&::gl##name) name = nullptr;
+  VBIC_GL_1_1_FUNCTIONS(VBIC_GL_DECLARE)
+#undef VBIC_GL_DECLARE
   PFNGLGENBUFFERSPROC GenBuffers = nullptr;
   PFNGLBINDBUFFERPROC BindBuffer = nullptr;
   PFNGLBUFFERDATAPROC BufferData = nullptr;
@@ -59,8 +99,8 @@ void load(GlGetProc get_proc, const char* name, F& out) {
   if (out == nullptr) throw std::runtime_error(std::string("OpenGL: entry point ") + name + " is not available");
 }
 
-bool has_extension(const char* name) {
-  const auto* all = reinterpret_cast<const char*>(glGetString(GL_EXTENSIONS));
+bool has_extension(decltype(&::glGetString) get_string, const char* name) {
+  const auto* all = reinterpret_cast<const char*>(get_string(GL_EXTENSIONS));
   if (all == nullptr) return false;
   const std::size_t n = std::strlen(name);
   for (const char* p = std::strstr(all, name); p != nullptr; p = std::strstr(p + n, name)) {
@@ -214,6 +254,9 @@ GlScene::GlScene(GlGetProc get_proc, const RendererParams& params)
       cull_closed_(params.cull_closed_meshes),
       background_rgb_(params.background_rgb),
       light_(params.light) {
+#define VBIC_GL_LOAD(name) load(get_proc, "gl" #name, gl_->name);
+  VBIC_GL_1_1_FUNCTIONS(VBIC_GL_LOAD)
+#undef VBIC_GL_LOAD
   load(get_proc, "glGenBuffers", gl_->GenBuffers);
   load(get_proc, "glBindBuffer", gl_->BindBuffer);
   load(get_proc, "glBufferData", gl_->BufferData);
@@ -228,7 +271,7 @@ GlScene::GlScene(GlGetProc get_proc, const RendererParams& params)
   load(get_proc, "glBindRenderbuffer", gl_->BindRenderbuffer);
   load(get_proc, "glRenderbufferStorage", gl_->RenderbufferStorage);
   load(get_proc, "glFramebufferRenderbuffer", gl_->FramebufferRenderbuffer);
-  pack_invert_ = has_extension("GL_MESA_pack_invert");
+  pack_invert_ = has_extension(gl_->GetString, "GL_MESA_pack_invert");
   if (params.max_anisotropy > 1.0f && params.mipmaps) {
     load(get_proc, "glCreateShader", gl_->CreateShader);
     load(get_proc, "glShaderSource", gl_->ShaderSource);
@@ -251,30 +294,30 @@ GlScene::GlScene(GlGetProc get_proc, const RendererParams& params)
     make_anisotropic_program();
   }
 
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDisable(GL_DITHER);  // exact colours: markers and tests threshold them
+  gl_->Enable(GL_DEPTH_TEST);
+  gl_->DepthFunc(GL_LESS);
+  gl_->Disable(GL_DITHER);  // exact colours: markers and tests threshold them
   // Culling is switched per mesh in draw(); triangles are counter-clockwise seen from outside
   // (io::TriangleMesh).
-  glDisable(GL_CULL_FACE);
-  glCullFace(GL_BACK);
-  glFrontFace(GL_CCW);
-  glEnable(GL_LIGHTING);
-  glEnable(GL_LIGHT0);
+  gl_->Disable(GL_CULL_FACE);
+  gl_->CullFace(GL_BACK);
+  gl_->FrontFace(GL_CCW);
+  gl_->Enable(GL_LIGHTING);
+  gl_->Enable(GL_LIGHT0);
   const GLfloat no_global_ambient[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, no_global_ambient);
-  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
-  glEnable(GL_COLOR_MATERIAL);
-  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-  glShadeModel(GL_SMOOTH);
-  glHint(GL_PERSPECTIVE_CORRECTION_HINT, GL_NICEST);
-  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  if (pack_invert_) glPixelStorei(GL_PACK_INVERT_MESA, GL_TRUE);
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glEnableClientState(GL_NORMAL_ARRAY);
-  glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+  gl_->LightModelfv(GL_LIGHT_MODEL_AMBIENT, no_global_ambient);
+  gl_->LightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  gl_->Enable(GL_COLOR_MATERIAL);
+  gl_->ColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  gl_->ShadeModel(GL_SMOOTH);
+  gl_->Hint(GL_PERSPECTIVE_CORRECTION_HINT, GL_NICEST);
+  gl_->TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+  gl_->PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl_->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  if (pack_invert_) gl_->PixelStorei(GL_PACK_INVERT_MESA, GL_TRUE);
+  gl_->EnableClientState(GL_VERTEX_ARRAY);
+  gl_->EnableClientState(GL_NORMAL_ARRAY);
+  gl_->EnableClientState(GL_TEXTURE_COORD_ARRAY);
   throw_on_gl_error("setting up the GL state");
 }
 
@@ -348,7 +391,7 @@ void GlScene::release_framebuffer() {
 void GlScene::ensure_framebuffer(int width, int height) {
   if (framebuffer_ != 0 && width == fb_width_ && height == fb_height_) return;
   GLint max_size = 0;
-  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  gl_->GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
   if (width > max_size || height > max_size) {
     throw std::runtime_error("OpenGL: image of " + std::to_string(width) + " x " + std::to_string(height) +
                              " exceeds GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_size));
@@ -380,7 +423,7 @@ void GlScene::ensure_framebuffer(int width, int height) {
 void GlScene::release(const GpuMesh& m) {
   gl_->DeleteBuffers(1, &m.vertex_buffer);
   gl_->DeleteBuffers(1, &m.index_buffer);
-  if (m.texture != 0) glDeleteTextures(1, &m.texture);
+  if (m.texture != 0) gl_->DeleteTextures(1, &m.texture);
 }
 
 void GlScene::add_mesh(const io::TriangleMesh& mesh, const geometry::Posed& X_WT) {
@@ -434,49 +477,49 @@ void GlScene::upload(const io::TriangleMesh& mesh, const std::vector<float>& ver
 
 void GlScene::upload_texture(const io::RgbImage& texture, GpuMesh& gpu) {
   GLint max_size = 0;
-  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  gl_->GetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
   if (texture.width > max_size || texture.height > max_size) {
     throw std::runtime_error("OpenGL: texture of " + std::to_string(texture.width) + " x " +
                              std::to_string(texture.height) + " exceeds GL_MAX_TEXTURE_SIZE " + std::to_string(max_size));
   }
-  glGenTextures(1, &gpu.texture);
+  gl_->GenTextures(1, &gpu.texture);
   gpu.texture_width = texture.width;
   gpu.texture_height = texture.height;
-  glBindTexture(GL_TEXTURE_2D, gpu.texture);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, texture.width, texture.height, 0, GL_RGB, GL_UNSIGNED_BYTE,
+  gl_->BindTexture(GL_TEXTURE_2D, gpu.texture);
+  gl_->TexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, texture.width, texture.height, 0, GL_RGB, GL_UNSIGNED_BYTE,
                texture.rgb.data());
   if (mipmaps_) gl_->GenerateMipmap(GL_TEXTURE_2D);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mipmaps_ ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-  glBindTexture(GL_TEXTURE_2D, 0);
+  gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mipmaps_ ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+  gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  gl_->BindTexture(GL_TEXTURE_2D, 0);
   throw_on_gl_error("uploading the mesh's texture");
 }
 
 void GlScene::draw(const geometry::PinholeIntrinsics& K, const geometry::Posed& X_WC, const ClipRange& clip) {
   ensure_framebuffer(K.width, K.height);
   gl_->BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-  glViewport(0, 0, K.width, K.height);
-  glClearColor(background_rgb_.x(), background_rgb_.y(), background_rgb_.z(), 1.0f);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glMatrixMode(GL_PROJECTION);
-  glLoadMatrixd(projection_matrix(K, clip).data());
-  glMatrixMode(GL_MODELVIEW);
+  gl_->Viewport(0, 0, K.width, K.height);
+  gl_->ClearColor(background_rgb_.x(), background_rgb_.y(), background_rgb_.z(), 1.0f);
+  gl_->ClearDepth(1.0);
+  gl_->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl_->MatrixMode(GL_PROJECTION);
+  gl_->LoadMatrixd(projection_matrix(K, clip).data());
+  gl_->MatrixMode(GL_MODELVIEW);
   // GL's eye frame G has y up and z backward: X_GC = diag(1, −1, −1).
   const Eigen::Matrix4d X_GW = Eigen::Vector4d(1.0, -1.0, -1.0, 1.0).asDiagonal() * X_WC.inverse().matrix();
-  glLoadMatrixd(X_GW.data());
+  gl_->LoadMatrixd(X_GW.data());
   // A directional light's GL position points towards the light, transformed by the modelview.
   const Eigen::Vector3f to_light = -light_.direction_W.normalized().cast<float>();
   const GLfloat position[4] = {to_light.x(), to_light.y(), to_light.z(), 0.0f};
   const GLfloat diffuse[4] = {light_.diffuse_rgb.x(), light_.diffuse_rgb.y(), light_.diffuse_rgb.z(), 1.0f};
   const GLfloat ambient[4] = {light_.ambient_rgb.x(), light_.ambient_rgb.y(), light_.ambient_rgb.z(), 1.0f};
   const GLfloat black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-  glLightfv(GL_LIGHT0, GL_POSITION, position);
-  glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
-  glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
-  glLightfv(GL_LIGHT0, GL_SPECULAR, black);
+  gl_->Lightfv(GL_LIGHT0, GL_POSITION, position);
+  gl_->Lightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+  gl_->Lightfv(GL_LIGHT0, GL_AMBIENT, ambient);
+  gl_->Lightfv(GL_LIGHT0, GL_SPECULAR, black);
 
   // A closed mesh's back faces are hidden behind its front faces unless the camera is inside
   // it or the near plane cuts it open. Both need the camera within `reach` of the mesh's box:
@@ -495,37 +538,37 @@ void GlScene::draw(const geometry::PinholeIntrinsics& K, const geometry::Posed& 
     }
     if (cull != culling) {
       if (cull) {
-        glEnable(GL_CULL_FACE);
+        gl_->Enable(GL_CULL_FACE);
       } else {
-        glDisable(GL_CULL_FACE);
+        gl_->Disable(GL_CULL_FACE);
       }
       culling = cull;
     }
     const Eigen::Matrix4d X_GT = X_GW * m.X_WT.matrix();
-    glLoadMatrixd(X_GT.data());
+    gl_->LoadMatrixd(X_GT.data());
     gl_->BindBuffer(GL_ARRAY_BUFFER, m.vertex_buffer);
     gl_->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.index_buffer);
-    glVertexPointer(3, GL_FLOAT, kStride, byte_offset(0));
-    glNormalPointer(GL_FLOAT, kStride, byte_offset(3 * sizeof(float)));
-    glTexCoordPointer(2, GL_FLOAT, kStride, byte_offset(6 * sizeof(float)));
+    gl_->VertexPointer(3, GL_FLOAT, kStride, byte_offset(0));
+    gl_->NormalPointer(GL_FLOAT, kStride, byte_offset(3 * sizeof(float)));
+    gl_->TexCoordPointer(2, GL_FLOAT, kStride, byte_offset(6 * sizeof(float)));
     if (program_ != 0) {
       gl_->Uniform1i(uniform_textured_, m.texture != 0 ? 1 : 0);
       gl_->Uniform2f(uniform_texture_size_, static_cast<float>(m.texture_width), static_cast<float>(m.texture_height));
     }
     if (m.texture != 0) {
-      glEnable(GL_TEXTURE_2D);
-      glBindTexture(GL_TEXTURE_2D, m.texture);
-      glColor3f(1.0f, 1.0f, 1.0f);
+      gl_->Enable(GL_TEXTURE_2D);
+      gl_->BindTexture(GL_TEXTURE_2D, m.texture);
+      gl_->Color3f(1.0f, 1.0f, 1.0f);
     } else {
-      glDisable(GL_TEXTURE_2D);
-      glColor3f(m.diffuse_rgb.x(), m.diffuse_rgb.y(), m.diffuse_rgb.z());
+      gl_->Disable(GL_TEXTURE_2D);
+      gl_->Color3f(m.diffuse_rgb.x(), m.diffuse_rgb.y(), m.diffuse_rgb.z());
     }
-    glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, byte_offset(0));
+    gl_->DrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, byte_offset(0));
   }
   gl_->BindBuffer(GL_ARRAY_BUFFER, 0);
   gl_->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
   if (program_ != 0) gl_->UseProgram(0);
-  glDisable(GL_CULL_FACE);
+  gl_->Disable(GL_CULL_FACE);
   throw_on_gl_error("drawing the scene");
 }
 
@@ -533,7 +576,7 @@ void GlScene::read_colour(int width, int height, io::RgbImage& out) {
   out.width = width;
   out.height = height;
   out.rgb.resize(3 * static_cast<std::size_t>(width) * height);
-  glReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, out.rgb.data());
+  gl_->ReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, out.rgb.data());
   throw_on_gl_error("reading the colour buffer");
   if (!pack_invert_) {  // GL returns rows bottom up
     const std::size_t row = 3 * static_cast<std::size_t>(width);
@@ -548,7 +591,7 @@ void GlScene::read_colour(int width, int height, io::RgbImage& out) {
 void GlScene::read_depth(int width, int height, const ClipRange& clip, io::DepthImage& out) {
   const std::size_t count = static_cast<std::size_t>(width) * height;
   depth_scratch_.resize(count);
-  glReadPixels(0, 0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, depth_scratch_.data());
+  gl_->ReadPixels(0, 0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, depth_scratch_.data());
   throw_on_gl_error("reading the depth buffer");
   out.width = width;
   out.height = height;
@@ -567,15 +610,15 @@ void GlScene::read_depth(int width, int height, const ClipRange& clip, io::Depth
 }
 
 std::string GlScene::driver_description() const {
-  const auto str = [](GLenum e) {
-    const auto* s = reinterpret_cast<const char*>(glGetString(e));
+  const auto str = [this](GLenum e) {
+    const auto* s = reinterpret_cast<const char*>(gl_->GetString(e));
     return std::string(s != nullptr ? s : "?");
   };
   return str(GL_RENDERER) + ", OpenGL " + str(GL_VERSION);
 }
 
 void GlScene::throw_on_gl_error(const char* during) const {
-  const GLenum error = glGetError();
+  const GLenum error = gl_->GetError();
   if (error == GL_NO_ERROR) return;
   const char* name = error == GL_INVALID_ENUM        ? "GL_INVALID_ENUM"
                      : error == GL_INVALID_VALUE     ? "GL_INVALID_VALUE"

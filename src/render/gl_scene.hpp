@@ -1,6 +1,6 @@
 #pragma once
-// The OpenGL half of a renderer, independent of how the context was made (OSMesa today,
-// surfaceless EGL later): mesh buffers and textures, drawing, readback and depth conversion.
+// The OpenGL half of a renderer, independent of how the context was made (OSMesa or
+// surfaceless EGL): mesh buffers and textures, drawing, readback and depth conversion.
 // Every member function requires the owning context to be current on the calling thread.
 
 #include "vbic/render/renderer.hpp"

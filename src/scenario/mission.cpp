@@ -18,7 +18,7 @@
 #include "vbic/planning/interaction_trajectory.hpp"
 #include "vbic/planning/projection_table.hpp"
 #include "vbic/render/camera_rig.hpp"
-#include "vbic/render/osmesa_renderer.hpp"
+#include "vbic/render/renderer_backend.hpp"
 #include "vbic/scenario/default_gains.hpp"
 #include "vbic/scenario/imu_rest_calibration.hpp"
 #include "vbic/scenario/mesh_ground_truth.hpp"
@@ -205,8 +205,7 @@ Mission::Mission(const io::ScenarioFile& sc, const MissionOptions& options) : sc
   world_ = std::make_unique<sim::World>(robot_, world);
   world_->add_target(mesh_, sc.target.X_WT);
 
-  render::RendererParams render_params;
-  renderer_ = render::make_osmesa_renderer(render_params);
+  renderer_ = render::make_renderer(render::parse_renderer_backend(sc.camera.renderer), render::RendererParams{});
   renderer_->add_mesh(mesh_, sc.target.X_WT);
   render::CameraRigParams rig;
   rig.intrinsics = geometry::PinholeIntrinsics::from_horizontal_fov(sc.camera.width, sc.camera.height, sc.camera.hfov_deg * kDeg);
@@ -788,7 +787,8 @@ std::optional<PhaseFailure> Mission::retreat() {
 void Mission::third_person_view(const geometry::Posed& X_WB) const {
   render::RendererParams params;
   params.background_rgb = Eigen::Vector3f(0.92f, 0.94f, 0.97f);
-  const std::unique_ptr<render::Renderer> renderer = render::make_osmesa_renderer(params);
+  const std::unique_ptr<render::Renderer> renderer =
+      render::make_renderer(render::parse_renderer_backend(sc_.camera.renderer), params);
   renderer->add_mesh(mesh_, sc_.target.X_WT);
   for (const io::TriangleMesh& part : make_robot_model(robot_)) renderer->add_mesh(part, X_WB);
   const Eigen::Vector3d p_WE = (X_WB * robot_.tool.X_BE).translation();

@@ -76,6 +76,12 @@ read -r _ x y z qx qy qz qw < <(grep -v '^#' "$work/mono/poses.txt")
 "$vbic" render --scene "$board" --camera-pose "$x,$y,$z,$qw,$qx,$qy,$qz" --out "$work/quat" 2>/dev/null
 check "quaternion pose gives the look-at image" "cmp -s $work/mono/colour/000000.png $work/quat/colour/000000.png"
 
+# The EGL backend draws the same images as OSMesa.
+"$vbic" render --scene "$board" --camera-pose "$pose" --look-at 1.5,0,0.353553 --backend egl --out "$work/egl" 2>/dev/null
+check "egl: exit 0" "[ $? -eq 0 ]"
+check "egl: same colour as osmesa" "cmp -s $work/mono/colour/000000.png $work/egl/colour/000000.png"
+check "egl: same depth as osmesa" "cmp -s $work/mono/depth/000000.png $work/egl/depth/000000.png"
+
 # Stereo: right image, baseline recorded; RGB-D: noisy depth, deterministic for a seed.
 "$vbic" render --scene "$board" --camera-pose "$pose" --look-at 1.5,0,0.353553 --stereo --out "$work/stereo" 2>/dev/null
 check "stereo: exit 0" "[ $? -eq 0 ]"
@@ -121,6 +127,7 @@ expect_error "unknown option" "--bogus" --scene "$board" --camera-pose "$q" --bo
 expect_error "stereo and rgbd" "excludes" --scene "$board" --camera-pose "$q" --stereo --rgbd
 expect_error "negative baseline" "--baseline" --scene "$board" --camera-pose "$q" --stereo --baseline -1
 expect_error "far before near" "--far" --scene "$board" --camera-pose "$q" --near 2 --far 1
+expect_error "unknown backend" "--backend" --scene "$board" --camera-pose "$q" --backend vulkan
 expect_error "fx and hfov" "excludes" --scene "$board" --camera-pose "$q" --fx 300 --hfov-deg 60
 "$vbic" render --scene "$board" --camera-pose "$q" --out "$work/never" --width 0 2>/dev/null
 check "bad width: no output folder made" "[ ! -e $work/never ]"

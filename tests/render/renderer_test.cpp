@@ -1,8 +1,8 @@
-// Geometry of the rendered images against the pinhole model, through the OSMesa backend.
+// Geometry of the rendered images against the pinhole model, through every backend.
 #include "vbic/render/renderer.hpp"
 
 #include "render/render_test_scenes.hpp"
-#include "vbic/render/osmesa_renderer.hpp"
+#include "vbic/render/renderer_backend.hpp"
 
 #include <gtest/gtest.h>
 
@@ -49,10 +49,18 @@ double plane_depth(const geometry::PinholeIntrinsics& K, int u, int v, const Eig
   return n_C.dot(p_C) / n_C.dot(d);
 }
 
-TEST(Renderer, MarkersLandOnThePixelsTheIntrinsicsPredictFromTwoPoses) {
+// Each test runs on each backend: the images must follow the pinhole model whichever made them.
+class RendererOnEachBackend : public ::testing::TestWithParam<RendererBackend> {
+ protected:
+  [[nodiscard]] std::unique_ptr<Renderer> make(const RendererParams& params = {}) const {
+    return make_renderer(GetParam(), params);
+  }
+};
+
+TEST_P(RendererOnEachBackend, MarkersLandOnThePixelsTheIntrinsicsPredictFromTwoPoses) {
   const double side = 1.5;
   const std::vector<Eigen::Vector2d> markers_uv = {{0.5, 0.5}, {0.2, 0.3}, {0.75, 0.8}, {0.3, 0.7}, {0.8, 0.25}};
-  auto renderer = make_osmesa_renderer(unlit_params());
+  auto renderer = make(unlit_params());
   const Posed X_WT = facing_camera(Eigen::Vector3d(2.0, 0.0, 1.0));
   (void)renderer->add_mesh(testing::make_quad(side, testing::marker_texture(1024, markers_uv, 24)), X_WT);
   const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
@@ -75,8 +83,8 @@ TEST(Renderer, MarkersLandOnThePixelsTheIntrinsicsPredictFromTwoPoses) {
   }
 }
 
-TEST(Renderer, DepthOfAFrontoParallelPlaneIsExact) {
-  auto renderer = make_osmesa_renderer(unlit_params());
+TEST_P(RendererOnEachBackend, DepthOfAFrontoParallelPlaneIsExact) {
+  auto renderer = make(unlit_params());
   (void)renderer->add_mesh(testing::make_quad(4.0), facing_camera(Eigen::Vector3d(2.0, 0.0, 1.0)));
   const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
   const RenderedView view = renderer->render(K, camera_at({0.0, 0.0, 1.0}, {2.0, 0.0, 1.0}));
@@ -93,11 +101,11 @@ TEST(Renderer, DepthOfAFrontoParallelPlaneIsExact) {
   EXPECT_LT(max_error, 1e-3);
 }
 
-TEST(Renderer, DepthOfATiltedPlaneMatchesTheRayPlaneIntersectionAndBackgroundIsZero) {
+TEST_P(RendererOnEachBackend, DepthOfATiltedPlaneMatchesTheRayPlaneIntersectionAndBackgroundIsZero) {
   const double side = 2.0;
   RendererParams params = unlit_params();
   params.background_rgb = Eigen::Vector3f(0.2f, 0.4f, 0.6f);
-  auto renderer = make_osmesa_renderer(params);
+  auto renderer = make(params);
   const Posed X_WT = facing_camera(Eigen::Vector3d(2.0, 0.1, 1.0), 45.0 * kDeg);
   (void)renderer->add_mesh(testing::make_quad(side, testing::checker_texture(256, 16)), X_WT);
   const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
@@ -137,9 +145,9 @@ TEST(Renderer, DepthOfATiltedPlaneMatchesTheRayPlaneIntersectionAndBackgroundIsZ
   EXPECT_LT(max_error, 1e-3);
 }
 
-TEST(Renderer, SetPoseMovesAMeshAndSetVisibleHidesIt) {
+TEST_P(RendererOnEachBackend, SetPoseMovesAMeshAndSetVisibleHidesIt) {
   const double side = 0.5;
-  auto renderer = make_osmesa_renderer(unlit_params());
+  auto renderer = make(unlit_params());
   const MeshId id = renderer->add_mesh(testing::make_quad(side, testing::marker_texture(256, {{0.5, 0.5}}, 24)),
                                        facing_camera(Eigen::Vector3d(2.0, 0.0, 1.0)));
   EXPECT_EQ(renderer->mesh_count(), 1);
@@ -176,7 +184,7 @@ double window_stddev(const io::RgbImage& image, const Eigen::Vector2d& centre, i
   return std::sqrt(std::max(0.0, sum_sq / n - mean * mean));
 }
 
-TEST(Renderer, MipmapsKeepDistantTextureFromAliasing) {
+TEST_P(RendererOnEachBackend, MipmapsKeepDistantTextureFromAliasing) {
   // One-texel checker on a 1 m quad at 6 m: about 12 texels per pixel.
   const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
   const Posed X_WC = camera_at({-4.0, 0.0, 1.0}, {2.0, 0.0, 1.0});
@@ -187,7 +195,7 @@ TEST(Renderer, MipmapsKeepDistantTextureFromAliasing) {
     RendererParams params = unlit_params();
     params.mipmaps = mipmaps;
     params.max_anisotropy = 1.0f;  // llvmpipe's anisotropic sampling averages even without mipmaps
-    auto renderer = make_osmesa_renderer(params);
+    auto renderer = make(params);
     (void)renderer->add_mesh(testing::make_quad(1.0, testing::checker_texture(1024, 1)), X_WT);
     stddev[mipmaps ? 0 : 1] = window_stddev(renderer->render(K, X_WC).colour, centre, 25);
   }
@@ -213,7 +221,7 @@ double masked_rms(const io::RgbImage& a, const io::RgbImage& b, const io::DepthI
   return n > 0 ? std::sqrt(sum_sq / n) : 0.0;
 }
 
-TEST(Renderer, AnisotropyMattersAtGrazingIncidenceAndTheDefaultKeepsIt) {
+TEST_P(RendererOnEachBackend, AnisotropyMattersAtGrazingIncidenceAndTheDefaultKeepsIt) {
   // A bundled target's texture on the floor, seen from 0.5 m above it. The reference is the same
   // view rendered 4 × 4 times larger (anisotropy 16) and box-filtered down: what an ideal filter
   // gives. Isotropic mipmapping (max_anisotropy 1) blurs along the view, most at grazing
@@ -234,7 +242,7 @@ TEST(Renderer, AnisotropyMattersAtGrazingIncidenceAndTheDefaultKeepsIt) {
     const auto render_with = [&](float anisotropy, const geometry::PinholeIntrinsics& k) {
       RendererParams params = unlit_params();
       params.max_anisotropy = anisotropy;
-      auto renderer = make_osmesa_renderer(params);
+      auto renderer = make(params);
       (void)renderer->add_mesh(testing::make_quad(3.0, texture));  // in the world x–y plane, facing up
       return renderer->render(k, X_WC);
     };
@@ -268,11 +276,11 @@ TEST(Renderer, AnisotropyMattersAtGrazingIncidenceAndTheDefaultKeepsIt) {
   }
 }
 
-TEST(Renderer, LambertShadingFollowsTheLightDirection) {
+TEST_P(RendererOnEachBackend, LambertShadingFollowsTheLightDirection) {
   RendererParams params;
   params.light.ambient_rgb = Eigen::Vector3f::Constant(0.3f);
   params.light.diffuse_rgb = Eigen::Vector3f::Constant(0.7f);
-  auto renderer = make_osmesa_renderer(params);
+  auto renderer = make(params);
   io::TriangleMesh quad = testing::make_quad(4.0);
   quad.diffuse_rgb = Eigen::Vector3f::Ones();
   (void)renderer->add_mesh(quad, facing_camera(Eigen::Vector3d(2.0, 0.0, 1.0)));
@@ -305,14 +313,14 @@ io::TriangleMesh make_cube(double side_m) {
   return cube;
 }
 
-TEST(Renderer, ClosedMeshesAreCulledOnlyWhereThatChangesNothing) {
+TEST_P(RendererOnEachBackend, ClosedMeshesAreCulledOnlyWhereThatChangesNothing) {
   const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
   const Posed X_WT = geometry::make_pose(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(),
                                          Eigen::Vector3d(2.0, 0.0, 1.0));
   const auto render_cube = [&](bool cull_closed, const Posed& X_WC) {
     RendererParams params;
     params.cull_closed_meshes = cull_closed;
-    auto renderer = make_osmesa_renderer(params);
+    auto renderer = make(params);
     (void)renderer->add_mesh(make_cube(0.8), X_WT);
     return renderer->render(K, X_WC);
   };
@@ -343,7 +351,7 @@ TEST(Renderer, ClosedMeshesAreCulledOnlyWhereThatChangesNothing) {
   }
 }
 
-TEST(Renderer, ClosedMeshesAreRecognisedAcrossDuplicatedSeamVertices) {
+TEST_P(RendererOnEachBackend, ClosedMeshesAreRecognisedAcrossDuplicatedSeamVertices) {
   // The cube with 4 vertices per face, as exporters write per-face normals and uvs, wound
   // inside out: if (and only if) it is recognised as closed, its near faces are culled as back
   // faces and the far face shows through, 0.8 m deeper.
@@ -359,24 +367,29 @@ TEST(Renderer, ClosedMeshesAreRecognisedAcrossDuplicatedSeamVertices) {
   for (const bool cull_closed : {false, true}) {
     RendererParams params;
     params.cull_closed_meshes = cull_closed;
-    auto renderer = make_osmesa_renderer(params);
+    auto renderer = make(params);
     (void)renderer->add_mesh(split, geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(2.0, 0.0, 1.0)));
     EXPECT_NEAR(renderer->render(K, X_WC).depth.at(320, 240), cull_closed ? 2.4 : 1.6, 1e-4) << "cull " << cull_closed;
   }
 }
 
-TEST(Renderer, BackFaceCullingHidesAQuadSeenFromBehindOnlyWhenAsked) {
+TEST_P(RendererOnEachBackend, BackFaceCullingHidesAQuadSeenFromBehindOnlyWhenAsked) {
   const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
   const Posed X_WC = camera_at({0.0, 0.0, 1.0}, {2.0, 0.0, 1.0});
   const Posed X_WT = facing_camera(Eigen::Vector3d(2.0, 0.0, 1.0), std::numbers::pi);  // its back to us
   for (const bool cull : {false, true}) {
     RendererParams params;
     params.cull_back_faces = cull;
-    auto renderer = make_osmesa_renderer(params);
+    auto renderer = make(params);
     (void)renderer->add_mesh(testing::make_quad(1.0), X_WT);
     EXPECT_EQ(renderer->render(K, X_WC).depth.at(320, 240) > 0.0f, !cull) << "cull " << cull;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, RendererOnEachBackend, ::testing::ValuesIn(kRendererBackends),
+                         [](const ::testing::TestParamInfo<RendererBackend>& backend) {
+                           return std::string(to_string(backend.param));
+                         });
 
 }  // namespace
 }  // namespace vbic::render

@@ -58,6 +58,7 @@ struct ScenarioFile {
     double rate_hz = 10.0;      ///< frames fed to the mapping during the scan
     geometry::Posed X_BC;       ///< camera.mount; default 0.15 m ahead, 0.08 m up, looking along +x_B
     double image_noise_sigma = 0.0;  ///< grey levels
+    std::string renderer = "osmesa";  ///< osmesa | egl (render/renderer_backend.hpp); same images
     Camera();
   } camera;
 

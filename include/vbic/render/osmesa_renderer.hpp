@@ -30,8 +30,9 @@
 /// constructed before Mesa's first use (e.g. a static container filled later) is destroyed after
 /// Mesa's own exit handler, and crashes making its context current.
 ///
-/// OSMesa is removed from Mesa 25.1 on; callers should hold a Renderer, so that a surfaceless
-/// EGL backend can replace this one.
+/// OSMesa is removed from Mesa 25.1 on; callers hold a Renderer and choose the backend by name
+/// (renderer_backend.hpp), so the surfaceless EGL backend (egl_renderer.hpp) replaces this one
+/// without touching them.
 
 #include "vbic/render/renderer.hpp"
 

@@ -6,15 +6,16 @@
 /// frames (a robot model, a moving target), a background colour and one directional light. It
 /// renders a colour image and a metric depth image for a camera C at X_WC with intrinsics K
 /// (geometry/pinhole_camera.hpp: x_C right, y_C down, z_C forward; pixel centres at integer
-/// (u, v), rows top first). No graphics API type appears here: backends (OSMesa today, a
-/// surfaceless EGL one later) implement the protected hooks and are made by a factory such as
-/// make_osmesa_renderer() (osmesa_renderer.hpp).
+/// (u, v), rows top first). No graphics API type appears here: backends (OSMesa, surfaceless
+/// EGL) implement the protected hooks and are made by a factory: make_osmesa_renderer(),
+/// make_egl_renderer(), or make_renderer() by name (renderer_backend.hpp).
 ///
 /// Validation happens here, once, for every backend: a bad mesh, id, pose, intrinsics or clip
 /// range throws std::invalid_argument naming what is wrong; backend failures (a context that
 /// cannot be created, a texture too large) throw std::runtime_error.
 ///
-/// Thread-safety: each backend documents its own; the OSMesa one serializes calls internally.
+/// Thread-safety: each backend documents its own; the OSMesa one serializes the calls of all its
+/// renderers, the EGL one only each renderer's own.
 
 #include "vbic/geometry/pinhole_camera.hpp"
 #include "vbic/geometry/se3.hpp"
