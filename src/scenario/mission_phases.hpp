@@ -1,0 +1,167 @@
+#pragma once
+// What the mission's phases share: the Mission class (one run, phase by phase, in flight order)
+// and its helpers. Private to src/scenario; the phases live in mission.cpp (setup, flying, the
+// camera, the run), mission_scan.cpp (take-off, scan, map, dense cloud), mission_plan.cpp
+// (projection, rescan of holes) and mission_contact.cpp (approach, slide, retreat).
+#include "mission_log.hpp"
+#include "vbic/scenario/mission.hpp"
+#include "vbic/io/frame_folder.hpp"
+#include "vbic/io/image.hpp"
+#include "vbic/io/triangle_mesh.hpp"
+#include "vbic/io/point_cloud_io.hpp"
+#include "vbic/perception/dense_cloud.hpp"
+#include "vbic/perception/front_end.hpp"
+#include "vbic/perception/map_output.hpp"
+#include "vbic/planning/curve_plane.hpp"
+#include "vbic/planning/curve_sampling.hpp"
+#include "vbic/planning/curve_spec.hpp"
+#include "vbic/planning/directed_projection.hpp"
+#include "vbic/planning/footpoint_smoothing.hpp"
+#include "vbic/planning/interaction_trajectory.hpp"
+#include "vbic/planning/projection_table.hpp"
+#include "vbic/render/camera_rig.hpp"
+#include "vbic/render/renderer_backend.hpp"
+#include "vbic/scenario/default_gains.hpp"
+#include "vbic/scenario/imu_rest_calibration.hpp"
+#include "vbic/scenario/mesh_ground_truth.hpp"
+#include "vbic/scenario/robot_model.hpp"
+#include "vbic/scenario/scan_path.hpp"
+#include "vbic/scenario/visual_inertial_estimator.hpp"
+#include "vbic/sim/imu.hpp"
+#include "vbic/io/atomic_file.hpp"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace vbic::scenario::detail {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Why a phase stopped the run.
+struct PhaseFailure {
+  std::string status;
+  std::string message;
+};
+
+// Thrown out of a flight when the visual state source has had no camera pose for too long:
+// the controller would fly blind on the IMU alone.
+struct VisionLost {
+  std::string message;
+};
+
+// Seconds at rest before take-off in which the IMU's biases are measured (state_source visual).
+constexpr double kImuCalibrationS = 2.0;
+// Frames in a row without a pose that stop the run: 1 s at the default 10 Hz.
+constexpr int kMaxFramesWithoutPose = 10;
+// Fills runs of failed footpoints no longer than `max_gap_m` (chord between their ok neighbours)
+// by interpolating the neighbours' depth along the ray and their normals; a gap at an end or a
+// longer one stays failed. Returns how many were filled. Off (0) by default: a scenario opts in.
+int bridge_gaps(const std::vector<Eigen::Vector3d>& starts, const Eigen::Vector3d& direction,
+                std::vector<planning::Footpoint>& footpoints, double max_gap_m);
+
+class Mission {
+ public:
+  Mission(const io::ScenarioFile& scenario, const MissionOptions& options);
+  MissionResult run();
+
+ private:
+  std::optional<PhaseFailure> takeoff_and_scan();
+  std::optional<PhaseFailure> build_map();
+  void build_dense_cloud();
+  std::optional<PhaseFailure> plan();
+  std::optional<PhaseFailure> rescan_holes();
+  std::optional<PhaseFailure> approach();
+  std::optional<PhaseFailure> slide();
+  std::optional<PhaseFailure> retreat();
+  void third_person_view(const geometry::Posed& X_WB) const;
+
+  void fly(double duration_s, const std::function<void(const LoopSample&)>& per_tick = {});
+  void capture_frame();
+  void start_visual_state_source();
+  /// The camera runs during the scan; with the visual state source it runs all flight long,
+  /// since the controller's state depends on it.
+  [[nodiscard]] bool capturing() const { return estimator_ || phase_ == "scan" || phase_ == "rescan"; }
+  /// Where the robot believes it is now: its state estimate, or the start before any.
+  [[nodiscard]] geometry::Posed believed_X_WB() const {
+    if (estimator_) return estimator_->estimate().X_WB;
+    return log_.empty() ? start_X_WB_ : loop_->last().X_WB_measured;
+  }
+  void fly_ramp(const geometry::Posed& X_WD, double speed_mps, double settle_s, double force_from_N = 0,
+                double force_to_N = 0);
+  void say(const std::string& line) const {
+    if (!options_.progress) return;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    char prefix[64];
+    std::snprintf(prefix, sizeof prefix, "[%6.1f s sim, x%.1f real time] ", world_->time_s(), world_->time_s() / std::max(wall, 1e-3));
+    options_.progress(prefix + line);
+  }
+  [[nodiscard]] double normal_force() const;
+
+  const io::ScenarioFile& sc_;
+  MissionOptions options_;
+  robot::MultirotorDescription robot_;
+  io::TriangleMesh mesh_;
+  std::unique_ptr<sim::World> world_;
+  std::unique_ptr<render::Renderer> renderer_;
+  std::unique_ptr<render::CameraRig> rig_;
+  perception::StereoCalibration calibration_;
+  std::unique_ptr<perception::FeatureMapper> mapper_;
+  std::unique_ptr<FlightLoop> loop_;
+  std::unique_ptr<MeshGroundTruth> truth_;
+  control::ImpedanceGains free_gains_, contact_gains_;
+  // The visual state source (empty with motion capture): IMU, estimator, and the camera poses
+  // on their way to it (they arrive noise.vision_latency_s after their frame).
+  std::optional<sim::Imu> imu_;
+  std::optional<VisualInertialEstimator> estimator_;
+  struct PendingPose {
+    double arrives_s, measured_s;
+    geometry::Posed X_WB;
+  };
+  std::deque<PendingPose> pending_poses_;
+
+  std::string phase_;
+  std::vector<LogRow> log_;
+  std::vector<CameraRecord> cameras_;
+  std::optional<geometry::Posed> X_WM_;  // the map frame: the first tracked camera, from the state estimate
+  struct KeyframeImages {
+    io::RgbImage left, right;  // stereo
+    io::DepthImage depth;      // RGB-D
+  };
+  std::map<int, KeyframeImages> keyframe_images_;  // by frame index, for the dense cloud
+  // Frames taken while looking again at the curve's holes, with their tracked poses.
+  std::vector<std::pair<KeyframeImages, geometry::Posed>> rescan_views_;
+  // Where the surface is expected under each run of failed footpoints (from its ok neighbours'
+  // depth along the ray): what rescan_holes() looks at. Empty when nothing is worth a look.
+  std::vector<Eigen::Vector3d> hole_points_W_;
+  bool rescanned_ = false;
+  // Camera frames during the scan.
+  geometry::Posed start_X_WB_ = geometry::Posed::Identity();
+  double frame_period_s_ = 0.1;
+  double next_frame_s_ = 0.0;
+  int lost_in_a_row_ = 0;
+  bool map_built_ = false;
+  std::string last_track_message_;
+  std::vector<double> dumped_t_;                   // frames written with --dump-every
+  std::vector<geometry::Posed> dumped_X_WC_;
+  geometry::PointCloud map_W_;    // the sparse feature map, in W
+  geometry::PointCloud dense_W_;  // the dense cloud from the keyframes, in W (empty without)
+  std::optional<planning::InteractionTrajectory> trajectory_;
+  std::optional<geometry::Posed> X_WB_mid_slide_;
+  MissionResult result_;
+  std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace vbic::scenario::detail

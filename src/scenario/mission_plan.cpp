@@ -1,0 +1,214 @@
+// Planning on the map: the curve projected onto the clouds, gaps bridged, the trajectory made,
+// and a closer look at the holes the curve fell into.
+#include "mission_phases.hpp"
+
+namespace vbic::scenario::detail {
+
+// Fills runs of failed footpoints no longer than `max_gap_m` (chord between their ok neighbours)
+// by interpolating the neighbours' depth along the ray and their normals; a gap at an end or a
+// longer one stays failed. Returns how many were filled. Off (0) by default: a scenario opts in.
+int bridge_gaps(const std::vector<Eigen::Vector3d>& starts, const Eigen::Vector3d& direction,
+                std::vector<planning::Footpoint>& footpoints, double max_gap_m) {
+  if (max_gap_m <= 0) return 0;
+  const Eigen::Vector3d d = direction.normalized();
+  int filled = 0;
+  for (std::size_t k = 0; k < footpoints.size(); ++k) {
+    if (footpoints[k].ok() || k == 0 || !footpoints[k - 1].ok()) continue;
+    std::size_t end = k;
+    while (end < footpoints.size() && !footpoints[end].ok()) ++end;
+    if (end == footpoints.size()) break;
+    const planning::Footpoint& a = footpoints[k - 1];
+    const planning::Footpoint& b = footpoints[end];
+    if ((b.p_WF - a.p_WF).norm() > max_gap_m) continue;
+    const double depth_a = (a.p_WF - starts[k - 1]).dot(d), depth_b = (b.p_WF - starts[end]).dot(d);
+    for (std::size_t j = k; j < end; ++j) {
+      const double w = double(j - (k - 1)) / double(end - (k - 1));
+      planning::Footpoint f = a;
+      f.p_WF = starts[j] + ((1 - w) * depth_a + w * depth_b) * d;
+      f.n_WF = ((1 - w) * a.n_WF + w * b.n_WF).normalized();
+      f.ray_parameter = NAN;
+      footpoints[j] = f;
+      ++filled;
+    }
+    k = end;
+  }
+  return filled;
+}
+
+std::optional<PhaseFailure> Mission::plan() {
+  phase_ = "plan";
+  const double t0 = world_->time_s();
+  const planning::CurvePlane plane = planning::make_curve_plane(sc_.curve.origin_W, sc_.curve.direction_W, sc_.curve.up_W);
+  const planning::CurveSpec spec = planning::parse_curve_spec(sc_.curve.spec);
+  std::vector<Eigen::Vector2d> polyline;
+  if (spec.kind == "polyline") {
+    std::filesystem::path p(spec.path);
+    if (p.is_relative()) p = sc_.path.parent_path() / p;
+    std::ifstream in(p);
+    if (!in) throw std::runtime_error("curve: cannot open polyline file '" + p.string() + "'");
+    polyline = planning::parse_polyline_csv(in, p.string());
+  }
+  const std::unique_ptr<planning::Curve> curve = planning::make_curve(spec, polyline);
+  const std::vector<planning::CurveSample> samples = planning::sample_by_count(*curve, sc_.curve.samples);
+  if (map_W_.size() < 50) {
+    result_.phases.push_back({"plan", "too_few_map_points", std::to_string(map_W_.size()) + " map points", t0, t0});
+    return PhaseFailure{"too_few_map_points", "the map has " + std::to_string(map_W_.size()) + " points"};
+  }
+  planning::ProjectionParams params;
+  params.method = planning::parse_projection_method(sc_.curve.method);
+  // The feature map first: its points are bundle-adjusted, its normals the better ones
+  // (measured: 0.5° against 1–10° from the dense cloud's stereo bumps). The dense cloud only
+  // fills the rays that fall into the feature map's holes.
+  const planning::DirectedProjector projector(map_W_, plane.direction, params);
+  std::optional<planning::DirectedProjector> dense;
+  if (dense_W_.size() >= 50) dense.emplace(dense_W_, plane.direction, params);
+  std::vector<double> theta;
+  std::vector<Eigen::Vector3d> starts;
+  std::vector<planning::Footpoint> footpoints;
+  int filled = 0;
+  for (const planning::CurveSample& s : samples) {
+    theta.push_back(s.theta);
+    starts.push_back(plane.to_world(s.xy));
+    planning::Footpoint f = projector.project(starts.back());
+    if (f.status != planning::FootpointStatus::ok && dense) {
+      planning::Footpoint g = dense->project(starts.back());
+      if (g.status == planning::FootpointStatus::ok) {
+        f = g;
+        ++filled;
+      }
+    }
+    footpoints.push_back(f);
+  }
+  io::write_file_atomically(options_.out_dir / "projected.csv",
+                            [&](std::ostream& out) { planning::write_projection_table(out, theta, starts, footpoints); });
+  const auto raw_ok = std::count_if(footpoints.begin(), footpoints.end(), [](const planning::Footpoint& f) { return f.ok(); });
+  const int bridged = bridge_gaps(starts, plane.direction, footpoints, sc_.curve.bridge_gaps_m);
+  // What the trajectory follows: the footpoints smoothed along the path (the raw projection is
+  // in projected.csv); the metrics measure these against the true mesh.
+  footpoints = planning::smooth_along_path(starts, plane.direction, footpoints, sc_.curve.smoothing_m, curve->is_closed());
+  MissionMetrics& m = result_.metrics;
+  double sum_sq = 0, sum_angle = 0;
+  int ok = 0;
+  std::optional<std::size_t> first_bad;
+  for (std::size_t k = 0; k < footpoints.size(); ++k) {
+    const planning::Footpoint& f = footpoints[k];
+    if (f.status != planning::FootpointStatus::ok) {
+      if (!first_bad) first_bad = k;
+      continue;
+    }
+    const ClosestPoint c = truth_->closest(f.p_WF);
+    sum_sq += c.distance_m * c.distance_m;
+    sum_angle += std::acos(std::clamp(f.n_WF.dot(c.n_W), -1.0, 1.0)) / kDeg;
+    ++ok;
+  }
+  m.ok_fraction = static_cast<double>(raw_ok) / static_cast<double>(footpoints.size());  // of the projection itself
+  m.footpoints_from_dense = filled;
+  m.footpoints_bridged = bridged;
+  m.footpoint_rmse_m = ok ? std::sqrt(sum_sq / ok) : NAN;
+  m.normal_mean_err_deg = ok ? sum_angle / ok : NAN;
+  hole_points_W_.clear();
+  if (first_bad && ok > 0 && sc_.mapping.dense) {
+    // One point per run of misses and holes (the statuses that more views can change), at the
+    // depth of the nearest ok footpoints along the ray. Edges, grazing rays and a curve off the
+    // target are not holes to look into.
+    const Eigen::Vector3d d = plane.direction.normalized();
+    const auto missing = [&](std::size_t k) {
+      return footpoints[k].status == planning::FootpointStatus::miss || footpoints[k].status == planning::FootpointStatus::hole;
+    };
+    const std::size_t n = footpoints.size();
+    bool only_holes = true;
+    for (std::size_t k = 0; k < n; ++k) only_holes &= footpoints[k].ok() || missing(k);
+    for (std::size_t k = 0; only_holes && k < n; ++k) {
+      if (!missing(k) || (k > 0 && missing(k - 1))) continue;
+      std::size_t end = k;
+      while (end < n && missing(end)) ++end;
+      double depth_sum = 0;
+      int depths = 0;
+      for (const std::size_t j : {k > 0 ? k - 1 : n, end < n ? end : n}) {
+        if (j < n && footpoints[j].ok()) {
+          depth_sum += (footpoints[j].p_WF - starts[j]).dot(d);
+          ++depths;
+        }
+      }
+      if (depths == 0) continue;  // a run at the open curve's end: no neighbour to go by
+      hole_points_W_.push_back(starts[(k + end) / 2] + depth_sum / depths * d);
+    }
+    if (hole_points_W_.size() > 3) hole_points_W_.clear();  // scattered failures: not a few holes
+  }
+  if (first_bad) {
+    const std::string why = "footpoint " + std::to_string(*first_bad) + " is " +
+                            std::string(planning::to_string(footpoints[*first_bad].status)) + " (" + std::to_string(ok) + "/" +
+                            std::to_string(footpoints.size()) + " ok)";
+    result_.phases.push_back({"plan", "footpoint_not_ok", why, t0, t0});
+    return PhaseFailure{"footpoint_not_ok", why};
+  }
+  const double f0 = sc_.force.start_N, f1 = sc_.force.end_N;
+  const double th0 = theta.front(), th1 = theta.back();
+  planning::InteractionParams ip;
+  ip.stiffness_x_N_per_m = sc_.gains.normal_N_per_m;
+  ip.timing.speed_mps = sc_.timing.slide_speed_mps;
+  ip.timing.max_accel_mps2 = sc_.timing.max_accel_mps2;
+  trajectory_.emplace(theta, footpoints,
+                      [=](double th) { return th1 > th0 ? f0 + (f1 - f0) * (th - th0) / (th1 - th0) : f0; },
+                      planning::constant_profile(sc_.curve.roll_deg * kDeg), ip);
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "%zu footpoints ok (%d from the dense cloud, %d bridged), RMS error %.1f mm, normals %.1f deg; slide %.1f s",
+                footpoints.size(), filled, bridged, 1e3 * m.footpoint_rmse_m, m.normal_mean_err_deg, trajectory_->duration());
+  result_.phases.push_back({"plan", "ok", line, t0, t0});
+  say(std::string("plan: ") + line);
+  return std::nullopt;
+}
+
+// A closer look at each hole the curve fell into: the vehicle flies level to face it along the
+// projection direction at 60 % of the scan's standoff, holds for a second while the camera
+// tracks, and the dense points of those frames (at their tracked poses) join the dense cloud.
+std::optional<PhaseFailure> Mission::rescan_holes() {
+  phase_ = "rescan";
+  rescanned_ = true;
+  const double t0 = world_->time_s();
+  const Eigen::Vector3d n = planning::make_curve_plane(sc_.curve.origin_W, sc_.curve.direction_W, sc_.curve.up_W).direction;
+  // The camera looks along x_B with the body level: along the projection direction's
+  // horizontal part, or (a direction near vertical) the way the vehicle faces now.
+  Eigen::Vector3d look(n.x(), n.y(), 0.0);
+  if (look.norm() < 0.3) look = world_->body_state().X_WB.linear().col(0).cwiseProduct(Eigen::Vector3d(1, 1, 0));
+  if (look.norm() < 1e-6) look = Eigen::Vector3d::UnitX();
+  look.normalize();
+  const Eigen::Matrix3d R_WB = Eigen::AngleAxisd(std::atan2(look.y(), look.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double standoff = 0.6 * sc_.scan.standoff_m;
+  for (const Eigen::Vector3d& p : hole_points_W_) {
+    // The camera (mounted at X_BC) faces p from `standoff` away.
+    const Eigen::Vector3d p_WC = p - standoff * look;
+    const geometry::Posed X_WB = geometry::make_pose(R_WB, Eigen::Vector3d(p_WC - R_WB * sc_.camera.X_BC.translation()));
+    const std::size_t before = rescan_views_.size();
+    fly_ramp(X_WB * robot_.tool.X_BE, sc_.scan.speed_mps, 1.0);
+    // Only the views from the second spent at the viewpoint; those on the way add little.
+    const std::size_t keep = static_cast<std::size_t>(std::ceil(sc_.camera.rate_hz));
+    if (rescan_views_.size() > before + keep) {
+      rescan_views_.erase(rescan_views_.begin() + static_cast<std::ptrdiff_t>(before),
+                          rescan_views_.end() - static_cast<std::ptrdiff_t>(keep));
+    }
+    if (lost_in_a_row_ >= kMaxFramesWithoutPose) break;
+  }
+  perception::DenseCloudParams params;
+  perception::DenseCloudBuilder builder(params);
+  for (const auto& [images, X_MC] : rescan_views_) {
+    builder.add(sc_.camera.mode == "stereo" ? perception::stereo_points_C(images.left, images.right, calibration_, params)
+                                            : perception::depth_points_C(images.depth, calibration_, params),
+                X_MC);
+  }
+  const geometry::PointCloud added_M = builder.build();
+  for (const Eigen::Vector3d& p : added_M.points) dense_W_.points.push_back(*X_WM_ * p);
+  result_.metrics.dense_points = static_cast<int>(dense_W_.size());
+  if (!added_M.empty()) io::write_point_cloud_ply(options_.out_dir / "dense.ply", dense_W_);  // what the planner uses
+  const std::size_t frames = rescan_views_.size();
+  rescan_views_.clear();
+  char line[160];
+  std::snprintf(line, sizeof line, "%zu hole(s) looked at from %.2f m: %zu frames used, %zu dense points added",
+                hole_points_W_.size(), standoff, frames, added_M.size());
+  result_.phases.push_back({"rescan", added_M.empty() ? "nothing_seen" : "ok", line, t0, world_->time_s()});
+  say(std::string("rescan: ") + line);
+  return std::nullopt;
+}
+
+}  // namespace vbic::scenario::detail

@@ -1,0 +1,139 @@
+// Take-off and scan, the feature map against the truth, and the dense cloud of the keyframes.
+#include "mission_phases.hpp"
+
+namespace vbic::scenario::detail {
+
+std::optional<PhaseFailure> Mission::takeoff_and_scan() {
+  ScanParams params;
+  params.standoff_m = sc_.scan.standoff_m;
+  params.arc_deg = sc_.scan.arc_deg;
+  params.passes = sc_.scan.passes;
+  params.speed_mps = sc_.scan.speed_mps;
+  const ScanPlan plan = plan_scan(sc_.target.box_centre_W, sc_.target.box_size, sc_.robot.start_position_W,
+                                  sc_.camera.X_BC, robot_.tool.X_BE, params);
+  phase_ = "takeoff";
+  if (sc_.state_source == "visual") {
+    start_visual_state_source();
+    next_frame_s_ = world_->time_s();
+  }
+  fly(0.05);  // the first motion-capture samples arrive
+  fly_ramp(plan.X_WB.front() * robot_.tool.X_BE, sc_.scan.speed_mps, 2.0);
+  result_.phases.push_back({"takeoff", "ok", "at the first viewpoint", 0, world_->time_s()});
+
+  phase_ = "scan";
+  const double t0 = world_->time_s();
+  loop_->set_setpoint(plan.source);
+  if (!estimator_) next_frame_s_ = world_->time_s();  // else the camera keeps its cadence
+  say("scan: " + std::to_string(static_cast<int>(std::ceil(plan.duration_s / frame_period_s_)) + 1) + " frames over " +
+      std::to_string(static_cast<int>(plan.duration_s)) + " s");
+  fly(plan.duration_s + 1e-3);
+  if (lost_in_a_row_ >= 10) {
+    result_.phases.push_back({"scan", "tracking_lost", last_track_message_, t0, world_->time_s()});
+    return PhaseFailure{"tracking_lost", "scan: no pose for 10 frames in a row (" + last_track_message_ + ")"};
+  }
+  if (!dumped_t_.empty()) {  // the frame folder's pose list and calibration, as vbic render writes them
+    io::write_tum_poses(options_.out_dir / "frames" / "poses.txt", dumped_t_, dumped_X_WC_);
+    io::write_camera_yaml(options_.out_dir / "frames" / "camera.yaml",
+                          {calibration_.intrinsics, sc_.camera.mode == "stereo" ? sc_.camera.baseline_m : 0.0, 1000.0,
+                           sc_.camera.mode});
+  }
+  result_.phases.push_back({"scan", "ok", std::to_string(cameras_.size()) + " frames", t0, world_->time_s()});
+  return std::nullopt;
+}
+
+std::optional<PhaseFailure> Mission::build_map() {
+  phase_ = "mapping";
+  map_built_ = true;
+  const double t0 = world_->time_s();
+  const perception::MapperSummary summary = mapper_->finish();
+  MissionMetrics& m = result_.metrics;
+  m.frames = summary.frames;
+  m.frames_lost = summary.frames_lost;
+  m.keyframes = summary.keyframes;
+  if (!summary.ok || !X_WM_) {
+    result_.phases.push_back({"mapping", "mapping_failed", summary.message, t0, t0});
+    return PhaseFailure{"mapping_failed", "global bundle adjustment: " + summary.message};
+  }
+  // Camera trajectory against the truth, in W through the map's anchor (no alignment).
+  const std::vector<perception::TrajectoryPose> estimated = mapper_->trajectory();
+  double sum_sq = 0;
+  int n = 0;
+  std::vector<double> t_true, t_est;
+  std::vector<geometry::Posed> X_true, X_est;
+  for (std::size_t k = 0; k < cameras_.size(); ++k) {
+    t_true.push_back(cameras_[k].time_s);
+    X_true.push_back(cameras_[k].X_WC_true);
+    if (k < estimated.size() && estimated[k].status == perception::TrackingStatus::ok) {
+      const geometry::Posed X_WC = *X_WM_ * estimated[k].X_MC;
+      sum_sq += (X_WC.translation() - cameras_[k].X_WC_true.translation()).squaredNorm();
+      ++n;
+      t_est.push_back(estimated[k].timestamp_s);
+      X_est.push_back(X_WC);
+    }
+  }
+  m.ate_rmse_m = n ? std::sqrt(sum_sq / n) : NAN;
+  io::write_tum_poses(options_.out_dir / "trajectory_true.txt", t_true, X_true);
+  io::write_tum_poses(options_.out_dir / "trajectory_estimated.txt", t_est, X_est);
+
+  std::vector<perception::MappedPoint> points = mapper_->map_points();
+  std::vector<double> errors;
+  for (perception::MappedPoint& p : points) {
+    p.p_M = *X_WM_ * p.p_M;  // written in W, where the curve is given
+    p.view_direction_M = X_WM_->linear() * p.view_direction_M;
+    map_W_.points.push_back(p.p_M);
+    errors.push_back(truth_->closest(p.p_M).distance_m);
+  }
+  perception::write_map_ply(options_.out_dir / "map.ply", points);
+  m.map_points = static_cast<int>(points.size());
+  if (sc_.mapping.dense) build_dense_cloud();
+  if (!errors.empty()) {
+    std::vector<double> sorted = errors;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    m.map_median_err_m = sorted[sorted.size() / 2];
+    m.map_within_1cm = static_cast<double>(std::count_if(errors.begin(), errors.end(), [](double e) { return e <= 0.01; })) /
+                       static_cast<double>(errors.size());
+  }
+  char line[200];
+  std::snprintf(line, sizeof line, "%d points, %d keyframes; ATE %.1f mm, map median error %.1f mm; dense %d points, %.1f mm",
+                m.map_points, m.keyframes, 1e3 * m.ate_rmse_m, 1e3 * m.map_median_err_m, m.dense_points,
+                1e3 * m.dense_median_err_m);
+  result_.phases.push_back({"mapping", "ok", line, t0, world_->time_s()});
+  say(std::string("mapping: ") + line);
+  return std::nullopt;
+}
+
+// Stereo (or depth) points of every keyframe at its bundle-adjusted pose, fused in voxels: the
+// sparse feature map clusters on the texture's marks and leaves holes, which this fills.
+void Mission::build_dense_cloud() {
+  perception::DenseCloudParams params;
+  const std::vector<perception::KeyframePose> keyframes = mapper_->keyframes();
+  if (keyframes.size() < 2) params.min_views = 1;
+  perception::DenseCloudBuilder builder(params);
+  for (const perception::KeyframePose& kf : keyframes) {
+    const auto it = keyframe_images_.find(kf.frame_index);
+    if (it == keyframe_images_.end()) continue;
+    const KeyframeImages& images = it->second;
+    builder.add(sc_.camera.mode == "stereo" ? perception::stereo_points_C(images.left, images.right, calibration_, params)
+                                            : perception::depth_points_C(images.depth, calibration_, params),
+                kf.X_MC);
+  }
+  const geometry::PointCloud dense_M = builder.build();
+  geometry::PointCloud dense_W;
+  dense_W.points.reserve(dense_M.size());
+  std::vector<double> errors;
+  for (const Eigen::Vector3d& p : dense_M.points) {
+    dense_W.points.push_back(*X_WM_ * p);
+    errors.push_back(truth_->closest(dense_W.points.back()).distance_m);
+  }
+  keyframe_images_.clear();
+  if (!dense_W.empty()) io::write_point_cloud_ply(options_.out_dir / "dense.ply", dense_W);
+  MissionMetrics& m = result_.metrics;
+  m.dense_points = static_cast<int>(dense_W.size());
+  if (!errors.empty()) {
+    std::nth_element(errors.begin(), errors.begin() + static_cast<long>(errors.size() / 2), errors.end());
+    m.dense_median_err_m = errors[errors.size() / 2];
+  }
+  dense_W_ = std::move(dense_W);
+}
+
+}  // namespace vbic::scenario::detail
