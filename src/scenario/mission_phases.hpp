@@ -16,6 +16,7 @@
 #include "vbic/planning/curve_sampling.hpp"
 #include "vbic/planning/curve_spec.hpp"
 #include "vbic/planning/directed_projection.hpp"
+#include "vbic/planning/footpoint_gaps.hpp"
 #include "vbic/planning/footpoint_smoothing.hpp"
 #include "vbic/planning/interaction_trajectory.hpp"
 #include "vbic/planning/projection_table.hpp"
@@ -66,12 +67,6 @@ struct VisionLost {
 constexpr double kImuCalibrationS = 2.0;
 // Frames in a row without a pose that stop the run: 1 s at the default 10 Hz.
 constexpr int kMaxFramesWithoutPose = 10;
-// Fills runs of failed footpoints no longer than `max_gap_m` (chord between their ok neighbours)
-// by interpolating the neighbours' depth along the ray and their normals; a gap at an end or a
-// longer one stays failed. Returns how many were filled. Off (0) by default: a scenario opts in.
-int bridge_gaps(const std::vector<Eigen::Vector3d>& starts, const Eigen::Vector3d& direction,
-                std::vector<planning::Footpoint>& footpoints, double max_gap_m);
-
 class Mission {
  public:
   Mission(const io::ScenarioFile& scenario, const MissionOptions& options);

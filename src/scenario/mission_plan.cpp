@@ -4,37 +4,6 @@
 
 namespace vbic::scenario::detail {
 
-// Fills runs of failed footpoints no longer than `max_gap_m` (chord between their ok neighbours)
-// by interpolating the neighbours' depth along the ray and their normals; a gap at an end or a
-// longer one stays failed. Returns how many were filled. Off (0) by default: a scenario opts in.
-int bridge_gaps(const std::vector<Eigen::Vector3d>& starts, const Eigen::Vector3d& direction,
-                std::vector<planning::Footpoint>& footpoints, double max_gap_m) {
-  if (max_gap_m <= 0) return 0;
-  const Eigen::Vector3d d = direction.normalized();
-  int filled = 0;
-  for (std::size_t k = 0; k < footpoints.size(); ++k) {
-    if (footpoints[k].ok() || k == 0 || !footpoints[k - 1].ok()) continue;
-    std::size_t end = k;
-    while (end < footpoints.size() && !footpoints[end].ok()) ++end;
-    if (end == footpoints.size()) break;
-    const planning::Footpoint& a = footpoints[k - 1];
-    const planning::Footpoint& b = footpoints[end];
-    if ((b.p_WF - a.p_WF).norm() > max_gap_m) continue;
-    const double depth_a = (a.p_WF - starts[k - 1]).dot(d), depth_b = (b.p_WF - starts[end]).dot(d);
-    for (std::size_t j = k; j < end; ++j) {
-      const double w = double(j - (k - 1)) / double(end - (k - 1));
-      planning::Footpoint f = a;
-      f.p_WF = starts[j] + ((1 - w) * depth_a + w * depth_b) * d;
-      f.n_WF = ((1 - w) * a.n_WF + w * b.n_WF).normalized();
-      f.ray_parameter = NAN;
-      footpoints[j] = f;
-      ++filled;
-    }
-    k = end;
-  }
-  return filled;
-}
-
 std::optional<PhaseFailure> Mission::plan() {
   phase_ = "plan";
   const double t0 = world_->time_s();
@@ -82,7 +51,7 @@ std::optional<PhaseFailure> Mission::plan() {
   io::write_file_atomically(options_.out_dir / "projected.csv",
                             [&](std::ostream& out) { planning::write_projection_table(out, theta, starts, footpoints); });
   const auto raw_ok = std::count_if(footpoints.begin(), footpoints.end(), [](const planning::Footpoint& f) { return f.ok(); });
-  const int bridged = bridge_gaps(starts, plane.direction, footpoints, sc_.curve.bridge_gaps_m);
+  const int bridged = planning::bridge_gaps(starts, plane.direction, footpoints, sc_.curve.bridge_gaps_m);
   // What the trajectory follows: the footpoints smoothed along the path (the raw projection is
   // in projected.csv); the metrics measure these against the true mesh.
   footpoints = planning::smooth_along_path(starts, plane.direction, footpoints, sc_.curve.smoothing_m, curve->is_closed());
@@ -106,35 +75,10 @@ std::optional<PhaseFailure> Mission::plan() {
   m.footpoints_bridged = bridged;
   m.footpoint_rmse_m = ok ? std::sqrt(sum_sq / ok) : NAN;
   m.normal_mean_err_deg = ok ? sum_angle / ok : NAN;
+  // A closer look is worth it for up to 3 holes (misses and holes only: edges, grazing rays and a
+  // curve off the target are not holes to look into), and only with a dense cloud to fill them.
   hole_points_W_.clear();
-  if (first_bad && ok > 0 && sc_.mapping.dense) {
-    // One point per run of misses and holes (the statuses that more views can change), at the
-    // depth of the nearest ok footpoints along the ray. Edges, grazing rays and a curve off the
-    // target are not holes to look into.
-    const Eigen::Vector3d d = plane.direction.normalized();
-    const auto missing = [&](std::size_t k) {
-      return footpoints[k].status == planning::FootpointStatus::miss || footpoints[k].status == planning::FootpointStatus::hole;
-    };
-    const std::size_t n = footpoints.size();
-    bool only_holes = true;
-    for (std::size_t k = 0; k < n; ++k) only_holes &= footpoints[k].ok() || missing(k);
-    for (std::size_t k = 0; only_holes && k < n; ++k) {
-      if (!missing(k) || (k > 0 && missing(k - 1))) continue;
-      std::size_t end = k;
-      while (end < n && missing(end)) ++end;
-      double depth_sum = 0;
-      int depths = 0;
-      for (const std::size_t j : {k > 0 ? k - 1 : n, end < n ? end : n}) {
-        if (j < n && footpoints[j].ok()) {
-          depth_sum += (footpoints[j].p_WF - starts[j]).dot(d);
-          ++depths;
-        }
-      }
-      if (depths == 0) continue;  // a run at the open curve's end: no neighbour to go by
-      hole_points_W_.push_back(starts[(k + end) / 2] + depth_sum / depths * d);
-    }
-    if (hole_points_W_.size() > 3) hole_points_W_.clear();  // scattered failures: not a few holes
-  }
+  if (first_bad && sc_.mapping.dense) hole_points_W_ = planning::hole_look_points(starts, plane.direction, footpoints, 3);
   if (first_bad) {
     const std::string why = "footpoint " + std::to_string(*first_bad) + " is " +
                             std::string(planning::to_string(footpoints[*first_bad].status)) + " (" + std::to_string(ok) + "/" +

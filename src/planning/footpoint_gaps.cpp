@@ -1,0 +1,106 @@
+#include "vbic/planning/footpoint_gaps.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace vbic::planning {
+namespace {
+
+void check_rays(const char* who, const std::vector<Eigen::Vector3d>& starts_W, const Eigen::Vector3d& direction_W,
+                const std::vector<Footpoint>& footpoints) {
+  const std::string name(who);
+  if (starts_W.size() != footpoints.size()) {
+    throw std::invalid_argument(name + ": " + std::to_string(starts_W.size()) + " ray starts for " +
+                                std::to_string(footpoints.size()) + " footpoints");
+  }
+  if (!direction_W.allFinite() || direction_W.norm() == 0.0) {
+    throw std::invalid_argument(name + ": the direction must be finite and non-zero");
+  }
+  for (std::size_t k = 0; k < starts_W.size(); ++k) {
+    if (!starts_W[k].allFinite()) throw std::invalid_argument(name + ": ray start " + std::to_string(k) + " is not finite");
+    if (footpoints[k].ok() && (!footpoints[k].p_WF.allFinite() || !footpoints[k].n_WF.allFinite())) {
+      throw std::invalid_argument(name + ": footpoint " + std::to_string(k) + " is ok but not finite");
+    }
+  }
+}
+
+double depth_along(const Footpoint& f, const Eigen::Vector3d& start, const Eigen::Vector3d& d) {
+  return (f.p_WF - start).dot(d);
+}
+
+}  // namespace
+
+int bridge_gaps(const std::vector<Eigen::Vector3d>& starts_W, const Eigen::Vector3d& direction_W,
+                std::vector<Footpoint>& footpoints, double max_gap_m) {
+  check_rays("bridge_gaps", starts_W, direction_W, footpoints);
+  if (!(max_gap_m >= 0.0) || !std::isfinite(max_gap_m)) {
+    throw std::invalid_argument("bridge_gaps: max_gap_m must be finite and >= 0, got " + std::to_string(max_gap_m));
+  }
+  if (max_gap_m == 0.0) return 0;
+  const Eigen::Vector3d d = direction_W.normalized();
+  const std::size_t n = footpoints.size();
+  int filled = 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    if (footpoints[k].ok() || !footpoints[k - 1].ok()) continue;  // k: the first of a run after an ok one
+    std::size_t end = k;
+    while (end < n && !footpoints[end].ok()) ++end;
+    if (end == n) break;  // the run reaches the path's end
+    const Footpoint a = footpoints[k - 1], b = footpoints[end];
+    if ((b.p_WF - a.p_WF).norm() <= max_gap_m) {
+      const double depth_a = depth_along(a, starts_W[k - 1], d), depth_b = depth_along(b, starts_W[end], d);
+      for (std::size_t j = k; j < end; ++j) {
+        const double w = double(j - (k - 1)) / double(end - (k - 1));
+        Footpoint f;
+        f.status = FootpointStatus::ok;
+        f.ray_parameter = (1 - w) * depth_a + w * depth_b;
+        f.p_WF = starts_W[j] + f.ray_parameter * d;
+        f.n_WF = ((1 - w) * a.n_WF + w * b.n_WF).normalized();
+        footpoints[j] = f;
+        ++filled;
+      }
+    }
+    k = end;
+  }
+  return filled;
+}
+
+std::vector<Eigen::Vector3d> hole_look_points(const std::vector<Eigen::Vector3d>& starts_W,
+                                              const Eigen::Vector3d& direction_W,
+                                              const std::vector<Footpoint>& footpoints, int max_runs) {
+  check_rays("hole_look_points", starts_W, direction_W, footpoints);
+  if (max_runs < 1) throw std::invalid_argument("hole_look_points: max_runs must be >= 1, got " + std::to_string(max_runs));
+  const auto missing = [&](std::size_t k) {
+    return footpoints[k].status == FootpointStatus::miss || footpoints[k].status == FootpointStatus::hole;
+  };
+  const std::size_t n = footpoints.size();
+  bool any_ok = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!footpoints[k].ok() && !missing(k)) return {};
+    any_ok |= footpoints[k].ok();
+  }
+  if (!any_ok) return {};
+  const Eigen::Vector3d d = direction_W.normalized();
+  std::vector<Eigen::Vector3d> points;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!missing(k) || (k > 0 && missing(k - 1))) continue;  // k: the first of a run
+    std::size_t end = k;
+    while (end < n && missing(end)) ++end;
+    double depth_sum = 0.0;
+    int depths = 0;
+    if (k > 0) {
+      depth_sum += depth_along(footpoints[k - 1], starts_W[k - 1], d);
+      ++depths;
+    }
+    if (end < n) {
+      depth_sum += depth_along(footpoints[end], starts_W[end], d);
+      ++depths;
+    }
+    if (depths > 0) points.push_back(starts_W[(k + end) / 2] + depth_sum / depths * d);
+    k = end;
+  }
+  if (points.size() > static_cast<std::size_t>(max_runs)) return {};
+  return points;
+}
+
+}  // namespace vbic::planning

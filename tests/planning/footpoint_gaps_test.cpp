@@ -1,0 +1,127 @@
+// Gap bridging and hole look points against a known surface: rays straight down onto a tilted
+// plane, whose true depth along each ray is known in closed form.
+#include "vbic/planning/footpoint_gaps.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace vbic::planning {
+namespace {
+
+// The plane z = 0.2 x, seen by rays from z = 1 going down (-z), starts along x every 1 cm.
+struct TiltedPlaneRays {
+  std::vector<Eigen::Vector3d> starts;
+  std::vector<Footpoint> footpoints;
+  Eigen::Vector3d direction = Eigen::Vector3d(0, 0, -2);  // any length
+  Eigen::Vector3d normal = Eigen::Vector3d(-0.2, 0, 1).normalized();
+
+  explicit TiltedPlaneRays(int n) {
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d start(0.01 * k, 0.003 * k, 1.0);
+      starts.push_back(start);
+      Footpoint f;
+      f.status = FootpointStatus::ok;
+      f.p_WF = on_plane(start);
+      f.n_WF = normal;
+      f.ray_parameter = start.z() - f.p_WF.z();
+      f.points_used = 30;
+      footpoints.push_back(f);
+    }
+  }
+  static Eigen::Vector3d on_plane(const Eigen::Vector3d& start) { return {start.x(), start.y(), 0.2 * start.x()}; }
+  void fail(int from, int to, FootpointStatus why) {
+    for (int k = from; k < to; ++k) footpoints[static_cast<std::size_t>(k)] = Footpoint{why};
+  }
+};
+
+TEST(BridgeGaps, AShortRunOnAPlaneIsFilledOnThePlaneAndOnItsRays) {
+  TiltedPlaneRays rays(20);
+  rays.fail(5, 9, FootpointStatus::hole);  // 4 samples: neighbours 5 cm apart
+  EXPECT_EQ(bridge_gaps(rays.starts, rays.direction, rays.footpoints, 0.06), 4);
+  for (int k = 5; k < 9; ++k) {
+    const Footpoint& f = rays.footpoints[static_cast<std::size_t>(k)];
+    ASSERT_TRUE(f.ok()) << k;
+    // Linear interpolation is exact on a plane sampled evenly along a line.
+    EXPECT_LT((f.p_WF - TiltedPlaneRays::on_plane(rays.starts[static_cast<std::size_t>(k)])).norm(), 1e-12) << k;
+    EXPECT_LT((f.n_WF - rays.normal).norm(), 1e-12) << k;
+    // On its own ray (eq. (1)): p = start + t d̂.
+    EXPECT_NEAR(f.ray_parameter, 1.0 - f.p_WF.z(), 1e-12);
+    EXPECT_EQ(f.points_used, 0);
+  }
+}
+
+TEST(BridgeGaps, LongRunsRunsAtTheEndsAndAZeroGapStayFailed) {
+  TiltedPlaneRays rays(20);
+  rays.fail(0, 2, FootpointStatus::miss);    // at the start: no neighbour before
+  rays.fail(6, 12, FootpointStatus::hole);   // neighbours 7 cm apart
+  rays.fail(17, 20, FootpointStatus::edge);  // at the end
+  std::vector<Footpoint> unchanged = rays.footpoints;
+  EXPECT_EQ(bridge_gaps(rays.starts, rays.direction, rays.footpoints, 0.0), 0);
+  EXPECT_EQ(bridge_gaps(rays.starts, rays.direction, rays.footpoints, 0.06), 0);
+  for (std::size_t k = 0; k < unchanged.size(); ++k) EXPECT_EQ(rays.footpoints[k].status, unchanged[k].status) << k;
+  EXPECT_EQ(bridge_gaps(rays.starts, rays.direction, rays.footpoints, 0.08), 6);  // now the middle one fits
+  EXPECT_FALSE(rays.footpoints[0].ok());
+  EXPECT_FALSE(rays.footpoints[19].ok());
+}
+
+TEST(BridgeGaps, RejectsBadInputNamingIt) {
+  TiltedPlaneRays rays(5);
+  auto starts = rays.starts;
+  starts.pop_back();
+  EXPECT_THROW(bridge_gaps(starts, rays.direction, rays.footpoints, 0.1), std::invalid_argument);
+  EXPECT_THROW(bridge_gaps(rays.starts, Eigen::Vector3d::Zero(), rays.footpoints, 0.1), std::invalid_argument);
+  EXPECT_THROW(bridge_gaps(rays.starts, rays.direction, rays.footpoints, -1.0), std::invalid_argument);
+  EXPECT_THROW(bridge_gaps(rays.starts, rays.direction, rays.footpoints, NAN), std::invalid_argument);
+  rays.footpoints[2].p_WF.x() = INFINITY;
+  try {
+    (void)bridge_gaps(rays.starts, rays.direction, rays.footpoints, 0.1);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("footpoint 2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HoleLookPoints, OnePointPerHoleOnItsMiddleRayAtTheSurface) {
+  TiltedPlaneRays rays(30);
+  rays.fail(4, 7, FootpointStatus::hole);
+  rays.fail(15, 16, FootpointStatus::miss);
+  rays.fail(26, 30, FootpointStatus::miss);  // at the end: one neighbour is enough
+  const std::vector<Eigen::Vector3d> points = hole_look_points(rays.starts, rays.direction, rays.footpoints, 3);
+  ASSERT_EQ(points.size(), 3u);
+  // Middle rays 5, 15 and 28. Between two neighbours centred on the run, the mean depth is
+  // exact on a plane; a run at the path's end takes its one neighbour's (ray 25's) depth.
+  const int middle[] = {5, 15, 28};
+  const double expected_z[] = {TiltedPlaneRays::on_plane(rays.starts[5]).z(), TiltedPlaneRays::on_plane(rays.starts[15]).z(),
+                               TiltedPlaneRays::on_plane(rays.starts[25]).z()};
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d& start = rays.starts[static_cast<std::size_t>(middle[i])];
+    EXPECT_NEAR(points[i].x(), start.x(), 1e-12) << i;  // on the middle ray
+    EXPECT_NEAR(points[i].y(), start.y(), 1e-12) << i;
+    EXPECT_NEAR(points[i].z(), expected_z[i], 1e-12) << i;
+  }
+}
+
+TEST(HoleLookPoints, NothingWorthALookGivesNoPoints) {
+  TiltedPlaneRays all_ok(10);
+  EXPECT_TRUE(hole_look_points(all_ok.starts, all_ok.direction, all_ok.footpoints, 3).empty());
+
+  TiltedPlaneRays with_edge(20);
+  with_edge.fail(3, 5, FootpointStatus::hole);
+  with_edge.fail(10, 11, FootpointStatus::grazing);  // looking again does not change a grazing ray
+  EXPECT_TRUE(hole_look_points(with_edge.starts, with_edge.direction, with_edge.footpoints, 3).empty());
+
+  TiltedPlaneRays scattered(40);
+  for (int k = 2; k < 40; k += 8) scattered.fail(k, k + 1, FootpointStatus::miss);  // 5 runs
+  EXPECT_TRUE(hole_look_points(scattered.starts, scattered.direction, scattered.footpoints, 3).empty());
+  EXPECT_EQ(hole_look_points(scattered.starts, scattered.direction, scattered.footpoints, 5).size(), 5u);
+
+  TiltedPlaneRays none_ok(6);
+  none_ok.fail(0, 6, FootpointStatus::miss);  // a curve beside the target
+  EXPECT_TRUE(hole_look_points(none_ok.starts, none_ok.direction, none_ok.footpoints, 3).empty());
+  EXPECT_THROW((void)hole_look_points(none_ok.starts, none_ok.direction, none_ok.footpoints, 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vbic::planning
