@@ -70,22 +70,25 @@ std::vector<Eigen::Vector3d> hole_look_points(const std::vector<Eigen::Vector3d>
                                               const std::vector<Footpoint>& footpoints, int max_runs) {
   check_rays("hole_look_points", starts_W, direction_W, footpoints);
   if (max_runs < 1) throw std::invalid_argument("hole_look_points: max_runs must be >= 1, got " + std::to_string(max_runs));
-  const auto missing = [&](std::size_t k) {
-    return footpoints[k].status == FootpointStatus::miss || footpoints[k].status == FootpointStatus::hole;
+  const auto fixable = [&](std::size_t k) {
+    const FootpointStatus s = footpoints[k].status;
+    return s == FootpointStatus::miss || s == FootpointStatus::hole || s == FootpointStatus::edge;
   };
   const std::size_t n = footpoints.size();
   bool any_ok = false;
   for (std::size_t k = 0; k < n; ++k) {
-    if (!footpoints[k].ok() && !missing(k)) return {};
+    if (!footpoints[k].ok() && !fixable(k)) return {};
     any_ok |= footpoints[k].ok();
   }
   if (!any_ok) return {};
   const Eigen::Vector3d d = direction_W.normalized();
   std::vector<Eigen::Vector3d> points;
   for (std::size_t k = 0; k < n; ++k) {
-    if (!missing(k) || (k > 0 && missing(k - 1))) continue;  // k: the first of a run
+    if (footpoints[k].ok() || (k > 0 && !footpoints[k - 1].ok())) continue;  // k: the first of a run
     std::size_t end = k;
-    while (end < n && missing(end)) ++end;
+    bool edge = false;
+    for (; end < n && !footpoints[end].ok(); ++end) edge |= footpoints[end].status == FootpointStatus::edge;
+    if (edge && (k == 0 || end == n)) return {};  // the surface ends there: an edge of the target
     double depth_sum = 0.0;
     int depths = 0;
     if (k > 0) {

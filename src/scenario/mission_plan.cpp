@@ -75,8 +75,8 @@ std::optional<PhaseFailure> Mission::plan() {
   m.footpoints_bridged = bridged;
   m.footpoint_rmse_m = ok ? std::sqrt(sum_sq / ok) : NAN;
   m.normal_mean_err_deg = ok ? sum_angle / ok : NAN;
-  // A closer look is worth it for up to 3 holes (misses and holes only: edges, grazing rays and a
-  // curve off the target are not holes to look into), and only with a dense cloud to fill them.
+  // A closer look is worth it for up to 3 holes in the cloud (not for grazing rays, the target's
+  // edge or a curve off the target), and only with a dense cloud to fill them.
   hole_points_W_.clear();
   if (first_bad && sc_.mapping.dense) hole_points_W_ = planning::hole_look_points(starts, plane.direction, footpoints, 3);
   if (first_bad) {

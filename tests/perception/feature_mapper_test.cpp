@@ -97,6 +97,34 @@ TEST(FeatureMapper, FreeformRgbdScan) {
   EXPECT_GE(m.fraction_within_1cm, 0.90);
 }
 
+// The other bundled targets, each scanned from 1 m off its nearest surface.
+TEST(FeatureMapper, PipeStereoScan) {
+  // Pipe r 0.15 m, axis along world y at (1.65, 0, 1.5): the scan faces its near side.
+  const testing::ScanMetrics m = run_scan({"pipe", {1.5, 0.0, 1.5}, {-1.0, 0.0, 0.0}, Sensor::stereo});
+  EXPECT_EQ(m.frames_ok, m.frames);
+  EXPECT_LE(m.ate_rmse_m, 0.005);
+  EXPECT_LE(m.median_map_error_m, 0.003);
+  EXPECT_GE(m.fraction_within_1cm, 0.90);
+}
+
+TEST(FeatureMapper, DomeStereoScan) {
+  // Apex at (1.5, 0, 1.5), facing −x.
+  const testing::ScanMetrics m = run_scan({"dome", {1.5, 0.0, 1.5}, {-1.0, 0.0, 0.0}, Sensor::stereo});
+  EXPECT_EQ(m.frames_ok, m.frames);
+  EXPECT_LE(m.ate_rmse_m, 0.005);
+  EXPECT_LE(m.median_map_error_m, 0.003);
+  EXPECT_GE(m.fraction_within_1cm, 0.90);
+}
+
+TEST(FeatureMapper, BladeRgbdScan) {
+  // Blade section, span vertical, chord along world y, 11 cm thick around x = 1.55.
+  const testing::ScanMetrics m = run_scan({"blade", {1.5, 0.15, 1.5}, {-1.0, 0.0, 0.0}, Sensor::rgbd});
+  EXPECT_EQ(m.frames_ok, m.frames);
+  EXPECT_LE(m.ate_rmse_m, 0.005);
+  EXPECT_LE(m.median_map_error_m, 0.003);
+  EXPECT_GE(m.fraction_within_1cm, 0.90);
+}
+
 TEST(FeatureMapper, FeaturelessBoardFailsCleanly) {
   MapperSummary summary;
   std::vector<TrackResult> results;

@@ -103,6 +103,16 @@ TEST(HoleLookPoints, OnePointPerHoleOnItsMiddleRayAtTheSurface) {
   }
 }
 
+TEST(HoleLookPoints, AnEdgeWithTheSurfaceOnBothSidesIsAHoleInTheCloud) {
+  TiltedPlaneRays rays(20);
+  rays.fail(8, 9, FootpointStatus::edge);
+  rays.fail(9, 11, FootpointStatus::hole);
+  rays.fail(11, 12, FootpointStatus::edge);
+  const std::vector<Eigen::Vector3d> points = hole_look_points(rays.starts, rays.direction, rays.footpoints, 3);
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_LT((points[0] - TiltedPlaneRays::on_plane(rays.starts[10])).norm(), 0.2 * 0.01 + 1e-12);  // ray 10, neighbours 7 and 12
+}
+
 TEST(HoleLookPoints, NothingWorthALookGivesNoPoints) {
   TiltedPlaneRays all_ok(10);
   EXPECT_TRUE(hole_look_points(all_ok.starts, all_ok.direction, all_ok.footpoints, 3).empty());
@@ -111,6 +121,11 @@ TEST(HoleLookPoints, NothingWorthALookGivesNoPoints) {
   with_edge.fail(3, 5, FootpointStatus::hole);
   with_edge.fail(10, 11, FootpointStatus::grazing);  // looking again does not change a grazing ray
   EXPECT_TRUE(hole_look_points(with_edge.starts, with_edge.direction, with_edge.footpoints, 3).empty());
+
+  TiltedPlaneRays edge_at_end(20);
+  edge_at_end.fail(3, 5, FootpointStatus::hole);
+  edge_at_end.fail(16, 20, FootpointStatus::edge);  // the curve runs off the target
+  EXPECT_TRUE(hole_look_points(edge_at_end.starts, edge_at_end.direction, edge_at_end.footpoints, 3).empty());
 
   TiltedPlaneRays scattered(40);
   for (int k = 2; k < 40; k += 8) scattered.fail(k, k + 1, FootpointStatus::miss);  // 5 runs

@@ -68,7 +68,7 @@ struct MapperParams {
   int global_ba_iterations = 20;
   double max_translation_per_frame_m = 0.3;  ///< beyond: a wild pose, treated as lost
   double max_rotation_per_frame_deg = 30.0;
-  int min_output_observations = 2;  ///< keyframes a point must be seen in to be output
+  int min_output_observations = 3;  ///< keyframes a point must be seen in to be output
   BaOptions ba;
 
   /// Throws std::invalid_argument naming the first bad field.

@@ -24,12 +24,14 @@ namespace vbic::planning {
 int bridge_gaps(const std::vector<Eigen::Vector3d>& starts_W, const Eigen::Vector3d& direction_W,
                 std::vector<Footpoint>& footpoints, double max_gap_m);
 
-/// Where the surface is expected under each run of `miss` and `hole` footpoints (the statuses
-/// that more views of the surface can change): on the run's middle ray, at the mean depth of its
-/// ok neighbours along the ray. Runs with no ok neighbour (at an open path's end) are skipped.
-/// Empty when any footpoint failed for another reason (an edge, a grazing ray, ...: looking
-/// again does not change those), when no footpoint is ok, or when more than `max_runs` runs
-/// remain (scattered failures are not a few holes). Throws std::invalid_argument for mismatched
+/// Where the surface is expected under each run of footpoints that more views of the surface can
+/// change: on the run's middle ray, at the mean depth of its ok neighbours along the ray. Such a
+/// run holds `miss` and `hole` footpoints, and `edge` ones too when it has ok neighbours on both
+/// sides (the surface goes on past it: the edge of a hole in the cloud, not of the target). Runs
+/// with no ok neighbour (at an open path's end) are skipped. Empty when any other footpoint
+/// failed (an edge at the path's end, a grazing ray, ...: looking again does not change those),
+/// when no footpoint is ok, or when more than `max_runs` runs remain (scattered failures are not
+/// a few holes). Throws std::invalid_argument for mismatched
 /// sizes, non-finite input or max_runs < 1.
 [[nodiscard]] std::vector<Eigen::Vector3d> hole_look_points(const std::vector<Eigen::Vector3d>& starts_W,
                                                             const Eigen::Vector3d& direction_W,
