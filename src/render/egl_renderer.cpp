@@ -2,7 +2,7 @@
 // draws into its own framebuffer object), on Mesa's surfaceless platform.
 #include "vbic/render/egl_renderer.hpp"
 
-#include "gl_scene.hpp"
+#include "gl_scene_renderer.hpp"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -100,7 +100,7 @@ class SurfacelessDisplay {
 
 detail::GlProc egl_get_proc(const char* name) { return reinterpret_cast<detail::GlProc>(eglGetProcAddress(name)); }
 
-class EglRenderer final : public Renderer {
+class EglRenderer final : public detail::GlSceneRenderer {
  public:
   explicit EglRenderer(const RendererParams& params) : display_(SurfacelessDisplay::acquire()) {
     try {
@@ -108,91 +108,34 @@ class EglRenderer final : public Renderer {
       // No attributes: a compatibility-profile context, which the fixed-function pipeline needs.
       context_ = eglCreateContext(display_, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, nullptr);
       if (context_ == EGL_NO_CONTEXT) fail("eglCreateContext(desktop OpenGL, no config)");
-      const std::lock_guard lock(mutex_);
-      const Current current(*this);
-      scene_ = std::make_unique<detail::GlScene>(&egl_get_proc, params);
-      description_ = "EGL (surfaceless): " + scene_->driver_description();
+      make_scene(&egl_get_proc, params, "EGL (surfaceless)");
     } catch (...) {
       if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
       SurfacelessDisplay::release();
       throw;
     }
   }
-
   ~EglRenderer() override {
-    {
-      const std::lock_guard lock(mutex_);
-      try {
-        const Current current(*this);
-        scene_.reset();
-      } catch (...) {
-        scene_.reset();  // not current: destroying the context frees the GL objects
-      }
-    }
+    destroy_scene();
     eglDestroyContext(display_, context_);
     SurfacelessDisplay::release();
   }
   EglRenderer(const EglRenderer&) = delete;
   EglRenderer& operator=(const EglRenderer&) = delete;
 
-  [[nodiscard]] std::string description() const override { return description_; }
-
  protected:
-  void do_add_mesh(const io::TriangleMesh& mesh, const geometry::Posed& X_WT) override {
-    const std::lock_guard lock(mutex_);
-    const Current current(*this);
-    scene_->add_mesh(mesh, X_WT);
+  std::mutex& mutex() override { return mutex_; }
+  void make_current() override {
+    // The bound API is per thread; a thread that never bound it would make a GLES context current.
+    if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) fail("eglBindAPI(EGL_OPENGL_API)");
+    if (eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) != EGL_TRUE) fail("eglMakeCurrent");
   }
-  void do_set_pose(int id, const geometry::Posed& X_WT) override {
-    const std::lock_guard lock(mutex_);
-    scene_->set_pose(id, X_WT);
-  }
-  void do_set_visible(int id, bool visible) override {
-    const std::lock_guard lock(mutex_);
-    scene_->set_visible(id, visible);
-  }
-  void do_set_background(const Eigen::Vector3f& rgb) override {
-    const std::lock_guard lock(mutex_);
-    scene_->set_background(rgb);
-  }
-  void do_set_light(const DirectionalLight& light) override {
-    const std::lock_guard lock(mutex_);
-    scene_->set_light(light);
-  }
-  RenderedView do_render(const geometry::PinholeIntrinsics& K, const geometry::Posed& X_WC, const ClipRange& clip,
-                         RenderOutputs outputs) override {
-    const std::lock_guard lock(mutex_);
-    const Current current(*this);
-    RenderedView view;
-    scene_->draw(K, X_WC, clip);
-    scene_->read_colour(K.width, K.height, view.colour);
-    if (outputs == RenderOutputs::colour_and_depth) scene_->read_depth(K.width, K.height, clip, view.depth);
-    return view;
-  }
+  void release_current() noexcept override { eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
 
  private:
-  // Makes the context current on this thread for one call and releases it after, so the next
-  // call may come from another thread. Requires mutex_ to be held.
-  class Current {
-   public:
-    explicit Current(EglRenderer& r) : display_(r.display_) {
-      // The bound API is per thread; a thread that never bound it would make a GLES context current.
-      if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) fail("eglBindAPI(EGL_OPENGL_API)");
-      if (eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, r.context_) != EGL_TRUE) fail("eglMakeCurrent");
-    }
-    ~Current() { eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
-    Current(const Current&) = delete;
-    Current& operator=(const Current&) = delete;
-
-   private:
-    EGLDisplay display_;
-  };
-
   EGLDisplay display_;
   EGLContext context_ = EGL_NO_CONTEXT;
-  std::mutex mutex_;
-  std::unique_ptr<detail::GlScene> scene_;
-  std::string description_;
+  std::mutex mutex_;  // this renderer's calls one at a time; other EGL renderers do not wait
 };
 
 }  // namespace

@@ -70,59 +70,50 @@ testing::ScanMetrics run_scan(const ScanCase& c, MapperSummary* summary_out = nu
   return m;
 }
 
-TEST(FeatureMapper, BoardStereoScan) {
-  const testing::ScanMetrics m =
-      run_scan({"board", {1.5, 0.0, 0.353553}, {-0.7071068, 0.0, 0.7071068}, Sensor::stereo});
+// The issue's floors for a scan: every frame tracked, ATE RMSE ≤ 5 mm with no alignment (the
+// map starts at the first true pose), map median ≤ 3 mm from the mesh and ≥ 90 % within 1 cm.
+void expect_issue_floors(const testing::ScanMetrics& m) {
   EXPECT_EQ(m.frames_ok, m.frames);
   EXPECT_LE(m.ate_rmse_m, 0.005);
   EXPECT_LE(m.median_map_error_m, 0.003);
   EXPECT_GE(m.fraction_within_1cm, 0.90);
+}
+
+TEST(FeatureMapper, BoardStereoScan) {
+  const testing::ScanMetrics m =
+      run_scan({"board", {1.5, 0.0, 0.353553}, {-0.7071068, 0.0, 0.7071068}, Sensor::stereo});
+  expect_issue_floors(m);
 }
 
 
 TEST(FeatureMapper, HalfCylinderStereoScan) {
   // Centred on the crest, at target (0, 0, 0.3): world (1.5, 0, 1.5), facing −x.
   const testing::ScanMetrics m = run_scan({"half_cylinder", {1.5, 0.0, 1.5}, {-1.0, 0.0, 0.0}, Sensor::stereo});
-  EXPECT_EQ(m.frames_ok, m.frames);
-  EXPECT_LE(m.ate_rmse_m, 0.005);
-  EXPECT_LE(m.median_map_error_m, 0.003);
-  EXPECT_GE(m.fraction_within_1cm, 0.90);
+  expect_issue_floors(m);
 }
 
 TEST(FeatureMapper, FreeformRgbdScan) {
   const testing::ScanMetrics m = run_scan({"freeform", {1.6, 0.0, 1.5}, {-1.0, 0.0, 0.0}, Sensor::rgbd});
-  EXPECT_EQ(m.frames_ok, m.frames);
-  EXPECT_LE(m.ate_rmse_m, 0.005);
-  EXPECT_LE(m.median_map_error_m, 0.003);
-  EXPECT_GE(m.fraction_within_1cm, 0.90);
+  expect_issue_floors(m);
 }
 
 // The other bundled targets, each scanned from 1 m off its nearest surface.
 TEST(FeatureMapper, PipeStereoScan) {
   // Pipe r 0.15 m, axis along world y at (1.65, 0, 1.5): the scan faces its near side.
   const testing::ScanMetrics m = run_scan({"pipe", {1.5, 0.0, 1.5}, {-1.0, 0.0, 0.0}, Sensor::stereo});
-  EXPECT_EQ(m.frames_ok, m.frames);
-  EXPECT_LE(m.ate_rmse_m, 0.005);
-  EXPECT_LE(m.median_map_error_m, 0.003);
-  EXPECT_GE(m.fraction_within_1cm, 0.90);
+  expect_issue_floors(m);
 }
 
 TEST(FeatureMapper, DomeStereoScan) {
   // Apex at (1.5, 0, 1.5), facing −x.
   const testing::ScanMetrics m = run_scan({"dome", {1.5, 0.0, 1.5}, {-1.0, 0.0, 0.0}, Sensor::stereo});
-  EXPECT_EQ(m.frames_ok, m.frames);
-  EXPECT_LE(m.ate_rmse_m, 0.005);
-  EXPECT_LE(m.median_map_error_m, 0.003);
-  EXPECT_GE(m.fraction_within_1cm, 0.90);
+  expect_issue_floors(m);
 }
 
 TEST(FeatureMapper, BladeRgbdScan) {
   // Blade section, span vertical, chord along world y, 11 cm thick around x = 1.55.
   const testing::ScanMetrics m = run_scan({"blade", {1.5, 0.15, 1.5}, {-1.0, 0.0, 0.0}, Sensor::rgbd});
-  EXPECT_EQ(m.frames_ok, m.frames);
-  EXPECT_LE(m.ate_rmse_m, 0.005);
-  EXPECT_LE(m.median_map_error_m, 0.003);
-  EXPECT_GE(m.fraction_within_1cm, 0.90);
+  expect_issue_floors(m);
 }
 
 TEST(FeatureMapper, FeaturelessBoardFailsCleanly) {
