@@ -29,6 +29,18 @@ void MapperParams::validate() const {
   if (local_ba_iterations < 0 || global_ba_iterations < 0) fail("BA iterations must be >= 0", std::min(local_ba_iterations, global_ba_iterations));
   if (!(max_translation_per_frame_m > 0.0)) fail("max_translation_per_frame_m must be > 0", max_translation_per_frame_m);
   if (!(max_rotation_per_frame_deg > 0.0)) fail("max_rotation_per_frame_deg must be > 0", max_rotation_per_frame_deg);
+  if (relocalisation_candidates < 1) fail("relocalisation_candidates must be >= 1", relocalisation_candidates);
+  if (relocalisation_min_inliers < min_inliers) fail("relocalisation_min_inliers must be >= min_inliers", relocalisation_min_inliers);
+  if (pnp_ransac_iterations < 1) fail("pnp_ransac_iterations must be >= 1", pnp_ransac_iterations);
+  if (!(pnp_reprojection_px > 0.0)) fail("pnp_reprojection_px must be > 0", pnp_reprojection_px);
+  if (place_max_descriptor_distance < 0 || place_max_descriptor_distance > 256) fail("place_max_descriptor_distance must be in [0, 256]", place_max_descriptor_distance);
+  if (!(place_ratio > 0.0 && place_ratio <= 1.0)) fail("place_ratio must be in (0, 1]", place_ratio);
+  if (vocabulary_words < 1) fail("vocabulary_words must be >= 1", vocabulary_words);
+  if (vocabulary_keyframes < 1) fail("vocabulary_keyframes must be >= 1", vocabulary_keyframes);
+  if (loop_candidates < 1) fail("loop_candidates must be >= 1", loop_candidates);
+  if (loop_min_inliers < min_inliers) fail("loop_min_inliers must be >= min_inliers", loop_min_inliers);
+  if (covisible_min_points < 1) fail("covisible_min_points must be >= 1", covisible_min_points);
+  if (pose_graph_iterations < 1) fail("pose_graph_iterations must be >= 1", pose_graph_iterations);
   if (min_output_observations < 1) fail("min_output_observations must be >= 1", min_output_observations);
 }
 
@@ -103,13 +115,34 @@ TrackResult FeatureMapper::track(const Frame& frame) {
   }
   result.matches = matches;
   geometry::Posed X_WC = X_predicted;
-  const int inliers = s.optimize_pose(frame, X_WC, point_of_feature);
+  int inliers = s.optimize_pose(frame, X_WC, point_of_feature);
   result.inliers = inliers;
 
-  const geometry::Posed step = X_last.inverse() * X_WC;
+  geometry::Posed step = X_last.inverse() * X_WC;
   const double step_m = step.translation().norm();
   const double step_deg = Eigen::AngleAxisd(step.linear()).angle() * 180.0 / std::numbers::pi;
-  if (inliers < p.min_inliers || step_m > p.max_translation_per_frame_m || step_deg > p.max_rotation_per_frame_deg) {
+  const bool failed =
+      inliers < p.min_inliers || step_m > p.max_translation_per_frame_m || step_deg > p.max_rotation_per_frame_deg;
+  bool relocalised = false;
+  if (failed && p.relocalisation) {
+    // Place recognition over the keyframes and PnP: the camera may be anywhere in the map now,
+    // so no jump check, but stricter inlier checks (relocalise()).
+    const auto t_reloc = std::chrono::steady_clock::now();
+    geometry::Posed X_reloc = X_WC;
+    std::vector<int> reloc_points;
+    int reloc_inliers = 0;
+    relocalised = s.relocalise(frame, X_reloc, reloc_points, reloc_inliers);
+    if (relocalised) {
+      X_WC = X_reloc;
+      point_of_feature = std::move(reloc_points);
+      inliers = reloc_inliers;
+      result.inliers = inliers;
+      step = X_last.inverse() * X_WC;
+      ++s.relocalisations;
+    }
+    result.relocalisation_ms = ms_since(t_reloc);
+  }
+  if (failed && !relocalised) {
     result.status = TrackingStatus::lost;
     result.message = inliers < p.min_inliers
                          ? "lost: " + std::to_string(inliers) + " inliers of " + std::to_string(matches) +
@@ -126,11 +159,13 @@ TrackResult FeatureMapper::track(const Frame& frame) {
     if (q >= 0) ++s.points[static_cast<std::size_t>(q)].found;
   }
   s.velocity = step;
-  s.have_velocity = was_ok;
+  s.have_velocity = was_ok && !relocalised;  // no motion model across a loss
   ++s.frames_since_keyframe;
   result.status = TrackingStatus::ok;
+  result.relocalised = relocalised;
   result.X_MC = X_WC;
   record.status = TrackingStatus::ok;
+  record.relocalised = relocalised;
   const bool keyframe = s.need_keyframe(frame, point_of_feature, inliers);
   result.tracking_ms = ms_since(t_start);
   if (keyframe) {
@@ -153,6 +188,8 @@ TrackResult FeatureMapper::track(const Frame& frame) {
     }
     s.insert_keyframe(frame, frame_index, X_WC, point_of_feature);
     result.keyframe = true;
+    result.loop_closed = s.last_keyframe_closed_loop;
+    result.loop_ms = s.last_loop_ms;
     result.X_MC = s.keyframes.back().X_WC;  // after local BA when it runs in track()
     result.mapping_ms = ms_since(t_mapping);
   }
@@ -160,7 +197,9 @@ TrackResult FeatureMapper::track(const Frame& frame) {
   record.X_KC = s.keyframes.back().X_WC.inverse() * X_WC;
   if (result.keyframe) record.X_KC = geometry::Posed::Identity();
   s.records.push_back(record);
-  result.message = "tracked " + std::to_string(inliers) + " of " + std::to_string(matches) + " matches";
+  result.message = relocalised ? "relocalised with " + std::to_string(inliers) + " inliers"
+                               : "tracked " + std::to_string(inliers) + " of " + std::to_string(matches) + " matches";
+  if (result.loop_closed) result.message += "; loop closed";
   return result;
 }
 
@@ -181,11 +220,15 @@ MapperSummary FeatureMapper::finish() {
       s.keyframes.size() > 1 ? s.bundle_adjust({}, s.params.global_ba_iterations) : BaStatus::converged;
   summary.keyframes = static_cast<int>(keyframes().size());
   summary.keyframes_culled = s.keyframes_culled;
+  summary.frames_relocalised = s.relocalisations;
+  summary.loop_closures = s.loop_closures;
   summary.points = static_cast<int>(map_points().size());
   summary.ok = summary.global_ba_status != BaStatus::failed;
   summary.message = std::to_string(summary.frames_ok) + " of " + std::to_string(summary.frames) + " frames tracked, " +
                     std::to_string(summary.frames_lost) + " lost, " + std::to_string(summary.keyframes) +
-                    " keyframes (" + std::to_string(summary.keyframes_culled) + " more culled), " + std::to_string(summary.points) + " map points";
+                    " keyframes (" + std::to_string(summary.keyframes_culled) + " more culled), " + std::to_string(summary.points) + " map points, " +
+                    std::to_string(summary.frames_relocalised) + " relocalised, " +
+                    std::to_string(summary.loop_closures) + " loop closures";
   return summary;
 }
 
@@ -196,6 +239,7 @@ std::vector<TrajectoryPose> FeatureMapper::trajectory() const {
     TrajectoryPose pose;
     pose.timestamp_s = r.timestamp_s;
     pose.status = r.status;
+    pose.relocalised = r.relocalised;
     if (r.status == TrackingStatus::ok) {
       pose.X_MC = state_->keyframe_pose(r.reference_keyframe) * r.X_KC;
     }

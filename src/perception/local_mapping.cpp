@@ -81,7 +81,10 @@ void FeatureMapper::State::insert_keyframe(const Frame& frame, int frame_index, 
     }
   }
   frames_since_keyframe = 0;
+  update_place_recognition(k);
   if (k == 0) return;
+  // Before the local BA's snapshot, so that it starts from the corrected poses.
+  detect_and_close_loop(k);
   if (params.local_ba_delay_frames == 0) {
     (void)bundle_adjust(local_window(), params.local_ba_iterations);
     cull_points();

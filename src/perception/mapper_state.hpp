@@ -5,7 +5,10 @@
 
 #include "vbic/perception/feature_mapper.hpp"
 
+#include "place_recognition.hpp"
+
 #include <future>
+#include <map>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -33,6 +36,8 @@ struct KeyframeData {
   bool bad = false;
   int parent = -1;
   geometry::Posed X_PK = geometry::Posed::Identity();
+  detail::BowVector bow{};  // word histogram of its features (empty until the vocabulary exists)
+  std::vector<int> feature_words{};  // the word of each feature (idem)
 };
 
 struct FrameRecord {
@@ -40,6 +45,7 @@ struct FrameRecord {
   TrackingStatus status = TrackingStatus::not_initialized;
   int reference_keyframe = -1;
   geometry::Posed X_KC = geometry::Posed::Identity();
+  bool relocalised = false;
 };
 
 // Feature indices of a frame by 16-px grid cell, for the window searches.
@@ -92,11 +98,48 @@ struct FeatureMapper::State {
 
   // tracking.cpp
   [[nodiscard]] geometry::Posed last_good_pose() const;
-  // Per feature of `frame`, the map point matched to it (or −1); counts `visible`.
+  // Per feature of `frame`, the map point matched to it (or −1); counts `visible` unless
+  // `count_visible` is false. With `point_mask`, only the points it flags are projected.
   [[nodiscard]] std::vector<int> search_by_projection(const Frame& frame, const geometry::Posed& X_WC,
-                                                      double radius);
+                                                      double radius, const std::vector<char>* point_mask = nullptr,
+                                                      bool count_visible = true);
   // Motion-only BA; unmatches outliers in `point_of_feature`; returns the inlier count.
   int optimize_pose(const Frame& frame, geometry::Posed& X_WC, std::vector<int>& point_of_feature) const;
+
+  // relocalisation.cpp: place recognition and the pose of a frame from a keyframe's points.
+  detail::Vocabulary vocabulary;
+  int relocalisations = 0;
+  // Trains the vocabulary once enough keyframes exist and gives keyframe k its histogram.
+  void update_place_recognition(int k);
+  // Up to `count` keyframes by histogram score against `bow`, best first, skipping `excluded`
+  // ones and scores below `min_score`; before the vocabulary exists every keyframe, newest first.
+  [[nodiscard]] std::vector<int> place_candidates(const detail::BowVector& bow, const std::vector<char>& excluded,
+                                                  double min_score, int count) const;
+  // Per feature of `frame`, a map point of keyframe k matched by descriptor alone (ratio test),
+  // among the features of the same word (`frame_words`, all features without a vocabulary).
+  [[nodiscard]] std::vector<int> match_keyframe_points(const Frame& frame, const std::vector<int>& frame_words,
+                                                       int k) const;
+  // The pose of `frame` from keyframe k's points: descriptor matches, PnP + RANSAC, motion-only
+  // BA, search by projection of the `point_mask` points (all if null) and BA again. Returns the
+  // final inliers (0 on failure) with X_WC and point_of_feature set.
+  int pose_from_keyframe(const Frame& frame, const std::vector<int>& frame_words, int k,
+                         const std::vector<char>* point_mask, bool count_visible, geometry::Posed& X_WC,
+                         std::vector<int>& point_of_feature);
+  // Relocalisation of a lost frame against the whole map; false when no candidate passes.
+  bool relocalise(const Frame& frame, geometry::Posed& X_WC, std::vector<int>& point_of_feature, int& inliers);
+
+  // loop_closing.cpp
+  int loop_closures = 0;
+  bool last_keyframe_closed_loop = false;
+  double last_loop_ms = 0.0;  // loop detection (and correction) of the last keyframe
+  // Keyframes sharing at least params.covisible_min_points map points with keyframe k, by count.
+  [[nodiscard]] std::map<int, int> covisible_keyframes(int k) const;
+  // After keyframe k's points are made: looks for an old keyframe showing the same place and,
+  // if the geometry agrees, corrects the keyframes by a pose graph and fuses duplicate points.
+  void detect_and_close_loop(int k);
+  void correct_loop(int old_kf, int k, const geometry::Posed& X_WK_loop);
+  int fuse_points(int keyframe, const std::vector<int>& candidates);
+  void merge_point(int keep, int drop);
 
   // local_mapping.cpp
   void initialize(const Frame& frame, int frame_index);

@@ -47,7 +47,8 @@ geometry::Posed FeatureMapper::State::last_good_pose() const {
 }
 
 std::vector<int> FeatureMapper::State::search_by_projection(const Frame& frame, const geometry::Posed& X_WC,
-                                                            double radius) {
+                                                            double radius, const std::vector<char>* point_mask,
+                                                            bool count_visible) {
   const geometry::PinholeIntrinsics& K = calib.intrinsics;
   const geometry::Posed X_CW = X_WC.inverse();
   const Eigen::Vector3d p_WC = X_WC.translation();
@@ -57,14 +58,14 @@ std::vector<int> FeatureMapper::State::search_by_projection(const Frame& frame, 
   std::vector<int> candidates;
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
     MapPointData& mp = points[static_cast<std::size_t>(i)];
-    if (mp.bad) continue;
+    if (mp.bad || (point_mask && !(*point_mask)[static_cast<std::size_t>(i)])) continue;
     const Eigen::Vector3d p_C = X_CW * mp.p_W;
     if (p_C.z() < 0.05) continue;
     const Eigen::Vector2d px = K.project(p_C);
     if (!K.contains(px.x(), px.y())) continue;
     // Seen from more than 60° off its mean viewing direction, its descriptor no longer matches.
     if ((mp.p_W - p_WC).normalized().dot(mp.view_direction_W) < 0.5) continue;
-    ++mp.visible;
+    if (count_visible) ++mp.visible;
     const double u_right = px.x() - calib.bf() / p_C.z();
     grid.query(px.x(), px.y(), radius, candidates);
     int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max(), best_f = -1;

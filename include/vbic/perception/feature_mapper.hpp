@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// Feature-based visual mapping (after ORB-SLAM2's tracking and local mapping, without loop
-/// closing): frames from the stereo or RGB-D front end in, camera poses and a sparse map out.
+/// Feature-based visual mapping (after ORB-SLAM2's tracking, local mapping, relocalisation and
+/// loop closing, metric: stereo or RGB-D): frames from the stereo or RGB-D front end in, camera poses and a sparse map out.
 ///
 /// The map frame M is the first tracked camera's frame: X_MC of the first frame is the identity
 /// (so against ground truth, X_MC = X_WC0⁻¹ X_WC). Per frame, track():
@@ -9,13 +9,16 @@
 ///  2. matches map points projected into the frame to its features (window search, Hamming),
 ///  3. refines the pose by motion-only bundle adjustment (Huber; outliers dropped over 3 rounds),
 ///  4. reports `lost` when fewer than `min_inliers` survive or the pose jumps implausibly: the
-///     frame then gets no pose and the map is not touched; the next frames retry from the last
-///     good pose with a wider window (the only relocalisation),
+///     frame then gets no pose and the map is not touched; a frame that fails is first retried
+///     around the last good pose with a wider window, then relocalised by place recognition
+///     over the keyframes and PnP (MapperParams::relocalisation),
 ///  5. decides on a keyframe (too few tracked points relative to the reference keyframe, too
 ///     many new close points, or too long since the last one); a keyframe adds new points from
 ///     its stereo depth, runs a local bundle adjustment of the last `local_window` keyframes
 ///     (others that see their points held fixed, the first keyframe always fixed: the gauge)
-///     culls points that are rarely re-observed, and (optionally) redundant keyframes.
+///     culls points that are rarely re-observed, and (optionally) redundant keyframes; a new
+///     keyframe that shows an old place outside its covisible keyframes closes a loop (pose
+///     graph over the keyframes, duplicate points fused; MapperParams::loop_closure).
 /// finish() runs a global bundle adjustment over every keyframe and point.
 ///
 /// Local BA runs in a background thread by default (MapperParams::local_ba_delay_frames), its
@@ -69,6 +72,37 @@ struct MapperParams {
   double max_translation_per_frame_m = 0.3;  ///< beyond: a wild pose, treated as lost
   double max_rotation_per_frame_deg = 30.0;
   int min_output_observations = 2;  ///< keyframes a point must be seen in to be output
+  /// Relocalisation, when tracking fails (after the retry around the last good pose): the
+  /// frame's word histogram ranks the keyframes, and for the best `relocalisation_candidates`
+  /// its features are matched to the keyframe's points by descriptor (≤
+  /// `place_max_descriptor_distance`, ratio `place_ratio`), the pose found by PnP + RANSAC
+  /// (`pnp_ransac_iterations`, `pnp_reprojection_px`), refined by motion-only BA, more points
+  /// found by projection and the pose refined again. Accepted with >= `relocalisation_min_inliers`
+  /// inliers that are at least half of the projected matches and a refined pose within 5 cm / 6°
+  /// of the RANSAC one; the jump check does not apply (the camera may be anywhere in the map).
+  bool relocalisation = true;
+  int relocalisation_candidates = 3;
+  int relocalisation_min_inliers = 50;
+  int pnp_ransac_iterations = 200;
+  double pnp_reprojection_px = 4.0;
+  int place_max_descriptor_distance = 64;
+  double place_ratio = 0.8;
+  /// The place-recognition vocabulary: `vocabulary_words` binary words clustered from the
+  /// descriptors of the first `vocabulary_keyframes` keyframes (before, every keyframe is a
+  /// candidate).
+  int vocabulary_words = 256;
+  int vocabulary_keyframes = 3;
+  /// Loop closure, at each new keyframe: the best `loop_candidates` keyframes by histogram score
+  /// that share fewer than `covisible_min_points` points with it (and are not among its
+  /// `local_window` predecessors), scoring at least as well as its least similar covisible
+  /// keyframe, are checked as in relocalisation against the candidate's covisible points; with
+  /// >= `loop_min_inliers` inliers the keyframe poses are corrected by a pose graph
+  /// (`pose_graph_iterations`), points move with their first keyframe, duplicates are fused.
+  bool loop_closure = true;
+  int loop_candidates = 3;
+  int loop_min_inliers = 60;
+  int covisible_min_points = 15;
+  int pose_graph_iterations = 20;
   BaOptions ba;
 
   /// Throws std::invalid_argument naming the first bad field.
@@ -85,6 +119,10 @@ struct TrackResult {
   int matches = 0;   ///< map points matched before motion-only BA
   int inliers = 0;   ///< after
   bool keyframe = false;
+  /// Tracking had failed and the pose was found again by place recognition (status is ok).
+  bool relocalised = false;
+  /// This frame's keyframe closed a loop: the keyframes were corrected (X_MC is the corrected pose).
+  bool loop_closed = false;
   std::string message;
   /// Wall times of this call (milliseconds), for profiling; not part of the result proper.
   double tracking_ms = 0.0;  ///< search by projection, motion-only BA, keyframe decision
@@ -92,6 +130,8 @@ struct TrackResult {
   double ba_wait_ms = 0.0;   ///< waiting for a background local BA to finish
   /// The background local BA applied in this call (if any): its solve time in its own thread.
   double background_ba_ms = 0.0;
+  double relocalisation_ms = 0.0;  ///< place recognition and PnP of a failed frame (in tracking_ms)
+  double loop_ms = 0.0;            ///< loop detection and correction at a keyframe (in mapping_ms)
 };
 
 /// One frame of the camera trajectory; X_MC is re-derived from its reference keyframe, so it
@@ -100,6 +140,7 @@ struct TrajectoryPose {
   double timestamp_s = 0.0;
   TrackingStatus status = TrackingStatus::not_initialized;
   geometry::Posed X_MC = geometry::Posed::Identity();  ///< meaningful only when status == ok
+  bool relocalised = false;  ///< found again by relocalisation after a loss
 };
 
 struct KeyframePose {
@@ -121,6 +162,8 @@ struct MapperSummary {
   std::string message;
   int frames = 0, frames_ok = 0, frames_lost = 0, keyframes = 0, points = 0;
   int keyframes_culled = 0;  ///< removed as redundant (not counted in `keyframes`)
+  int frames_relocalised = 0;  ///< frames tracked again by relocalisation after a loss
+  int loop_closures = 0;
   BaStatus global_ba_status = BaStatus::failed;
 };
 

@@ -1,0 +1,169 @@
+// Place recognition over keyframes and the pose of a frame from a keyframe's map points (PnP +
+// RANSAC, then motion-only BA): relocalisation after a loss, and the geometric check of a loop.
+#include "mapper_state.hpp"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+namespace vbic::perception {
+
+void FeatureMapper::State::update_place_recognition(int k) {
+  const int needed = params.vocabulary_keyframes;
+  if (vocabulary.empty()) {
+    if (k + 1 < needed) return;
+    // Trained once, from the first keyframes' descriptors (evenly thinned to ≤ 4096: ~10 ms).
+    std::vector<Descriptor> all;
+    for (int i = 0; i <= k; ++i) {
+      for (const Feature& f : keyframes[static_cast<std::size_t>(i)].frame.features) all.push_back(f.descriptor);
+    }
+    std::vector<Descriptor> sample;
+    const std::size_t n = std::min<std::size_t>(all.size(), 4096);
+    for (std::size_t i = 0; i < n; ++i) sample.push_back(all[i * all.size() / n]);
+    vocabulary = detail::Vocabulary::train(sample, params.vocabulary_words, 4);
+    for (int i = 0; i < k; ++i) {
+      KeyframeData& kf = keyframes[static_cast<std::size_t>(i)];
+      if (!kf.bad) kf.bow = vocabulary.transform(kf.frame.features, &kf.feature_words);
+    }
+  }
+  KeyframeData& kf = keyframes[static_cast<std::size_t>(k)];
+  kf.bow = vocabulary.transform(kf.frame.features, &kf.feature_words);
+}
+
+std::vector<int> FeatureMapper::State::place_candidates(const detail::BowVector& bow, const std::vector<char>& excluded,
+                                                        double min_score, int count) const {
+  std::vector<std::pair<double, int>> scored;
+  for (int k = static_cast<int>(keyframes.size()) - 1; k >= 0; --k) {
+    const KeyframeData& kf = keyframes[static_cast<std::size_t>(k)];
+    if (kf.bad || (!excluded.empty() && excluded[static_cast<std::size_t>(k)])) continue;
+    // Without a vocabulary (the first keyframes) every keyframe is a candidate, newest first.
+    const double score = vocabulary.empty() ? 1.0 : detail::bow_score(bow, kf.bow);
+    if (score >= min_score) scored.emplace_back(score, k);
+  }
+  // Best score first; ties to the newer keyframe (stable: the list is newest first).
+  std::stable_sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<int> out;
+  for (std::size_t i = 0; i < scored.size() && static_cast<int>(i) < count; ++i) out.push_back(scored[i].second);
+  return out;
+}
+
+std::vector<int> FeatureMapper::State::match_keyframe_points(const Frame& frame, const std::vector<int>& frame_words,
+                                                             int k) const {
+  std::vector<int> point_of_feature(frame.features.size(), -1);
+  std::vector<int> distance_of_feature(frame.features.size(), std::numeric_limits<int>::max());
+  const KeyframeData& kf = keyframes[static_cast<std::size_t>(k)];
+  // The frame's features by word; one bucket of all of them without a vocabulary.
+  const bool by_word = !vocabulary.empty() && frame_words.size() == frame.features.size() &&
+                       kf.feature_words.size() == kf.frame.features.size();
+  std::vector<std::vector<int>> bucket(by_word ? static_cast<std::size_t>(vocabulary.size()) : 1);
+  for (int f = 0; f < static_cast<int>(frame.features.size()); ++f) {
+    bucket[by_word ? static_cast<std::size_t>(frame_words[static_cast<std::size_t>(f)]) : 0].push_back(f);
+  }
+  for (int g = 0; g < static_cast<int>(kf.point_of_feature.size()); ++g) {
+    const int p = kf.point_of_feature[static_cast<std::size_t>(g)];
+    if (p < 0 || points[static_cast<std::size_t>(p)].bad) continue;
+    const Descriptor& d = kf.frame.features[static_cast<std::size_t>(g)].descriptor;
+    int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max(), best_f = -1;
+    for (const int f : bucket[by_word ? static_cast<std::size_t>(kf.feature_words[static_cast<std::size_t>(g)]) : 0]) {
+      const int dist = hamming_distance(d, frame.features[static_cast<std::size_t>(f)].descriptor);
+      if (dist < best) {
+        second = best, best = dist, best_f = f;
+      } else if (dist < second) {
+        second = dist;
+      }
+    }
+    // No position to narrow the search: a stricter distance and ratio than tracking's.
+    if (best_f < 0 || best > params.place_max_descriptor_distance) continue;
+    if (second != std::numeric_limits<int>::max() && best > params.place_ratio * second) continue;
+    if (best < distance_of_feature[static_cast<std::size_t>(best_f)]) {
+      distance_of_feature[static_cast<std::size_t>(best_f)] = best;
+      point_of_feature[static_cast<std::size_t>(best_f)] = p;
+    }
+  }
+  return point_of_feature;
+}
+
+int FeatureMapper::State::pose_from_keyframe(const Frame& frame, const std::vector<int>& frame_words, int k,
+                                             const std::vector<char>* point_mask, bool count_visible,
+                                             geometry::Posed& X_WC, std::vector<int>& point_of_feature) {
+  std::vector<int> matched = match_keyframe_points(frame, frame_words, k);
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  std::vector<int> feature_of;
+  for (int f = 0; f < static_cast<int>(matched.size()); ++f) {
+    const int p = matched[static_cast<std::size_t>(f)];
+    if (p < 0) continue;
+    const Eigen::Vector3d& p_W = points[static_cast<std::size_t>(p)].p_W;
+    const Eigen::Vector2d& uv = frame.features[static_cast<std::size_t>(f)].uv;
+    object.emplace_back(p_W.x(), p_W.y(), p_W.z());
+    image.emplace_back(uv.x(), uv.y());
+    feature_of.push_back(f);
+  }
+  if (static_cast<int>(object.size()) < params.min_inliers) return 0;
+  const geometry::PinholeIntrinsics& K = calib.intrinsics;
+  const cv::Matx33d camera(K.fx, 0.0, K.cx, 0.0, K.fy, K.cy, 0.0, 0.0, 1.0);
+  cv::Mat rvec, tvec;
+  std::vector<int> ransac_inliers;
+  // OpenCV's RANSAC seeds its own generator per call: the same matches give the same pose.
+  const bool solved = cv::solvePnPRansac(object, image, camera, cv::noArray(), rvec, tvec, false,
+                                         params.pnp_ransac_iterations, static_cast<float>(params.pnp_reprojection_px),
+                                         0.99, ransac_inliers, cv::SOLVEPNP_AP3P);
+  if (!solved || static_cast<int>(ransac_inliers.size()) < params.min_inliers) return 0;
+  cv::Mat R_cv;
+  cv::Rodrigues(rvec, R_cv);
+  Eigen::Matrix3d R_CW;
+  Eigen::Vector3d t_CW;
+  cv::cv2eigen(R_cv, R_CW);
+  cv::cv2eigen(tvec, t_CW);
+  if (!R_CW.allFinite() || !t_CW.allFinite()) return 0;
+  geometry::Posed X_CW = geometry::Posed::Identity();
+  X_CW.linear() = Eigen::Quaterniond(R_CW).normalized().toRotationMatrix();
+  X_CW.translation() = t_CW;
+  geometry::Posed X = X_CW.inverse();
+  std::vector<int> pof(frame.features.size(), -1);
+  for (const int i : ransac_inliers) {
+    const int f = feature_of[static_cast<std::size_t>(i)];
+    pof[static_cast<std::size_t>(f)] = matched[static_cast<std::size_t>(f)];
+  }
+  if (optimize_pose(frame, X, pof) < params.min_inliers) return 0;
+  const geometry::Posed X_pnp = X;
+  // More points by projection (as tracking), then the pose again on all of them.
+  pof = search_by_projection(frame, X, params.search_radius_px, point_mask, count_visible);
+  int matches = 0;
+  for (const int q : pof) matches += q >= 0 ? 1 : 0;
+  const int inliers = optimize_pose(frame, X, pof);
+  // The usual checks, stricter: many inliers, most of the projected matches agreeing, and the
+  // refined pose close to the RANSAC one (a consensus of a few wrong matches would move).
+  const geometry::Posed change = X_pnp.inverse() * X;
+  const bool consistent = change.translation().norm() < 0.05 && Eigen::AngleAxisd(change.linear()).angle() < 0.1;
+  if (inliers < params.relocalisation_min_inliers || 2 * inliers < matches || !consistent) return 0;
+  X_WC = X;
+  point_of_feature = std::move(pof);
+  return inliers;
+}
+
+bool FeatureMapper::State::relocalise(const Frame& frame, geometry::Posed& X_WC, std::vector<int>& point_of_feature,
+                                      int& inliers) {
+  if (static_cast<int>(frame.features.size()) < params.relocalisation_min_inliers) return false;
+  std::vector<int> words;
+  const detail::BowVector bow = vocabulary.transform(frame.features, &words);
+  const std::vector<int> candidates = place_candidates(bow, {}, 0.0, params.relocalisation_candidates);
+  for (const int k : candidates) {
+    geometry::Posed X;
+    std::vector<int> pof;
+    const int n = pose_from_keyframe(frame, words, k, nullptr, true, X, pof);
+    if (n > 0) {
+      X_WC = X;
+      point_of_feature = std::move(pof);
+      inliers = n;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace vbic::perception
