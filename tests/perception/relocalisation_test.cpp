@@ -183,61 +183,140 @@ TEST(Relocalisation, SyntheticJumpAndNoWildPose) {
   EXPECT_EQ(summary.frames_lost, 2);
 }
 
-// A full orbit about the pipe's axis (world y through (1.65, 0, 1.5)), `radius_m` from it, the
-// image's up along the axis, ending where it began (frame `frames` is frame 0 again).
-// The first steps are shorter (1°, 2°, ... up to `step_deg`): the first frame is tracked
-// against the first keyframe alone, without a motion model.
-std::vector<Step> pipe_orbit(double step_deg, double radius_m) {
-  std::vector<double> angles{0.0};
-  for (int i = 1; angles.back() < 360.0; ++i) angles.push_back(std::min(360.0, angles.back() + std::min(step_deg, 1.0 * i)));
-  std::vector<Step> steps;
-  const Eigen::Vector3d axis_point(1.65, 0.0, 1.5);
-  for (const double deg : angles) {
-    const double a = std::numbers::pi + deg * std::numbers::pi / 180.0;
-    const Eigen::Vector3d p_WC = axis_point + Eigen::Vector3d(radius_m * std::cos(a), 0.05 * std::sin(3.0 * a), radius_m * std::sin(a));
-    steps.emplace_back(geometry::look_at_camera_pose(p_WC, Eigen::Vector3d(axis_point.x(), p_WC.y(), axis_point.z()),
-                                                     Eigen::Vector3d::UnitY()));
-  }
-  return steps;
-}
-
-double ate(const std::vector<TrajectoryPose>& trajectory, const std::vector<Step>& steps, int* ok = nullptr) {
-  double sum = 0.0;
-  int n = 0;
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    if (trajectory[i].status != TrackingStatus::ok) continue;
-    const double e = position_error(trajectory, steps, i);
-    sum += e * e;
-    ++n;
-  }
-  if (ok) *ok = n;
-  return n > 0 ? std::sqrt(sum / n) : std::numeric_limits<double>::quiet_NaN();
-}
-
-TEST(LoopClosure, PipeOrbitExperiment) {
-  const std::vector<Step> steps = pipe_orbit(5.0, 0.6);
-  const RenderedSequence sequence = render_sequence("pipe", steps);
-  for (const bool loop : {false, true}) {
-    MapperParams params;
-    params.loop_closure = loop;
-    const SequenceRun run = map_sequence(sequence, params);
-    int ok = 0;
-    const double e = ate(run.trajectory, steps, &ok);
-    const double e_online = ate(run.online, steps);
-    int closed = 0;
-    for (std::size_t i = 0; i < run.results.size(); ++i) {
-      if (run.results[i].loop_closed) {
-        ++closed;
-        std::printf("loop at frame %zu, %.1f ms\n", i, run.results[i].loop_ms);
-      }
-      if (run.results[i].keyframe) std::printf("%.0f/%.0f ", run.results[i].loop_ms, run.results[i].mapping_ms);
+// A textured pillar of synthetic points (random descriptors) on a vertical cylinder of radius
+// 0.3 m about the z axis; a point is seen when its outward normal faces the camera.
+struct SyntheticPillar {
+  StereoCalibration calib{geometry::PinholeIntrinsics::from_horizontal_fov(640, 480, 1.2), 0.05};
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Descriptor> descriptors;
+  explicit SyntheticPillar(std::uint64_t seed, int n = 3000) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> angle(0.0, 2.0 * std::numbers::pi), height(-0.3, 0.3);
+    std::uniform_int_distribution<int> byte(0, 255);
+    for (int i = 0; i < n; ++i) {
+      const double a = angle(rng);
+      points.emplace_back(0.3 * std::cos(a), 0.3 * std::sin(a), height(rng));
+      Descriptor d;
+      for (auto& x : d) x = static_cast<std::uint8_t>(byte(rng));
+      descriptors.push_back(d);
     }
-    for (std::size_t i = 0; i < steps.size(); i += (i < 8 ? 1 : 8)) std::printf("%zu:%.1f/%.1f ", i, 1e3 * position_error(run.online, steps, i), 1e3 * position_error(run.trajectory, steps, i));
-    std::printf("\n");
-    std::printf("[ info     ] loop %d: ok %d/%zu, ATE %.2f mm (online %.2f), closures %d, last-frame error %.2f mm (online %.2f) | track %.0f ms (max %.0f), finish %.0f ms | %s\n", loop, ok,
-                steps.size(), 1e3 * e, 1e3 * e_online, closed, 1e3 * position_error(run.trajectory, steps, steps.size() - 1),
-                1e3 * position_error(run.online, steps, steps.size() - 1), run.total_track_ms, run.max_track_ms, run.finish_ms, run.summary.message.c_str());
   }
+  // `disparity_bias_px` is added to every u_R: a stereo calibration drifting.
+  Frame frame(const geometry::Posed& X_WC, double t, double disparity_bias_px, double noise_px = 0.0) const {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(1000.0 * t) + 17);
+    std::normal_distribution<double> noise(0.0, noise_px > 0.0 ? noise_px : 1.0);
+    const double k = noise_px > 0.0 ? 1.0 : 0.0;
+    Frame f;
+    f.timestamp_s = t;
+    f.level_scale = {1.0};
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector3d n(points[i].x(), points[i].y(), 0.0);
+      const Eigen::Vector3d to_camera = X_WC.translation() - points[i];
+      if (n.normalized().dot(to_camera.normalized()) < 0.3) continue;
+      const Eigen::Vector3d p_C = X_WC.inverse() * points[i];
+      const Eigen::Vector2d uv = calib.intrinsics.project(p_C);
+      if (p_C.z() < 0.1 || !calib.intrinsics.contains(uv.x(), uv.y())) continue;
+      Feature feature;
+      feature.uv = uv + k * Eigen::Vector2d(noise(rng), noise(rng));
+      feature.descriptor = descriptors[i];
+      const double disparity = calib.bf() / p_C.z() - disparity_bias_px + k * noise(rng);
+      feature.depth_m = calib.bf() / disparity;
+      feature.u_right = feature.uv.x() - disparity;
+      f.features.push_back(feature);
+    }
+    return f;
+  }
+};
+
+struct LoopRun {
+  int closed_at = -1, closures = 0, ok = 0;
+  double loop_ms = 0.0;
+  std::vector<TrajectoryPose> online, final_trajectory;
+  MapperSummary summary;
+};
+
+// One orbit of the pillar at 0.8 m from its axis, 5° a frame after a gentle start, ending where
+// it began; the features carry seeded Gaussian noise of `noise_px` (u, v and disparity), whose
+// drift over the loop is what loop closure must remove.
+LoopRun run_pillar_orbit(bool loop_closure, double noise_px, std::vector<geometry::Posed>& truth) {
+  const SyntheticPillar pillar(5, 1500);
+  std::vector<double> angles{0.0};
+  for (int i = 1; angles.back() < 360.0; ++i) angles.push_back(std::min(360.0, angles.back() + std::min(5.0, 1.0 * i)));
+  truth.clear();
+  for (const double deg : angles) {
+    const double a = deg * std::numbers::pi / 180.0;
+    const Eigen::Vector3d p_WC(0.8 * std::cos(a), 0.8 * std::sin(a), 0.05 * std::sin(3.0 * a));
+    truth.push_back(geometry::look_at_camera_pose(p_WC, Eigen::Vector3d(0, 0, p_WC.z())));
+  }
+  MapperParams params;
+  params.loop_closure = loop_closure;
+  FeatureMapper mapper(pillar.calib, params);
+  LoopRun run;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const TrackResult r = mapper.track(pillar.frame(truth[i], 0.1 * static_cast<double>(i), 0.0, noise_px));
+    run.ok += r.status == TrackingStatus::ok ? 1 : 0;
+    if (r.loop_closed) {
+      run.closed_at = static_cast<int>(i);
+      run.loop_ms = r.loop_ms;
+      ++run.closures;
+    }
+  }
+  run.online = mapper.trajectory();
+  run.summary = mapper.finish();
+  run.final_trajectory = mapper.trajectory();
+  return run;
+}
+
+double trajectory_rmse(const std::vector<TrajectoryPose>& trajectory, const std::vector<geometry::Posed>& truth) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    sum += (trajectory[i].X_MC.translation() - (truth.front().inverse() * truth[i]).translation()).squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(truth.size()));
+}
+
+double last_error(const std::vector<TrajectoryPose>& trajectory, const std::vector<geometry::Posed>& truth) {
+  return (trajectory.back().X_MC.translation() - (truth.front().inverse() * truth.back()).translation()).norm();
+}
+
+// With 1 px of noise the orbit drifts ~6 cm by the time it is back at its start: beyond the
+// tracking's search windows, so only place recognition finds the start again.
+TEST(LoopClosure, PillarOrbitWithDrift) {
+  std::vector<geometry::Posed> truth;
+  const LoopRun without = run_pillar_orbit(false, 1.0, truth);
+  const LoopRun with = run_pillar_orbit(true, 1.0, truth);
+  const LoopRun again = run_pillar_orbit(true, 1.0, truth);
+  std::printf("[ info     ] without loop closure: ATE %.2f mm online, %.2f mm after global BA, last frame %.2f mm online\n"
+              "[ info     ] with: closed at frame %d of %zu (%.1f ms), ATE %.2f mm online, %.2f mm after global BA, last frame %.2f mm online\n",
+              1e3 * trajectory_rmse(without.online, truth), 1e3 * trajectory_rmse(without.final_trajectory, truth),
+              1e3 * last_error(without.online, truth), with.closed_at, truth.size(), with.loop_ms,
+              1e3 * trajectory_rmse(with.online, truth), 1e3 * trajectory_rmse(with.final_trajectory, truth),
+              1e3 * last_error(with.online, truth));
+  EXPECT_EQ(without.ok, static_cast<int>(truth.size()));
+  EXPECT_EQ(with.ok, static_cast<int>(truth.size()));
+  EXPECT_EQ(without.closures, 0);
+  EXPECT_EQ(with.closures, 1);
+  EXPECT_EQ(with.summary.loop_closures, 1);
+  EXPECT_GE(with.closed_at, static_cast<int>(truth.size()) - 8);  // only once back at the start
+  EXPECT_GT(last_error(without.online, truth), 0.03);                // the drift is real
+  EXPECT_LT(last_error(with.online, truth), 0.3 * last_error(without.online, truth));
+  EXPECT_LT(trajectory_rmse(with.online, truth), 0.8 * trajectory_rmse(without.online, truth));
+  EXPECT_LT(trajectory_rmse(with.final_trajectory, truth), 0.5 * trajectory_rmse(without.final_trajectory, truth));
+  // Deterministic: the same input gives the same output, bit for bit.
+  ASSERT_EQ(again.final_trajectory.size(), with.final_trajectory.size());
+  for (std::size_t i = 0; i < with.final_trajectory.size(); ++i) {
+    EXPECT_TRUE(again.final_trajectory[i].X_MC.matrix() == with.final_trajectory[i].X_MC.matrix()) << i;
+  }
+}
+
+// Exact measurements: tracking itself finds the start again (no drift), the loop is still
+// detected and its correction changes nothing.
+TEST(LoopClosure, PillarOrbitExactIsHarmless) {
+  std::vector<geometry::Posed> truth;
+  const LoopRun with = run_pillar_orbit(true, 0.0, truth);
+  EXPECT_EQ(with.closures, 1);
+  EXPECT_LT(trajectory_rmse(with.online, truth), 1e-6);
+  EXPECT_LT(trajectory_rmse(with.final_trajectory, truth), 1e-6);
 }
 
 TEST(Relocalisation, RejectsBadParams) {
