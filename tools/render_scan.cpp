@@ -6,10 +6,15 @@
 // --distance from it, starting from the direction --towards (rotated about world z), always looking
 // at the centre, with a gentle vertical wave (the motion of tests/perception). --return flies the
 // arc out and back (half the frames each way, the way back 4 cm higher), so the scan ends where it
-// started: a loop.
+// started: a loop. --axis turns the arc about another axis through the centre (the image's up
+// along it, the wave along it): --axis 0,1,0 --sweep-deg 360 orbits the horizontal pipe, ending
+// where it began. --ease-in N makes the first N steps grow from 1/N of a step to a full one (the
+// arc keeps its length), as a vehicle starting off.
 //
 //   render_scan --scene data/scenes/half_cylinder.yaml --centre 1.5,0,1.5 --towards -1,0,0
 //               --sweep-deg 100 --frames 160 --return --stereo --out /tmp/hc160
+//   render_scan --scene data/scenes/pipe.yaml --centre 1.65,0,1.5 --towards -1,0,0 --axis 0,1,0
+//               --distance 0.6 --sweep-deg 360 --frames 76 --ease-in 5 --wave 0.05 --stereo --out /tmp/pipe360
 #include "vbic/geometry/pinhole_camera.hpp"
 #include "vbic/io/frame_folder.hpp"
 #include "vbic/io/image.hpp"
@@ -47,7 +52,8 @@ Eigen::Vector3d vector3(const std::string& text, const char* option) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Render a scan sequence around a target into a vbic frame folder"};
-  std::string scene_file, centre_text, towards_text = "-1,0,0", out;
+  std::string scene_file, centre_text, towards_text = "-1,0,0", axis_text = "0,0,1", out;
+  int ease_in = 0;
   double distance_m = 1.0, sweep_deg = 50.0, baseline_m = 0.05, wave_m = 0.08, image_noise = 0.0;
   int frames = 40;
   bool stereo = false, rgbd = false, out_and_back = false;
@@ -59,6 +65,9 @@ int main(int argc, char** argv) {
   app.add_option("--sweep-deg", sweep_deg, "Arc about the vertical (deg, default 50)")->check(CLI::Range(0.0, 360.0));
   app.add_option("--frames", frames, "Number of frames (default 40)")->check(CLI::Range(1, 100000));
   app.add_option("--wave", wave_m, "Amplitude of the vertical wave (m, default 0.08)");
+  app.add_option("--axis", axis_text, "Axis of the arc through the centre, x,y,z in W (default 0,0,1: vertical)");
+  app.add_option("--ease-in", ease_in, "Steps over which the speed ramps up at the start (default 0)")
+      ->check(CLI::Range(0, 100000));
   app.add_flag("--return", out_and_back, "Fly the arc out and back: the scan ends where it started");
   auto* s = app.add_flag("--stereo", stereo, "Stereo pair: colour/ (left), right/, depth/ (exact)");
   auto* r = app.add_flag("--rgbd", rgbd, "RGB-D: colour/ and depth/ with the rig's range-dependent noise");
@@ -74,7 +83,18 @@ int main(int argc, char** argv) {
   try {
     const auto t0 = std::chrono::steady_clock::now();
     const Eigen::Vector3d centre = vector3(centre_text, "--centre");
+    const Eigen::Vector3d axis = vector3(axis_text, "--axis").normalized();
     const Eigen::Vector3d towards = vector3(towards_text, "--towards").normalized();
+    // Arc parameter of each frame along one way: uniform, or with the first steps ramping up.
+    const int one_way = out_and_back ? (frames + 1) / 2 : frames;
+    std::vector<double> s_of_step(static_cast<std::size_t>(std::max(one_way, 1)), 0.0);
+    for (int j = 1; j < one_way; ++j) {
+      const double step = ease_in > 0 ? std::min(1.0, static_cast<double>(j) / ease_in) : 1.0;
+      s_of_step[static_cast<std::size_t>(j)] = s_of_step[static_cast<std::size_t>(j - 1)] + step;
+    }
+    if (one_way > 1) {
+      for (double& v : s_of_step) v /= s_of_step.back();
+    }
     const vbic::io::SceneDescription scene = vbic::io::load_scene_file(scene_file);
     vbic::render::RendererParams params;
     params.max_anisotropy = anisotropy;
@@ -100,22 +120,18 @@ int main(int argc, char** argv) {
     std::vector<vbic::geometry::Posed> poses;
     for (int i = 0; i < frames; ++i) {
       // s runs 0 → 1 along the arc (and back to 0 with --return).
-      double s_arc = frames > 1 ? static_cast<double>(i) / (frames - 1) : 0.0;
+      double s_arc = s_of_step[static_cast<std::size_t>(std::min(i, one_way - 1))];
       double lift = 0.0;
-      if (out_and_back) {
-        const int half = (frames + 1) / 2;
-        if (i < half) {
-          s_arc = half > 1 ? static_cast<double>(i) / (half - 1) : 0.0;
-        } else {
-          s_arc = 1.0 - static_cast<double>(i - half + 1) / (frames - half);
-          lift = 0.04;
-        }
+      if (out_and_back && i >= one_way) {
+        s_arc = 1.0 - static_cast<double>(i - one_way + 1) / (frames - one_way);
+        lift = 0.04;
       }
       const double a = (s_arc - 0.5) * sweep_deg * std::numbers::pi / 180.0;
-      const Eigen::Vector3d d = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()) * towards;
-      const Eigen::Vector3d p_WC =
-          centre + distance_m * d + Eigen::Vector3d(0, 0, wave_m * std::sin(2.0 * std::numbers::pi * s_arc) + lift);
-      const vbic::geometry::Posed X_WC = vbic::geometry::look_at_camera_pose(p_WC, centre);
+      const Eigen::Vector3d d = Eigen::AngleAxisd(a, axis) * towards;
+      const Eigen::Vector3d offset = (wave_m * std::sin(2.0 * std::numbers::pi * s_arc) + lift) * axis;
+      const Eigen::Vector3d p_WC = centre + distance_m * d + offset;
+      // Looking at the centre, the image's up along the axis.
+      const vbic::geometry::Posed X_WC = vbic::geometry::look_at_camera_pose(p_WC, centre, axis);
       const std::string name = vbic::io::frame_file_name(i);
       if (stereo) {
         const vbic::render::StereoFrame f = rig.render_stereo(X_WC);

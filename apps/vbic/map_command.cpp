@@ -36,6 +36,8 @@ struct MapOptions {
   bool dense = false;
   int max_frames = 0;  // 0: all
   bool quiet = false;
+  bool no_loop_closure = false;
+  bool no_relocalisation = false;
 };
 
 // ORB-SLAM2's TUM setting, fx · b = 40 px: how much the bundle adjustment trusts RGB-D depth
@@ -131,7 +133,10 @@ int run_map(const MapOptions& o) {
                  seq.stereo ? "" : (" (virtual), depth_scale " + number(depth_scale)).c_str());
   }
 
-  perception::FeatureMapper mapper(calib);
+  perception::MapperParams mapper_params;
+  mapper_params.loop_closure = !o.no_loop_closure;
+  mapper_params.relocalisation = !o.no_relocalisation;
+  perception::FeatureMapper mapper(calib, mapper_params);
   const perception::FrontEndParams front_end;
   // Only the keyframes' images are kept, for the dense cloud: a few per metre of scan, not all.
   std::map<int, FrameImages> keyframe_images;
@@ -140,6 +145,9 @@ int run_map(const MapOptions& o) {
   // waiting for the background local BA, and that BA's own solve time in its thread.
   double load_ms = 0.0, front_ms = 0.0, tracking_ms = 0.0, mapping_ms = 0.0, wait_ms = 0.0, local_ba_ms = 0.0;
   double max_frame_ms = 0.0;
+  // Loop detection at keyframes (place recognition included), relocalisation of failed frames.
+  double loop_ms = 0.0, max_loop_ms = 0.0, reloc_ms = 0.0, max_reloc_ms = 0.0;
+  int keyframes_seen = 0, reloc_tries = 0;
   for (int i = 0; i < n; ++i) {
     const io::SequenceFrame& f = seq.frames[static_cast<std::size_t>(i)];
     const auto t0 = std::chrono::steady_clock::now();
@@ -166,8 +174,22 @@ int run_map(const MapOptions& o) {
     mapping_ms += r.mapping_ms;
     wait_ms += r.ba_wait_ms;
     local_ba_ms += r.background_ba_ms;
+    if (r.keyframe) {
+      ++keyframes_seen;
+      loop_ms += r.loop_ms;
+      max_loop_ms = std::max(max_loop_ms, r.loop_ms);
+    }
+    if (r.relocalisation_ms > 0.0) {
+      ++reloc_tries;
+      reloc_ms += r.relocalisation_ms;
+      max_reloc_ms = std::max(max_reloc_ms, r.relocalisation_ms);
+    }
     window_ms += ms;
     if (o.dense && r.keyframe) keyframe_images.emplace(i, std::move(im));
+    if (!o.quiet && r.relocalised) {
+      std::fprintf(stderr, "vbic map: frame %d relocalised, %d inliers (%.1f ms)\n", i + 1, r.inliers, r.relocalisation_ms);
+    }
+    if (!o.quiet && r.loop_closed) std::fprintf(stderr, "vbic map: frame %d closed a loop (%.1f ms)\n", i + 1, r.loop_ms);
     if (!o.quiet && ((i + 1) % 10 == 0 || i + 1 == n)) {
       const int in_window = (i % 10) + 1;
       std::fprintf(stderr, "vbic map: frame %d/%d %s, %d inliers, %.1f ms/frame\n", i + 1, n,
@@ -190,6 +212,11 @@ int run_map(const MapOptions& o) {
                  "vbic map: per frame: read %.1f, front end %.1f, tracking %.1f, keyframe insertion %.1f, "
                  "local BA wait %.1f ms; local BA in the background %.1f ms/frame\n",
                  load_ms / n, front_ms / n, tracking_ms / n, mapping_ms / n, wait_ms / n, local_ba_ms / n);
+    std::fprintf(stderr,
+                 "vbic map: loop detection %.1f ms per keyframe (max %.1f, in keyframe insertion); relocalisation "
+                 "tried on %d frame(s), %.1f ms each (max %.1f, in tracking)\n",
+                 keyframes_seen > 0 ? loop_ms / keyframes_seen : 0.0, max_loop_ms, reloc_tries,
+                 reloc_tries > 0 ? reloc_ms / reloc_tries : 0.0, max_reloc_ms);
   }
   if (!summary.ok || summary.frames_ok == 0) return kExitMappingFailed;
 
@@ -252,6 +279,9 @@ std::function<int()> add_map_command(CLI::App& app) {
   cmd->add_flag("--dense", o->dense, "Also a dense cloud from the keyframes' images (dense.ply)");
   cmd->add_option("--max-frames", o->max_frames, "Map only the first N frames")->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet", o->quiet, "No progress lines (errors and a failure are still reported)");
+  cmd->add_flag("--no-loop-closure", o->no_loop_closure, "Do not detect or close loops (for comparison)");
+  cmd->add_flag("--no-relocalisation", o->no_relocalisation,
+                "After a loss, only retry around the last good pose (no place recognition)");
   return [o] { return run_map(*o); };
 }
 

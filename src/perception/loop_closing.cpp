@@ -75,7 +75,12 @@ std::map<int, int> FeatureMapper::State::covisible_keyframes(int k) const {
 void FeatureMapper::State::detect_and_close_loop(int k) {
   last_keyframe_closed_loop = false;
   last_loop_ms = 0.0;
-  if (!params.loop_closure || k <= params.local_window) return;
+  // Not within a local window of the last closure: the same loop seen again from the next
+  // keyframes (their old neighbours are not all covisible with the recent side yet).
+  if (!params.loop_closure || k <= params.local_window ||
+      (last_loop_keyframe >= 0 && k - last_loop_keyframe <= params.local_window)) {
+    return;
+  }
   const auto start = std::chrono::steady_clock::now();
   const KeyframeData& kf = keyframes[static_cast<std::size_t>(k)];
   // The recent side: the local window's predecessors and every keyframe covisible with them.
@@ -130,15 +135,20 @@ void FeatureMapper::State::detect_and_close_loop(int k) {
       inliers = pose_from_keyframe(frame, kf.feature_words, c, &mask, false, X_WK_loop, pof);
     }
     if (inliers < params.loop_min_inliers) continue;
-    correct_loop(c, k, X_WK_loop);
+    // When tracking re-found the old place itself, its frames already observe the old points:
+    // the loop is tied in the data. Fusing the remaining duplicates on top was measured to make
+    // the final map worse there (pipe orbit: ATE 1.2 -> 2.1 mm, the middle of the loop 2 -> 4 mm),
+    // so only the poses are corrected; after a real gap (place recognition) they are fused.
+    correct_loop(c, k, X_WK_loop, !tracked);
     ++loop_closures;
+    last_loop_keyframe = k;
     last_keyframe_closed_loop = true;
     break;
   }
   last_loop_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-void FeatureMapper::State::correct_loop(int old_kf, int k, const geometry::Posed& X_WK_loop) {
+void FeatureMapper::State::correct_loop(int old_kf, int k, const geometry::Posed& X_WK_loop, bool fuse) {
   const int n = static_cast<int>(keyframes.size());
   std::vector<geometry::Posed> X_old(static_cast<std::size_t>(n));
   std::vector<PoseBlock> blocks(static_cast<std::size_t>(n));
@@ -203,6 +213,7 @@ void FeatureMapper::State::correct_loop(int old_kf, int k, const geometry::Posed
     mp.p_W = keyframes[r].X_WC * (X_old[r].inverse() * mp.p_W);
     update_view_direction(p);
   }
+  if (!fuse) return;
   // Duplicates: the old place's points projected into the new keyframe and its covisible ones.
   std::vector<int> old_points;
   std::set<int> old_group{old_kf};
@@ -219,6 +230,10 @@ void FeatureMapper::State::correct_loop(int old_kf, int k, const geometry::Posed
   }
   for (const int t : targets) (void)fuse_points(t, old_points);
 }
+
+namespace {
+constexpr double kFuseDistanceM = 0.005;  // ~3σ of stereo depth at 0.5–1 m (b = 5 cm)
+}  // namespace
 
 int FeatureMapper::State::fuse_points(int keyframe, const std::vector<int>& candidates) {
   KeyframeData& kf = keyframes[static_cast<std::size_t>(keyframe)];
@@ -240,19 +255,27 @@ int FeatureMapper::State::fuse_points(int keyframe, const std::vector<int>& cand
     if ((mq.p_W - kf.X_WC.translation()).normalized().dot(mq.view_direction_W) < 0.5) continue;
     const double u_right = px.x() - calib.bf() / p_C.z();
     grid.query(px.x(), px.y(), 4.0, nearby);
-    int best = std::numeric_limits<int>::max(), best_f = -1;
+    int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max(), best_f = -1;
     for (const int f : nearby) {
       const Feature& feature = kf.frame.features[static_cast<std::size_t>(f)];
       const double s = kf.frame.level_scale.empty() ? 1.0 : kf.frame.level_scale[static_cast<std::size_t>(feature.octave)];
       if ((feature.uv - px).norm() > 3.0 * s) continue;  // ~χ² 95 % at σ = scale, 2 dof
       if (feature.has_stereo() && std::abs(feature.u_right - u_right) > 3.0 * s) continue;
       const int d = hamming_distance(feature.descriptor, mq.descriptor);
-      if (d < best) best = d, best_f = f;
+      if (d < best) {
+        second = best, best = d, best_f = f;
+      } else if (d < second) {
+        second = d;
+      }
     }
+    // A texture repeats: the ratio test as in tracking, and a merge only of points that are
+    // already close (a wrong merge ties two places together, which no BA undoes).
     if (best_f < 0 || best > params.place_max_descriptor_distance) continue;
+    if (second != std::numeric_limits<int>::max() && best > params.place_ratio * second) continue;
     const int p = kf.point_of_feature[static_cast<std::size_t>(best_f)];
     if (p == q) continue;
     if (p >= 0 && !points[static_cast<std::size_t>(p)].bad) {
+      if ((points[static_cast<std::size_t>(p)].p_W - mq.p_W).norm() > kFuseDistanceM) continue;
       merge_point(q, p);
     } else {
       kf.point_of_feature[static_cast<std::size_t>(best_f)] = q;

@@ -137,7 +137,9 @@ struct FeatureMapper::State {
   // After keyframe k's points are made: looks for an old keyframe showing the same place and,
   // if the geometry agrees, corrects the keyframes by a pose graph and fuses duplicate points.
   void detect_and_close_loop(int k);
-  void correct_loop(int old_kf, int k, const geometry::Posed& X_WK_loop);
+  int last_loop_keyframe = -1;
+  // Pose graph correction of a loop from keyframe old_kf to k, and (if `fuse`) point fusion.
+  void correct_loop(int old_kf, int k, const geometry::Posed& X_WK_loop, bool fuse);
   int fuse_points(int keyframe, const std::vector<int>& candidates);
   void merge_point(int keep, int drop);
 
