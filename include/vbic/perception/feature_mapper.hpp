@@ -78,7 +78,7 @@ struct MapperParams {
   /// `place_max_descriptor_distance`, ratio `place_ratio`), the pose found by PnP + RANSAC
   /// (`pnp_ransac_iterations`, `pnp_reprojection_px`), refined by motion-only BA, more points
   /// found by projection and the pose refined again. Accepted with >= `relocalisation_min_inliers`
-  /// inliers that are at least half of the projected matches and a refined pose within 5 cm / 6°
+  /// inliers that are at least half of the projected matches and a refined pose within 5 cm / 5.7°
   /// of the RANSAC one; the jump check does not apply (the camera may be anywhere in the map).
   bool relocalisation = true;
   int relocalisation_candidates = 3;
