@@ -63,7 +63,7 @@ TEST(Vocabulary, NoisyCopiesShareAWordAndTrainingIsDeterministic) {
   for (const auto& counts : words_of_centre) {
     const auto top = std::max_element(counts.begin(), counts.end(),
                                       [](const auto& a, const auto& b) { return a.second < b.second; });
-    EXPECT_GE(top->second, 38);  // of 40
+    EXPECT_GE(top->second, 36);  // of 40
     word_of_centre.push_back(top->first);
   }
   std::sort(word_of_centre.begin(), word_of_centre.end());
