@@ -25,3 +25,10 @@ if(TARGET vbic::render)
   target_link_libraries(render_scan PRIVATE vbic::render vbic::io CLI11::CLI11)
   vbic_set_warnings(render_scan)
 endif()
+
+# Per-ray dump of the default projection on one analytic surface (diagnosing the sweep).
+if(VBIC_BUILD_TESTS)
+  add_executable(planner_rays planner_rays.cpp)
+  target_link_libraries(planner_rays PRIVATE vbic::planning vbic_test_support)
+  vbic_set_warnings(planner_rays)
+endif()

@@ -544,24 +544,35 @@ Footpoint project_fit(const ProjectionContext& ctx, const Eigen::Vector3d& q_S) 
     }
     if (end - begin >= 3) {
       ++tried;
-      const std::vector<int> run(cand.begin() + static_cast<std::ptrdiff_t>(begin), cand.begin() + static_cast<std::ptrdiff_t>(end));
+      std::vector<int> run(cand.begin() + static_cast<std::ptrdiff_t>(begin), cand.begin() + static_cast<std::ptrdiff_t>(end));
+      // A sheet crossed at incidence φ fills the cylinder over a length 2ρ tan φ along the
+      // ray; a run far longer than that at the largest incidence allowed means the ray grazes,
+      // or that it runs on through a closed surface's silhouette to its far side (the noise
+      // there bridges the gap). Only the fits can tell: they get the run's front part, as
+      // long as a sheet at the largest incidence could be, and the ray is `grazing` unless
+      // they find it ok there.
+      bool long_run = false;
+      if (static_cast<int>(run.size()) >= prm.min_points) {
+        const double longest = 0.9 * 2.0 * R * std::tan(prm.max_incidence_deg * kDeg);
+        const double t5 = P[static_cast<std::size_t>(run[run.size() / 20])].z();
+        const double t95 = P[static_cast<std::size_t>(run[run.size() - 1 - run.size() / 20])].z();
+        if (t95 - t5 > longest) {
+          long_run = true;
+          run.erase(std::find_if(run.begin(), run.end(), [&](int i) { return P[static_cast<std::size_t>(i)].z() > t5 + longest; }),
+                    run.end());
+        }
+      }
       const Plane plane = fit_plane(P, run);
       const double density = static_cast<double>(run.size()) * std::max(std::abs(plane.normal.z()), 0.1) /
                              (std::numbers::pi * R * R);
-      // A sheet crossed at incidence φ fills the cylinder over a length 2ρ tan φ along the
-      // ray; a run far longer than that at the largest incidence allowed means the ray grazes.
-      if (static_cast<int>(run.size()) >= prm.min_points) {
-        const double t5 = P[static_cast<std::size_t>(run[run.size() / 20])].z();
-        const double t95 = P[static_cast<std::size_t>(run[run.size() - 1 - run.size() / 20])].z();
-        if (t95 - t5 > 0.9 * 2.0 * R * std::tan(prm.max_incidence_deg * kDeg)) {
-          fp.status = FootpointStatus::grazing;
-          return fp;
-        }
-      }
       // The clean sheet answers only when sure; every other outcome (a second sheet, outliers,
       // a hole, an edge, grazing, not a surface at all) is the mixture fit's to decide.
       if (std::optional<Footpoint> clean = refine_clean_sheet(ctx, q_S, plane, density)) return *clean;
       Attempt a = refine(ctx, q_S, plane, density);
+      if (long_run && !a.footpoint.ok()) {
+        fp.status = FootpointStatus::grazing;
+        return fp;
+      }
       if (a.surface_found) return a.footpoint;
     }
     begin = end;

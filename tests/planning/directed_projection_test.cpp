@@ -112,6 +112,37 @@ TEST(DirectedProjection, ReportsWhyAFootpointIsMissing) {
   EXPECT_EQ(to_string(FootpointStatus::too_few_points), "too_few_points");
 }
 
+// Near a closed surface's silhouette the selection cylinder's run of points goes on through the
+// silhouette to the far side (the noise bridges the gap there): a ray well inside the grazing
+// threshold must still find the near side, and a ray beyond it must not come back ok.
+TEST(DirectedProjection, FindsTheNearSideOfASphereUpToTheGrazingThreshold) {
+  const auto sphere = testing::make_sphere(0.25);
+  CloudOptions o;
+  o.points = 100000;
+  o.noise_sigma_m = 0.002;
+  o.seed = 5;
+  const DirectedProjector projector(testing::sample_cloud(*sphere, o), -Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d d = -Eigen::Vector3d::UnitZ();
+  for (const double incidence_deg : {60.0, 68.0, 72.0, 75.0, 86.0}) {
+    for (int k = 0; k < 8; ++k) {
+      const double a = 2 * std::numbers::pi * (k + 0.5) / 8;
+      const double rho = 0.25 * std::sin(incidence_deg * std::numbers::pi / 180);
+      const Eigen::Vector3d s(rho * std::cos(a), rho * std::sin(a), 0.55);
+      const Footpoint f = projector.project(s);
+      SCOPED_TRACE(::testing::Message() << incidence_deg << " deg, azimuth " << k);
+      if (incidence_deg > 80) {
+        EXPECT_FALSE(f.ok());
+        continue;
+      }
+      ASSERT_TRUE(f.ok()) << to_string(f.status);
+      const auto hit = sphere->intersect(s, d);
+      // The error along the ray is the error across the surface over cos(incidence).
+      EXPECT_LT(std::abs(f.ray_parameter - hit->t) * std::cos(incidence_deg * std::numbers::pi / 180), 1e-3);
+      EXPECT_LT(std::acos(std::min(1.0, f.n_WF.dot(hit->normal))) * 180 / std::numbers::pi, 3.0);
+    }
+  }
+}
+
 // The paper's iteration converges even beside the cloud (it keeps the nearest points); such
 // a footpoint must be reported as a miss, not as a point in empty space.
 TEST(DirectedProjection, PapersMethodsReportMissesBesideTheCloud) {
