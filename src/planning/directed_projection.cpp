@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +16,85 @@ namespace {
 
 void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument("ProjectionParams: " + message);
+}
+
+// The scatter of one sheet around a sampled point, from a neighbourhood of several hundred
+// points: the residuals of a least-squares quadric height field over the neighbourhood's
+// principal plane (so curvature does not count as noise). Two parallel sheets closer than a
+// few noise levels (a thin plate's faces) look like one thick sheet, but their residuals are
+// flatter than a Gaussian: for two equal sheets ±a around the fit, each with scatter s, the
+// variance is m2 = s² + a² and the fourth moment m4 = 3s⁴ + 6s²a² + a⁴, so a⁴ = (3 m2² − m4)/2.
+// Where the excess kurtosis is more than 2.5 standard errors below zero (one Gaussian sheet:
+// less than once in 100 patches) the sheets' own scatter m2 − a² is returned, else m2. The
+// moments are taken within 3.5 robust standard deviations (from the median absolute residual),
+// so a few strays cannot hide the flattening.
+// Returns NaN for a neighbourhood too small to tell.
+double sheet_scatter(const std::vector<Eigen::Vector3d>& P, const std::vector<int>& nb, double radius) {
+  if (nb.size() < 100) return std::numeric_limits<double>::quiet_NaN();
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int j : nb) c += P[static_cast<std::size_t>(j)];
+  c /= static_cast<double>(nb.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (int j : nb) {
+    const Eigen::Vector3d d = P[static_cast<std::size_t>(j)] - c;
+    C.noalias() += d * d.transpose();
+  }
+  const Eigen::Matrix3d F = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors();  // col 0: normal
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  std::vector<Vec6> phi(nb.size());
+  std::vector<double> w(nb.size());
+  for (std::size_t k = 0; k < nb.size(); ++k) {
+    const Eigen::Vector3d l = F.transpose() * (P[static_cast<std::size_t>(nb[k])] - c);
+    const double u = l.y() / radius, v = l.z() / radius;
+    phi[k] << 1.0, u, v, u * u, u * v, v * v;
+    w[k] = l.x();
+  }
+  // Least squares, then twice more on the points within the limit: strays would bend the fit.
+  std::vector<double> e(nb.size()), magnitude(nb.size());
+  double limit = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < 3; ++pass) {
+    Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+    Vec6 b = Vec6::Zero();
+    for (std::size_t k = 0; k < nb.size(); ++k) {
+      if (pass > 0 && std::abs(e[k]) > limit) continue;
+      A.noalias() += phi[k] * phi[k].transpose();
+      b += w[k] * phi[k];
+    }
+    const Vec6 coeffs = A.ldlt().solve(b);
+    for (std::size_t k = 0; k < nb.size(); ++k) {
+      e[k] = w[k] - coeffs.dot(phi[k]);
+      magnitude[k] = std::abs(e[k]);
+    }
+    // The limit from the median absolute residual: strays would inflate a standard deviation.
+    const auto middle = magnitude.begin() + static_cast<std::ptrdiff_t>(magnitude.size() / 2);
+    std::nth_element(magnitude.begin(), middle, magnitude.end());
+    limit = 3.5 * 1.4826 * *middle;
+  }
+  // Strays spread evenly across the window add their own share to its moments: a density
+  // per unit residual of b adds 2Lb points, 2L³b/3 to the sum of squares and 2L⁵b/5 to the
+  // sum of fourth powers. b is read from the band of the same width just outside (L, 2L],
+  // where a sheet (or two) leaves nothing, and its share taken off.
+  double n = 0, m2 = 0, m4 = 0, outside = 0;
+  for (double r : e) {
+    const double a = std::abs(r);
+    if (a > limit) {
+      outside += a <= 2.0 * limit ? 1.0 : 0.0;
+      continue;
+    }
+    n += 1;
+    m2 += r * r;
+    m4 += r * r * r * r;
+  }
+  const double L2 = limit * limit;
+  n -= outside;
+  m2 -= outside * L2 / 3.0;
+  m4 -= outside * L2 * L2 / 5.0;
+  if (n < 100 || !(m2 > 0) || !(m4 > 0)) return std::numeric_limits<double>::quiet_NaN();
+  m2 /= n;
+  m4 /= n;
+  const double excess_kurtosis = m4 / (m2 * m2) - 3.0;
+  if (excess_kurtosis > -2.5 * std::sqrt(24.0 / n)) return std::sqrt(m2);
+  return std::sqrt(std::max(m2 - std::sqrt(std::max(0.0, 0.5 * (3.0 * m2 * m2 - m4))), 0.0));
 }
 
 // The point spacing over an evenly strided sample of the cloud: the scale every derived default
@@ -86,6 +166,23 @@ CloudScale estimate_scale(const detail::RayFrameIndex& index, const geometry::Po
   double noise = median_thickness(0.0);
   for (int round = 0; round < 2; ++round) {
     noise = median_thickness(std::max(6.0 * noise, 5.0 * s.median_spacing_m));
+  }
+  // Last, the scatter of one sheet (sheet_scatter) over neighbourhoods grown to hold about
+  // 600 points, enough to see two sheets in one: a thin plate's thickness is not its noise.
+  std::vector<double> scatter;
+  const double r0 = std::max(6.0 * noise, 5.0 * s.median_spacing_m);
+  for (std::size_t k = 0; k < patches; ++k) {
+    const Eigen::Vector3d q = sample_point(k, patches);
+    const double kept = index.ball_sample(q, r0, 800, nb);
+    const double held = static_cast<double>(nb.size()) / kept;
+    const double r = r0 * std::clamp(std::sqrt(600.0 / std::max(held, 1.0)), 1.0, 3.0);
+    if (r > 1.05 * r0) (void)index.ball_sample(q, r, 800, nb);
+    const double e = sheet_scatter(P, nb, r);
+    if (std::isfinite(e)) scatter.push_back(e);
+  }
+  if (scatter.size() >= patches / 3) {
+    std::nth_element(scatter.begin(), scatter.begin() + static_cast<std::ptrdiff_t>(scatter.size() / 2), scatter.end());
+    noise = scatter[scatter.size() / 2];
   }
   s.noise_m = noise;
   return s;
