@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
         const double x = -extent + 2 * extent * i / 20, y = -extent + 2 * extent * j / 20;
         const Eigen::Vector3d s = surface->view_origin() + x * e1 + y * e2;
         const auto hit = surface->intersect(s, d);
+        const char* only = std::getenv("RAY");
+        if (only && std::to_string(i) + "," + std::to_string(j) != only) continue;
         const planning::Footpoint fp = projector.project(s);
         if (!hit) {
           if (fp.ok() || all) std::printf("MISS ray %d,%d reported %s\n", i, j, std::string(to_string(fp.status)).c_str());

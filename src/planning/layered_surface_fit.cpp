@@ -311,7 +311,9 @@ SurfaceLayer initial_layer(const Problem& p, double prior_sigma) {
 // Screens for a second sheet and, if the residuals suggest one, returns a two-layer start.
 // Two sheets a few sigma apart flatten the residual distribution (negative excess kurtosis)
 // or skew it; a single noisy sheet does neither.
-std::vector<SurfaceLayer> second_layer_candidate(const Problem& p, const SurfaceLayer& one) {
+// `force`: return the start even if the residuals' shape does not ask for it (the sheet is
+// thicker than the cloud's noise allows).
+std::vector<SurfaceLayer> second_layer_candidate(const Problem& p, const SurfaceLayer& one, bool force) {
   // Residuals within 3σ of the single sheet: outliers beyond would hide a flattened core.
   std::vector<double> inlier_res;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -342,7 +344,7 @@ std::vector<SurfaceLayer> second_layer_candidate(const Problem& p, const Surface
   double core = 0;
   for (double r : inlier_res) core += std::abs(r - median) < 0.5 * sd ? 1.0 : 0.0;
   core /= ni;
-  if (!(excess_kurtosis < -0.3 || core < 0.35 || std::abs(skew) > 0.6)) return {};
+  if (!force && !(excess_kurtosis < -0.3 || core < 0.35 || std::abs(skew) > 0.6)) return {};
   std::vector<SurfaceLayer> two{one, one};
   two[0].coeffs[0] += quantile(inlier_res, 0.8);
   two[1].coeffs[0] += quantile(inlier_res, 0.2);
@@ -525,6 +527,10 @@ Eigen::Vector2d SurfaceLayer::gradient(double x, double y, double radius) const 
                          coeffs[2] + coeffs[4] * u + 2.0 * coeffs[5] * v) / radius;
 }
 
+double SurfaceLayer::sigma_across(double radius) const {
+  return sigma / std::sqrt(1.0 + gradient(0.0, 0.0, radius).squaredNorm());
+}
+
 LayeredFit fit_layers(const std::vector<Eigen::Vector3d>& points_L, double radius,
                       const LayeredFitOptions& options) {
   LayeredFit fit;
@@ -565,14 +571,19 @@ LayeredFit fit_layers(const std::vector<Eigen::Vector3d>& points_L, double radiu
 
   // A second sheet is looked for on every point: the evidence for it grows with their count.
   if (options.allow_second_layer && n >= 40) {
-    std::vector<SurfaceLayer> two = second_layer_candidate(full, layers[0]);
+    // A sheet much thicker than the cloud's noise is two sheets (a thin plate's faces, a few
+    // noise levels apart) or not a surface: two sheets are then always tried, and taken on
+    // less evidence when each is as thin as the noise (below).
+    const double noise = options.prior_sigma;
+    const bool too_thick = noise > 0 && layers[0].sigma_across(radius) > 1.3 * noise;
+    std::vector<SurfaceLayer> two = second_layer_candidate(full, layers[0], too_thick);
     if (!two.empty() && m < n) {
       // Cheap look on the subset first: a second sheet that does not even fit it better
       // is not worth the full fit (the common case for a single noisy sheet).
       std::vector<SurfaceLayer> one_sub = layers;
       double background_sub = background;
       const double loglik_one_sub = e_step(p, one_sub, background_sub, nullptr, true);
-      std::vector<SurfaceLayer> two_sub = second_layer_candidate(p, one_sub[0]);
+      std::vector<SurfaceLayer> two_sub = second_layer_candidate(p, one_sub[0], too_thick);
       if (two_sub.empty()) {
         two_sub = two;
         for (auto& l : two_sub) l.responsibility.clear();
@@ -584,7 +595,11 @@ LayeredFit fit_layers(const std::vector<Eigen::Vector3d>& points_L, double radiu
     if (!two.empty()) {
       double background_two = background;
       const double loglik_two = run_em(full, two, background_two, options.max_em_iterations);
-      const double gain_needed = 1.5 * std::log(static_cast<double>(n));  // BIC, 3 more parameters
+      // BIC for 3 more parameters; a third of it when one sheet is too thick for the cloud's
+      // noise and each of the two is not: the single sheet is then implausible on its own.
+      const bool as_thin_as_noise =
+          too_thick && std::max(two[0].sigma_across(radius), two[1].sigma_across(radius)) < 1.3 * noise;
+      const double gain_needed = (as_thin_as_noise ? 0.5 : 1.5) * std::log(static_cast<double>(n));
       const double separation = std::abs(two[0].coeffs[0] - two[1].coeffs[0]);
       const bool distinct = separation > 2.0 * std::max(two[0].sigma, two[1].sigma);
       const bool plausible = distinct && two[0].weight > 0.08 && two[1].weight > 0.08;

@@ -24,6 +24,9 @@ struct SurfaceLayer {
   /// Height h(x, y) and its gradient, at a point of the local frame (metres).
   [[nodiscard]] double height(double x, double y, double radius) const;
   [[nodiscard]] Eigen::Vector2d gradient(double x, double y, double radius) const;
+  /// The scatter across the sheet at the local origin (sigma is along the local z; a sheet
+  /// tilted in the local frame is thinner than it looks there), metres.
+  [[nodiscard]] double sigma_across(double radius) const;
 };
 
 struct LayeredFit {

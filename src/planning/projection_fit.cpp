@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -35,6 +36,9 @@ Eigen::Matrix3d frame_from_normal(const Eigen::Vector3d& m) {
 struct Plane {
   Eigen::Vector3d centroid;
   Eigen::Vector3d normal;
+  // Where along the ray the points it was fitted to lie (ray-frame z), if known.
+  double z_first = -std::numeric_limits<double>::infinity();
+  double z_last = std::numeric_limits<double>::infinity();
 };
 Plane fit_plane(const std::vector<Eigen::Vector3d>& P, const std::vector<int>& ids) {
   // One pass, in coordinates relative to the first point (no cancellation far from the origin).
@@ -184,10 +188,73 @@ bool is_surface_sheet(const ProjectionContext& ctx, const SurfaceLayer& layer, c
   return Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues()[0] >= 0.015 * r * r;
 }
 
+// Does the sheet go on beyond the ball, as a surface does and a cluster of outliers does
+// not? The fitted quadric, extended to the ring between r and 2r around the ball's axis, must
+// hold points within its scatter there: a surface sampled evenly puts three times as many
+// there as inside r (its area ratio); at least as many are asked for, so an edge or a strip
+// across the ball still passes, while a sheet fitted to a compact cluster (whose extension
+// meets nothing, or cuts the true surface along a line) does not.
+bool extends_beyond(const ProjectionContext& ctx, const SurfaceLayer& layer, const Eigen::Matrix3d& F,
+                    const Eigen::Vector3d& p0, double r) {
+  std::vector<int> nb;
+  (void)ctx.index.ball_sample(p0, 2.0 * r, kMaxNeighbourhood, nb);
+  const auto& P = ctx.index.points();
+  const double band = 2.5 * layer.sigma;
+  int inside = 0, ring = 0;
+  for (int i : nb) {
+    const Eigen::Vector3d l = F.transpose() * (P[static_cast<std::size_t>(i)] - p0);
+    if (std::abs(l.z() - layer.height(l.x(), l.y(), r)) > band) continue;
+    (l.head<2>().squaredNorm() <= r * r ? inside : ring)++;
+  }
+  return ring >= inside;
+}
+
 double responsibility_sum(const SurfaceLayer& layer) {
   double sum = 0;
   for (double w : layer.responsibility) sum += w;
   return sum;
+}
+
+// The normal of the plane that holds the most points of `ids` within ±band (MSAC over planes
+// through point triples, drawn deterministically), refined by least squares on those points;
+// facing the viewer (-z). A cluster holds fewer points than a surface across a wide enough
+// ball; nullopt when no plane holds 20 points or it lies along the ray.
+std::optional<Eigen::Vector3d> robust_plane_normal(const std::vector<Eigen::Vector3d>& P, const std::vector<int>& ids,
+                                                   double band) {
+  const std::size_t n = ids.size();
+  if (n < 20 || !(band > 0)) return std::nullopt;
+  const auto at = [&](std::size_t k) -> const Eigen::Vector3d& { return P[static_cast<std::size_t>(ids[k])]; };
+  std::uint64_t state = 0x9E3779B97F4A7C15ull ^ n;
+  const auto next = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<std::size_t>((state >> 33) % n);
+  };
+  double best_score = 0;
+  Eigen::Vector3d best_n = Eigen::Vector3d::Zero(), best_o = Eigen::Vector3d::Zero();
+  for (int trial = 0; trial < 48; ++trial) {
+    const Eigen::Vector3d& a = at(next());
+    const Eigen::Vector3d nrm = (at(next()) - a).cross(at(next()) - a);
+    if (nrm.norm() < 1e-12) continue;
+    const Eigen::Vector3d u = nrm.normalized();
+    double score = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double e = (at(k) - a).dot(u) / band;
+      if (e * e < 1.0) score += 1.0 - e * e;
+    }
+    if (score > best_score) {
+      best_score = score;
+      best_n = u;
+      best_o = a;
+    }
+  }
+  std::vector<int> inliers;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (std::abs((at(k) - best_o).dot(best_n)) < band) inliers.push_back(ids[k]);
+  }
+  if (inliers.size() < 20) return std::nullopt;
+  const Eigen::Vector3d normal = fit_plane(P, inliers).normal;
+  if (std::abs(normal.z()) <= 0.1) return std::nullopt;
+  return normal;
 }
 
 // Where an attempt starts: the crossing of the ray with the run's plane, and its normal. The
@@ -197,6 +264,9 @@ void start_from_plane(const Plane& start, const Eigen::Vector3d& q_S, Eigen::Vec
   m = start.normal;
   t = std::abs(m.z()) > 0.1 ? (start.centroid - q_S).dot(m) / m.z() : start.centroid.z() - q_S.z();
   if (std::abs(m.z()) <= 0.1) m = -Eigen::Vector3d::UnitZ();
+  // A plane tilted steeply by a cluster in the run can cross the ray far from any of the
+  // run's points, where the first neighbourhood would be empty: start within the run.
+  t = std::clamp(t, start.z_first - q_S.z(), start.z_last - q_S.z());
 }
 
 // The last step of an attempt: is the crossing surrounded by the layer's points (tested in the
@@ -390,6 +460,12 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       out.surface_found = true;
       return out;
     }
+    if (!layer) {
+      // No sheet to orient the frame by yet (the start, or a neighbourhood where none was a
+      // surface): the frame is the ball's robust plane. The start plane may lean on a cluster
+      // of outliers, and a height field in a frame tilted far from the surface sees it thick.
+      if (const std::optional<Eigen::Vector3d> n = robust_plane_normal(P, nb, 2.5 * ctx.scale.noise_m)) m = *n;
+    }
     F = frame_from_normal(m);
     to_local(P, nb, F, p0, local);
     LayeredFitOptions fit_options;
@@ -415,11 +491,14 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
     // First layer along the ray that is a surface: thin against the ball and spread across it.
     std::optional<double> best;
     bool grazing_seen = false;
-    // A sheet much thicker than the cloud's noise is a cluster of outliers, not a surface.
-    const double max_sigma = std::min(0.2 * r, 3.0 * ctx.scale.noise_m + 0.1 * spacing);
+    // A sheet thicker than the cloud's noise is not one surface: a cluster of outliers, or two
+    // sheets a few noise levels apart (a thin plate) that a larger neighbourhood will tell
+    // apart; only at the largest neighbourhood is a sheet of up to 3 noise levels taken.
+    const double max_sigma = std::min(0.2 * r, (r < r_cap ? 1.3 : 3.0) * ctx.scale.noise_m + 0.1 * spacing);
     for (const auto& l : fit.layers) {
-      if (l.sigma > max_sigma) continue;
+      if (l.sigma_across(r) > max_sigma) continue;
       if (!is_surface_sheet(ctx, l, local, r, thinning)) continue;
+      if (!extends_beyond(ctx, l, F, p0, r)) continue;  // a cluster, not a surface
       const Eigen::Vector2d g0 = l.gradient(0.0, 0.0, r);
       if (std::abs((F * Eigen::Vector3d(-g0.x(), -g0.y(), 1.0)).normalized().z()) < cos_max) {
         grazing_seen = true;  // a surface, but seen edge-on
@@ -562,7 +641,9 @@ Footpoint project_fit(const ProjectionContext& ctx, const Eigen::Vector3d& q_S) 
                     run.end());
         }
       }
-      const Plane plane = fit_plane(P, run);
+      Plane plane = fit_plane(P, run);
+      plane.z_first = P[static_cast<std::size_t>(run.front())].z();
+      plane.z_last = P[static_cast<std::size_t>(run.back())].z();
       const double density = static_cast<double>(run.size()) * std::max(std::abs(plane.normal.z()), 0.1) /
                              (std::numbers::pi * R * R);
       // The clean sheet answers only when sure; every other outcome (a second sheet, outliers,
