@@ -189,24 +189,32 @@ bool is_surface_sheet(const ProjectionContext& ctx, const SurfaceLayer& layer, c
 }
 
 // Does the sheet go on beyond the ball, as a surface does and a cluster of outliers does
-// not? The fitted quadric, extended to the ring between r and 2r around the ball's axis, must
-// hold points within its scatter there: a surface sampled evenly puts three times as many
-// there as inside r (its area ratio); at least as many are asked for, so an edge or a strip
-// across the ball still passes, while a sheet fitted to a compact cluster (whose extension
-// meets nothing, or cuts the true surface along a line) does not.
+// not? The fitted quadric, extended to the ring between r and √2 r around the ball's axis
+// (of the same area as the disc inside r), must hold points within its scatter there: a
+// surface sampled evenly puts as many there as inside r; at least 40 % of them are asked for
+// (an edge or a strip across the ball still passes, a curved surface's quadric still holds
+// that close), while a sheet fitted to a compact cluster (whose extension meets nothing, or
+// cuts the true surface along a line) has next to none there. Fewer than 20 points inside
+// say too little to reject anything.
 bool extends_beyond(const ProjectionContext& ctx, const SurfaceLayer& layer, const Eigen::Matrix3d& F,
                     const Eigen::Vector3d& p0, double r) {
   std::vector<int> nb;
-  (void)ctx.index.ball_sample(p0, 2.0 * r, kMaxNeighbourhood, nb);
+  // The ball reaches past the ring so that a sheet curving away inside it is still counted.
+  (void)ctx.index.ball_sample(p0, 1.6 * r, kMaxNeighbourhood, nb);
   const auto& P = ctx.index.points();
   const double band = 2.5 * layer.sigma;
   int inside = 0, ring = 0;
   for (int i : nb) {
     const Eigen::Vector3d l = F.transpose() * (P[static_cast<std::size_t>(i)] - p0);
     if (std::abs(l.z() - layer.height(l.x(), l.y(), r)) > band) continue;
-    (l.head<2>().squaredNorm() <= r * r ? inside : ring)++;
+    const double rho2 = l.head<2>().squaredNorm();
+    if (rho2 <= r * r) {
+      ++inside;
+    } else if (rho2 <= 2.0 * r * r) {
+      ++ring;
+    }
   }
-  return ring >= inside;
+  return inside < 20 || ring >= 0.4 * inside;
 }
 
 double responsibility_sum(const SurfaceLayer& layer) {
@@ -498,7 +506,9 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
     for (const auto& l : fit.layers) {
       if (l.sigma_across(r) > max_sigma) continue;
       if (!is_surface_sheet(ctx, l, local, r, thinning)) continue;
-      if (!extends_beyond(ctx, l, F, p0, r)) continue;  // a cluster, not a surface
+      // A cluster, not a surface; at the largest neighbourhood a sheet with a cluster mixed
+      // into it fails too, and is still better taken than nothing.
+      if (r < r_cap && !extends_beyond(ctx, l, F, p0, r)) continue;
       const Eigen::Vector2d g0 = l.gradient(0.0, 0.0, r);
       if (std::abs((F * Eigen::Vector3d(-g0.x(), -g0.y(), 1.0)).normalized().z()) < cos_max) {
         grazing_seen = true;  // a surface, but seen edge-on
