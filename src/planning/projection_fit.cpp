@@ -447,6 +447,7 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
   bool radius_settled = false;
   bool curvature_checked = false;
   int layer_growths = 0;
+  double r_evidence = 0;  // the radius grown to for evidence of a second sheet, if any
   std::vector<int> nb;
   std::vector<Eigen::Vector3d> local;
   LayeredFit fit;
@@ -490,8 +491,10 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       const double r_grown = std::min(2.0 * r, r_cap);
       if (r_grown > 1.2 * r) {
         ++layer_growths;
-        radius_settled = curvature_checked = true;  // the growth already respected both
-        r = r_grown;
+        // The noise rule below may still grow it (a second sheet found halves the points of
+        // the first), never shrink it below the evidence; the curvature was respected.
+        curvature_checked = true;
+        r = r_evidence = r_grown;
         continue;
       }
     }
@@ -559,7 +562,7 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       radius_settled = true;
       const double lambda = std::max(responsibility_sum(*layer), 1.0) / (std::numbers::pi * r * r) * thinning;
       const double r_noise = radius_for_normal_noise(layer->sigma, lambda, prm.target_normal_noise_deg);
-      const double r_new = std::clamp(std::max(r_points, r_noise), lim.min, r_cap);
+      const double r_new = std::clamp(std::max({r_points, r_noise, r_evidence}), lim.min, r_cap);
       if (r_new > 1.15 * r || r_new < 0.85 * r) {
         r = r_new;
         continue;

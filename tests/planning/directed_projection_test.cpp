@@ -61,6 +61,24 @@ TEST(DirectedProjection, DerivesScaleFromTheCloud) {
   EXPECT_NEAR(p.params().cylinder_radius_m, 0.016, 1e-9);
 }
 
+// The noise is one sheet's scatter: on curved surfaces (curvature is not noise) and on a thin
+// plate whose two faces, 2.5σ apart, make every neighbourhood look 1.6σ thick.
+TEST(DirectedProjection, EstimatesTheNoiseOfOneSheet) {
+  for (const auto& surface : testing::standard_surfaces()) {
+    for (const double uniform : {0.0, 0.05}) {
+      CloudOptions o;
+      o.noise_sigma_m = 0.002;
+      o.uniform_outlier_fraction = uniform;
+      o.seed = 3;
+      const DirectedProjector p(testing::sample_cloud(*surface, o), -Eigen::Vector3d::UnitZ());
+      SCOPED_TRACE(surface->name() + (uniform > 0 ? " with 5 % uniform outliers" : ""));
+      // A few strays in the window still flatten the thin plate's estimate less than fully.
+      const double tolerance = surface->name() == "thin_plate" && uniform > 0 ? 0.15 : 0.05;
+      EXPECT_NEAR(p.scale().noise_m, 0.002, tolerance * 0.002);
+    }
+  }
+}
+
 // Every method puts the footpoint on its own ray (eq. (1)) and orients the normal against it.
 TEST(DirectedProjection, FootpointsLieOnTheirRaysWithNormalsFacingThem) {
   const auto surface = testing::make_half_cylinder(0.3, 0.8);
@@ -183,15 +201,10 @@ struct Condition {
 };
 class DenseAccuracy : public ::testing::TestWithParam<Condition> {};
 
-// Where the default does not yet reach the floors, the measured level is pinned instead, so
-// a regression still fails. These are the open gaps reported on the issue:
-//  - the thin plate at σ = 2 mm: faces 5 mm apart are 2.5σ apart, so about one ray in 200
-//    (one in 30 with 5 % uniform outliers) still lands between the faces or on the far one;
-//  - clusters of outliers in front of strongly curved or steep surfaces: one or two rays in
-//    225 lock onto a cluster (wrong normal) or are rejected.
-// Where the default does better than the floors (every single-sheet surface without clusters
-// of outliers: the clean-sheet fit takes nearly every ray there), its measured level is pinned
-// too, with a margin.
+// The issue's floors hold on every surface and condition, the thin plate (faces 2.5σ apart)
+// and clusters of outliers in front included. Where the default does better than the floors
+// (every single-sheet surface without clusters of outliers: the clean-sheet fit takes nearly
+// every ray there), its measured level is pinned, with a margin.
 struct Floors {
   double rms_m = 0.6e-3, normal_mean_deg = 1.5, normal_max_deg = 6.0, ok_fraction = 0.99;
   int back_side = 0;
@@ -202,18 +215,6 @@ Floors floors_for(const std::string& surface, const std::string& condition) {
     f.rms_m = 0.4e-3;
     f.normal_mean_deg = 0.6;
     f.normal_max_deg = 3.0;
-  }
-  if (surface == "thin_plate") {
-    f.rms_m = condition == "uniform_outliers" ? 1.5e-3 : 1.0e-3;
-    f.back_side = condition == "clustered_outliers" ? 8 : (condition == "uniform_outliers" ? 8 : 2);
-    f.normal_max_deg = 12;
-    f.ok_fraction = 0.98;
-  } else if (condition == "clustered_outliers" &&
-             (surface == "full_cylinder" || surface == "sphere" || surface == "board_tilted_60")) {
-    f.rms_m = 3e-3;
-    f.normal_max_deg = 75;
-    f.ok_fraction = 0.98;
-    f.back_side = 0;
   }
   return f;
 }
