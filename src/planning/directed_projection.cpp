@@ -173,10 +173,10 @@ CloudScale estimate_scale(const detail::RayFrameIndex& index, const geometry::Po
   const double r0 = std::max(6.0 * noise, 5.0 * s.median_spacing_m);
   for (std::size_t k = 0; k < patches; ++k) {
     const Eigen::Vector3d q = sample_point(k, patches);
-    const double kept = index.ball_sample(q, r0, 800, nb);
+    const double kept = index.ball_sample(q, r0, 600, nb);
     const double held = static_cast<double>(nb.size()) / kept;
     const double r = r0 * std::clamp(std::sqrt(600.0 / std::max(held, 1.0)), 1.0, 3.0);
-    if (r > 1.05 * r0) (void)index.ball_sample(q, r, 800, nb);
+    if (r > 1.05 * r0) (void)index.ball_sample(q, r, 600, nb);
     const double e = sheet_scatter(P, nb, r);
     if (std::isfinite(e)) scatter.push_back(e);
   }

@@ -595,15 +595,24 @@ LayeredFit fit_layers(const std::vector<Eigen::Vector3d>& points_L, double radiu
     if (!two.empty()) {
       double background_two = background;
       const double loglik_two = run_em(full, two, background_two, options.max_em_iterations);
-      // BIC for 3 more parameters; a third of it when one sheet is too thick for the cloud's
-      // noise and each of the two is not: the single sheet is then implausible on its own.
+      // BIC for 3 more parameters. When one sheet is too thick for the cloud's noise and each
+      // of the two is not, the one sheet it is weighed against is the best one the noise
+      // allows (its scatter held at 1.3 noise levels across the sheet): two sheets 2.5σ apart
+      // fit only a few nats better than one sheet free to thicken, far better than one that
+      // may not, and may then be as little as 1.5 (not 2) of their scatters apart.
       const bool as_thin_as_noise =
           too_thick && std::max(two[0].sigma_across(radius), two[1].sigma_across(radius)) < 1.3 * noise;
-      const double gain_needed = (as_thin_as_noise ? 0.5 : 1.5) * std::log(static_cast<double>(n));
+      double loglik_one_allowed = loglik_one;
+      if (as_thin_as_noise) {
+        std::vector<SurfaceLayer> allowed = layers;
+        allowed[0].sigma *= 1.3 * noise / allowed[0].sigma_across(radius);
+        loglik_one_allowed = e_step(full, allowed, background, nullptr, true);
+      }
+      const double gain_needed = 1.5 * std::log(static_cast<double>(n));
       const double separation = std::abs(two[0].coeffs[0] - two[1].coeffs[0]);
-      const bool distinct = separation > 2.0 * std::max(two[0].sigma, two[1].sigma);
+      const bool distinct = separation > (as_thin_as_noise ? 1.5 : 2.0) * std::max(two[0].sigma, two[1].sigma);
       const bool plausible = distinct && two[0].weight > 0.08 && two[1].weight > 0.08;
-      if (plausible && loglik_two - loglik_one > gain_needed) {
+      if (plausible && loglik_two - loglik_one_allowed > gain_needed) {
         if (two[1].coeffs[0] > two[0].coeffs[0]) std::swap(two[0], two[1]);
         layers = std::move(two);
       } else if (plausible && loglik_two > loglik_one) {
