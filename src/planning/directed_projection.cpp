@@ -70,25 +70,34 @@ double sheet_scatter(const std::vector<Eigen::Vector3d>& P, const std::vector<in
     std::nth_element(magnitude.begin(), middle, magnitude.end());
     limit = 3.5 * 1.4826 * *middle;
   }
-  // Strays spread evenly across the window add their own share to its moments: a density
-  // per unit residual of b adds 2Lb points, 2L³b/3 to the sum of squares and 2L⁵b/5 to the
-  // sum of fourth powers. b is read from the band of the same width just outside (L, 2L],
-  // where a sheet (or two) leaves nothing, and its share taken off.
+  // Strays spread evenly through the ball add their own share to the window's moments. At a
+  // residual e the ball's cross-section is π(r² − e²), so with β strays per unit volume the
+  // window |e| ≤ L holds 2πβ I0(L) of them, with sums of squares and fourth powers 2πβ I2(L)
+  // and 2πβ I4(L), I_k(X) = ∫₀ˣ eᵏ (r² − e²) de. β is read from the band just outside the
+  // window, L < |e| ≤ min(2L, r), where a sheet (or two) leaves nothing, and the strays'
+  // share is taken off.
   double n = 0, m2 = 0, m4 = 0, outside = 0;
+  const double outer = std::min(2.0 * limit, radius);
   for (double r : e) {
     const double a = std::abs(r);
     if (a > limit) {
-      outside += a <= 2.0 * limit ? 1.0 : 0.0;
+      outside += a <= outer ? 1.0 : 0.0;
       continue;
     }
     n += 1;
     m2 += r * r;
     m4 += r * r * r * r;
   }
-  const double L2 = limit * limit;
-  n -= outside;
-  m2 -= outside * L2 / 3.0;
-  m4 -= outside * L2 * L2 / 5.0;
+  const double R2 = radius * radius;
+  const auto I = [&](int k, double x) {
+    return R2 * std::pow(x, k + 1) / (k + 1) - std::pow(x, k + 3) / (k + 3);
+  };
+  if (outer > limit) {
+    const double per_volume = outside / (2.0 * (I(0, outer) - I(0, limit)));  // β π, in fact
+    n -= 2.0 * per_volume * I(0, limit);
+    m2 -= 2.0 * per_volume * I(2, limit);
+    m4 -= 2.0 * per_volume * I(4, limit);
+  }
   if (n < 100 || !(m2 > 0) || !(m4 > 0)) return std::numeric_limits<double>::quiet_NaN();
   m2 /= n;
   m4 /= n;

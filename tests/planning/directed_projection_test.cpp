@@ -264,37 +264,44 @@ TEST(DirectedProjection, BeatsThePapersDpOnDenseClouds) {
   }
 }
 
+// The same surface points with and without 5 % outliers added, on every analytic surface:
+// the footpoints and normals move little, and few rays are lost.
 TEST(DirectedProjection, ChangesLittleWhenOutliersAreAdded) {
-  const auto surface = testing::make_half_cylinder(0.3, 0.8);
-  CloudOptions o;
-  o.noise_sigma_m = 0.002;
-  const geometry::PointCloud clean = testing::sample_cloud(*surface, o);
-  for (const bool clustered : {false, true}) {
-    CloudOptions with = o;
-    (clustered ? with.clustered_outlier_fraction : with.uniform_outlier_fraction) = 0.05;
-    const geometry::PointCloud noisy_source = testing::sample_cloud(*surface, with);
-    geometry::PointCloud noisy = clean;  // the same surface points plus 5 % outliers
-    const std::size_t extra = noisy_source.size() - static_cast<std::size_t>(0.95 * static_cast<double>(noisy_source.size()));
-    noisy.points.insert(noisy.points.end(), noisy_source.points.end() - static_cast<std::ptrdiff_t>(extra),
-                        noisy_source.points.end());
-    const DirectedProjector a(clean, -Eigen::Vector3d::UnitZ()), b(noisy, -Eigen::Vector3d::UnitZ());
-    double sum_sq = 0, sum_angle = 0;
-    int n = 0, lost = 0;
-    for (int i = -6; i <= 6; ++i) {
-      for (int j = -6; j <= 6; ++j) {
-        const Eigen::Vector3d s(0.03 * i, 0.05 * j, 0.6);
-        const Footpoint fa = a.project(s), fb = b.project(s);
-        if (!fa.ok()) continue;
-        if (!fb.ok()) { ++lost; continue; }
-        sum_sq += (fa.p_WF - fb.p_WF).squaredNorm();
-        sum_angle += std::acos(std::min(1.0, fa.n_WF.dot(fb.n_WF))) * 180 / std::numbers::pi;
-        ++n;
+  for (const auto& surface : testing::standard_surfaces()) {
+    CloudOptions o;
+    o.noise_sigma_m = 0.002;
+    const geometry::PointCloud clean = testing::sample_cloud(*surface, o);
+    const Eigen::Vector3d d = surface->view_direction().normalized();
+    const Eigen::Vector3d e1 = d.unitOrthogonal(), e2 = d.cross(e1);
+    for (const bool clustered : {false, true}) {
+      CloudOptions with = o;
+      (clustered ? with.clustered_outlier_fraction : with.uniform_outlier_fraction) = 0.05;
+      const geometry::PointCloud noisy_source = testing::sample_cloud(*surface, with);
+      geometry::PointCloud noisy = clean;  // the same surface points plus 5 % outliers
+      const std::size_t extra = noisy_source.size() - static_cast<std::size_t>(0.95 * static_cast<double>(noisy_source.size()));
+      noisy.points.insert(noisy.points.end(), noisy_source.points.end() - static_cast<std::ptrdiff_t>(extra),
+                          noisy_source.points.end());
+      const DirectedProjector a(clean, d), b(noisy, d);
+      double sum_sq = 0, sum_angle = 0;
+      int n = 0, lost = 0;
+      for (int i = -6; i <= 6; ++i) {
+        for (int j = -6; j <= 6; ++j) {
+          const double h = surface->safe_radius() / 6;
+          const Eigen::Vector3d s = surface->view_origin() + i * h * e1 + j * h * e2;
+          const Footpoint fa = a.project(s), fb = b.project(s);
+          if (!fa.ok()) continue;
+          if (!fb.ok()) { ++lost; continue; }
+          sum_sq += (fa.p_WF - fb.p_WF).squaredNorm();
+          sum_angle += std::acos(std::min(1.0, fa.n_WF.dot(fb.n_WF))) * 180 / std::numbers::pi;
+          ++n;
+        }
       }
+      SCOPED_TRACE(surface->name() + (clustered ? ", clustered" : ", uniform"));
+      ASSERT_GT(n, 100);
+      EXPECT_LE(lost, 2);
+      EXPECT_LT(std::sqrt(sum_sq / n), 0.3e-3);
+      EXPECT_LT(sum_angle / n, 0.5);
     }
-    SCOPED_TRACE(clustered ? "clustered" : "uniform");
-    EXPECT_LE(lost, 2);
-    EXPECT_LT(std::sqrt(sum_sq / n), 0.3e-3);
-    EXPECT_LT(sum_angle / n, 0.5);
   }
 }
 
