@@ -572,8 +572,8 @@ LayeredFit fit_layers(const std::vector<Eigen::Vector3d>& points_L, double radiu
   // A second sheet is looked for on every point: the evidence for it grows with their count.
   if (options.allow_second_layer && n >= 40) {
     // A sheet much thicker than the cloud's noise is two sheets (a thin plate's faces, a few
-    // noise levels apart) or not a surface: two sheets are then always tried, and taken on
-    // less evidence when each is as thin as the noise (below).
+    // noise levels apart) or not a surface: two sheets are then always tried, and weighed
+    // against the thickest one sheet the noise allows when each is as thin as the noise.
     const double noise = options.prior_sigma;
     const bool too_thick = noise > 0 && layers[0].sigma_across(radius) > 1.3 * noise;
     std::vector<SurfaceLayer> two = second_layer_candidate(full, layers[0], too_thick);

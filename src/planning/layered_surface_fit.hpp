@@ -40,7 +40,8 @@ struct LayeredFitOptions {
   int max_em_iterations = 15;
   int max_model_points = 200;  // the mixture is fitted on at most this many points
   bool allow_second_layer = true;
-  /// Noise of the cloud, if known (m): seeds a robust start. 0: unknown.
+  /// Noise of the cloud, if known (m): seeds a robust start, and a sheet more than 1.3 times
+  /// as thick is tried as two. 0: unknown.
   double prior_sigma = 0;
   bool quadratic = true;  // false: planes only (too few points for a quadric)
 };

@@ -1,5 +1,5 @@
 // The local surface fits behind the default projection (an internal component: src/planning):
-// the clean single-sheet fit and the verdict of its residual test.
+// the clean single-sheet fit and the verdict of its residual test, and the mixture's two sheets.
 #include "../../src/planning/layered_surface_fit.hpp"
 
 #include <gtest/gtest.h>
@@ -86,6 +86,44 @@ TEST(SingleSheetFit, SendsANoisierSheetThanTheCloudsToTheMixture) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     EXPECT_NE(fit_single_sheet(sample(scene, seed), scene.radius, 0.002).verdict, SheetVerdict::one_sheet);
   }
+}
+
+
+// Two sheets 2.5σ apart (a thin plate's faces) with the cloud's noise known: the mixture splits
+// them, and its front sheet is the near face, not the merged middle 2.5 mm behind it.
+TEST(LayeredFit, SplitsTwoSheetsTwoAndAHalfNoiseLevelsApart) {
+  SheetScene scene;
+  scene.gap = 0.005;
+  scene.points = 800;
+  LayeredFitOptions options;
+  options.prior_sigma = scene.sigma;
+  int split = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const LayeredFit fit = fit_layers(sample(scene, seed), scene.radius, options);
+    ASSERT_TRUE(fit.valid);
+    if (fit.layers.size() != 2) continue;
+    ++split;
+    SCOPED_TRACE(seed);
+    EXPECT_NEAR(fit.layers[0].height(0, 0, scene.radius), 0.0, 0.6e-3);
+    EXPECT_NEAR(fit.layers[1].height(0, 0, scene.radius), -scene.gap, 0.6e-3);
+    EXPECT_NEAR(fit.layers[0].gradient(0, 0, scene.radius).x(), 0.1, 0.03);
+  }
+  EXPECT_GE(split, 19);
+}
+
+// One sheet with the cloud's noise is never split, whatever its shape.
+TEST(LayeredFit, KeepsOneSheetWithTheCloudsNoiseWhole) {
+  SheetScene scene;
+  scene.points = 800;
+  LayeredFitOptions options;
+  options.prior_sigma = scene.sigma;
+  int split = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const LayeredFit fit = fit_layers(sample(scene, seed), scene.radius, options);
+    ASSERT_TRUE(fit.valid);
+    split += fit.layers.size() == 2;
+  }
+  EXPECT_LE(split, 1);
 }
 
 }  // namespace
