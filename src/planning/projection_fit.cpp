@@ -237,6 +237,7 @@ std::optional<Eigen::Vector3d> robust_plane_normal(const std::vector<Eigen::Vect
     state = state * 6364136223846793005ull + 1442695040888963407ull;
     return static_cast<std::size_t>((state >> 33) % n);
   };
+  const std::size_t stride = (n + 199) / 200;
   double best_score = 0;
   Eigen::Vector3d best_n = Eigen::Vector3d::Zero(), best_o = Eigen::Vector3d::Zero();
   for (int trial = 0; trial < 48; ++trial) {
@@ -245,7 +246,7 @@ std::optional<Eigen::Vector3d> robust_plane_normal(const std::vector<Eigen::Vect
     if (nrm.norm() < 1e-12) continue;
     const Eigen::Vector3d u = nrm.normalized();
     double score = 0;
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = 0; k < n; k += stride) {  // scored on about 200 points, as the mixture's start
       const double e = (at(k) - a).dot(u) / band;
       if (e * e < 1.0) score += 1.0 - e * e;
     }
@@ -448,6 +449,7 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
   bool curvature_checked = false;
   int layer_growths = 0;
   double r_evidence = 0;  // the radius grown to for evidence of a second sheet, if any
+  double verified_r = -1;  // the radius at which the sheet taken last passed extends_beyond
   std::vector<int> nb;
   std::vector<Eigen::Vector3d> local;
   LayeredFit fit;
@@ -511,7 +513,8 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       if (!is_surface_sheet(ctx, l, local, r, thinning)) continue;
       // A cluster, not a surface; at the largest neighbourhood a sheet with a cluster mixed
       // into it fails too, and is still better taken than nothing.
-      if (r < r_cap && !extends_beyond(ctx, l, F, p0, r)) continue;
+      // Tested once per neighbourhood radius: recentring at the same radius keeps the sheet.
+      if (r < r_cap && r != verified_r && !extends_beyond(ctx, l, F, p0, r)) continue;
       const Eigen::Vector2d g0 = l.gradient(0.0, 0.0, r);
       if (std::abs((F * Eigen::Vector3d(-g0.x(), -g0.y(), 1.0)).normalized().z()) < cos_max) {
         grazing_seen = true;  // a surface, but seen edge-on
@@ -540,6 +543,7 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
       continue;
     }
     out.surface_found = true;
+    verified_r = r;
     tau = *best;
     // Two interpretations of the same patch (e.g. two maps of one surface a fraction of a
     // millimetre apart) can make recentring alternate between them forever: when the step
