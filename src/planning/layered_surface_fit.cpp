@@ -448,8 +448,9 @@ SheetVerdict test_residuals(const std::vector<double>& e, double sigma, std::siz
   if (!(band.sd > 0) || band.sd > 1.3 * sigma) return SheetVerdict::structured;
   if (std::abs(band.skew) > 3.0 * std::sqrt(6.0 / m)) return SheetVerdict::structured;
   // Heavy tails in the band: a wider cluster mixed into the sheet (one Gaussian trimmed at the
-  // band has an excess kurtosis near -0.1).
-  if (band.excess_kurtosis > -0.1 + 3.0 * std::sqrt(24.0 / m)) return SheetVerdict::structured;
+  // band, ±3.5σ, has an excess kurtosis of -0.06; -0.10 at ±3.26σ, where the band sat while the
+  // noise estimate ran 7 % low).
+  if (band.excess_kurtosis > -0.06 + 3.0 * std::sqrt(24.0 / m)) return SheetVerdict::structured;
   const auto central = [&](double r) { return std::abs(r - band.mean) < 2.5 * band.sd; };
   const Moments shape = moments_of(e, central);
   double kept = 0, core = 0;
