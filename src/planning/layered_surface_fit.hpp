@@ -24,6 +24,9 @@ struct SurfaceLayer {
   /// Height h(x, y) and its gradient, at a point of the local frame (metres).
   [[nodiscard]] double height(double x, double y, double radius) const;
   [[nodiscard]] Eigen::Vector2d gradient(double x, double y, double radius) const;
+  /// The scatter across the sheet at the local origin (sigma is along the local z; a sheet
+  /// tilted in the local frame is thinner than it looks there), metres.
+  [[nodiscard]] double sigma_across(double radius) const;
 };
 
 struct LayeredFit {
@@ -37,7 +40,8 @@ struct LayeredFitOptions {
   int max_em_iterations = 15;
   int max_model_points = 200;  // the mixture is fitted on at most this many points
   bool allow_second_layer = true;
-  /// Noise of the cloud, if known (m): seeds a robust start. 0: unknown.
+  /// Noise of the cloud, if known (m): seeds a robust start, and a sheet more than 1.3 times
+  /// as thick is tried as two. 0: unknown.
   double prior_sigma = 0;
   bool quadratic = true;  // false: planes only (too few points for a quadric)
 };

@@ -61,6 +61,24 @@ TEST(DirectedProjection, DerivesScaleFromTheCloud) {
   EXPECT_NEAR(p.params().cylinder_radius_m, 0.016, 1e-9);
 }
 
+// The noise is one sheet's scatter: on curved surfaces (curvature is not noise) and on a thin
+// plate whose two faces, 2.5σ apart, make every neighbourhood look 1.6σ thick.
+TEST(DirectedProjection, EstimatesTheNoiseOfOneSheet) {
+  for (const auto& surface : testing::standard_surfaces()) {
+    for (const double uniform : {0.0, 0.05}) {
+      CloudOptions o;
+      o.noise_sigma_m = 0.002;
+      o.uniform_outlier_fraction = uniform;
+      o.seed = 3;
+      const DirectedProjector p(testing::sample_cloud(*surface, o), -Eigen::Vector3d::UnitZ());
+      SCOPED_TRACE(surface->name() + (uniform > 0 ? " with 5 % uniform outliers" : ""));
+      // A few strays in the window still flatten the thin plate's estimate less than fully.
+      const double tolerance = surface->name() == "thin_plate" && uniform > 0 ? 0.15 : 0.05;
+      EXPECT_NEAR(p.scale().noise_m, 0.002, tolerance * 0.002);
+    }
+  }
+}
+
 // Every method puts the footpoint on its own ray (eq. (1)) and orients the normal against it.
 TEST(DirectedProjection, FootpointsLieOnTheirRaysWithNormalsFacingThem) {
   const auto surface = testing::make_half_cylinder(0.3, 0.8);
@@ -112,6 +130,37 @@ TEST(DirectedProjection, ReportsWhyAFootpointIsMissing) {
   EXPECT_EQ(to_string(FootpointStatus::too_few_points), "too_few_points");
 }
 
+// Near a closed surface's silhouette the selection cylinder's run of points goes on through the
+// silhouette to the far side (the noise bridges the gap there): a ray well inside the grazing
+// threshold must still find the near side, and a ray beyond it must not come back ok.
+TEST(DirectedProjection, FindsTheNearSideOfASphereUpToTheGrazingThreshold) {
+  const auto sphere = testing::make_sphere(0.25);
+  CloudOptions o;
+  o.points = 100000;
+  o.noise_sigma_m = 0.002;
+  o.seed = 5;
+  const DirectedProjector projector(testing::sample_cloud(*sphere, o), -Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d d = -Eigen::Vector3d::UnitZ();
+  for (const double incidence_deg : {60.0, 68.0, 72.0, 75.0, 86.0}) {
+    for (int k = 0; k < 8; ++k) {
+      const double a = 2 * std::numbers::pi * (k + 0.5) / 8;
+      const double rho = 0.25 * std::sin(incidence_deg * std::numbers::pi / 180);
+      const Eigen::Vector3d s(rho * std::cos(a), rho * std::sin(a), 0.55);
+      const Footpoint f = projector.project(s);
+      SCOPED_TRACE(::testing::Message() << incidence_deg << " deg, azimuth " << k);
+      if (incidence_deg > 80) {
+        EXPECT_FALSE(f.ok());
+        continue;
+      }
+      ASSERT_TRUE(f.ok()) << to_string(f.status);
+      const auto hit = sphere->intersect(s, d);
+      // The error along the ray is the error across the surface over cos(incidence).
+      EXPECT_LT(std::abs(f.ray_parameter - hit->t) * std::cos(incidence_deg * std::numbers::pi / 180), 1e-3);
+      EXPECT_LT(std::acos(std::min(1.0, f.n_WF.dot(hit->normal))) * 180 / std::numbers::pi, 3.0);
+    }
+  }
+}
+
 // The paper's iteration converges even beside the cloud (it keeps the nearest points); such
 // a footpoint must be reported as a miss, not as a point in empty space.
 TEST(DirectedProjection, PapersMethodsReportMissesBesideTheCloud) {
@@ -152,15 +201,10 @@ struct Condition {
 };
 class DenseAccuracy : public ::testing::TestWithParam<Condition> {};
 
-// Where the default does not yet reach the floors, the measured level is pinned instead, so
-// a regression still fails. These are the open gaps reported on the issue:
-//  - the thin plate at σ = 2 mm: faces 5 mm apart are 2.5σ apart, so about one ray in 200
-//    (one in 30 with 5 % uniform outliers) still lands between the faces or on the far one;
-//  - clusters of outliers in front of strongly curved or steep surfaces: one or two rays in
-//    225 lock onto a cluster (wrong normal) or are rejected.
-// Where the default does better than the floors (every single-sheet surface without clusters
-// of outliers: the clean-sheet fit takes nearly every ray there), its measured level is pinned
-// too, with a margin.
+// The issue's floors hold on every surface and condition, the thin plate (faces 2.5σ apart)
+// and clusters of outliers in front included. Where the default does better than the floors
+// (every single-sheet surface without clusters of outliers: the clean-sheet fit takes nearly
+// every ray there), its measured level is pinned, with a margin.
 struct Floors {
   double rms_m = 0.6e-3, normal_mean_deg = 1.5, normal_max_deg = 6.0, ok_fraction = 0.99;
   int back_side = 0;
@@ -171,18 +215,6 @@ Floors floors_for(const std::string& surface, const std::string& condition) {
     f.rms_m = 0.4e-3;
     f.normal_mean_deg = 0.6;
     f.normal_max_deg = 3.0;
-  }
-  if (surface == "thin_plate") {
-    f.rms_m = condition == "uniform_outliers" ? 1.5e-3 : 1.0e-3;
-    f.back_side = condition == "clustered_outliers" ? 8 : (condition == "uniform_outliers" ? 8 : 2);
-    f.normal_max_deg = 12;
-    f.ok_fraction = 0.98;
-  } else if (condition == "clustered_outliers" &&
-             (surface == "full_cylinder" || surface == "sphere" || surface == "board_tilted_60")) {
-    f.rms_m = 3e-3;
-    f.normal_max_deg = 75;
-    f.ok_fraction = 0.98;
-    f.back_side = 0;
   }
   return f;
 }
@@ -232,37 +264,44 @@ TEST(DirectedProjection, BeatsThePapersDpOnDenseClouds) {
   }
 }
 
+// The same surface points with and without 5 % outliers added, on every analytic surface:
+// the footpoints and normals move little, and few rays are lost.
 TEST(DirectedProjection, ChangesLittleWhenOutliersAreAdded) {
-  const auto surface = testing::make_half_cylinder(0.3, 0.8);
-  CloudOptions o;
-  o.noise_sigma_m = 0.002;
-  const geometry::PointCloud clean = testing::sample_cloud(*surface, o);
-  for (const bool clustered : {false, true}) {
-    CloudOptions with = o;
-    (clustered ? with.clustered_outlier_fraction : with.uniform_outlier_fraction) = 0.05;
-    const geometry::PointCloud noisy_source = testing::sample_cloud(*surface, with);
-    geometry::PointCloud noisy = clean;  // the same surface points plus 5 % outliers
-    const std::size_t extra = noisy_source.size() - static_cast<std::size_t>(0.95 * static_cast<double>(noisy_source.size()));
-    noisy.points.insert(noisy.points.end(), noisy_source.points.end() - static_cast<std::ptrdiff_t>(extra),
-                        noisy_source.points.end());
-    const DirectedProjector a(clean, -Eigen::Vector3d::UnitZ()), b(noisy, -Eigen::Vector3d::UnitZ());
-    double sum_sq = 0, sum_angle = 0;
-    int n = 0, lost = 0;
-    for (int i = -6; i <= 6; ++i) {
-      for (int j = -6; j <= 6; ++j) {
-        const Eigen::Vector3d s(0.03 * i, 0.05 * j, 0.6);
-        const Footpoint fa = a.project(s), fb = b.project(s);
-        if (!fa.ok()) continue;
-        if (!fb.ok()) { ++lost; continue; }
-        sum_sq += (fa.p_WF - fb.p_WF).squaredNorm();
-        sum_angle += std::acos(std::min(1.0, fa.n_WF.dot(fb.n_WF))) * 180 / std::numbers::pi;
-        ++n;
+  for (const auto& surface : testing::standard_surfaces()) {
+    CloudOptions o;
+    o.noise_sigma_m = 0.002;
+    const geometry::PointCloud clean = testing::sample_cloud(*surface, o);
+    const Eigen::Vector3d d = surface->view_direction().normalized();
+    const Eigen::Vector3d e1 = d.unitOrthogonal(), e2 = d.cross(e1);
+    for (const bool clustered : {false, true}) {
+      CloudOptions with = o;
+      (clustered ? with.clustered_outlier_fraction : with.uniform_outlier_fraction) = 0.05;
+      const geometry::PointCloud noisy_source = testing::sample_cloud(*surface, with);
+      geometry::PointCloud noisy = clean;  // the same surface points plus 5 % outliers
+      const std::size_t extra = noisy_source.size() - static_cast<std::size_t>(0.95 * static_cast<double>(noisy_source.size()));
+      noisy.points.insert(noisy.points.end(), noisy_source.points.end() - static_cast<std::ptrdiff_t>(extra),
+                          noisy_source.points.end());
+      const DirectedProjector a(clean, d), b(noisy, d);
+      double sum_sq = 0, sum_angle = 0;
+      int n = 0, lost = 0;
+      for (int i = -6; i <= 6; ++i) {
+        for (int j = -6; j <= 6; ++j) {
+          const double h = surface->safe_radius() / 6;
+          const Eigen::Vector3d s = surface->view_origin() + i * h * e1 + j * h * e2;
+          const Footpoint fa = a.project(s), fb = b.project(s);
+          if (!fa.ok()) continue;
+          if (!fb.ok()) { ++lost; continue; }
+          sum_sq += (fa.p_WF - fb.p_WF).squaredNorm();
+          sum_angle += std::acos(std::min(1.0, fa.n_WF.dot(fb.n_WF))) * 180 / std::numbers::pi;
+          ++n;
+        }
       }
+      SCOPED_TRACE(surface->name() + (clustered ? ", clustered" : ", uniform"));
+      ASSERT_GT(n, 100);
+      EXPECT_LE(lost, 2);
+      EXPECT_LT(std::sqrt(sum_sq / n), 0.3e-3);
+      EXPECT_LT(sum_angle / n, 0.5);
     }
-    SCOPED_TRACE(clustered ? "clustered" : "uniform");
-    EXPECT_LE(lost, 2);
-    EXPECT_LT(std::sqrt(sum_sq / n), 0.3e-3);
-    EXPECT_LT(sum_angle / n, 0.5);
   }
 }
 
