@@ -255,23 +255,18 @@ int FeatureMapper::State::fuse_points(int keyframe, const std::vector<int>& cand
     if ((mq.p_W - kf.X_WC.translation()).normalized().dot(mq.view_direction_W) < 0.5) continue;
     const double u_right = px.x() - calib.bf() / p_C.z();
     grid.query(px.x(), px.y(), 4.0, nearby);
-    int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max(), best_f = -1;
+    BestTwoMatches m;
     for (const int f : nearby) {
       const Feature& feature = kf.frame.features[static_cast<std::size_t>(f)];
       const double s = kf.frame.level_scale.empty() ? 1.0 : kf.frame.level_scale[static_cast<std::size_t>(feature.octave)];
       if ((feature.uv - px).norm() > 3.0 * s) continue;  // ~χ² 95 % at σ = scale, 2 dof
       if (feature.has_stereo() && std::abs(feature.u_right - u_right) > 3.0 * s) continue;
-      const int d = hamming_distance(feature.descriptor, mq.descriptor);
-      if (d < best) {
-        second = best, best = d, best_f = f;
-      } else if (d < second) {
-        second = d;
-      }
+      m.offer(hamming_distance(feature.descriptor, mq.descriptor), f);
     }
     // A texture repeats: the ratio test as in tracking, and a merge only of points that are
     // already close (a wrong merge ties two places together, which no BA undoes).
-    if (best_f < 0 || best > params.place_max_descriptor_distance) continue;
-    if (second != std::numeric_limits<int>::max() && best > params.place_ratio * second) continue;
+    if (!m.accepted(params.place_max_descriptor_distance, params.place_ratio)) continue;
+    const int best_f = m.best_index;
     const int p = kf.point_of_feature[static_cast<std::size_t>(best_f)];
     if (p == q) continue;
     if (p >= 0 && !points[static_cast<std::size_t>(p)].bad) {

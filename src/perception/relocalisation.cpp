@@ -67,21 +67,15 @@ std::vector<int> FeatureMapper::State::match_keyframe_points(const Frame& frame,
     const int p = kf.point_of_feature[static_cast<std::size_t>(g)];
     if (p < 0 || points[static_cast<std::size_t>(p)].bad) continue;
     const Descriptor& d = kf.frame.features[static_cast<std::size_t>(g)].descriptor;
-    int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max(), best_f = -1;
+    BestTwoMatches m;
     for (const int f : bucket[by_word ? static_cast<std::size_t>(kf.feature_words[static_cast<std::size_t>(g)]) : 0]) {
-      const int dist = hamming_distance(d, frame.features[static_cast<std::size_t>(f)].descriptor);
-      if (dist < best) {
-        second = best, best = dist, best_f = f;
-      } else if (dist < second) {
-        second = dist;
-      }
+      m.offer(hamming_distance(d, frame.features[static_cast<std::size_t>(f)].descriptor), f);
     }
     // No position to narrow the search: a stricter distance and ratio than tracking's.
-    if (best_f < 0 || best > params.place_max_descriptor_distance) continue;
-    if (second != std::numeric_limits<int>::max() && best > params.place_ratio * second) continue;
-    if (best < distance_of_feature[static_cast<std::size_t>(best_f)]) {
-      distance_of_feature[static_cast<std::size_t>(best_f)] = best;
-      point_of_feature[static_cast<std::size_t>(best_f)] = p;
+    if (!m.accepted(params.place_max_descriptor_distance, params.place_ratio)) continue;
+    if (m.best < distance_of_feature[static_cast<std::size_t>(m.best_index)]) {
+      distance_of_feature[static_cast<std::size_t>(m.best_index)] = m.best;
+      point_of_feature[static_cast<std::size_t>(m.best_index)] = p;
     }
   }
   return point_of_feature;

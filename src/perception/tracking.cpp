@@ -68,23 +68,17 @@ std::vector<int> FeatureMapper::State::search_by_projection(const Frame& frame, 
     if (count_visible) ++mp.visible;
     const double u_right = px.x() - calib.bf() / p_C.z();
     grid.query(px.x(), px.y(), radius, candidates);
-    int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max(), best_f = -1;
+    BestTwoMatches m;
     for (const int f : candidates) {
       const Feature& feature = frame.features[static_cast<std::size_t>(f)];
       if (feature.has_stereo() && std::abs(feature.u_right - u_right) > radius) continue;
-      const int d = hamming_distance(feature.descriptor, mp.descriptor);
-      if (d < best) {
-        second = best, best = d, best_f = f;
-      } else if (d < second) {
-        second = d;
-      }
+      m.offer(hamming_distance(feature.descriptor, mp.descriptor), f);
     }
-    if (best_f < 0 || best > params.max_descriptor_distance) continue;
-    if (second != std::numeric_limits<int>::max() && best > params.ratio * second) continue;
+    if (!m.accepted(params.max_descriptor_distance, params.ratio)) continue;
     // One point per feature: the closer descriptor wins.
-    if (best < distance_of_feature[static_cast<std::size_t>(best_f)]) {
-      distance_of_feature[static_cast<std::size_t>(best_f)] = best;
-      point_of_feature[static_cast<std::size_t>(best_f)] = i;
+    if (m.best < distance_of_feature[static_cast<std::size_t>(m.best_index)]) {
+      distance_of_feature[static_cast<std::size_t>(m.best_index)] = m.best;
+      point_of_feature[static_cast<std::size_t>(m.best_index)] = i;
     }
   }
   return point_of_feature;
