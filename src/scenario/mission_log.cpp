@@ -47,7 +47,7 @@ void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>&
   io::write_file_atomically(path, [&](std::ostream& out) {
     out << "t,phase,x,y,z,qw,qx,qy,qz,tip_x,tip_y,tip_z,des_x,des_y,des_z,des_qw,des_qx,des_qy,des_qz,"
            "force_x_E,force_y_E,force_z_E,normal_force,desired_force,in_contact,tank_J,spring_J,kinetic_J,"
-           "granted_fraction,allocation_scale";
+           "granted_fraction,allocation_scale,state_x,state_y,state_z,state_qw,state_qx,state_qy,state_qz";
     const std::size_t rotors = rows.empty() ? 0 : static_cast<std::size_t>(rows.front().sample.thrusts_N.size());
     for (std::size_t i = 0; i < rotors; ++i) out << ",thrust_" << i;
     out << '\n';
@@ -63,6 +63,7 @@ void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>&
           << num(r.normal_force_N) << ',' << num(s.desired_force_N) << ',' << (s.in_contact ? 1 : 0) << ','
           << num(s.tank_J) << ',' << num(s.spring_J) << ',' << num(s.kinetic_J) << ',' << num(s.granted_fraction)
           << ',' << num(s.allocation_scale);
+      pose_columns(out, s.X_WB_measured);  // what the controller was told: motion capture or the estimate
       for (Eigen::Index i = 0; i < s.thrusts_N.size(); ++i) out << ',' << num(s.thrusts_N[i]);
       out << '\n';
     }

@@ -54,6 +54,11 @@ TEST(Mission, QuickScenarioMeetsTheFloorsAndWritesItsOutputs) {
                            "frames/right/000001.png", "frames/depth/000002.png", "frames/poses.txt", "frames/camera.yaml"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(options.out_dir / name)) << name;
   }
+  const std::string log = slurp(options.out_dir / "log.csv");
+  const std::string header = log.substr(0, log.find('\n'));
+  for (const char* column : {"t,phase,x,y,z", "normal_force", "desired_force", "state_x", "state_qz", "thrust_5"}) {
+    EXPECT_NE(header.find(column), std::string::npos) << column;
+  }
   const std::string json = slurp(options.out_dir / "metrics.json");
   for (const char* key : {"\"status\": \"ok\"", "\"ate_rmse_m\"", "\"map_median_err_m\"", "\"map_points\"",
                           "\"footpoint_rmse_m\"", "\"normal_mean_err_deg\"", "\"ok_fraction\"", "\"force_rmse_N\"",
