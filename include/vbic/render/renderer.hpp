@@ -53,7 +53,8 @@ struct RendererParams {
   /// the driver's: llvmpipe's GL_EXT_texture_filter_anisotropic was seen to stall for minutes
   /// on some views. What it buys: RMS error to a supersampled reference 14.1 → 1.6 grey levels
   /// at 70°–87° incidence, 2.9 → 0.8 at 13°–67° (tests/render/renderer_test.cpp); the feature
-  /// mapper's board scan depends on it. Its cost: 1.6–2.2× a view at 1 (docs/benchmarks.md
+  /// mapper's board scan needed it while the map kept points seen by 2 keyframes (not
+  /// re-measured with today's 3). Its cost: 1.6–2.2× a view at 1 (docs/benchmarks.md
   /// "Rendering"); set 1 where speed matters more.
   bool mipmaps = true;
   float max_anisotropy = 8.0f;
