@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   s->excludes(r);
   app.add_option("--baseline", baseline_m, "Stereo baseline (m, default 0.05)")->check(CLI::PositiveNumber);
   app.add_option("--image-noise", image_noise, "Gaussian image noise (grey levels, default 0)");
-  app.add_option("--anisotropy", anisotropy, "Max anisotropic filtering (default 8, 1 = off)")
+  app.add_option("--anisotropy", anisotropy, "Max anisotropic filtering, 1-16 (default 1 = trilinear)")
       ->check(CLI::Range(1.0f, 16.0f));
   app.add_option("--backend", backend, "Renderer: osmesa (default) or egl (same images)")
       ->check(CLI::IsMember({"osmesa", "egl"}));

@@ -250,7 +250,7 @@ std::function<int()> add_render_command(CLI::App& app) {
   cmd->add_option("--image-noise", o->image_noise, "Gaussian image noise (8-bit grey levels, default 0)")
       ->check(CLI::Range(0.0, 255.0));
   cmd->add_option("--anisotropy", o->max_anisotropy,
-                  "Max anisotropic texture filtering (default 8; 1 = off, twice as fast on llvmpipe)")
+                  "Max anisotropic texture filtering, 1-16 (default 1 = trilinear; 8 keeps grazing texture sharp at twice the cost)")
       ->check(CLI::Range(1.0f, 16.0f));
   cmd->add_option("--backend", o->backend, "Renderer: osmesa (default) or egl (surfaceless EGL, same images)")
       ->check(CLI::IsMember({"osmesa", "egl"}));

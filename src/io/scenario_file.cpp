@@ -97,9 +97,10 @@ class ScenarioParser : public detail::YamlReader {
 
   void camera(const YAML::Node& node, ScenarioFile::Camera& c) const {
     check_map(node, "camera", {"mode", "width", "height", "hfov_deg", "baseline_m", "rate_hz", "mount", "image_noise_sigma",
-                               "renderer"});
+                               "renderer", "anisotropy"});
     choice(node, "mode", c.mode, {"stereo", "rgbd"});
     choice(node, "renderer", c.renderer, {"osmesa", "egl"});
+    whole(node, "anisotropy", c.anisotropy, 1, 16);
     whole(node, "width", c.width, 16, 8192);
     whole(node, "height", c.height, 16, 8192);
     positive(node, "hfov_deg", c.hfov_deg);

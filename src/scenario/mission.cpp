@@ -26,7 +26,9 @@ Mission::Mission(const io::ScenarioFile& sc, const MissionOptions& options) : sc
   world_ = std::make_unique<sim::World>(robot_, world);
   world_->add_target(mesh_, sc.target.X_WT);
 
-  renderer_ = render::make_renderer(render::parse_renderer_backend(sc.camera.renderer), render::RendererParams{});
+  render::RendererParams render_params;
+  render_params.max_anisotropy = static_cast<float>(sc.camera.anisotropy);
+  renderer_ = render::make_renderer(render::parse_renderer_backend(sc.camera.renderer), render_params);
   renderer_->add_mesh(mesh_, sc.target.X_WT);
   render::CameraRigParams rig;
   rig.intrinsics = geometry::PinholeIntrinsics::from_horizontal_fov(sc.camera.width, sc.camera.height, sc.camera.hfov_deg * kDeg);

@@ -49,6 +49,7 @@ TEST(ScenarioFile, DefaultsFillWhatIsNotGiven) {
   const ScenarioFile s = load_scenario_file(path);
   EXPECT_EQ(s.camera.mode, "stereo");
   EXPECT_EQ(s.camera.renderer, "osmesa");
+  EXPECT_EQ(s.camera.anisotropy, 1);
   EXPECT_EQ(s.scan.passes, 2);
   EXPECT_DOUBLE_EQ(s.gains.control_rate_hz, 200.0);
   EXPECT_EQ(s.state_source, "mocap");
@@ -61,6 +62,12 @@ TEST(ScenarioFile, ErrorsNameTheKeyAndTheLine) {
   EXPECT_NE(error_of(kMinimal + "scan:\n  passes: many\n").find("line 6: 'passes': expected a number"), std::string::npos);
   EXPECT_NE(error_of(kMinimal + "camera: {mode: sonar}\n").find("expected one of stereo, rgbd"), std::string::npos);
   EXPECT_NE(error_of(kMinimal + "camera: {renderer: vulkan}\n").find("expected one of osmesa, egl"), std::string::npos);
+  for (const char* bad : {"0", "17", "2.5"}) {
+    EXPECT_NE(error_of(kMinimal + "camera: {anisotropy: " + bad + "}\n").find("'anisotropy': expected a whole number in [1, 16]"),
+              std::string::npos)
+        << bad;
+  }
+  EXPECT_EQ(error_of(kMinimal + "camera: {anisotropy: 8}\n"), "");
   EXPECT_NE(error_of(kMinimal + "force: {start_N: -1}\n").find("'start_N': expected a number >= 0"), std::string::npos);
   EXPECT_NE(error_of("curve: {origin: [0, 0, 0]}\n").find("missing 'target'"), std::string::npos);
   EXPECT_NE(error_of("target: {mesh: nope.obj, bounding_box: {centre: [0,0,0], size: [1,1,1]}}\ncurve: {origin: [0,0,0]}\n")

@@ -221,7 +221,7 @@ double masked_rms(const io::RgbImage& a, const io::RgbImage& b, const io::DepthI
   return n > 0 ? std::sqrt(sum_sq / n) : 0.0;
 }
 
-TEST_P(RendererOnEachBackend, AnisotropyMattersAtGrazingIncidenceAndTheDefaultKeepsIt) {
+TEST_P(RendererOnEachBackend, AnisotropyMattersAtGrazingIncidenceAndEightProbesKeepIt) {
   // A bundled target's texture on the floor, seen from 0.5 m above it. The reference is the same
   // view rendered 4 × 4 times larger (anisotropy 16) and box-filtered down: what an ideal filter
   // gives. Isotropic mipmapping (max_anisotropy 1) blurs along the view, most at grazing
@@ -235,7 +235,7 @@ TEST_P(RendererOnEachBackend, AnisotropyMattersAtGrazingIncidenceAndTheDefaultKe
   K4.fy *= 4;
   K4.cx = 4 * (K.cx + 0.5) - 0.5;  // pixel u of K is the mean of pixels 4u … 4u + 3 of K4
   K4.cy = 4 * (K.cy + 0.5) - 0.5;
-  const float default_anisotropy = RendererParams{}.max_anisotropy;
+  const float sharp = 8.0f;  // the setting recommended where images are the product
   // Looking 20° down: incidence 70°–87° over the image; 50° down: 13°–67°.
   for (const double down_deg : {20.0, 50.0}) {
     const Posed X_WC = camera_at({-1.6, 0.0, 0.5}, {0.0, 0.0, 0.5 - 1.6 * std::tan(down_deg * kDeg)});
@@ -264,15 +264,15 @@ TEST_P(RendererOnEachBackend, AnisotropyMattersAtGrazingIncidenceAndTheDefaultKe
       return masked_rms(view.colour, reference, view.depth);
     };
     const double rms_isotropic = rms_with(1.0f), rms_16 = rms_with(16.0f);
-    const double rms_default = default_anisotropy == 1.0f ? rms_isotropic : rms_with(default_anisotropy);
+    const double rms_sharp = rms_with(sharp);
     std::printf("[ info     ] board texture %.0f deg down: RMS to the supersampled reference %.2f (anisotropy 1), "
-                "%.2f (16), %.2f (default %g) grey levels\n",
-                down_deg, rms_isotropic, rms_16, rms_default, default_anisotropy);
-    EXPECT_LT(rms_default, 1.1 * rms_16);
+                "%.2f (16), %.2f (%g) grey levels\n",
+                down_deg, rms_isotropic, rms_16, rms_sharp, sharp);
+    EXPECT_LT(rms_sharp, 1.1 * rms_16);
     EXPECT_GT(rms_isotropic, 2.0 * rms_16);  // the measure sees the blur anisotropy removes
     // Measured 1.6 (20° down) and 0.8 (50°) grey levels with the bounded filter of gl_scene.cpp;
     // llvmpipe's own anisotropic filter gave 5.2 and 2.6.
-    EXPECT_LT(rms_default, down_deg < 30.0 ? 2.5 : 1.2);
+    EXPECT_LT(rms_sharp, down_deg < 30.0 ? 2.5 : 1.2);
   }
 }
 

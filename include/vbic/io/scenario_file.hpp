@@ -59,6 +59,7 @@ struct ScenarioFile {
     geometry::Posed X_BC;       ///< camera.mount; default 0.15 m ahead, 0.08 m up, looking along +x_B
     double image_noise_sigma = 0.0;  ///< grey levels
     std::string renderer = "osmesa";  ///< osmesa | egl (render/renderer_backend.hpp); same images
+    int anisotropy = 1;         ///< max anisotropic filtering, 1–16 (render::RendererParams::max_anisotropy)
     Camera();
   } camera;
 

@@ -51,13 +51,15 @@ struct RendererParams {
   /// `max_anisotropy` bounds the trilinear probes per pixel (1 disables it; clamped to 16). It is
   /// the renderer's own filter (a GLSL program: the footprint split along its major axis), not
   /// the driver's: llvmpipe's GL_EXT_texture_filter_anisotropic was seen to stall for minutes
-  /// on some views. What it buys: RMS error to a supersampled reference 14.1 → 1.6 grey levels
-  /// at 70°–87° incidence, 2.9 → 0.8 at 13°–67° (tests/render/renderer_test.cpp); the feature
-  /// mapper's board scan needed it while the map kept points seen by 2 keyframes (not
-  /// re-measured with today's 3). Its cost: 1.6–2.2× a view at 1 (docs/benchmarks.md
-  /// "Rendering"); set 1 where speed matters more.
+  /// on some views. What 8 buys: RMS error to a supersampled reference 14.1 → 1.6 grey levels
+  /// at 70°–87° incidence, 2.9 → 0.8 at 13°–67° (tests/render/renderer_test.cpp). What it
+  /// costs: about twice a view at 1 on llvmpipe, whose per-pixel sampling is slow, so a view no
+  /// longer renders at 60 fps (docs/benchmarks.md "Rendering"). The default is 1 because the
+  /// feature mapper does as well on trilinear images (the six bundled-target scans of
+  /// tests/perception: ATE and map accuracy within each other's run-to-run spread, measured both
+  /// ways); choose 8 where the images themselves are the product.
   bool mipmaps = true;
-  float max_anisotropy = 8.0f;
+  float max_anisotropy = 1.0f;
   /// Skip triangles seen from behind on every mesh. Only for closed meshes (an open scan seen
   /// from its back would vanish); cull_closed_meshes does it where it is safe.
   bool cull_back_faces = false;
