@@ -23,9 +23,10 @@ views=(
 for row in "${views[@]}"; do
   IFS='|' read -r name front oblique target <<<"$row"
   scene="$root/data/scenes/$name.yaml"
-  "$vbic" render --scene "$scene" --camera-pose "$front" --look-at "$target" --out "$work/$name/front"
+  # Anisotropy 8: these pictures are for people, so grazing texture is as sharp as a camera sees it.
+  "$vbic" render --scene "$scene" --camera-pose "$front" --look-at "$target" --anisotropy 8 --out "$work/$name/front"
   "$vbic" render --scene "$scene" --camera-pose "$oblique" --look-at "$target" --width 320 --height 240 \
-    --out "$work/$name/oblique"
+    --anisotropy 8 --out "$work/$name/oblique"
   cp "$work/$name/front/colour/000000.png" "$out/${name}_front.png"
   cp "$work/$name/oblique/colour/000000.png" "$out/${name}_oblique.png"
 done
