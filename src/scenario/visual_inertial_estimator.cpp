@@ -10,8 +10,11 @@ namespace vbic::scenario {
 void VisualInertialParams::validate() const {
   const bool ok = std::isfinite(position_frequency_radps) && position_frequency_radps > 0 && std::isfinite(position_damping) &&
                   position_damping > 0 && std::isfinite(attitude_gain) && attitude_gain > 0 && attitude_gain <= 1 &&
+                  std::isfinite(bias_frequency_radps) && bias_frequency_radps >= 0 &&
                   std::isfinite(gravity_mps2) && std::isfinite(history_s) && history_s > 0;
-  if (!ok) throw std::invalid_argument("VisualInertialParams: gains must be > 0 (attitude_gain ≤ 1), all finite");
+  if (!ok) {
+    throw std::invalid_argument("VisualInertialParams: gains must be > 0 (attitude_gain ≤ 1, bias_frequency_radps ≥ 0), all finite");
+  }
 }
 
 VisualInertialEstimator::VisualInertialEstimator(const sim::BodyState& initial, double t_s, const VisualInertialParams& params)
@@ -43,7 +46,8 @@ void VisualInertialEstimator::propagate(const sim::ImuSample& imu, double dt_s) 
   // Strapdown: attitude by the gyro's rotation over the step, velocity by the specific force
   // turned to W plus gravity, position by the mean velocity.
   const Eigen::Vector3d gyro_B = imu.gyro_B - gyro_bias_B_;
-  const Eigen::Vector3d a_W = now_.R_WB * (imu.accel_B - accel_bias_B_) - Eigen::Vector3d(0, 0, params_.gravity_mps2);
+  const Eigen::Vector3d a_W =
+      now_.R_WB * (imu.accel_B - accel_bias_B_ - residual_accel_bias_B_) - Eigen::Vector3d(0, 0, params_.gravity_mps2);
   now_.p_W += dt_s * now_.v_W + 0.5 * dt_s * dt_s * a_W;
   now_.v_W += dt_s * a_W;
   now_.R_WB = now_.R_WB * geometry::exp_so3(Eigen::Vector3d(dt_s * gyro_B));
@@ -63,10 +67,16 @@ bool VisualInertialEstimator::correct(double t_measured_s, const geometry::Posed
   const Entry& then = history_[k];
   const Eigen::Vector3d dp = X_WB_measured.translation() - then.p_W;
   const Eigen::Vector3d dtheta = geometry::log_so3(Eigen::Matrix3d(then.R_WB.transpose() * X_WB_measured.linear()));
-  // A second-order correction of the position error, discretised at the pose rate.
-  const double w = params_.position_frequency_radps;
-  const double k_p = std::min(1.0, 2.0 * params_.position_damping * w * period_s);
-  const double k_v = w * w * period_s;
+  // A third-order correction of the position error, discretised at the pose rate: position,
+  // velocity and the residual acceleration in B, with the gains of
+  // (s² + 2ζωs + ω²)(s + ω_b) = s³ + k₁s² + k₂s + k₃.
+  const double w = params_.position_frequency_radps, two_zeta_w = 2.0 * params_.position_damping * w;
+  const double w_b = params_.bias_frequency_radps;
+  const double k_p = std::min(1.0, (two_zeta_w + w_b) * period_s);
+  const double k_v = (w * w + two_zeta_w * w_b) * period_s;
+  const double k_b = w * w * w_b * period_s;
+  // The estimate lags the measurement by dp: it needs more acceleration along dp, so less bias.
+  residual_accel_bias_B_ -= k_b * (then.R_WB.transpose() * dp);
   const Eigen::Matrix3d turn = geometry::exp_so3(Eigen::Vector3d(params_.attitude_gain * dtheta));
   // The same shift applies to the present and to the history after t_m, so a later pose with
   // a longer latency is compared with corrected estimates.

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <deque>
 
 namespace vbic::scenario {
@@ -68,9 +69,87 @@ TEST(VisualInertialEstimator, SubtractsKnownBiases) {
   EXPECT_THROW(e.set_imu_biases(Eigen::Vector3d::Constant(NAN), Eigen::Vector3d::Zero()), std::invalid_argument);
 }
 
+// An accelerometer bias nobody measured (0.05 m/s² σ per axis), on the circle of the first test
+// for 40 s. Without the online estimate the filter settles b / ω² off in position and, what a
+// controller damping on the estimate feels, 2ζω times that in velocity; with it both vanish and
+// the estimate converges to the bias.
+TEST(VisualInertialEstimator, EstimatesAnUnknownAccelerometerBias) {
+  const double r = 1.0, w = 0.5, h = 1e-3, period = 0.1, latency = 0.05;
+  auto truth = [&](double t) {
+    sim::BodyState s;
+    s.X_WB.linear() = geometry::exp_so3(Eigen::Vector3d(0, 0, w * t));
+    s.X_WB.translation() = Eigen::Vector3d(r * std::cos(w * t), r * std::sin(w * t), 1.5);
+    s.V_B << 0, 0, w, 0, r * w, 0;
+    return s;
+  };
+  sim::ImuParams ip;
+  ip.accel_bias_std = 0.05;
+  ip.accel_noise_density = 0.0;  // the steady errors below are the bias's, not the noise's
+  ip.gyro_noise_density = 0.0;
+  ip.gyro_bias_std = 0.0;
+  ip.seed = 5;
+  struct Errors {
+    double position_m = 0, velocity_mps = 0;
+    Eigen::Vector3d bias_B = Eigen::Vector3d::Zero();
+  };
+  const auto run = [&](double bias_frequency, bool biased = true) {
+    VisualInertialParams params;
+    params.bias_frequency_radps = bias_frequency;
+    sim::ImuParams imu_params = ip;
+    if (!biased) imu_params.accel_bias_std = 0.0;
+    sim::Imu imu(imu_params);
+    VisualInertialEstimator est(truth(0), 0.0, params);
+    std::deque<std::pair<double, geometry::Posed>> pending;
+    Errors mean;
+    int n = 0;
+    for (int k = 0; k < 40000; ++k) {
+      const double t = k * h;
+      est.propagate(imu.measure(t, truth(t), h), h);
+      if (k % 100 == 0) pending.emplace_back(t, truth(t).X_WB);
+      while (!pending.empty() && pending.front().first + latency <= t + 1e-9) {
+        est.correct(pending.front().first, pending.front().second, period);
+        pending.pop_front();
+      }
+      if (t > 30.0) {
+        const sim::BodyState e = est.estimate(), s = truth(est.time_s());
+        mean.position_m += (e.X_WB.translation() - s.X_WB.translation()).norm();
+        mean.velocity_mps += (e.X_WB.linear() * e.V_B.tail<3>() - s.X_WB.linear() * s.V_B.tail<3>()).norm();
+        ++n;
+      }
+    }
+    mean.position_m /= n;
+    mean.velocity_mps /= n;
+    mean.bias_B = est.residual_accel_bias_B() - imu.accel_bias();
+    return mean;
+  };
+  sim::Imu probe(ip);
+  const double b = probe.accel_bias().norm();
+  VisualInertialParams defaults;
+  const double omega = defaults.position_frequency_radps, two_zeta_omega = 2 * defaults.position_damping * omega;
+  ASSERT_GT(b, 0.03);
+  const Errors off = run(0.0), on = run(defaults.bias_frequency_radps);
+  // The floor: the same flight without any bias (the strapdown integration's own lag on the circle).
+  const Errors floor = run(0.0, false);
+  std::printf("[ info     ] unknown accelerometer bias %.3f m/s2: position / velocity error %.2f mm / %.1f mm/s without "
+              "the bias estimate, %.3f mm / %.3f mm/s with it (bias error %.4f m/s2); %.3f mm / %.3f mm/s unbiased\n",
+              b, 1e3 * off.position_m, 1e3 * off.velocity_mps, 1e3 * on.position_m, 1e3 * on.velocity_mps, on.bias_B.norm(),
+              1e3 * floor.position_m, 1e3 * floor.velocity_mps);
+  // Without: the continuous-time law's steady errors, within the discretisation's 25 %.
+  EXPECT_NEAR(off.position_m, b / (omega * omega), 0.25 * b / (omega * omega));
+  EXPECT_NEAR(off.velocity_mps, two_zeta_omega * b / (omega * omega), 0.25 * two_zeta_omega * b / (omega * omega));
+  // With: what an unbiased IMU gives, to within a hundredth of the errors without it, and the
+  // bias itself to 2 %.
+  EXPECT_LT(on.position_m, floor.position_m + 0.01 * off.position_m);
+  EXPECT_LT(on.velocity_mps, floor.velocity_mps + 0.01 * off.velocity_mps);
+  EXPECT_LT(on.bias_B.norm(), 0.02 * b);
+}
+
 TEST(VisualInertialEstimator, RejectsBadInput) {
   VisualInertialParams p;
   p.attitude_gain = 2.0;
+  EXPECT_THROW(VisualInertialEstimator(sim::BodyState{}, 0.0, p), std::invalid_argument);
+  p = VisualInertialParams{};
+  p.bias_frequency_radps = -1.0;
   EXPECT_THROW(VisualInertialEstimator(sim::BodyState{}, 0.0, p), std::invalid_argument);
   VisualInertialEstimator e(sim::BodyState{}, 0.0);
   EXPECT_THROW(e.propagate(sim::ImuSample{}, 0.0), std::invalid_argument);

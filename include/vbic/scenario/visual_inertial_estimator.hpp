@@ -6,9 +6,14 @@
 /// each pose measured at time t_m is compared with the estimate the filter had at t_m (kept in
 /// a short history), and the difference corrects the present state: position and velocity by a
 /// second-order law of natural frequency ω and damping ζ, attitude by a first-order one.
-/// Biases are not estimated online: known ones (a rest calibration, imu_rest_calibration.hpp)
-/// are subtracted from every sample; what remains, a constant accelerometer bias b, leaves
-/// about b / ω² of position error, a gyro bias β about β T / k_θ of attitude error.
+/// Known biases (a rest calibration, imu_rest_calibration.hpp) are subtracted from every
+/// sample. What remains of the acceleration error in B is estimated online by a third,
+/// integrating state: a residual accelerometer bias, or gravity seen through a small attitude
+/// error (g · 0.1° = 0.017 m/s²). Without it a constant residual b leaves b / ω² of position
+/// error and, worse for a controller that damps on the estimate, a steady velocity error 2ζω
+/// times that: in contact the damping then pushes as if the tool were moving into the surface.
+/// The three corrections are the gains of (s² + 2ζωs + ω²)(s + ω_b). A gyro bias β leaves
+/// about β T / k_θ of attitude error.
 
 #include "vbic/geometry/se3.hpp"
 #include "vbic/sim/body_state.hpp"
@@ -22,6 +27,9 @@ struct VisualInertialParams {
   double position_frequency_radps = 3.0;  ///< ω of the position/velocity correction
   double position_damping = 0.9;          ///< ζ
   double attitude_gain = 0.3;             ///< share of the attitude difference applied per pose
+  /// ω_b of the residual acceleration estimate (rad/s; 0 = not estimated). Slower than ω, so
+  /// that a manoeuvre is not taken for a bias: 0.5 rad/s settles in about 10 s.
+  double bias_frequency_radps = 0.5;
   double gravity_mps2 = 9.81;
   double history_s = 1.0;                 ///< the longest latency a pose may arrive with
 
@@ -42,6 +50,8 @@ class VisualInertialEstimator {
   bool correct(double t_measured_s, const geometry::Posed& X_WB_measured, double period_s);
 
   [[nodiscard]] sim::BodyState estimate() const;
+  /// The residual accelerometer bias estimated so far, in B (m/s²), on top of the known one.
+  [[nodiscard]] const Eigen::Vector3d& residual_accel_bias_B() const { return residual_accel_bias_B_; }
   [[nodiscard]] double time_s() const { return now_.t; }
 
  private:
@@ -55,6 +65,7 @@ class VisualInertialEstimator {
   Entry now_;
   std::deque<Entry> history_;
   Eigen::Vector3d gyro_bias_B_ = Eigen::Vector3d::Zero(), accel_bias_B_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d residual_accel_bias_B_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace vbic::scenario
