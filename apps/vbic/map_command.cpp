@@ -229,7 +229,8 @@ int run_map(const MapOptions& o) {
   perception::write_map_ply(out / "map.ply", points);
   if (points.empty()) {
     // Not a failure (the poses are good), but the planner will have nothing to project onto.
-    std::fprintf(stderr, "vbic map: warning: map.ply is empty (no point seen in 2 keyframes: too short a scan?)\n");
+    std::fprintf(stderr, "vbic map: warning: map.ply is empty (no point seen in %d keyframes: too short a scan?)\n",
+                 mapper_params.min_output_observations);
   }
 
   std::size_t dense_points = 0;

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <ostream>
+#include <stdexcept>
 
 namespace vbic::perception {
 
@@ -40,9 +41,12 @@ void write_tum_keyframes(const std::filesystem::path& path, const std::vector<Ke
   });
 }
 
-void write_map_ply(const std::filesystem::path& path, const std::vector<MappedPoint>& points) {
+void write_map_ply(const std::filesystem::path& path, const std::vector<MappedPoint>& points, std::string_view frame) {
+  if (frame.find_first_of("\r\n") != std::string_view::npos) {
+    throw std::invalid_argument("write_map_ply: the frame's name must be one line (it is a PLY comment)");
+  }
   io::write_file_atomically(path, [&](std::ostream& out) {
-    out << "ply\nformat ascii 1.0\ncomment vbic feature map, map frame = first camera, metres\n"
+    out << "ply\nformat ascii 1.0\ncomment vbic feature map, " << frame << ", metres\n"
         << "element vertex " << points.size() << "\n"
         << "property double x\nproperty double y\nproperty double z\nproperty int observations\n"
         << "property float view_x\nproperty float view_y\nproperty float view_z\nend_header\n";

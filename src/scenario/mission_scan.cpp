@@ -83,7 +83,7 @@ std::optional<PhaseFailure> Mission::build_map() {
     map_W_.points.push_back(p.p_M);
     errors.push_back(truth_->closest(p.p_M).distance_m);
   }
-  perception::write_map_ply(options_.out_dir / "map.ply", points);
+  perception::write_map_ply(options_.out_dir / "map.ply", points, "world frame W (z up)");
   m.map_points = static_cast<int>(points.size());
   if (sc_.mapping.dense) build_dense_cloud();
   if (!errors.empty()) {

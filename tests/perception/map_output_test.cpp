@@ -58,6 +58,24 @@ TEST(MapOutput, PlyIsReadableByThePointCloudReader) {
   std::filesystem::remove(path);
 }
 
+TEST(MapOutput, PlyCommentNamesTheFrameThePointsAreIn) {
+  const auto path = temp_path("map_frame.ply");
+  const auto comment = [&] {
+    std::ifstream in(path);
+    std::string line;
+    while (std::getline(in, line) && line.rfind("comment", 0) != 0) {
+    }
+    return line;
+  };
+  write_map_ply(path, {});
+  EXPECT_EQ(comment(), "comment vbic feature map, map frame M = first camera, metres");
+  write_map_ply(path, {}, "world frame W (z up)");
+  EXPECT_EQ(comment(), "comment vbic feature map, world frame W (z up), metres");
+  EXPECT_THROW(write_map_ply(path, {}, "two\nlines"), std::invalid_argument);
+  EXPECT_EQ(comment(), "comment vbic feature map, world frame W (z up), metres") << "a refused call leaves the file";
+  std::filesystem::remove(path);
+}
+
 TEST(MapOutput, UnwritablePathThrowsAndLeavesNothing) {
   EXPECT_THROW(write_map_ply("/nonexistent_dir_vbic/map.ply", {}), std::runtime_error);
 }

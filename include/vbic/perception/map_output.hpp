@@ -6,6 +6,7 @@
 #include "vbic/perception/feature_mapper.hpp"
 
 #include <filesystem>
+#include <string_view>
 #include <vector>
 
 namespace vbic::perception {
@@ -18,10 +19,14 @@ void write_tum_trajectory(const std::filesystem::path& path, const std::vector<T
 /// The keyframe poses, same format.
 void write_tum_keyframes(const std::filesystem::path& path, const std::vector<KeyframePose>& keyframes);
 
-/// ASCII PLY, one vertex per point: `x y z` (double, metres, in M), `observations` (int: keyframes
+/// ASCII PLY, one vertex per point: `x y z` (double, metres), `observations` (int: keyframes
 /// that saw it) and `view_x view_y view_z` (float: the mean unit viewing direction, camera to
 /// point). Deliberately not named nx/ny/nz: it is not a surface normal. `vbic project` reads it
-/// (it ignores the extra properties). Throws std::runtime_error when the file cannot be written.
-void write_map_ply(const std::filesystem::path& path, const std::vector<MappedPoint>& points);
+/// (it ignores the extra properties). `frame` names the frame the points are in, for the file's
+/// comment line: M (the first camera) as the mapper gives them, or another frame they were moved
+/// to. Throws std::invalid_argument for a `frame` with a line break, std::runtime_error when the
+/// file cannot be written.
+void write_map_ply(const std::filesystem::path& path, const std::vector<MappedPoint>& points,
+                   std::string_view frame = "map frame M = first camera");
 
 }  // namespace vbic::perception
