@@ -11,17 +11,21 @@
 namespace vbic::scenario {
 namespace {
 
+// A body at height 1.5 m on a circle of radius r about the z axis, at angular rate w, turning
+// with it: its tangent is y_B.
+sim::BodyState on_circle(double r, double w, double t) {
+  sim::BodyState s;
+  s.X_WB.linear() = geometry::exp_so3(Eigen::Vector3d(0, 0, w * t));
+  s.X_WB.translation() = Eigen::Vector3d(r * std::cos(w * t), r * std::sin(w * t), 1.5);
+  s.V_B << 0, 0, w, 0, r * w, 0;
+  return s;
+}
+
 // A body on a circle at 0.5 m/s, turning with it, sensed by a biased IMU and by poses every
 // 0.1 s that arrive 50 ms late: the estimate must stay within a few millimetres.
 TEST(VisualInertialEstimator, TracksACircleFromABiasedImuAndLatePoses) {
   const double r = 1.0, w = 0.5, h = 1e-3, period = 0.1, latency = 0.05;
-  auto truth = [&](double t) {
-    sim::BodyState s;
-    s.X_WB.linear() = geometry::exp_so3(Eigen::Vector3d(0, 0, w * t));
-    s.X_WB.translation() = Eigen::Vector3d(r * std::cos(w * t), r * std::sin(w * t), 1.5);
-    s.V_B << 0, 0, w, 0, r * w, 0;  // in B: forward along y_B... the tangent is y_B here
-    return s;
-  };
+  const auto truth = [&](double t) { return on_circle(r, w, t); };
   sim::ImuParams ip;
   sim::Imu imu(ip);
   VisualInertialEstimator est(truth(0), 0.0);
@@ -75,13 +79,7 @@ TEST(VisualInertialEstimator, SubtractsKnownBiases) {
 // the estimate converges to the bias.
 TEST(VisualInertialEstimator, EstimatesAnUnknownAccelerometerBias) {
   const double r = 1.0, w = 0.5, h = 1e-3, period = 0.1, latency = 0.05;
-  auto truth = [&](double t) {
-    sim::BodyState s;
-    s.X_WB.linear() = geometry::exp_so3(Eigen::Vector3d(0, 0, w * t));
-    s.X_WB.translation() = Eigen::Vector3d(r * std::cos(w * t), r * std::sin(w * t), 1.5);
-    s.V_B << 0, 0, w, 0, r * w, 0;
-    return s;
-  };
+  const auto truth = [&](double t) { return on_circle(r, w, t); };
   sim::ImuParams ip;
   ip.accel_bias_std = 0.05;
   ip.accel_noise_density = 0.0;  // the steady errors below are the bias's, not the noise's
