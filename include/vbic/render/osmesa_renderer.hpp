@@ -3,11 +3,11 @@
 /// The OSMesa backend of Renderer: software OpenGL (Mesa's llvmpipe) into a memory buffer, no
 /// display or GPU needed.
 ///
-/// How it renders: an OSMesa RGBA context (compatibility profile, fixed-function pipeline,
-/// which llvmpipe compiles to the same code as a simple shader) drawing into its own
-/// framebuffer object, RGBA8 colour and 32-bit float depth, remade when the intrinsics' size
-/// changes. Meshes live in vertex/index buffer objects, uploaded once; textures are mipmapped
-/// with trilinear and, when available, anisotropic filtering. The projection is the one in
+/// How it renders: an OSMesa RGBA context (compatibility profile; the fixed-function pipeline,
+/// which llvmpipe compiles to the same code as a simple shader, or with max_anisotropy > 1 the
+/// renderer's own filtering program) drawing into its own framebuffer object, RGBA8 colour and
+/// 32-bit float depth, remade when the intrinsics' size changes. Meshes live in vertex/index
+/// buffer objects, uploaded once; textures are mipmapped, filtered trilinearly by default. The projection is the one in
 /// docs (equations.md, "Pinhole camera in OpenGL"): pixel centres at integers, rows read back
 /// top first; metric depth is recovered from the depth buffer in double precision.
 ///
@@ -23,8 +23,8 @@
 ///
 /// Cost (llvmpipe, 2 cores): about 0.25–0.5 µs of CPU per drawn triangle (setup and
 /// rasterization of small triangles, not vertex shading or fragments) plus 2 ms to clear and
-/// read back a 640 × 480 view; anisotropic filtering doubles it on textured meshes; back faces of
-/// closed meshes are culled (RendererParams). See docs/benchmarks.md "Rendering".
+/// read back a 640 × 480 view; anisotropic filtering (opt-in) doubles it on textured meshes;
+/// back faces of closed meshes are culled (RendererParams). See docs/benchmarks.md "Rendering".
 ///
 /// Lifetime: destroy renderers before the process exits. One held by a static object that was
 /// constructed before Mesa's first use (e.g. a static container filled later) is destroyed after
