@@ -173,7 +173,7 @@ void Mission::capture_frame() {
     dumped_X_WC_.push_back(X_WC);
   }
   const perception::TrackResult tracked = mapper_->track(frame);
-  cameras_.push_back({t, X_WC, tracked.status});
+  cameras_.push_back({t, X_WC, believed_X_WB() * sc_.camera.X_BC, tracked.status});
   if (phase_ == "rescan" && tracked.status == perception::TrackingStatus::ok) {
     rescan_views_.emplace_back(std::move(kept), tracked.X_MC);
   } else if (tracked.keyframe && sc_.mapping.dense && !map_built_) {

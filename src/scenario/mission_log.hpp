@@ -20,6 +20,7 @@ struct LogRow {
 struct CameraRecord {
   double time_s = 0;
   geometry::Posed X_WC_true = geometry::Posed::Identity();
+  geometry::Posed X_WC_believed = geometry::Posed::Identity();  ///< from the state the controller had then
   perception::TrackingStatus status = perception::TrackingStatus::not_initialized;
 };
 

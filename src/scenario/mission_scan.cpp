@@ -1,6 +1,8 @@
 // Take-off and scan, the feature map against the truth, and the dense cloud of the keyframes.
 #include "mission_phases.hpp"
 
+#include "vbic/geometry/pose_mean.hpp"
+
 namespace vbic::scenario::detail {
 
 std::optional<PhaseFailure> Mission::takeoff_and_scan() {
@@ -54,8 +56,22 @@ std::optional<PhaseFailure> Mission::build_map() {
     result_.phases.push_back({"mapping", "mapping_failed", summary.message, t0, t0});
     return PhaseFailure{"mapping_failed", "global bundle adjustment: " + summary.message};
   }
-  // Camera trajectory against the truth, in W through the map's anchor (no alignment).
   const std::vector<perception::TrajectoryPose> estimated = mapper_->trajectory();
+  // The map frame in W. Flown on motion capture, it is registered on every tracked scan frame,
+  // as the mean of X_WC_believed · X_MC⁻¹: anchored on the first frame alone, the motion
+  // capture's 1 mrad of attitude noise tilted a map 1.2 m away by about a millimetre. Flown on
+  // vision it stays where the estimate put the first camera, since the estimate has been
+  // corrected in that frame all along.
+  if (!estimator_) {
+    std::vector<geometry::Posed> X_WM_samples;
+    for (std::size_t k = 0; k < cameras_.size() && k < estimated.size(); ++k) {
+      if (estimated[k].status != perception::TrackingStatus::ok) continue;
+      X_WM_samples.push_back(cameras_[k].X_WC_believed * geometry::inverse(estimated[k].X_MC));
+    }
+    if (!X_WM_samples.empty()) X_WM_ = geometry::chordal_mean(X_WM_samples);
+  }
+  // Camera trajectory against the truth, in W through the map's registration (no alignment to
+  // the truth).
   double sum_sq = 0;
   int n = 0;
   std::vector<double> t_true, t_est;
