@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace vbic::scenario {
 namespace {
@@ -132,6 +134,29 @@ TEST(Mission, ACurveBesideTheTargetStopsAtPlanning) {
   const MissionResult r = run_mission(sc, options);
   EXPECT_EQ(r.status, "footpoint_not_ok") << r.message;
   EXPECT_EQ(r.phases.back().name, "plan");
+  std::filesystem::remove_all(options.out_dir);
+}
+
+// The bundled freeform panel scanned in one pass instead of two: both clouds keep a hole where
+// its lemniscate crosses itself (measured: footpoint 116 of 150 a miss). The mission must look
+// at the hole again from closer, project once more and fly the whole curve. Measured when
+// added: 1 hole, 10 frames, 79 812 dense points added; final footpoints 1.4 mm, force 0.1 N.
+TEST(Mission, AHoleInTheFirstProjectionIsLookedAtAgain) {
+  const io::ScenarioFile sc = io::load_scenario_file("data/scenarios/freeform.yaml", {"scan.passes=1"});
+  MissionOptions options;
+  options.out_dir = scratch("rescan");
+  const MissionResult r = run_mission(sc, options);
+  ASSERT_EQ(r.status, "ok") << r.message;
+  std::vector<std::string> sequence;
+  for (const PhaseReport& p : r.phases) sequence.push_back(p.name + ":" + p.status);
+  const std::vector<std::string> expected = {"takeoff:ok", "scan:ok",     "mapping:ok",  "plan:footpoint_not_ok", "rescan:ok",
+                                             "plan:ok",    "approach:ok", "slide:ok",    "retreat:ok"};
+  ASSERT_EQ(sequence, expected) << "the premise: this scan leaves a hole (if the map got better, find a scan that does not)";
+  EXPECT_DOUBLE_EQ(r.metrics.ok_fraction, 1.0);
+  EXPECT_LT(r.metrics.footpoint_rmse_m, 0.003);
+  EXPECT_DOUBLE_EQ(r.metrics.contact_fraction, 1.0);
+  EXPECT_LT(r.metrics.force_rmse_N, 0.3);
+  EXPECT_NE(slurp(options.out_dir / "map.ply").find("comment vbic feature map, world frame W"), std::string::npos);
   std::filesystem::remove_all(options.out_dir);
 }
 
