@@ -140,7 +140,7 @@ TEST(Mission, ACurveBesideTheTargetStopsAtPlanning) {
 // The bundled freeform panel scanned in one pass instead of two: both clouds keep a hole where
 // its lemniscate crosses itself (measured: footpoint 116 of 150 a miss). The mission must look
 // at the hole again from closer, project once more and fly the whole curve. Measured when
-// added: 1 hole, 10 frames, 79 812 dense points added; final footpoints 1.4 mm, force 0.1 N.
+// added: 1 hole, 10 frames, 79 812 dense points added; final footpoints 1.44 mm, force RMS 0.139 N.
 TEST(Mission, AHoleInTheFirstProjectionIsLookedAtAgain) {
   const io::ScenarioFile sc = io::load_scenario_file("data/scenarios/freeform.yaml", {"scan.passes=1"});
   MissionOptions options;
@@ -151,7 +151,7 @@ TEST(Mission, AHoleInTheFirstProjectionIsLookedAtAgain) {
   for (const PhaseReport& p : r.phases) sequence.push_back(p.name + ":" + p.status);
   const std::vector<std::string> expected = {"takeoff:ok", "scan:ok",     "mapping:ok",  "plan:footpoint_not_ok", "rescan:ok",
                                              "plan:ok",    "approach:ok", "slide:ok",    "retreat:ok"};
-  ASSERT_EQ(sequence, expected) << "the premise: this scan leaves a hole (if the map got better, find a scan that does not)";
+  ASSERT_EQ(sequence, expected) << "the premise: this scan leaves a hole (if the map got better, find a scan that still leaves one)";
   EXPECT_DOUBLE_EQ(r.metrics.ok_fraction, 1.0);
   EXPECT_LT(r.metrics.footpoint_rmse_m, 0.003);
   EXPECT_DOUBLE_EQ(r.metrics.contact_fraction, 1.0);

@@ -7,9 +7,10 @@
 /// which llvmpipe compiles to the same code as a simple shader, or with max_anisotropy > 1 the
 /// renderer's own filtering program) drawing into its own framebuffer object, RGBA8 colour and
 /// 32-bit float depth, remade when the intrinsics' size changes. Meshes live in vertex/index
-/// buffer objects, uploaded once; textures are mipmapped, filtered trilinearly by default. The projection is the one in
-/// docs (equations.md, "Pinhole camera in OpenGL"): pixel centres at integers, rows read back
-/// top first; metric depth is recovered from the depth buffer in double precision.
+/// buffer objects, uploaded once; textures are mipmapped, filtered trilinearly by default. The
+/// projection is the one in docs (equations.md, "Pinhole camera in OpenGL"): pixel centres at
+/// integers, rows read back top first; metric depth is recovered from the depth buffer in
+/// double precision.
 ///
 /// Threads. OSMesa hands one default framebuffer to all contexts of equal size and an OSMesa
 /// context is current in one thread at a time, so every call of every OSMesa renderer of the
