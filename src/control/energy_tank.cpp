@@ -31,6 +31,7 @@ TankStep EnergyTank::step(double dissipated_W, double requested_W, double dt) {
   // Energy coming in: the damper's, plus any the ports hand back. β: stop at T_max.
   const double incoming = dissipated_W + std::max(0.0, -requested_W);
   s.stored_W = std::min(incoming, std::max(0.0, (params_.max_J - energy_) / dt));
+  s.spilled_W = incoming - s.stored_W;
   energy_ += s.stored_W * dt;
   // Energy going out: granted in full down to T_min, in part beyond (α as a fraction).
   const double demand = std::max(0.0, requested_W);

@@ -52,6 +52,9 @@ ImpedanceCommand impedance_wrench(const geometry::Posed& X_WB, const geometry::T
   c.dissipated_W = (V_B - V_ref_B).dot(gains.damping * (V_B - V_ref_B));
   // dV/dt = −W_E · (T_E − Ad_{X_ED} T_D): the second term is what the setpoint's motion adds.
   c.setpoint_power_W = W_E.dot(geometry::change_twist_frame(geometry::inverse(c.X_DE), V_D));
+  // V_Bᵀ W_di = −Δᵀ K_d Δ + V_refᵀ W_di (Δ = V_B − V_ref): the second term is the moving
+  // reference pushing the body through the damper, energy the dissipation does not account for.
+  c.reference_damping_power_W = V_ref_B.dot(c.W_damping_B);
   return c;
 }
 

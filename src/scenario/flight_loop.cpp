@@ -36,6 +36,7 @@ FlightLoop::FlightLoop(sim::World& world, const FlightLoopParams& params)
   }
   hold(world.body_state().X_WB * robot.tool.X_BE);
   next_tick_s_ = world.time_s();
+  environment_at_start_J_ = world.environment_work_J();
 }
 
 void FlightLoop::set_state_source(std::function<void(double, const sim::BodyState&)> on_physics_step,
@@ -72,7 +73,7 @@ bool FlightLoop::set_gains(const control::ImpedanceGains& gains) {
   const double added_J =
       control::spring_energy(X_DE, gains.stiffness) - control::spring_energy(X_DE, params_.gains.stiffness);
   if (added_J > 0 && tank_.energy_J() - added_J < tank_.params().min_J) return false;
-  (void)tank_.step(0.0, added_J, 1.0);  // a one-off transfer of added_J joules
+  last_.spilled_J += tank_.step(0.0, added_J, 1.0).spilled_W;  // a one-off transfer of added_J joules
   params_.gains = gains;
   return true;
 }
@@ -83,14 +84,11 @@ bool FlightLoop::control_tick() {
   const auto measured = state_ ? state_(t) : mocap_.latest(t);
   if (!measured) return false;  // nothing delivered yet: the motors keep their last command
   SetpointSample sp = source_(trajectory_time_);
-  control::ImpedanceCommand cmd = control::impedance_wrench(measured->X_WB, measured->V_B, sp.X_WD, sp.V_D, params_.gains);
-  const control::TankStep paid = tank_.step(cmd.dissipated_W, cmd.setpoint_power_W, dt);
-  if (paid.granted_fraction < 1.0) {
-    // The tank pays for part of the motion only: the setpoint moves that much slower.
-    sp.V_D *= paid.granted_fraction;
-    cmd = control::impedance_wrench(measured->X_WB, measured->V_B, sp.X_WD, sp.V_D, params_.gains);
-  }
-  trajectory_time_ += paid.granted_fraction * dt;
+  // The tank pays for the setpoint's motion; what it cannot pay for, the setpoint does not move.
+  const control::TankLimitedCommand tanked =
+      control::tank_limited_impedance(measured->X_WB, measured->V_B, sp.X_WD, sp.V_D, params_.gains, tank_, dt);
+  const control::ImpedanceCommand& cmd = tanked.command;
+  trajectory_time_ += tanked.speed_fraction * dt;
   const control::AllocationResult allocation = allocator_.allocate(cmd.W_B, cmd.W_gravity_B);
   world_.command_thrusts(motors_.command(allocation.thrusts_N));
 
@@ -107,7 +105,10 @@ bool FlightLoop::control_tick() {
   last_.tank_J = tank_.energy_J();
   last_.spring_J = control::spring_energy(geometry::inverse(sp.X_WD) * last_.X_WE, params_.gains.stiffness);
   last_.kinetic_J = world_.kinetic_energy_J();
-  last_.granted_fraction = paid.granted_fraction;
+  last_.granted_fraction = tanked.speed_fraction;
+  last_.dissipated_J += cmd.dissipated_W * dt;
+  last_.spilled_J += tanked.tank.spilled_W * dt;
+  last_.environment_J = world_.environment_work_J() - environment_at_start_J_;
   last_.allocation_scale = allocation.scale;
   last_.thrusts_N = allocation.thrusts_N;
   return true;

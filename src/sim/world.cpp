@@ -97,6 +97,8 @@ struct World::Impl {
   geometry::Wrenchd rotor_wrench = geometry::Wrenchd::Zero();
   geometry::Wrenchd disturbance_W = geometry::Wrenchd::Zero();
   Eigen::Vector3d gust_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d external_force_W = Eigen::Vector3d::Zero();  // wind, drag, disturbance: this step's
+  double environment_work_J = 0;
   std::mt19937_64 rng;
   std::normal_distribution<double> normal{0.0, 1.0};
   ContactReading contact;
@@ -239,6 +241,7 @@ void World::Impl::apply_forces() {
   }
   dBodyAddForce(body, f_W.x(), f_W.y(), f_W.z());
   dBodyAddTorque(body, disturbance_W[0], disturbance_W[1], disturbance_W[2]);
+  external_force_W = f_W;
 }
 
 // Tangential velocity of the tool's point at p_W relative to the target at the end of this
@@ -311,7 +314,17 @@ void World::step() {
   Impl& s = *impl_;
   s.apply_forces();
   s.make_contact();
+  // The environment's work this step at the midpoint velocities: with ODE's semi-implicit step
+  // the kinetic energy changes by h F·(v₀ + v₁)/2, so this is the work the forces really did.
+  const Eigen::Vector3d v0 = to_eigen(dBodyGetLinearVel(s.body)), w0 = to_eigen(dBodyGetAngularVel(s.body));
+  const Eigen::Vector3d v_contact0 = s.contact.in_contact ? velocity_of_point(s.body, s.contact.p_W) : Eigen::Vector3d::Zero();
   dWorldStep(s.world, s.params.step_s);
+  const Eigen::Vector3d v1 = to_eigen(dBodyGetLinearVel(s.body)), w1 = to_eigen(dBodyGetAngularVel(s.body));
+  double work = s.external_force_W.dot(v0 + v1) + s.disturbance_W.head<3>().dot(w0 + w1);
+  if (s.contact.in_contact) {
+    work += to_eigen(s.feedback.f1).dot(v_contact0 + velocity_of_point(s.body, s.contact.p_W));
+  }
+  s.environment_work_J += 0.5 * s.params.step_s * work;
   if (s.contact.in_contact) {
     const Eigen::Vector3d f_W = to_eigen(s.feedback.f1);  // on the robot, through the contact point
     const Eigen::Matrix3d R_WB = rotation_of(s.body);
@@ -350,6 +363,8 @@ double World::kinetic_energy_J() const {
   const Eigen::Vector3d v = state.V_B.tail<3>();
   return 0.5 * impl_->robot.mass_kg * v.squaredNorm() + 0.5 * w.dot(impl_->robot.inertia_B * w);
 }
+
+double World::environment_work_J() const { return impl_->environment_work_J; }
 
 double World::potential_energy_J() const {
   return impl_->robot.mass_kg * impl_->params.gravity_mps2 * to_eigen(dBodyGetPosition(impl_->body)).z();

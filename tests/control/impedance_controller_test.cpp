@@ -2,6 +2,8 @@
 // directly): passivity with a constant setpoint, convergence, and the tank port's power.
 #include "vbic/control/impedance_controller.hpp"
 
+#include "support/rigid_body.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -16,22 +18,7 @@ using geometry::Posed;
 using geometry::Twistd;
 using geometry::Wrenchd;
 
-struct Body {
-  double m = 2.5;
-  Eigen::Matrix3d J = Eigen::Vector3d(0.051, 0.050, 0.094).asDiagonal();
-  // Newton-Euler in the body frame, CoM at B's origin, gravity along −z of W.
-  Twistd acceleration(const Posed& X_WB, const Twistd& V, const Wrenchd& W_B) const {
-    const Eigen::Vector3d w = V.head<3>(), v = V.tail<3>();
-    const Eigen::Vector3d f_g = X_WB.linear().transpose() * Eigen::Vector3d(0, 0, -m * 9.81);
-    Twistd a;
-    a.head<3>() = J.inverse() * (W_B.head<3>() - w.cross(J * w));
-    a.tail<3>() = (W_B.tail<3>() + f_g) / m - w.cross(v);
-    return a;
-  }
-  double kinetic(const Twistd& V) const {
-    return 0.5 * V.head<3>().dot(J * V.head<3>()) + 0.5 * m * V.tail<3>().squaredNorm();
-  }
-};
+using Body = testing::RigidBody;
 
 ImpedanceGains gains() {
   ImpedanceGains g;
@@ -42,23 +29,10 @@ ImpedanceGains gains() {
   return g;
 }
 
-// One step of a Runge-Kutta scheme on SE(3) × R⁶ (poses advanced by exponentials).
 void rk4(const Body& body, const ImpedanceGains& g, const Posed& X_WD, Posed& X, Twistd& V, double dt) {
-  const auto f = [&](const Posed& Xs, const Twistd& Vs) {
-    return body.acceleration(Xs, Vs, impedance_wrench(Xs, Vs, X_WD, Twistd::Zero(), g).W_B);
-  };
-  const Twistd k1 = f(X, V);
-  const Twistd V2 = V + 0.5 * dt * k1;
-  const Posed X2 = X * geometry::exp_se3(Twistd(0.5 * dt * V));
-  const Twistd k2 = f(X2, V2);
-  const Twistd V3 = V + 0.5 * dt * k2;
-  const Posed X3 = X * geometry::exp_se3(Twistd(0.5 * dt * V2));
-  const Twistd k3 = f(X3, V3);
-  const Twistd V4 = V + dt * k3;
-  const Posed X4 = X * geometry::exp_se3(Twistd(dt * V3));
-  const Twistd k4 = f(X4, V4);
-  X = X * geometry::exp_se3(Twistd(dt / 6.0 * (V + 2 * V2 + 2 * V3 + V4)));
-  V = V + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  body.rk4(0.0, dt, X, V, [&](double, const Posed& Xs, const Twistd& Vs) {
+    return impedance_wrench(Xs, Vs, X_WD, Twistd::Zero(), g).W_B;
+  });
 }
 
 TEST(ImpedanceController, ClosedLoopEnergyNeverIncreasesWithAConstantSetpoint) {

@@ -147,6 +147,49 @@ TEST(FlightLoopContact, SlidesAlongAWallAtFiveCentimetresPerSecond) {
   EXPECT_GE(loop.tank().energy_J(), rig.params.tank.min_J);
 }
 
+// A tank too small for the slide: the setpoint stops where the tank runs dry, the tank never
+// goes below its minimum, and the force never exceeds f_d by more than the spring's share of
+// the energy left (½ K Δδ² ≤ E above T_min, so Δf ≤ √(2 K E)).
+TEST(FlightLoopContact, ATankTooSmallForTheSlideStopsItWithoutPressingHarder) {
+  const double f_d = 5.0, speed = 0.05, length = 0.3;
+  ContactRig rig(wall());
+  rig.params.tank.initial_J = 5.3;
+  rig.params.tank.min_J = 5.0;
+  FlightLoop loop(*rig.world, rig.params);
+  const double y0 = -length / 2;
+  loop.run_for(0.1);
+  approach(loop, pressing_pose(y0, f_d, rig.k_normal()));
+  const double available_J = loop.tank().energy_J() - rig.params.tank.min_J + rig.world->kinetic_energy_J();
+  loop.set_setpoint([&](double tau) {
+    SetpointSample s;
+    const double y = y0 + std::min(speed * tau, length);
+    s.X_WD = pressing_pose(y, f_d, rig.k_normal());
+    s.V_D[4] = speed * tau < length ? speed : 0.0;
+    s.desired_force_N = f_d;
+    return s;
+  });
+  double peak = 0, lowest_tank = INFINITY, last_fraction = 1;
+  int in_contact = 0, ticks = 0;
+  loop.run_for(length / speed, [&](const LoopSample& s) {
+    peak = std::max(peak, normal_force(*rig.world));
+    lowest_tank = std::min(lowest_tank, s.tank_J);
+    last_fraction = s.granted_fraction;
+    in_contact += s.in_contact;
+    ++ticks;
+  });
+  const double bound = f_d + std::sqrt(2 * rig.k_normal() * available_J);
+  std::printf("[ measured ] %.3f J left for a %.0f cm slide: reached %.1f cm in its %.0f s, last speed share %.2f, peak "
+              "force %.3f N (bound %.3f N), contact %d/%d\n", available_J, 100 * length,
+              100 * speed * loop.trajectory_time_s(), length / speed, last_fraction, peak, bound, in_contact, ticks);
+  // Friction takes μ f_d v = 75 mW: the slide goes on only as fast as the damper's dissipation
+  // refills the tank.
+  EXPECT_LT(speed * loop.trajectory_time_s(), 0.8 * length) << "the slide must have been slowed";
+  EXPECT_LT(last_fraction, 0.1) << "to a near stop";
+  EXPECT_GE(lowest_tank, rig.params.tank.min_J - 1e-9);
+  EXPECT_LE(peak, bound);
+  EXPECT_EQ(in_contact, ticks) << "it stops pressing where it is, it does not let go";
+}
+
 // Around the half-cylinder the desired frame turns with the normal: x_D = −n̂ (eq. (8)).
 TEST(FlightLoopContact, SlidesAroundAHalfCylinderAtFiveCentimetresPerSecond) {
   const double f_d = 5.0, speed = 0.05, phi_end = 35.0 * std::numbers::pi / 180.0;

@@ -149,7 +149,8 @@ TEST(FlightLoop, EnergyNeverIncreasesWithAConstantSetpoint) {
 }
 
 // A setpoint that races away faster than the tank can pay for slows down instead of pulling
-// the robot along with energy the loop does not have.
+// the robot along with energy the loop does not have: the energy audit (kinetic + spring +
+// tank, from the simulator's state) never rises above where it started.
 TEST(FlightLoop, AnEmptyingTankSlowsTheSetpoint) {
   Rig rig;
   rig.params.tank.initial_J = 6.0;
@@ -164,10 +165,23 @@ TEST(FlightLoop, AnEmptyingTankSlowsTheSetpoint) {
     s.V_D[3] = speed;
     return s;
   });
-  double lowest_tank = INFINITY;
-  loop.run_for(3.0, [&](const LoopSample& s) { lowest_tank = std::min(lowest_tank, s.tank_J); });
+  double lowest_tank = INFINITY, E0 = NAN, worst_rise = 0, last_fraction = 1;
+  loop.run_for(3.0, [&](const LoopSample& s) {
+    lowest_tank = std::min(lowest_tank, s.tank_J);
+    if (std::isnan(E0)) E0 = s.energy_balance_J();
+    worst_rise = std::max(worst_rise, s.energy_balance_J() - E0);
+    last_fraction = s.granted_fraction;
+  });
+  std::printf("[ measured ] racing setpoint, 1 J in the tank: τ %.3f s of 3 s, energy rise %.2e J, last share %.3f\n",
+              loop.trajectory_time_s(), worst_rise, last_fraction);
   EXPECT_GE(lowest_tank, rig.params.tank.min_J - 1e-9);
-  EXPECT_LT(loop.trajectory_time_s(), 2.5);  // fell behind the 3 s of wall-clock
+  EXPECT_LT(loop.trajectory_time_s(), 1.0);  // fell far behind the 3 s of the clock
+  // Following the setpoint at 2 m/s would take ½ m v² = 5 J of kinetic energy alone; the loop
+  // has 1 J above T_min and can only move it around. What rises is the sampled loop's
+  // integration error (200 Hz, a held wrench, motion-capture noise): a few hundredths of a joule.
+  EXPECT_LT(worst_rise, 0.05);
+  // The damper's dissipation refills the tank, so the setpoint creeps on, far below its speed.
+  EXPECT_LT(last_fraction, 0.5);
   EXPECT_TRUE(rig.world.body_state().X_WB.matrix().allFinite());
 }
 

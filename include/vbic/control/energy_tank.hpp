@@ -26,6 +26,7 @@ struct TankStep {
   double granted_fraction = 1.0;  ///< share of the requested port power the tank pays, [0, 1]
   double granted_W = 0.0;         ///< power paid out this step
   double stored_W = 0.0;          ///< dissipated power taken in this step (0 when full)
+  double spilled_W = 0.0;         ///< incoming power the full tank could not store (lost as heat)
 };
 
 class EnergyTank {

@@ -39,6 +39,13 @@ struct ImpedanceCommand {
   double spring_energy_J = 0;
   double dissipated_W = 0;      ///< (V_B − V_ref)ᵀ K_d (V_B − V_ref) ≥ 0: what the damper takes out (to an energy tank)
   double setpoint_power_W = 0;  ///< power a moving desired frame puts into the spring (a tank port)
+  /// Power the damper's moving reference puts into the body, V_refᵀ W_di = −V_refᵀ K_d (V_B − V_ref)
+  /// (a tank port; 0 for the damper to the inertial frame). The damper's total power on the
+  /// body is this minus `dissipated_W`.
+  double reference_damping_power_W = 0;
+
+  /// Everything the controller's non-passive ports put in: what an energy tank must pay.
+  [[nodiscard]] double port_power_W() const { return setpoint_power_W + reference_damping_power_W; }
 };
 
 /// The control law for the body at X_WB with body twist V_B (B relative to W, in B), and the

@@ -6,16 +6,20 @@
 /// until the next tick.
 ///
 /// Energy tank and its ports (docs/control.md). The tank is filled by the damping injection
-/// and pays for the two ports that can inject energy:
-/// - the moving setpoint: the spring's power due to D's motion. When the tank cannot pay, the
-///   trajectory clock slows by the granted fraction (the setpoint moves less, never jumps);
+/// and pays for every port that can inject energy:
+/// - the moving setpoint: the spring's power due to D's motion, and, with the damper relative
+///   to the setpoint, the power its moving reference pushes through the damper. When the tank
+///   cannot pay, the trajectory clock slows by the granted fraction (the setpoint moves less,
+///   never jumps; control/tank_limited_impedance.hpp);
 /// - gain changes: raising the stiffness at a non-zero elongation stores energy in the spring,
 ///   which the tank pays up front, or the change is refused.
-/// Everything else (spring, damper, gravity compensation) is passive by construction.
+/// Everything else (spring, damper, gravity compensation) is passive by construction. Each tick
+/// logs an energy audit from the simulator's side (LoopSample::energy_balance_J).
 
 #include "vbic/control/allocation.hpp"
 #include "vbic/control/energy_tank.hpp"
 #include "vbic/control/impedance_controller.hpp"
+#include "vbic/control/tank_limited_impedance.hpp"
 #include "vbic/control/motor_lag_compensator.hpp"
 #include "vbic/geometry/se3.hpp"
 #include "vbic/sim/motion_capture.hpp"
@@ -64,6 +68,15 @@ struct LoopSample {
   double granted_fraction = 1;  ///< the tank's share of the setpoint's motion this tick
   double allocation_scale = 1;  ///< 1: the wrench was delivered in full
   Eigen::VectorXd thrusts_N;    ///< allocated this tick (what the motors should deliver)
+  // The energy audit, cumulative since the loop started (J). The damper's dissipation goes to
+  // the tank; what a full tank spills is lost; the environment's work is the simulator's own
+  // (contact at the tool, wind, drag), independent of the controller's bookkeeping.
+  double dissipated_J = 0;      ///< by the damping injection, as the controller computed it
+  double spilled_J = 0;         ///< of that (and of energy the ports returned), not stored: tank full
+  double environment_J = 0;     ///< work the environment did on the vehicle
+  /// kinetic + spring + tank + spilled − environment: constant for a passive closed loop, up to
+  /// the sampled control's integration error.
+  [[nodiscard]] double energy_balance_J() const { return kinetic_J + spring_J + tank_J + spilled_J - environment_J; }
 };
 
 class FlightLoop {
@@ -109,6 +122,7 @@ class FlightLoop {
   std::function<std::optional<sim::BodyState>(double)> state_;
   double trajectory_time_ = 0;
   double next_tick_s_ = 0;
+  double environment_at_start_J_ = 0;
   LoopSample last_;
 };
 

@@ -102,6 +102,10 @@ class World {
   /// Kinetic energy of the vehicle (J) and its potential energy m g z (J).
   [[nodiscard]] double kinetic_energy_J() const;
   [[nodiscard]] double potential_energy_J() const;
+  /// Work (J) the environment has done on the vehicle since the start: the contact at the tool,
+  /// wind, drag and disturbances (not the rotors, not gravity), integrated with the midpoint
+  /// velocities of each step. Negative where the target takes energy (friction, its damping).
+  [[nodiscard]] double environment_work_J() const;
 
  private:
   struct Impl;
