@@ -87,12 +87,19 @@ class ScenarioParser : public detail::YamlReader {
 
   void gains(const YAML::Node& node, ScenarioFile::Gains& g) const {
     check_map(node, "gains", {"control_rate_hz", "free_flight_N_per_m", "rotational_N_m_per_rad", "normal_N_per_m",
-                              "tangential_N_per_m"});
+                              "tangential_N_per_m", "tank_initial_J", "tank_min_J", "tank_max_J"});
     positive(node, "control_rate_hz", g.control_rate_hz);
     positive(node, "free_flight_N_per_m", g.free_flight_N_per_m);
     positive(node, "rotational_N_m_per_rad", g.rotational_N_m_per_rad);
     positive(node, "normal_N_per_m", g.normal_N_per_m);
     positive(node, "tangential_N_per_m", g.tangential_N_per_m);
+    positive(node, "tank_initial_J", g.tank_initial_J);
+    positive(node, "tank_min_J", g.tank_min_J);
+    positive(node, "tank_max_J", g.tank_max_J);
+    if (!(g.tank_min_J <= g.tank_initial_J && g.tank_initial_J <= g.tank_max_J)) {
+      fail(node, "expected gains.tank_min_J <= tank_initial_J <= tank_max_J, got " + std::to_string(g.tank_min_J) + ", " +
+                     std::to_string(g.tank_initial_J) + ", " + std::to_string(g.tank_max_J));
+    }
   }
 
   void camera(const YAML::Node& node, ScenarioFile::Camera& c) const {
@@ -166,10 +173,12 @@ class ScenarioParser : public detail::YamlReader {
       positive(n, "end_N", s.force.end_N, true);
     }
     if (const YAML::Node n = root["timing"]) {
-      check_map(n, "timing", {"slide_speed_mps", "max_accel_mps2", "approach_speed_mps"});
+      check_map(n, "timing", {"slide_speed_mps", "max_accel_mps2", "approach_speed_mps", "touch_speed_mps", "force_rise_s"});
       positive(n, "slide_speed_mps", s.timing.slide_speed_mps);
       positive(n, "max_accel_mps2", s.timing.max_accel_mps2);
       positive(n, "approach_speed_mps", s.timing.approach_speed_mps);
+      positive(n, "touch_speed_mps", s.timing.touch_speed_mps);
+      positive(n, "force_rise_s", s.timing.force_rise_s);
     }
     choice(root, "state_source", s.state_source, {"mocap", "visual"});
     if (const YAML::Node n = root["noise"]) {

@@ -105,8 +105,8 @@ InteractionTrajectory::InteractionTrajectory(std::vector<double> theta,
       stiffness_(params.stiffness_x_N_per_m),
       timing_(checked_arc_length(theta_, footpoints), params.timing) {
   if (!std::isfinite(stiffness_) || stiffness_ <= 0.0) {
-    throw std::invalid_argument("InteractionTrajectory: expected stiffness_x_N_per_m finite and "
-                                "> 0, got " + num(stiffness_));
+    throw std::invalid_argument("InteractionTrajectory: expected stiffness_x_N_per_m finite and > 0 (the normal "
+                                "stiffness K_t,x the controller flies with in contact), got " + num(stiffness_));
   }
   if (!f_d_N || !roll_rad) {
     throw std::invalid_argument("InteractionTrajectory: expected force and roll profiles, got "

@@ -53,4 +53,9 @@ control::ImpedanceGains interaction_gains(const robot::MultirotorDescription& ro
   return g;
 }
 
+double normal_stiffness_N_per_m(const control::ImpedanceGains& gains) {
+  gains.validate();
+  return gains.stiffness.K_t(0, 0);
+}
+
 }  // namespace vbic::scenario

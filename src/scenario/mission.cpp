@@ -59,6 +59,9 @@ Mission::Mission(const io::ScenarioFile& sc, const MissionOptions& options) : sc
   FlightLoopParams loop;
   loop.control_rate_hz = sc.gains.control_rate_hz;
   loop.gains = free_gains_;
+  loop.tank.initial_J = sc.gains.tank_initial_J;
+  loop.tank.min_J = sc.gains.tank_min_J;
+  loop.tank.max_J = sc.gains.tank_max_J;
   loop.mocap.position_noise_m = sc.noise.mocap_position_m;
   loop.mocap.attitude_noise_rad = sc.noise.mocap_attitude_rad;
   loop.mocap.latency_s = sc.noise.mocap_latency_s;
@@ -252,6 +255,13 @@ MissionResult Mission::run() {
     const geometry::Posed e = geometry::inverse(row.sample.X_WB) * row.sample.X_WB_measured;
     position_sq += (row.sample.X_WB_measured.translation() - row.sample.X_WB.translation()).squaredNorm();
     attitude_sq += std::pow(Eigen::AngleAxisd(e.linear()).angle() / kDeg, 2);
+  }
+  // The energy audit's worst drift from its value at the first tick.
+  if (!log_.empty()) {
+    const double E0 = log_.front().sample.energy_balance_J();
+    double drift = 0;
+    for (const detail::LogRow& row : log_) drift = std::max(drift, std::abs(row.sample.energy_balance_J() - E0));
+    result_.metrics.energy_balance_drift_J = drift;
   }
   if (!log_.empty()) {
     result_.metrics.state_position_rmse_m = std::sqrt(position_sq / static_cast<double>(log_.size()));

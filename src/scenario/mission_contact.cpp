@@ -3,49 +3,94 @@
 
 namespace vbic::scenario::detail {
 
+// The approach: out along the first footpoint's normal at the scan's speed, in at the
+// approach speed to 2 cm before the surface the map shows, then at the touch speed until the
+// tool's force sensor feels the surface. Only then does the force rise (the paper: approach,
+// then build up the force), smoothly, to f_d; the slide starts once it has settled.
 std::optional<PhaseFailure> Mission::approach() {
   phase_ = "approach";
   const double t0 = world_->time_s();
   const planning::DesiredState first = trajectory_->at(0.0);
-  geometry::Posed standoff = first.X_WD;
-  standoff.translation() = first.p_WF + 0.15 * first.n_W;  // 15 cm out along the normal, no offset
-  fly_ramp(standoff, sc_.scan.speed_mps, 2.0);
+  const auto surface_offset = [&](double out_m) {
+    geometry::Posed X = first.X_WD;
+    X.translation() = first.p_WF + out_m * first.n_W;  // along the normal, no force offset
+    return X;
+  };
+  fly_ramp(surface_offset(kStandoffM), sc_.scan.speed_mps, 2.0);
+  phase_ = "contact";
+  // Still on the free-flight gains: the stiff interaction gains are for a tool held by the
+  // surface; in free air they ring under the state's noise and latency (docs/control.md).
+  fly_ramp(surface_offset(kTouchZoneM), sc_.timing.approach_speed_mps, 0.5);
+  // In at the touch speed, up to kOvertravelM beyond the mapped surface, until the touch.
+  const SetpointRamp creep = make_setpoint_ramp(loop_->last().X_WD, surface_offset(-kOvertravelM), sc_.timing.touch_speed_mps);
+  loop_->set_setpoint(creep.source);
+  const double tick_s = 1.0 / sc_.gains.control_rate_hz;
+  const double creep_end_s = world_->time_s() + creep.duration_s;
+  while (!touched() && world_->time_s() < creep_end_s) fly(tick_s);
+  if (!touched()) {
+    const std::string why = "no touch within " + std::to_string(kOvertravelM * 100).substr(0, 3) + " cm beyond the mapped surface";
+    result_.phases.push_back({"approach", "no_contact", why, t0, world_->time_s()});
+    return PhaseFailure{"no_contact", "approach: " + why};
+  }
+  touch_s_ = world_->time_s();
+  touch_log_index_ = log_.size() - 1;
   if (!loop_->set_gains(contact_gains_)) {
     result_.phases.push_back({"approach", "tank_empty", "cannot pay for the interaction gains", t0, world_->time_s()});
     return PhaseFailure{"tank_empty", "the tank cannot pay for switching to the interaction gains"};
   }
-  phase_ = "contact";
-  fly_ramp(first.X_WD, sc_.timing.approach_speed_mps, 2.0, 0.0, first.f_d);
-  int touching = 0, ticks = 0;
-  const std::size_t from = log_.size() > 200 ? log_.size() - 100 : 0;  // the last 0.5 s at 200 Hz
-  for (std::size_t k = from; k < log_.size(); ++k, ++ticks) touching += log_[k].sample.in_contact;
-  if (touching < ticks) {
-    const std::string why = "in contact " + std::to_string(touching) + " of the last " + std::to_string(ticks) + " ticks";
-    result_.phases.push_back({"approach", "no_contact", why, t0, world_->time_s()});
-    return PhaseFailure{"no_contact", "approach: the tool did not settle on the first footpoint (" + why + ")"};
+  // The force rises with the press ramp's lag matched to the normal axis' damper (setpoint_ramp.hpp).
+  const double lag_s = contact_gains_.damping(3, 3) / normal_stiffness_N_per_m(contact_gains_);
+  // (A zero f_d only asks the tool to stay on the surface: it moves there without a press.)
+  const SetpointRamp press =
+      first.f_d > 0 ? make_press_ramp(loop_->last().X_WD, first.X_WD, sc_.timing.force_rise_s, lag_s,
+                                      kTouchPreload * first.f_d, first.f_d)
+                    : make_setpoint_ramp(loop_->last().X_WD, first.X_WD, sc_.timing.touch_speed_mps);
+  loop_->set_setpoint(press.source);
+  // Hold until the force has stayed within 5 % of f_d for kSettledS, or give up after the ramp plus kMaxSettleS.
+  double in_band_since = NAN;
+  const double give_up_s = world_->time_s() + press.duration_s + kMaxSettleS;
+  while (world_->time_s() < give_up_s) {
+    fly(tick_s);
+    // The robot decides on its force sensor: the pressing force along the tool, −f_x in E.
+    const double sensed_N = -log_.back().sample.W_E_contact[3];
+    const bool in_band = first.f_d <= 0 || std::abs(sensed_N - first.f_d) <= 0.05 * first.f_d;
+    if (!in_band) in_band_since = NAN;
+    if (in_band && std::isnan(in_band_since)) in_band_since = world_->time_s();
+    if (!std::isnan(in_band_since) && world_->time_s() - in_band_since >= kSettledS &&
+        loop_->trajectory_time_s() >= press.duration_s) {
+      break;
+    }
   }
-  char line[96];
-  std::snprintf(line, sizeof line, "pressing %.2f N (f_d %.2f N)", normal_force(), first.f_d);
+  MissionMetrics& m = result_.metrics;
+  m.force_settle_s = std::isnan(in_band_since) ? NAN : in_band_since - touch_s_;
+  m.first_touch_peak_N = 0;
+  for (std::size_t k = touch_log_index_; k < log_.size() && log_[k].sample.time_s <= touch_s_ + 1.0; ++k) {
+    m.first_touch_peak_N = std::max(m.first_touch_peak_N, log_[k].normal_force_N);
+  }
+  char line[160];
+  std::snprintf(line, sizeof line, "touched at %.2f s, pressing %.2f N (f_d %.2f N) %.2f s later, peak %.2f N",
+                touch_s_ - t0, normal_force(), first.f_d, world_->time_s() - touch_s_, m.first_touch_peak_N);
+  if (std::isnan(in_band_since)) {
+    result_.phases.push_back({"approach", "force_not_settled", line, t0, world_->time_s()});
+    return PhaseFailure{"force_not_settled", std::string("approach: the force did not settle within 5 % of f_d (") + line + ")"};
+  }
   result_.phases.push_back({"approach", "ok", line, t0, world_->time_s()});
   say(std::string("approach: ") + line);
   return std::nullopt;
+}
+
+// The touch, as the tool's force/torque sensor tells it (no ground truth): a force above kTouchForceN.
+bool Mission::touched() const {
+  return !log_.empty() && log_.back().sample.W_E_contact.tail<3>().norm() > kTouchForceN;
 }
 
 std::optional<PhaseFailure> Mission::slide() {
   phase_ = "slide";
   const double t0 = world_->time_s();
   const planning::InteractionTrajectory& traj = *trajectory_;
-  loop_->set_setpoint([&traj](double tau) {
-    const planning::DesiredState d = traj.at(tau);
-    SetpointSample s;
-    s.X_WD = d.X_WD;
-    const Eigen::Matrix3d R_DW = d.X_WD.linear().transpose();
-    s.V_D << R_DW * d.V_WD_W.head<3>(), R_DW * d.V_WD_W.tail<3>();  // W-frame twist to D's body twist
-    s.desired_force_N = d.f_d;
-    return s;
-  });
+  loop_->set_setpoint(interaction_setpoint_source(traj));
   double force_sq = 0, path_sq = 0, tank_min = INFINITY;
-  int ticks = 0, contact = 0, out_of_contact = 0;
+  int ticks = 0, contact = 0, out_of_contact = 0, stalled = 0;
   std::optional<PhaseFailure> failure;
   const double limit_s = 2.0 * traj.duration() + 10.0;  // the tank may slow the setpoint
   while (loop_->trajectory_time_s() < traj.duration() && world_->time_s() - t0 < limit_s && !failure) {
@@ -64,6 +109,13 @@ std::optional<PhaseFailure> Mission::slide() {
       if (out_of_contact > 0.25 * sc_.gains.control_rate_hz && !failure) {
         failure = PhaseFailure{"contact_lost", "slide: out of contact for 0.25 s at θ-time " + std::to_string(s.trajectory_time_s)};
       }
+      // An empty tank stops the setpoint: the controller injects nothing it cannot pay for.
+      stalled = s.granted_fraction < 1e-3 ? stalled + 1 : 0;
+      if (stalled > sc_.gains.control_rate_hz && !failure) {
+        failure = PhaseFailure{"tank_empty", "slide: the tank could not pay for the setpoint's motion for 1 s (at " +
+                                                 std::to_string(s.tank_J) + " J), stopped at θ-time " +
+                                                 std::to_string(s.trajectory_time_s)};
+      }
     });
   }
   MissionMetrics& m = result_.metrics;
@@ -71,8 +123,11 @@ std::optional<PhaseFailure> Mission::slide() {
   m.path_rmse_m = ticks ? std::sqrt(path_sq / ticks) : NAN;
   m.contact_fraction = ticks ? static_cast<double>(contact) / ticks : NAN;
   m.tank_min_J = tank_min;
+  m.contact_losses = 0;
+  for (std::size_t k = touch_log_index_; k < log_.size(); ++k) m.contact_losses += !log_[k].sample.in_contact;
   if (!failure && loop_->trajectory_time_s() < traj.duration()) {
-    failure = PhaseFailure{"slide_timeout", "the tank slowed the slide beyond twice its duration"};
+    failure = PhaseFailure{"tank_empty", "the tank ran down to " + std::to_string(tank_min) +
+                                             " J and slowed the slide beyond twice its duration"};
   }
   char line[160];
   std::snprintf(line, sizeof line, "force RMS error %.3f N, path RMS error %.1f mm, contact %.1f %%, tank min %.1f J",
@@ -86,11 +141,13 @@ std::optional<PhaseFailure> Mission::retreat() {
   phase_ = "retreat";
   const double t0 = world_->time_s();
   const planning::DesiredState last = trajectory_->at(trajectory_->duration());
-  geometry::Posed away = last.X_WD;
+  geometry::Posed clear = last.X_WD, away = last.X_WD;
+  clear.translation() = last.p_WF + kTouchZoneM * last.n_W;
   away.translation() = last.p_WF + 0.3 * last.n_W;
-  fly_ramp(away, sc_.timing.approach_speed_mps * 2, 1.0, last.f_d, 0.0);
+  // Off the surface on the interaction gains, then back to the free-flight ones for the rest.
+  fly_ramp(clear, sc_.timing.approach_speed_mps, 0.5, last.f_d, 0.0);
   const bool switched = loop_->set_gains(free_gains_);
-  fly(1.0);
+  fly_ramp(away, sc_.timing.approach_speed_mps * 2, 1.0);
   result_.phases.push_back({"retreat", "ok", switched ? "clear of the surface" : "clear (kept the interaction gains)", t0,
                             world_->time_s()});
   return std::nullopt;

@@ -47,7 +47,8 @@ void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>&
   io::write_file_atomically(path, [&](std::ostream& out) {
     out << "t,phase,x,y,z,qw,qx,qy,qz,tip_x,tip_y,tip_z,des_x,des_y,des_z,des_qw,des_qx,des_qy,des_qz,"
            "force_x_E,force_y_E,force_z_E,normal_force,desired_force,in_contact,tank_J,spring_J,kinetic_J,"
-           "granted_fraction,allocation_scale,state_x,state_y,state_z,state_qw,state_qx,state_qy,state_qz";
+           "granted_fraction,allocation_scale,state_x,state_y,state_z,state_qw,state_qx,state_qy,state_qz,"
+           "dissipated_J,spilled_J,environment_J,energy_balance_J";
     const std::size_t rotors = rows.empty() ? 0 : static_cast<std::size_t>(rows.front().sample.thrusts_N.size());
     for (std::size_t i = 0; i < rotors; ++i) out << ",thrust_" << i;
     out << '\n';
@@ -64,6 +65,8 @@ void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>&
           << num(s.tank_J) << ',' << num(s.spring_J) << ',' << num(s.kinetic_J) << ',' << num(s.granted_fraction)
           << ',' << num(s.allocation_scale);
       pose_columns(out, s.X_WB_measured);  // what the controller was told: motion capture or the estimate
+      out << ',' << num(s.dissipated_J) << ',' << num(s.spilled_J) << ',' << num(s.environment_J) << ','
+          << num(s.energy_balance_J());
       for (Eigen::Index i = 0; i < s.thrusts_N.size(); ++i) out << ',' << num(s.thrusts_N[i]);
       out << '\n';
     }
@@ -94,7 +97,9 @@ void write_metrics_json(const std::filesystem::path& path, const MissionResult& 
         << "},\n";
     out << "  \"interaction\": {\"force_rmse_N\": " << num(m.force_rmse_N) << ", \"contact_fraction\": "
         << num(m.contact_fraction) << ", \"path_rmse_m\": " << num(m.path_rmse_m) << ", \"tank_min_J\": "
-        << num(m.tank_min_J) << "},\n";
+        << num(m.tank_min_J) << ", \"first_touch_peak_N\": " << num(m.first_touch_peak_N)
+        << ", \"force_settle_s\": " << num(m.force_settle_s) << ", \"contact_losses\": " << m.contact_losses
+        << ", \"energy_balance_drift_J\": " << num(m.energy_balance_drift_J) << "},\n";
     out << "  \"state\": {\"position_rmse_m\": " << num(m.state_position_rmse_m) << ", \"attitude_rmse_deg\": "
         << num(m.state_attitude_rmse_deg) << ", \"camera_frames\": " << m.camera_frames << "},\n";
     out << "  \"timing\": {\"wall_s\": " << num(m.wall_s) << ", \"sim_s\": " << num(m.sim_s) << "}\n}\n";

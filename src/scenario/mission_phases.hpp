@@ -24,9 +24,11 @@
 #include "vbic/render/renderer_backend.hpp"
 #include "vbic/scenario/default_gains.hpp"
 #include "vbic/scenario/imu_rest_calibration.hpp"
+#include "vbic/scenario/interaction_setpoint.hpp"
 #include "vbic/scenario/mesh_ground_truth.hpp"
 #include "vbic/scenario/robot_model.hpp"
 #include "vbic/scenario/scan_path.hpp"
+#include "vbic/scenario/setpoint_ramp.hpp"
 #include "vbic/scenario/visual_inertial_estimator.hpp"
 #include "vbic/sim/imu.hpp"
 #include "vbic/io/atomic_file.hpp"
@@ -62,6 +64,20 @@ struct PhaseFailure {
 struct VisionLost {
   std::string message;
 };
+
+// The approach (mission_contact.cpp): the standoff it starts from, the zone before the mapped
+// surface that it crosses at the touch speed, how far beyond it looks for the surface, the
+// force that tells a touch (well above a force sensor's noise, far below f_d), and how long
+// the force must stay within 5 % of f_d before the slide (at most kMaxSettleS after the rise).
+constexpr double kStandoffM = 0.15;
+constexpr double kTouchZoneM = 0.02;
+constexpr double kOvertravelM = 0.03;
+constexpr double kTouchForceN = 0.2;
+// The share of f_d pressed at once on the touch: the tool meets the surface at the touch speed
+// and rebounds (a lightly damped contact); pressing from nothing would let it bounce off.
+constexpr double kTouchPreload = 0.25;
+constexpr double kSettledS = 0.3;
+constexpr double kMaxSettleS = 3.0;
 
 // Seconds at rest before take-off in which the IMU's biases are measured (state_source visual).
 constexpr double kImuCalibrationS = 2.0;
@@ -104,6 +120,7 @@ class Mission {
     options_.progress(prefix + line);
   }
   [[nodiscard]] double normal_force() const;
+  [[nodiscard]] bool touched() const;
 
   const io::ScenarioFile& sc_;
   MissionOptions options_;
@@ -155,6 +172,8 @@ class Mission {
   geometry::PointCloud dense_W_;  // the dense cloud from the keyframes, in W (empty without)
   std::optional<planning::InteractionTrajectory> trajectory_;
   std::optional<geometry::Posed> X_WB_mid_slide_;
+  double touch_s_ = NAN;              // when the force sensor first felt the surface
+  std::size_t touch_log_index_ = 0;   // its row in log_
   MissionResult result_;
   std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
 };

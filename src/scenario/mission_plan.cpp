@@ -89,7 +89,7 @@ std::optional<PhaseFailure> Mission::plan() {
   const double f0 = sc_.force.start_N, f1 = sc_.force.end_N;
   const double th0 = theta.front(), th1 = theta.back();
   planning::InteractionParams ip;
-  ip.stiffness_x_N_per_m = sc_.gains.normal_N_per_m;
+  ip.stiffness_x_N_per_m = normal_stiffness_N_per_m(contact_gains_);  // the offset the controller will press with
   ip.timing.speed_mps = sc_.timing.slide_speed_mps;
   ip.timing.max_accel_mps2 = sc_.timing.max_accel_mps2;
   trajectory_.emplace(theta, footpoints,

@@ -3,16 +3,25 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace vbic::scenario {
 
-SetpointRamp make_setpoint_ramp(const geometry::Posed& X_WA, const geometry::Posed& X_WB, double speed_mps,
-                                double angular_speed_radps, double force_from_N, double force_to_N) {
+namespace {
+
+void require_rigid(const geometry::Posed& X_WA, const geometry::Posed& X_WB, const char* who) {
   for (const geometry::Posed* X : {&X_WA, &X_WB}) {
     if (!X->matrix().allFinite() || !geometry::is_rotation(Eigen::Matrix3d(X->linear()))) {
-      throw std::invalid_argument("make_setpoint_ramp: poses must be finite rigid motions");
+      throw std::invalid_argument(std::string(who) + ": poses must be finite rigid motions");
     }
   }
+}
+
+}  // namespace
+
+SetpointRamp make_setpoint_ramp(const geometry::Posed& X_WA, const geometry::Posed& X_WB, double speed_mps,
+                                double angular_speed_radps, double force_from_N, double force_to_N) {
+  require_rigid(X_WA, X_WB, "make_setpoint_ramp");
   if (!(std::isfinite(speed_mps) && speed_mps > 0 && std::isfinite(angular_speed_radps) && angular_speed_radps > 0)) {
     throw std::invalid_argument("make_setpoint_ramp: speeds must be finite and > 0");
   }
@@ -31,6 +40,55 @@ SetpointRamp make_setpoint_ramp(const geometry::Posed& X_WA, const geometry::Pos
     // The geodesic's body twist is constant, ξ / T, while it moves.
     if (tau < duration) sample.V_D = xi / duration;
     sample.desired_force_N = force_from_N + s * (force_to_N - force_from_N);
+    return sample;
+  };
+  return ramp;
+}
+
+SetpointRamp make_press_ramp(const geometry::Posed& X_WA, const geometry::Posed& X_WB, double rise_s, double lag_s,
+                             double force_from_N, double force_to_N) {
+  require_rigid(X_WA, X_WB, "make_press_ramp");
+  if (!(std::isfinite(rise_s) && rise_s > 0)) throw std::invalid_argument("make_press_ramp: rise_s must be finite and > 0");
+  if (!(std::isfinite(lag_s) && lag_s >= 0)) throw std::invalid_argument("make_press_ramp: lag_s must be finite and >= 0");
+  if (!(std::isfinite(force_from_N) && std::isfinite(force_to_N) && force_to_N > 0 && force_from_N >= 0 &&
+        force_from_N <= force_to_N)) {
+    throw std::invalid_argument("make_press_ramp: expected 0 <= force_from_N <= force_to_N, force_to_N > 0, got " +
+                                std::to_string(force_from_N) + ", " + std::to_string(force_to_N));
+  }
+  const geometry::Twistd xi = geometry::log_se3(geometry::Posed(geometry::inverse(X_WA) * X_WB));
+  const double T = rise_s, c = lag_s, r = force_from_N / force_to_N;
+  // h = r + (1 − r) g, the pressing force as a share of force_to_N, and its derivatives on
+  // [0, T] (at T the left limits σ's closed form needs); beyond T, h = 1.
+  const auto h = [T, r](double t, int derivative) {
+    if (t > T) return derivative == 0 ? 1.0 : 0.0;
+    const double u = std::max(t, 0.0) / T;
+    switch (derivative) {
+      case 0: return r + (1 - r) * u * u * (3 - 2 * u);
+      case 1: return (1 - r) * 6 * u * (1 - u) / T;
+      case 2: return (1 - r) * (6 - 12 * u) / (T * T);
+      default: return (1 - r) * -12 / (T * T * T);
+    }
+  };
+  // c σ' + σ = h in closed form: the polynomial particular solution σ_p = h − c h' + c² h'' − c³ h'''
+  // (h is cubic), plus the decay that starts σ at 0.
+  const auto particular = [h, c](double t) { return h(t, 0) - c * h(t, 1) + c * c * h(t, 2) - c * c * c * h(t, 3); };
+  const double start_offset = particular(0.0);
+  const double sigma_T = c > 0 ? particular(T) - start_offset * std::exp(-T / c) : 1.0;
+  const auto sigma = [=](double t) {
+    if (c == 0) return h(t, 0);
+    if (t <= T) return particular(t) - start_offset * std::exp(-t / c);
+    return 1.0 + (sigma_T - 1.0) * std::exp(-(t - T) / c);
+  };
+  SetpointRamp ramp;
+  ramp.duration_s = T + 5 * c;
+  ramp.source = [=](double tau) {
+    const double t = std::max(tau, 0.0);
+    const double s = sigma(t);
+    const double ds = c > 0 ? (h(t, 0) - s) / c : h(t, 1);
+    SetpointSample sample;
+    sample.X_WD = X_WA * geometry::exp_se3(geometry::Twistd(s * xi));
+    sample.V_D = ds * xi;  // along one geodesic the body twist is ξ times the rate of σ
+    sample.desired_force_N = force_to_N * h(t, 0);
     return sample;
   };
   return ramp;

@@ -67,6 +67,8 @@ double time_at_arc_length(const PathTiming& timing, double s) {
 }
 
 const ThetaProfile kForce = [](double theta) { return 5.0 + 2.0 * std::sin(theta); };
+// A stiffness for the tests that do not look at δ_off (the parameter has no default).
+const InteractionParams kParams{500.0, {}};
 
 TEST(DesiredRotation, MatchesThePaperConstruction) {
   std::mt19937 rng(3);
@@ -146,7 +148,7 @@ TEST(InteractionTrajectory, SamplesSatisfyEquations7And8) {
 TEST(InteractionTrajectory, EveryInstantIsConsistent) {
   const SphereCase c = sphere_case(25);
   const InteractionTrajectory traj(c.theta, c.footpoints, kForce,
-                                   [](double theta) { return 0.2 * std::cos(theta); }, {});
+                                   [](double theta) { return 0.2 * std::cos(theta); }, kParams);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> time(0.0, traj.duration());
   for (int i = 0; i < 300; ++i) {
@@ -169,7 +171,7 @@ TEST(InteractionTrajectory, EveryInstantIsConsistent) {
 
 TEST(InteractionTrajectory, TwistMatchesFiniteDifferences) {
   const SphereCase c = sphere_case(30);
-  const InteractionTrajectory traj(c.theta, c.footpoints, kForce, constant_profile(0.0), {});
+  const InteractionTrajectory traj(c.theta, c.footpoints, kForce, constant_profile(0.0), kParams);
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> time(0.0, traj.duration());
   const double h = 1e-5;
@@ -211,7 +213,7 @@ TEST(InteractionTrajectory, DegenerateRollIsFiniteAndContinuous) {
   const auto fps = yawing_normals(alpha);
   std::vector<double> theta(alpha.size());
   for (std::size_t k = 0; k < theta.size(); ++k) theta[k] = static_cast<double>(k);
-  const InteractionTrajectory traj(theta, fps, constant_profile(5.0), constant_profile(0.0), {});
+  const InteractionTrajectory traj(theta, fps, constant_profile(5.0), constant_profile(0.0), kParams);
   ASSERT_EQ(traj.degenerate_samples(), std::vector<std::size_t>{4});
   const Eigen::Matrix3d R4 = traj.sample_R_WD(4);
   expect_rotation(R4);
@@ -240,7 +242,7 @@ TEST(InteractionTrajectory, DegenerateRollIsFiniteAndContinuous) {
 TEST(InteractionTrajectory, PassingThroughTheSingularNormalKeepsTheFormulasFlip) {
   // Documented behaviour: beyond the singular normal the formula rolls the frame by 180°.
   const InteractionTrajectory traj({0, 1, 2, 3, 4}, yawing_normals({88, 89, 90, 91, 92}),
-                                   constant_profile(1.0), constant_profile(0.0), {});
+                                   constant_profile(1.0), constant_profile(0.0), kParams);
   ASSERT_EQ(traj.degenerate_samples(), std::vector<std::size_t>{2});
   EXPECT_LT(angle_between(traj.sample_R_WD(1), traj.sample_R_WD(2)), 1.0 * kDeg + 1e-9);
   EXPECT_GT(traj.sample_R_WD(1).col(2).z(), 0.99);
@@ -251,14 +253,14 @@ TEST(InteractionTrajectory, PassingThroughTheSingularNormalKeepsTheFormulasFlip)
 
 TEST(InteractionTrajectory, LeadingAndAllDegenerateSamples) {
   const auto lead = yawing_normals({90, 89, 88});
-  const InteractionTrajectory traj({0, 1, 2}, lead, constant_profile(1.0), constant_profile(0.0), {});
+  const InteractionTrajectory traj({0, 1, 2}, lead, constant_profile(1.0), constant_profile(0.0), kParams);
   ASSERT_EQ(traj.degenerate_samples(), std::vector<std::size_t>{0});
   EXPECT_LT(angle_between(traj.sample_R_WD(0), traj.sample_R_WD(1)), 1.0 * kDeg + 1e-9);
   // Every normal on ŷ_D: the fixed secondary axis ẑ_ref = e_x × ŷ_D becomes ẑ_D.
   const double phi = 0.3;
   const Eigen::Vector3d y_D(0.0, std::cos(phi), std::sin(phi));
   const std::vector<Footpoint> all = {ok_footpoint({0, 0, 0}, -y_D), ok_footpoint({0, 0, 1}, -y_D)};
-  const InteractionTrajectory flat({0, 1}, all, constant_profile(1.0), constant_profile(phi), {});
+  const InteractionTrajectory flat({0, 1}, all, constant_profile(1.0), constant_profile(phi), kParams);
   EXPECT_EQ(flat.degenerate_samples().size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
     expect_rotation(flat.sample_R_WD(k));
@@ -269,7 +271,7 @@ TEST(InteractionTrajectory, LeadingAndAllDegenerateSamples) {
 TEST(InteractionTrajectory, RejectsBadInputs) {
   const SphereCase c = sphere_case(5);
   const auto build = [&](std::vector<double> theta, std::vector<Footpoint> fps, ThetaProfile f,
-                         InteractionParams params = {}) {
+                         InteractionParams params = {500.0, {}}) {
     return InteractionTrajectory(std::move(theta), fps, f, constant_profile(0.0), params);
   };
   EXPECT_NO_THROW(build(c.theta, c.footpoints, kForce));
@@ -294,8 +296,10 @@ TEST(InteractionTrajectory, RejectsBadInputs) {
   EXPECT_THROW(build({0, 1}, c.footpoints, kForce), std::invalid_argument);
   EXPECT_THROW(build({0}, {c.footpoints[0]}, kForce), std::invalid_argument);
   EXPECT_THROW(build({0, 2, 1, 3, 4}, c.footpoints, kForce), std::invalid_argument);
-  EXPECT_THROW(InteractionTrajectory(c.theta, c.footpoints, kForce, constant_profile(INFINITY), {}),
+  EXPECT_THROW(InteractionTrajectory(c.theta, c.footpoints, kForce, constant_profile(INFINITY), {500.0, {}}),
                std::invalid_argument);
+  // The stiffness has no default: a caller must say which one the controller flies with.
+  EXPECT_THROW(build(c.theta, c.footpoints, kForce, InteractionParams{}), std::invalid_argument);
   const InteractionTrajectory traj = build(c.theta, c.footpoints, kForce);
   EXPECT_THROW((void)traj.at(NAN), std::invalid_argument);
   EXPECT_THROW((void)traj.sample_R_WD(5), std::invalid_argument);

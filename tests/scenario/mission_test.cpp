@@ -50,6 +50,12 @@ TEST(Mission, QuickScenarioMeetsTheFloorsAndWritesItsOutputs) {
   EXPECT_LT(m.force_rmse_N, 0.25);
   EXPECT_LT(m.path_rmse_m, 0.01);
   EXPECT_GE(m.tank_min_J, 5.0);
+  // The first touch (issue 13): gentle, kept, and settled on f_d = 5 N within 2 s.
+  EXPECT_LE(m.first_touch_peak_N, 5.0 + 0.5);
+  EXPECT_EQ(m.contact_losses, 0);
+  EXPECT_LE(m.force_settle_s, 2.0);
+  // The energy audit closes: within 1 % of the tank's initial 100 J over the whole flight.
+  EXPECT_LE(m.energy_balance_drift_J, 1.0);
   EXPECT_EQ(m.camera_frames, m.frames) << "with motion capture the camera runs during the scan only";
   for (const char* name : {"metrics.json", "log.csv", "projected.csv", "map.ply", "trajectory_true.txt",
                            "trajectory_estimated.txt", "figures/third_person.png", "frames/colour/000000.png",
@@ -58,13 +64,15 @@ TEST(Mission, QuickScenarioMeetsTheFloorsAndWritesItsOutputs) {
   }
   const std::string log = slurp(options.out_dir / "log.csv");
   const std::string header = log.substr(0, log.find('\n'));
-  for (const char* column : {"t,phase,x,y,z", "normal_force", "desired_force", "state_x", "state_qz", "thrust_5"}) {
+  for (const char* column : {"t,phase,x,y,z", "normal_force", "desired_force", "state_x", "state_qz", "energy_balance_J",
+                             "environment_J", "thrust_5"}) {
     EXPECT_NE(header.find(column), std::string::npos) << column;
   }
   const std::string json = slurp(options.out_dir / "metrics.json");
   for (const char* key : {"\"status\": \"ok\"", "\"ate_rmse_m\"", "\"map_median_err_m\"", "\"map_points\"",
                           "\"footpoint_rmse_m\"", "\"normal_mean_err_deg\"", "\"ok_fraction\"", "\"force_rmse_N\"",
                           "\"contact_fraction\"", "\"path_rmse_m\"", "\"tank_min_J\"", "\"position_rmse_m\"",
+                          "\"first_touch_peak_N\"", "\"force_settle_s\"", "\"energy_balance_drift_J\"",
                           "\"wall_s\"", "\"sim_s\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }

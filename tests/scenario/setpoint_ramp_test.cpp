@@ -1,11 +1,19 @@
 #include "vbic/scenario/setpoint_ramp.hpp"
 
 #include "vbic/geometry/so3.hpp"
+#include "vbic/scenario/default_gains.hpp"
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
 namespace vbic::scenario {
 namespace {
+
+using geometry::Posed;
 
 TEST(SetpointRamp, RunsTheGeodesicAtTheSpeedLimitWithAConsistentTwist) {
   geometry::Posed A = geometry::Posed::Identity(), B = geometry::Posed::Identity();
@@ -32,6 +40,65 @@ TEST(SetpointRamp, RejectsBadInput) {
   geometry::Posed bad = A;
   bad.linear() *= 3.0;
   EXPECT_THROW((void)make_setpoint_ramp(A, bad, 0.1), std::invalid_argument);
+}
+
+
+// The press after the touch: with the tool held at the surface (it barely moves in contact),
+// the interaction gains' spring and damper press with exactly the preload at once, then the
+// smoothstep force, rising monotonically to f_d with no overshoot where the ramp ends.
+TEST(PressRamp, TheToolAtRestIsPressedWithTheSmoothstepForceAndNoOvershoot) {
+  const robot::MultirotorDescription robot = robot::make_tilted_hexarotor();
+  const control::ImpedanceGains gains = interaction_gains(robot);
+  const double k = normal_stiffness_N_per_m(gains), lag = gains.damping(3, 3) / k;
+  const double f_d = 5.0, rise = 1.0;
+  // The tool touches at E, the surface's normal along −x_D; D's goal is δ_off = f_d / k inside.
+  const Posed X_WE = geometry::make_pose(Eigen::Matrix3d(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ())),
+                                         Eigen::Vector3d(1.2, 0.1, 1.5));
+  const Posed X_WB = X_WE * geometry::inverse(robot.tool.X_BE);
+  Posed goal = X_WE;
+  goal.translation() += (f_d / k) * X_WE.linear().col(0);
+  const double preload = 1.0;
+  const SetpointRamp press = make_press_ramp(X_WE, goal, rise, lag, preload, f_d);
+  EXPECT_NEAR(press.duration_s, rise + 5 * lag, 1e-12);
+  double previous = -1, peak = 0;
+  for (double tau = 0; tau <= press.duration_s + 2.0; tau += 1e-3) {
+    const SetpointSample s = press.source(tau);
+    const control::ImpedanceCommand c = control::impedance_wrench(X_WB, geometry::Twistd::Zero(), s.X_WD, s.V_D, gains);
+    // The force the tool exerts along x_D (into the surface): minus the wrench on the tool.
+    const double pressing = (c.W_spring_B + c.W_damping_B).tail<3>().dot(X_WB.linear().transpose() * X_WE.linear().col(0));
+    const double u = std::min(tau / rise, 1.0);
+    const double expected = preload + (f_d - preload) * u * u * (3 - 2 * u);
+    ASSERT_NEAR(pressing, expected, 1e-9 * f_d) << "τ " << tau;
+    ASSERT_NEAR(s.desired_force_N, expected, 1e-12);
+    ASSERT_GE(pressing, previous - 1e-12) << "monotone, τ " << tau;
+    previous = pressing;
+    peak = std::max(peak, pressing);
+  }
+  EXPECT_LE(peak, f_d * (1 + 1e-9));
+  // D approaches its goal (σ within e⁻⁵ at duration_s) and stays on the geodesic.
+  EXPECT_LT((press.source(press.duration_s).X_WD.translation() - goal.translation()).norm(), 0.01 * f_d / k);
+  EXPECT_TRUE(press.source(100.0).X_WD.isApprox(goal, 1e-9));
+}
+
+TEST(PressRamp, ItsTwistIsTheDerivativeOfItsPose) {
+  Posed A = Posed::Identity(), B = Posed::Identity();
+  A.translation() = Eigen::Vector3d(1, 0, 1.5);
+  B.translation() = Eigen::Vector3d(1.08, 0.01, 1.5);
+  B.linear() = geometry::exp_so3(Eigen::Vector3d(0, 0.05, 0.1));
+  const SetpointRamp press = make_press_ramp(A, B, 1.0, 0.3, 0.0, 5.0);
+  const double h = 1e-6;
+  for (const double tau : {0.0, 0.2, 0.5, 0.999, 1.0, 1.001, 1.7, 2.4}) {
+    const SetpointSample s = press.source(tau);
+    const Posed predicted = s.X_WD * geometry::exp_se3(geometry::Twistd(h * s.V_D));
+    EXPECT_TRUE(predicted.isApprox(press.source(tau + h).X_WD, 1e-11)) << "τ " << tau;
+  }
+  EXPECT_TRUE(press.source(0).X_WD.isApprox(A, 1e-12));
+  EXPECT_EQ(press.source(0).V_D, geometry::Twistd::Zero());  // it starts at rest
+  EXPECT_THROW((void)make_press_ramp(A, B, 0.0, 0.3, 0, 5), std::invalid_argument);
+  EXPECT_THROW((void)make_press_ramp(A, B, 1.0, -0.1, 0, 5), std::invalid_argument);
+  EXPECT_THROW((void)make_press_ramp(A, B, 1.0, 0.3, 0, NAN), std::invalid_argument);
+  EXPECT_THROW((void)make_press_ramp(A, B, 1.0, 0.3, 6, 5), std::invalid_argument);
+  EXPECT_THROW((void)make_press_ramp(A, B, 1.0, 0.3, 0, 0), std::invalid_argument);
 }
 
 }  // namespace

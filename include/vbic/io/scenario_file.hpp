@@ -47,6 +47,9 @@ struct ScenarioFile {
     double rotational_N_m_per_rad = 25.0;
     double normal_N_per_m = 60.0;
     double tangential_N_per_m = 400.0;
+    double tank_initial_J = 100.0;   ///< the energy tank (control/energy_tank.hpp): T_init,
+    double tank_min_J = 5.0;         ///< T_min, below which it never pays,
+    double tank_max_J = 500.0;       ///< and T_max, above which it stops filling
   } gains;
 
   struct Camera {
@@ -94,7 +97,9 @@ struct ScenarioFile {
   struct Timing {
     double slide_speed_mps = 0.05;
     double max_accel_mps2 = 0.1;
-    double approach_speed_mps = 0.05;
+    double approach_speed_mps = 0.05;  ///< from 15 cm out to 2 cm before the expected surface
+    double touch_speed_mps = 0.005;    ///< the last 2 cm, until the force sensor feels the touch
+    double force_rise_s = 1.0;         ///< after the touch, the force's smooth rise to f_d
   } timing;
 
   std::string state_source = "mocap";  ///< mocap | visual (IMU + the feature mapper's camera poses)

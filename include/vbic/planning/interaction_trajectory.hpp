@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -41,7 +42,10 @@ inline constexpr double kDegenerateRollSine = 1e-6;
 
 struct InteractionParams {
   /// K_t,x, the spring's translational stiffness along x̂_D, N/m (> 0): δ_off = f_d/K_t,x (8).
-  double stiffness_x_N_per_m = 500.0;
+  /// Required, and it must be the stiffness the controller flies with in contact (e.g.
+  /// scenario::normal_stiffness_N_per_m(gains)): any other value presses with another force.
+  /// No default, so that two defaults cannot disagree.
+  double stiffness_x_N_per_m = std::numeric_limits<double>::quiet_NaN();
   TimingParams timing;
 };
 

@@ -25,4 +25,9 @@ struct GainChoice {
 [[nodiscard]] control::ImpedanceGains interaction_gains(const robot::MultirotorDescription& robot,
                                                         const GainChoice& choice = {});
 
+/// K_t,x of gains in contact: the stiffness along x̂_D (into the surface) that turns δ_off into
+/// the force, f_d = K_t,x δ_off (eq. (8)). The one source of planning::InteractionParams'
+/// stiffness, so that the plan's offset presses with the force the controller will give.
+[[nodiscard]] double normal_stiffness_N_per_m(const control::ImpedanceGains& gains);
+
 }  // namespace vbic::scenario

@@ -2,8 +2,9 @@
 /// \file
 /// The whole mission of the paper's experiment (Sec. III-B, IV-B) in the simulated world:
 /// take-off, autonomous scan with online mapping, global bundle adjustment, projection of the
-/// user's curve onto the map, approach to the first footpoint along its normal, contact with a
-/// force ramp, the slide, retreat. Each phase reports its outcome; a phase that fails (tracking
+/// user's curve onto the map, approach to the first footpoint along its normal, slowly in the
+/// last centimetres until the force sensor feels the touch, the force's rise from there, the
+/// slide, retreat. Each phase reports its outcome; a phase that fails (tracking
 /// lost, too few map points near the curve, a footpoint that is not ok, contact lost) stops the
 /// run with its status instead of flying on. Metrics compare against the ground truth the
 /// simulator has (the true mesh, the true camera poses, the true contact force).
@@ -51,6 +52,12 @@ struct MissionMetrics {
   double contact_fraction = NAN;    ///< share of the slide's control ticks in contact
   double path_rmse_m = NAN;         ///< tool tip to the desired footpoint, tangential part
   double tank_min_J = NAN;
+  double first_touch_peak_N = NAN;  ///< peak normal force in the first second after the first touch
+  double force_settle_s = NAN;      ///< first touch to the force staying within 5 % of f_d
+  int contact_losses = -1;          ///< control ticks out of contact from the first touch to the slide's end
+  /// Worst drift of kinetic + spring + tank + spilled − environment work over the flight
+  /// (LoopSample::energy_balance_J): 0 for a passive loop, up to the integration error.
+  double energy_balance_drift_J = NAN;
   // state: what the controller was given (motion capture or the visual estimate) vs the truth,
   // over every control tick of the flight
   double state_position_rmse_m = NAN;

@@ -1,0 +1,18 @@
+#pragma once
+/// \file
+/// The slide's setpoint: the interaction trajectory (planning/interaction_trajectory.hpp) as
+/// the flight loop's setpoint source. The trajectory gives D's twist in W's axes, (ω; dp_WD/dt);
+/// the loop wants D's body twist, the same motion in D's axes: V_D = (R_DW ω; R_DW v).
+
+#include "vbic/planning/interaction_trajectory.hpp"
+#include "vbic/scenario/flight_loop.hpp"
+
+namespace vbic::scenario {
+
+/// The setpoint at trajectory time τ, with f_d logged. Pure.
+[[nodiscard]] SetpointSample interaction_setpoint(const planning::DesiredState& desired);
+
+/// A source that reads `trajectory` (not owned: it must outlive the source).
+[[nodiscard]] SetpointSource interaction_setpoint_source(const planning::InteractionTrajectory& trajectory);
+
+}  // namespace vbic::scenario
