@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 
 #include <filesystem>
@@ -96,16 +97,42 @@ TEST(Mission, TheVisualStateSourceClosesTheLoopOnTheCamera) {
   std::filesystem::remove_all(options.out_dir);
 }
 
+// Two runs of the same scenario must both succeed and write byte-identical outputs: two runs
+// that fail the same way, or write nothing, prove nothing about repeatability.
 TEST(Mission, TheSameScenarioAndSeedGiveTheSameRun) {
   const io::ScenarioFile sc = io::load_scenario_file(kQuick);
   MissionOptions a, b;
   a.out_dir = scratch("repeat_a");
   b.out_dir = scratch("repeat_b");
-  (void)run_mission(sc, a);
-  (void)run_mission(sc, b);
-  for (const char* name : {"log.csv", "projected.csv", "map.ply", "trajectory_estimated.txt"}) {
-    EXPECT_EQ(slurp(a.out_dir / name), slurp(b.out_dir / name)) << name;
+  const MissionResult ra = run_mission(sc, a);
+  const MissionResult rb = run_mission(sc, b);
+  ASSERT_EQ(ra.status, "ok") << ra.message;
+  ASSERT_EQ(rb.status, "ok") << rb.message;
+  ASSERT_EQ(ra.phases.size(), rb.phases.size());
+  for (std::size_t i = 0; i < ra.phases.size(); ++i) {
+    EXPECT_EQ(ra.phases[i].name + ":" + ra.phases[i].status, rb.phases[i].name + ":" + rb.phases[i].status);
   }
+  for (const char* name : {"log.csv", "projected.csv", "map.ply", "trajectory_estimated.txt", "trajectory_true.txt"}) {
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(std::filesystem::is_regular_file(a.out_dir / name));
+    ASSERT_TRUE(std::filesystem::is_regular_file(b.out_dir / name));
+    const std::string from_a = slurp(a.out_dir / name);
+    ASSERT_FALSE(from_a.empty());
+    // More than a header: the run logged something.
+    EXPECT_GT(std::count(from_a.begin(), from_a.end(), '\n'), 2);
+    EXPECT_TRUE(from_a == slurp(b.out_dir / name)) << "the two runs differ";
+  }
+  // The figures the runs report agree exactly too (only the wall-clock time may differ).
+  const MissionMetrics& ma = ra.metrics;
+  const MissionMetrics& mb = rb.metrics;
+  EXPECT_EQ(ma.frames, mb.frames);
+  EXPECT_EQ(ma.map_points, mb.map_points);
+  EXPECT_EQ(ma.ate_rmse_m, mb.ate_rmse_m);
+  EXPECT_EQ(ma.footpoint_rmse_m, mb.footpoint_rmse_m);
+  EXPECT_EQ(ma.force_rmse_N, mb.force_rmse_N);
+  EXPECT_EQ(ma.path_rmse_m, mb.path_rmse_m);
+  EXPECT_EQ(ma.tank_min_J, mb.tank_min_J);
+  EXPECT_EQ(ma.sim_s, mb.sim_s);
   std::filesystem::remove_all(a.out_dir);
   std::filesystem::remove_all(b.out_dir);
 }
