@@ -1,4 +1,4 @@
-# The paper's half-cylinder panel (r = 0.3 m, 0.8 m long) at hover height, axis horizontal along
+# A half-cylinder panel like the paper's (our dimensions, r = 0.3 m, 0.8 m long; the paper gives none) at hover height, axis horizontal along
 # world y, convex side towards the origin: its crest is at x = 1.5 m.
 description: half-cylinder panel, crest 1.5 m ahead at 1.5 m height
 targets:

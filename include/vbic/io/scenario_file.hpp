@@ -80,7 +80,7 @@ struct ScenarioFile {
     Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();   ///< projection direction
     std::optional<Eigen::Vector3d> up_W;
     int samples = 100;
-    double roll_deg = 0.0;      ///< ϕ of eq. (8)
+    double roll_deg = 0.0;      ///< ϕ_des of R_D (Sec. II-D; the equation has no number)
     std::string method = "fit";
     double smoothing_m = 0.01;  ///< σ of the footpoints' smoothing along the path (0: none)
     double bridge_gaps_m = 0.0; ///< fill runs of failed footpoints up to this long from their neighbours (0: any failure stops)
@@ -88,7 +88,7 @@ struct ScenarioFile {
 
   struct Force {
     double start_N = 5.0;       ///< f_d at the curve's start
-    double end_N = 5.0;         ///< f_d at its end (linear in the arc length between)
+    double end_N = 5.0;         ///< f_d at its end (linear in θ between)
   } force;
 
   struct Timing {

@@ -2,7 +2,7 @@
 /// \file
 /// The rigid tool of an aerial manipulator: a boom fixed to the body ending in a rounded tip.
 /// The end-effector frame E sits at the tip's foremost point with x_E along the boom, so that
-/// "E on the surface" means "touching", and the desired frame's x_D = −n̂ (eq. (8)) points the
+/// "E on the surface" means "touching", and the desired frame's x_D = −n̂ (R_D, Sec. II-D) points the
 /// boom into the surface. The tip is a sphere of radius r centred r behind E along x_E.
 
 #include "vbic/geometry/se3.hpp"

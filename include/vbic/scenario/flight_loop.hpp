@@ -1,9 +1,9 @@
 #pragma once
 /// \file
 /// The closed loop of the paper's Sec. II-D inside the simulated world: a motion-capture-like
-/// state feeds the impedance controller at its own rate (200 Hz default, in the paper's
-/// 100–250 Hz), whose wrench is allocated to rotor thrusts, held for the physics steps (1 kHz)
-/// until the next tick.
+/// state feeds the impedance controller at its own rate (200 Hz default; the paper's loop ran
+/// at 150 Hz, Sec. IV-A), whose wrench is allocated to rotor thrusts, held for the physics
+/// steps (1 kHz) until the next tick.
 ///
 /// Energy tank and its ports (docs/control.md). The tank is filled by the damping injection
 /// and pays for the two ports that can inject energy:
