@@ -92,6 +92,15 @@ Footpoint project_dp(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, b
     for (std::size_t w = 0; w < working.size(); ++w) {
       if (alpha[w] >= alpha_lim && dist[w] <= d_lim) kept.push_back(working[w]);
     }
+    // Never cut below min_points: eq. (6) alone keeps the highest weight but goes on halving
+    // the set down to one noisy point, and ANDed with the distance cut it can keep nothing (the
+    // highest weight may be among the furthest points). The set then is final, and so is its
+    // footpoint: with the same set the next eq. (3) would return the same mean (eq. (5)'s
+    // weights are ≈ 1 at these scales, see the header).
+    if (kept.size() < static_cast<std::size_t>(prm.min_points)) {
+      converged = true;
+      break;
+    }
     working.swap(kept);
     test = proj;
   }
