@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 
 namespace vbic::planning {
 namespace {
@@ -174,6 +175,28 @@ TEST(DirectedProjection, PapersMethodsReportMissesBesideTheCloud) {
   }
 }
 
+// Algorithm 1's cuts (eq. (6) and the back-side distance cut) must never empty the working set:
+// on a plane, densely sampled and without outliers, every ray that hits it is ok, for the
+// paper's method as for the full-cloud original (398 of 441 were, when the cuts could).
+TEST(DirectedProjection, PapersDpFindsEveryRayOnAPlane) {
+  const auto plane = testing::make_board(0.8, 0);
+  CloudOptions o;
+  o.noise_sigma_m = 0.002;
+  o.seed = 7;
+  const geometry::PointCloud cloud = testing::sample_cloud(*plane, o);
+  ProjectionParams params;
+  params.method = ProjectionMethod::dp;
+  const ProjectionMetrics m = testing::measure_projection(*plane, cloud, params, {21, 0, true});
+  std::string statuses;
+  for (const auto& [status, count] : m.status_counts) statuses += status + "=" + std::to_string(count) + " ";
+  ASSERT_EQ(m.hitting_rays, 441);
+  EXPECT_EQ(m.hitting_ok, m.hitting_rays) << statuses;
+  EXPECT_EQ(m.missing_ok, 0);
+  EXPECT_EQ(m.back_side, 0);
+}
+
+// Two projectors on the same cloud give bit-identical footpoints, for every method. The rays
+// lie well inside the saddle, so each must succeed: two runs that fail alike prove nothing.
 TEST(DirectedProjection, IsDeterministic) {
   const auto surface = testing::make_saddle(0.8, 0.6);
   CloudOptions o;
@@ -181,14 +204,20 @@ TEST(DirectedProjection, IsDeterministic) {
   o.noise_sigma_m = 0.002;
   o.uniform_outlier_fraction = 0.02;
   const geometry::PointCloud cloud = testing::sample_cloud(*surface, o);
-  const DirectedProjector a(cloud, -Eigen::Vector3d::UnitZ());
-  const DirectedProjector b(cloud, -Eigen::Vector3d::UnitZ());
-  for (int k = 0; k < 20; ++k) {
-    const Eigen::Vector3d s(0.01 * k - 0.1, 0.005 * k, 0.5);
-    const Footpoint fa = a.project(s), fb = b.project(s);
-    ASSERT_EQ(fa.status, fb.status);
-    if (fa.ok()) {
+  for (ProjectionMethod method : {ProjectionMethod::fit, ProjectionMethod::dp, ProjectionMethod::dp_full}) {
+    ProjectionParams params;
+    params.method = method;
+    const DirectedProjector a(cloud, -Eigen::Vector3d::UnitZ(), params);
+    const DirectedProjector b(cloud, -Eigen::Vector3d::UnitZ(), params);
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::Vector3d s(0.01 * k - 0.1, 0.005 * k, 0.5);
+      const Footpoint fa = a.project(s), fb = b.project(s);
+      SCOPED_TRACE(::testing::Message() << to_string(method) << ", ray " << k);
+      ASSERT_TRUE(fa.ok()) << to_string(fa.status);
+      ASSERT_TRUE(fb.ok()) << to_string(fb.status);
       EXPECT_EQ(fa.p_WF, fb.p_WF);
+      EXPECT_EQ(fa.n_WF, fb.n_WF);
+      EXPECT_EQ(fa.iterations, fb.iterations);
     }
   }
 }
