@@ -75,7 +75,11 @@ Footpoint project_dp(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, b
     const double jd = static_cast<double>(j);
     const double alpha_lim = j < 9 ? alpha_mean + (alpha_max - alpha_mean) / (10.0 - jd)  // eq. (6)
                                    : alpha_mean + (alpha_max - alpha_mean) / 2.0;
-    if ((proj - test).norm() <= prm.tolerance_m || alpha_max == 1.0) {
+    // Algorithm 1's ε from the cloud's noise σ: a step within the standard error of the working
+    // set's mean, σ/√|C_k|, cannot be told from noise, and cutting further only averages fewer
+    // points. tolerance_m is a floor, as for fit.
+    const double eps = std::max(prm.tolerance_m, ctx.scale.noise_m / std::sqrt(static_cast<double>(working.size())));
+    if ((proj - test).norm() <= eps || alpha_max == 1.0) {
       converged = true;
       break;
     }

@@ -195,6 +195,41 @@ TEST(DirectedProjection, PapersDpFindsEveryRayOnAPlane) {
   EXPECT_EQ(m.back_side, 0);
 }
 
+// The paper's method must average the noise, not follow one point: its footpoint is the mean
+// of a working set of at least min_points, so on a noisy plane its error along the ray is at
+// most the standard error of such a mean, σ/√min_points (σ = 2 mm: 0.63 mm). With ε at 10⁻³
+// of the spacing and no floor on the set, the set was cut down to one point (RMS 1.37 mm on
+// the accuracy sweep's plane).
+TEST(DirectedProjection, PapersDpAveragesTheNoise) {
+  const auto plane = testing::make_board(0.8, 0);
+  const double sigma = 0.002;
+  CloudOptions o;
+  o.noise_sigma_m = sigma;
+  o.seed = 11;
+  ProjectionParams params;
+  params.method = ProjectionMethod::dp;
+  const DirectedProjector projector(testing::sample_cloud(*plane, o), plane->view_direction(), params);
+  const Eigen::Vector3d d = plane->view_direction().normalized();
+  const Eigen::Vector3d e1 = d.unitOrthogonal(), e2 = d.cross(e1);
+  const double extent = plane->safe_radius();
+  double sum_sq = 0;
+  int n = 0;
+  for (int i = 0; i < 15; ++i) {
+    for (int j = 0; j < 15; ++j) {
+      const Eigen::Vector3d s = plane->view_origin() + extent * ((i - 7) / 7.0 * e1 + (j - 7) / 7.0 * e2);
+      const auto hit = plane->intersect(s, d);
+      ASSERT_TRUE(hit.has_value());
+      const Footpoint f = projector.project(s);
+      SCOPED_TRACE(::testing::Message() << "ray " << i << ", " << j);
+      ASSERT_TRUE(f.ok()) << to_string(f.status);
+      EXPECT_GE(f.points_used, params.min_points);
+      sum_sq += (f.ray_parameter - hit->t) * (f.ray_parameter - hit->t);
+      ++n;
+    }
+  }
+  EXPECT_LT(std::sqrt(sum_sq / n), sigma / std::sqrt(static_cast<double>(params.min_points)));
+}
+
 // Two projectors on the same cloud give bit-identical footpoints, for every method. The rays
 // lie well inside the saddle, so each must succeed: two runs that fail alike prove nothing.
 TEST(DirectedProjection, IsDeterministic) {

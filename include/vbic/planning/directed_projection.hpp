@@ -27,7 +27,11 @@ enum class ProjectionMethod {
   /// The paper's method as written: Azariadis-Sapidis iteration, eqs. (1)-(6), on the points
   /// of the selection cylinder (re-initialised with the whole cloud when empty), with the
   /// adaptive rejection of the furthest (back-side) points; normal from a k-nearest tangent
-  /// plane (Rusu).
+  /// plane (Rusu). Our choices where the paper leaves them open: the cuts never leave fewer
+  /// than `min_points` (the iteration then stops with the current set), and ε comes from the
+  /// noise (see `tolerance_m`). At the paper's scales (metres, a cylinder of millimetres)
+  /// eq. (5)'s weights are 1 to within 1e-4, so eq. (3) is an unweighted mean of the working
+  /// set and only eq. (6)'s ranking of the weights (by |e|² |e ∧ n̂|²) acts.
   dp,
   /// The original full-cloud directed projection [18] (no cylinder, no back-side rejection):
   /// a baseline, O(N) per iteration.
@@ -43,7 +47,11 @@ struct ProjectionParams {
   ProjectionMethod method = ProjectionMethod::fit;
   /// Selection-cylinder radius ρ (m). 0: four times the cloud's median point spacing.
   double cylinder_radius_m = 0;
-  /// Stopping threshold ε on the footpoint's motion (m). 0: 1e-3 of the point spacing.
+  /// Floor of the stopping threshold ε on the footpoint's motion (m). 0: 1e-3 of the point
+  /// spacing. Every method also stops once a step is within the noise of its own estimate:
+  /// dp / dp_full use ε = max(tolerance_m, σ/√|C_k|), the standard error of the working set's
+  /// mean, σ the cloud's noise (CloudScale::noise_m); a fixed ε of micrometres against
+  /// millimetres of noise would go on cutting the set down to its last few points.
   double tolerance_m = 0;
   /// Iteration cap j_max (dp) or refit cap (fit).
   int max_iterations = 30;
