@@ -75,7 +75,11 @@ Footpoint project_dp(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, b
     const double jd = static_cast<double>(j);
     const double alpha_lim = j < 9 ? alpha_mean + (alpha_max - alpha_mean) / (10.0 - jd)  // eq. (6)
                                    : alpha_mean + (alpha_max - alpha_mean) / 2.0;
-    if ((proj - test).norm() <= prm.tolerance_m || alpha_max == 1.0) {
+    // Algorithm 1's ε from the cloud's noise σ: a step within the standard error of the working
+    // set's mean, σ/√|C_k|, cannot be told from noise, and cutting further only averages fewer
+    // points. tolerance_m is a floor, as for fit.
+    const double eps = std::max(prm.tolerance_m, ctx.scale.noise_m / std::sqrt(static_cast<double>(working.size())));
+    if ((proj - test).norm() <= eps || alpha_max == 1.0) {
       converged = true;
       break;
     }
@@ -91,6 +95,15 @@ Footpoint project_dp(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, b
     kept.reserve(working.size());
     for (std::size_t w = 0; w < working.size(); ++w) {
       if (alpha[w] >= alpha_lim && dist[w] <= d_lim) kept.push_back(working[w]);
+    }
+    // Never cut below min_points: eq. (6) alone keeps the highest weight but goes on halving
+    // the set down to one noisy point, and ANDed with the distance cut it can keep nothing (the
+    // highest weight may be among the furthest points). The set then is final, and so is its
+    // footpoint: with the same set the next eq. (3) would return the same mean (eq. (5)'s
+    // weights are ≈ 1 at these scales, see the header).
+    if (kept.size() < static_cast<std::size_t>(prm.min_points)) {
+      converged = true;
+      break;
     }
     working.swap(kept);
     test = proj;
