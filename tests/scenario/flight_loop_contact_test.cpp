@@ -190,7 +190,7 @@ TEST(FlightLoopContact, ATankTooSmallForTheSlideStopsItWithoutPressingHarder) {
   EXPECT_EQ(in_contact, ticks) << "it stops pressing where it is, it does not let go";
 }
 
-// Around the half-cylinder the desired frame turns with the normal: x_D = −n̂ (eq. (8)).
+// Around the half-cylinder the desired frame turns with the normal: x_D = −n̂ (Sec. II-D, R_D).
 TEST(FlightLoopContact, SlidesAroundAHalfCylinderAtFiveCentimetresPerSecond) {
   const double f_d = 5.0, speed = 0.05, phi_end = 35.0 * std::numbers::pi / 180.0;
   ContactRig rig(half_cylinder());
