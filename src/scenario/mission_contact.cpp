@@ -38,13 +38,19 @@ std::optional<PhaseFailure> Mission::approach() {
     result_.phases.push_back({"approach", "tank_empty", "cannot pay for the interaction gains", t0, world_->time_s()});
     return PhaseFailure{"tank_empty", "the tank cannot pay for switching to the interaction gains"};
   }
+  // The touch tells where the surface is along the normal, as the robot sees it (the map's error
+  // and the state's bias there together): δ_off is counted from the felt surface from now on.
+  const Eigen::Vector3d p_WE_touch = (believed_X_WB() * robot_.tool.X_BE).translation();
+  surface_shift_m_ = std::clamp((p_WE_touch - first.p_WF).dot(first.n_W), -kOvertravelM, kTouchZoneM);
+  geometry::Posed press_goal = first.X_WD;
+  press_goal.translation() += surface_shift_m_ * first.n_W;
   // The force rises with the press ramp's lag matched to the normal axis' damper (setpoint_ramp.hpp).
   const double lag_s = contact_gains_.damping(3, 3) / normal_stiffness_N_per_m(contact_gains_);
   // (A zero f_d only asks the tool to stay on the surface: it moves there without a press.)
   const SetpointRamp press =
-      first.f_d > 0 ? make_press_ramp(loop_->last().X_WD, first.X_WD, sc_.timing.force_rise_s, lag_s,
+      first.f_d > 0 ? make_press_ramp(loop_->last().X_WD, press_goal, sc_.timing.force_rise_s, lag_s,
                                       kTouchPreload * first.f_d, first.f_d)
-                    : make_setpoint_ramp(loop_->last().X_WD, first.X_WD, sc_.timing.touch_speed_mps);
+                    : make_setpoint_ramp(loop_->last().X_WD, press_goal, sc_.timing.touch_speed_mps);
   loop_->set_setpoint(press.source);
   // Hold until the force has stayed within 5 % of f_d for kSettledS, or give up after the ramp plus kMaxSettleS.
   double in_band_since = NAN;
@@ -62,14 +68,20 @@ std::optional<PhaseFailure> Mission::approach() {
     }
   }
   MissionMetrics& m = result_.metrics;
-  m.force_settle_s = std::isnan(in_band_since) ? NAN : in_band_since - touch_s_;
+  // Evaluated on the true contact force: the last entry into the 5 % band before the slide.
+  m.force_settle_s = NAN;
+  for (std::size_t k = touch_log_index_; k < log_.size(); ++k) {
+    const bool in = std::abs(log_[k].normal_force_N - first.f_d) <= 0.05 * first.f_d;
+    if (!in) m.force_settle_s = NAN;
+    if (in && std::isnan(m.force_settle_s)) m.force_settle_s = log_[k].sample.time_s - touch_s_;
+  }
   m.first_touch_peak_N = 0;
   for (std::size_t k = touch_log_index_; k < log_.size() && log_[k].sample.time_s <= touch_s_ + 1.0; ++k) {
     m.first_touch_peak_N = std::max(m.first_touch_peak_N, log_[k].normal_force_N);
   }
-  char line[160];
-  std::snprintf(line, sizeof line, "touched at %.2f s, pressing %.2f N (f_d %.2f N) %.2f s later, peak %.2f N",
-                touch_s_ - t0, normal_force(), first.f_d, world_->time_s() - touch_s_, m.first_touch_peak_N);
+  char line[200];
+  std::snprintf(line, sizeof line, "touched at %.2f s, %+.1f mm from the mapped surface; pressing %.2f N (f_d %.2f N) %.2f s later, peak %.2f N",
+                touch_s_ - t0, 1e3 * surface_shift_m_, normal_force(), first.f_d, world_->time_s() - touch_s_, m.first_touch_peak_N);
   if (std::isnan(in_band_since)) {
     result_.phases.push_back({"approach", "force_not_settled", line, t0, world_->time_s()});
     return PhaseFailure{"force_not_settled", std::string("approach: the force did not settle within 5 % of f_d (") + line + ")"};
@@ -88,7 +100,12 @@ std::optional<PhaseFailure> Mission::slide() {
   phase_ = "slide";
   const double t0 = world_->time_s();
   const planning::InteractionTrajectory& traj = *trajectory_;
-  loop_->set_setpoint(interaction_setpoint_source(traj));
+  // The plan, with δ_off counted from the surface the touch felt (along each sample's normal).
+  loop_->set_setpoint([&traj, shift = surface_shift_m_](double tau) {
+    planning::DesiredState d = traj.at(tau);
+    d.X_WD.translation() += shift * d.n_W;
+    return interaction_setpoint(d);
+  });
   double force_sq = 0, path_sq = 0, tank_min = INFINITY;
   int ticks = 0, contact = 0, out_of_contact = 0, stalled = 0;
   std::optional<PhaseFailure> failure;

@@ -174,6 +174,7 @@ class Mission {
   std::optional<geometry::Posed> X_WB_mid_slide_;
   double touch_s_ = NAN;              // when the force sensor first felt the surface
   std::size_t touch_log_index_ = 0;   // its row in log_
+  double surface_shift_m_ = 0;        // where the touch found the surface, along the first normal, from the map's
   MissionResult result_;
   std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
 };
