@@ -1,5 +1,6 @@
 #include "vbic/geometry/point_cloud.hpp"
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -10,9 +11,16 @@ void validate_point_cloud(const PointCloud& cloud, const char* what) {
     throw std::invalid_argument(std::string(what) + ": expected at least one point, got an empty cloud");
   }
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
-    if (!cloud.points[i].allFinite()) {
+    const Eigen::Vector3d& p = cloud.points[i];
+    if (!p.allFinite()) {
       throw std::invalid_argument(std::string(what) + ": point " + std::to_string(i) +
                                   " has a non-finite coordinate (NaN or inf); expected finite x, y, z");
+    }
+    if (p.cwiseAbs().maxCoeff() > kMaxCoordinate_m) {
+      std::ostringstream text;
+      text << what << ": point " << i << " (" << p.x() << ", " << p.y() << ", " << p.z()
+           << ") is beyond the coordinate bound; expected |x|, |y|, |z| <= " << kMaxCoordinate_m << " m";
+      throw std::invalid_argument(text.str());
     }
   }
 }

@@ -106,6 +106,15 @@ double sheet_scatter(const std::vector<Eigen::Vector3d>& P, const std::vector<in
   return std::sqrt(std::max(m2 - std::sqrt(std::max(0.0, 0.5 * (3.0 * m2 * m2 - m4))), 0.0));
 }
 
+// The upper median of a non-empty sample (reorders it). Every caller checks for emptiness
+// first: a cloud of one or two points leaves some samples empty.
+double median(std::vector<double>& v) {
+  if (v.empty()) throw std::logic_error("estimate_scale: median of an empty sample");
+  const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), middle, v.end());
+  return *middle;
+}
+
 // The point spacing over an evenly strided sample of the cloud: the scale every derived default
 // is expressed in. The median nearest-neighbour distance, unless the points come in clusters
 // (a feature map has near-duplicates, one per detection scale): then the median distance to
@@ -129,10 +138,6 @@ CloudScale estimate_scale(const detail::RayFrameIndex& index, const geometry::Po
     if (std::isfinite(v.nearest)) d.push_back(v.nearest);
     if (std::isfinite(v.kth)) d8.push_back(v.kth);
   }
-  const auto median = [](std::vector<double>& v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
   if (d.empty()) {
     s.median_spacing_m = std::max(s.extent_m, 1e-3) * 1e-2;  // a single (repeated) point
   } else {
@@ -168,9 +173,7 @@ CloudScale estimate_scale(const detail::RayFrameIndex& index, const geometry::Po
       C = C / count - c * c.transpose();
       thickness.push_back(std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()[0])));
     }
-    if (thickness.empty()) return 0.0;
-    std::nth_element(thickness.begin(), thickness.begin() + static_cast<std::ptrdiff_t>(thickness.size() / 2), thickness.end());
-    return thickness[thickness.size() / 2];
+    return thickness.empty() ? 0.0 : median(thickness);
   };
   double noise = median_thickness(0.0);
   for (int round = 0; round < 2; ++round) {
@@ -189,10 +192,9 @@ CloudScale estimate_scale(const detail::RayFrameIndex& index, const geometry::Po
     const double e = sheet_scatter(P, nb, r);
     if (std::isfinite(e)) scatter.push_back(e);
   }
-  if (scatter.size() >= patches / 3) {
-    std::nth_element(scatter.begin(), scatter.begin() + static_cast<std::ptrdiff_t>(scatter.size() / 2), scatter.end());
-    noise = scatter[scatter.size() / 2];
-  }
+  // Only when enough patches could tell (for a cloud of a few points, none can: patches / 3
+  // is then 0, and the median of nothing is no number).
+  if (!scatter.empty() && scatter.size() >= patches / 3) noise = median(scatter);
   s.noise_m = noise;
   return s;
 }
@@ -251,6 +253,13 @@ DirectedProjector::DirectedProjector(const geometry::PointCloud& cloud, const Ei
     throw std::invalid_argument("DirectedProjector: direction must be finite and non-zero");
   }
   params.validate();
+  // No footpoint can be ok on fewer points than a surface estimate rests on: say so here
+  // rather than build an index and a scale from a handful of points.
+  if (cloud.size() < static_cast<std::size_t>(params.min_points)) {
+    throw std::invalid_argument("DirectedProjector: cloud: " + std::to_string(cloud.size()) +
+                                " point(s), fewer than min_points = " + std::to_string(params.min_points) +
+                                "; expected at least " + std::to_string(params.min_points) + " points");
+  }
   impl_ = std::make_unique<Impl>(cloud, direction.normalized(), params);
 }
 

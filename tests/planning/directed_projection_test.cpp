@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <numbers>
 
 namespace vbic::planning {
@@ -53,6 +54,59 @@ TEST(DirectedProjection, RejectsDegenerateInputs) {
   EXPECT_THROW((void)ok.project(Eigen::Vector3d(0, 0, 1)), std::logic_error);  // NOLINT: use after move on purpose
   EXPECT_THROW((void)parse_projection_method("mls"), std::invalid_argument);
   EXPECT_EQ(parse_projection_method("dp-full"), ProjectionMethod::dp_full);
+}
+
+std::string message_of(const geometry::PointCloud& cloud, const ProjectionParams& params = {}) {
+  try {
+    const DirectedProjector p(cloud, -Eigen::Vector3d::UnitZ(), params);
+    return {};
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+}
+
+// A cloud of one or two points once crashed (the noise estimate took the median of an empty
+// sample); any cloud with fewer points than a surface estimate rests on is refused by name.
+TEST(DirectedProjection, RefusesCloudsTooSmallForASurface) {
+  geometry::PointCloud c;
+  for (int n = 1; n < 10; ++n) {
+    c.points.emplace_back(0.01 * n, 0.003 * n * n, 0.0);
+    const std::string m = message_of(c);
+    EXPECT_NE(m.find("DirectedProjector: cloud: " + std::to_string(n) + " point(s), fewer than min_points = 10"),
+              std::string::npos) << m;
+  }
+  // At the smallest size allowed, construction and projection are defined, whatever the status.
+  ProjectionParams p;
+  p.min_points = 3;
+  for (int n = 3; n <= 12; ++n) {
+    geometry::PointCloud small;
+    for (int i = 0; i < n; ++i) small.points.emplace_back(0.01 * (i % 4), 0.01 * (i / 4), 0.0);
+    for (const ProjectionMethod method : {ProjectionMethod::fit, ProjectionMethod::dp, ProjectionMethod::dp_full}) {
+      p.method = method;
+      const DirectedProjector projector(small, -Eigen::Vector3d::UnitZ(), p);
+      EXPECT_TRUE(std::isfinite(projector.scale().median_spacing_m));
+      EXPECT_TRUE(std::isfinite(projector.scale().noise_m));
+      const Footpoint f = projector.project(Eigen::Vector3d(0.01, 0.0, 1.0));
+      if (f.ok()) {
+        EXPECT_TRUE(f.p_WF.allFinite());
+      }
+    }
+  }
+}
+
+// Beyond ±1e6 m a coordinate is no position (a misread file's 1e308): refused with the point's
+// index, before the index squares it.
+TEST(DirectedProjection, RefusesCoordinatesBeyondTheBound) {
+  for (const double big : {1.0e6 + 1, 1e154, 1e308, -1.7e308}) {
+    geometry::PointCloud c = flat_grid(10, 0.01);
+    c.points[42].x() = big;
+    const std::string m = message_of(c);
+    EXPECT_NE(m.find("DirectedProjector: cloud: point 42"), std::string::npos) << m;
+    EXPECT_NE(m.find("expected |x|, |y|, |z| <= 1e+06 m"), std::string::npos) << m;
+  }
+  geometry::PointCloud c = flat_grid(10, 0.01);
+  c.points[42].z() = geometry::kMaxCoordinate_m;  // the bound itself is allowed
+  EXPECT_EQ(message_of(c), "");
 }
 
 TEST(DirectedProjection, DerivesScaleFromTheCloud) {

@@ -25,8 +25,13 @@ struct Bounds3 {
   [[nodiscard]] double diagonal() const { return (max - min).norm(); }
 };
 
-/// Throws std::invalid_argument naming `what` when the cloud is empty or holds a non-finite
-/// coordinate (the message gives the index of the first bad point).
+/// The largest coordinate magnitude a cloud may hold at an API boundary (metres): far beyond
+/// any scene a robot works in, and far below where squares of coordinate differences overflow.
+inline constexpr double kMaxCoordinate_m = 1.0e6;
+
+/// Throws std::invalid_argument naming `what` when the cloud is empty or holds a coordinate
+/// that is not finite or beyond ±kMaxCoordinate_m (the message gives the index of the first bad
+/// point).
 void validate_point_cloud(const PointCloud& cloud, const char* what = "point cloud");
 
 /// Bounds of a non-empty cloud. Throws std::invalid_argument when the cloud is empty.
