@@ -24,6 +24,24 @@ Eigen::Matrix3d ray_frame_rotation(const Eigen::Vector3d& direction) {
   return R;
 }
 
+// The cell holding grid coordinate v (a position already divided by the cell size), clamped
+// to [0, count - 1] *before* the cast: the border cells hold what lies beyond the box, and no
+// value, not even a NaN from an overflowed difference, reaches an undefined float-to-int cast.
+int clamped_cell(double v, int count) {
+  if (!(v >= 1.0)) return 0;  // also NaN
+  if (v >= static_cast<double>(count - 1)) return count - 1;
+  return static_cast<int>(v);  // truncation is floor for v >= 1
+}
+
+// Cells needed along a side of this length, at least 1 (also for a NaN or infinite ratio from
+// a degenerate box), capped well below int overflow of nx * ny (the caller bounds it anyway).
+int cells_along(double length, double size) {
+  constexpr double kMaxCellsAlong = 1 << 30;
+  const double cells = std::ceil(length / size);
+  if (!(cells > 1.0)) return 1;
+  return cells >= kMaxCellsAlong ? static_cast<int>(kMaxCellsAlong) : static_cast<int>(cells);
+}
+
 // Points per occupied cell the grid aims for: few enough that a small disc scans little
 // beyond itself, enough that a wide one does not spend its time on cell bookkeeping.
 constexpr double kPointsPerCell = 32.0;
@@ -73,14 +91,9 @@ RayFrameIndex::RayFrameIndex(const geometry::PointCloud& cloud, const Eigen::Vec
   x0_ = box.x0;
   y0_ = box.y0;
   const auto cell_of = [&](const Eigen::Vector3d& p, double size, int nx, int ny) {
-    const double fx = std::floor((R_RW_.row(0).dot(p) - x0_) / size);
-    const double fy = std::floor((R_RW_.row(1).dot(p) - y0_) / size);
-    const auto ix = static_cast<std::size_t>(std::clamp(fx, 0.0, static_cast<double>(nx - 1)));
-    const auto iy = static_cast<std::size_t>(std::clamp(fy, 0.0, static_cast<double>(ny - 1)));
+    const auto ix = static_cast<std::size_t>(clamped_cell((R_RW_.row(0).dot(p) - x0_) / size, nx));
+    const auto iy = static_cast<std::size_t>(clamped_cell((R_RW_.row(1).dot(p) - y0_) / size, ny));
     return iy * static_cast<std::size_t>(nx) + ix;
-  };
-  const auto cells_along = [](double length, double size) {
-    return static_cast<int>(std::max(1.0, std::ceil(length / size)));
   };
   // Cell size from the area the cloud covers (not its box, which may be mostly empty): count
   // the cells of a coarse grid that hold a point, then size the cells for kPointsPerCell.
@@ -127,9 +140,7 @@ RayFrameIndex::RayFrameIndex(const geometry::PointCloud& cloud, const Eigen::Vec
 template <class Visit>
 void RayFrameIndex::for_each_span(double x, double y, double radius, Visit&& visit) const {
   if (q_.empty() || !(radius >= 0) || !std::isfinite(x) || !std::isfinite(y)) return;
-  const auto clamped = [](double v, int count) {
-    return static_cast<int>(std::clamp(std::floor(v), 0.0, static_cast<double>(count - 1)));
-  };
+  const auto clamped = clamped_cell;
   const int iy0 = clamped((y - radius - y0_) / cell_, ny_);
   const int iy1 = clamped((y + radius - y0_) / cell_, ny_);
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -139,7 +150,13 @@ void RayFrameIndex::for_each_span(double x, double y, double radius, Visit&& vis
     const double hi = iy == ny_ - 1 ? inf : y0_ + (iy + 1) * cell_;
     const double dy = y < lo ? lo - y : (y > hi ? y - hi : 0.0);
     if (dy > radius) continue;
-    const double dx = std::sqrt(radius * radius - dy * dy);
+    // The half-chord at distance dy; past ~1e154 the squares overflow (inf - inf = NaN), so
+    // then without squaring the radius.
+    double dx = std::sqrt(radius * radius - dy * dy);
+    if (!std::isfinite(dx)) {
+      const double t = dy / radius;
+      dx = radius * std::sqrt(std::max(0.0, (1.0 - t) * (1.0 + t)));
+    }
     const std::size_t row = static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_);
     visit(row + static_cast<std::size_t>(clamped((x - dx - x0_) / cell_, nx_)),
           row + static_cast<std::size_t>(clamped((x + dx - x0_) / cell_, nx_)));

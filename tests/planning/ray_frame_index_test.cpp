@@ -136,3 +136,35 @@ TEST(RayFrameIndex, NearestNeighbourDistanceOnAGrid) {
 
 }  // namespace
 }  // namespace vbic::planning::detail
+
+namespace vbic::planning::detail {
+namespace {
+
+// Coordinates far beyond any scene (the public entry points reject them, the index must still
+// be defined): squares of 1e200 overflow, and a box near ±1.7e308 is wider than a double. Every
+// query must return without a NaN reaching a cell index (a crash or UB before the fix).
+TEST(RayFrameIndex, HugeCoordinatesStayDefined) {
+  for (const double big : {1e155, 1e200, 1e308, 1.7e308}) {
+    geometry::PointCloud cloud;
+    for (int i = 0; i < 50; ++i) cloud.points.emplace_back(0.01 * i, 0.02 * (i % 7), 0.0);
+    cloud.points.emplace_back(big, -big, 1.0);
+    cloud.points.emplace_back(-big, big, -1.0);
+    const RayFrameIndex index(cloud, Eigen::Vector3d::UnitZ());
+    ASSERT_EQ(index.size(), cloud.size());
+    std::vector<int> out;
+    for (const double radius : {0.05, 1e10, 1e200, big}) {
+      index.cylinder(0.1, 0.05, radius, out);
+      EXPECT_LE(out.size(), cloud.size());
+      index.ball(Eigen::Vector3d(0.1, 0.05, 0), radius, out);
+      EXPECT_LE(out.size(), cloud.size());
+      (void)index.ball_sample(Eigen::Vector3d(big, 0, 0), radius, 10, out);
+      EXPECT_LE(out.size(), cloud.size());
+    }
+    index.nearest(Eigen::Vector3d(0, 0, 0), 5, 0.01, out);
+    EXPECT_EQ(out.size(), 5u);
+    (void)index.neighbour_distances(Eigen::Vector3d(big, big, 0), 8);
+  }
+}
+
+}  // namespace
+}  // namespace vbic::planning::detail
