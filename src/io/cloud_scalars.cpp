@@ -1,6 +1,7 @@
 #include "cloud_readers.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdint>
 #include <cstring>
 
@@ -18,6 +19,29 @@ double load(const char* p, bool big_endian) {
 }
 
 }  // namespace
+
+std::vector<std::string_view> split_words(std::string_view line) {
+  std::vector<std::string_view> words;
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; };
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && blank(line[i])) ++i;
+    const std::size_t from = i;
+    while (i < line.size() && !blank(line[i])) ++i;
+    if (i > from) words.push_back(line.substr(from, i - from));
+  }
+  return words;
+}
+
+std::optional<std::uint64_t> parse_count(std::string_view token) {
+  if (token.empty() || !std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::nullopt;
+  }
+  std::uint64_t value = 0;
+  const auto r = std::from_chars(token.data(), token.data() + token.size(), value);
+  if (r.ec != std::errc() || r.ptr != token.data() + token.size()) return std::nullopt;  // out of range
+  return value;
+}
 
 std::size_t scalar_size(ScalarType type) {
   switch (type) {

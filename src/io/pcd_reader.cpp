@@ -5,8 +5,8 @@
 #include <charconv>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -71,7 +71,7 @@ std::vector<char> lzf_decompress(const unsigned char* in, std::size_t in_size, s
 
 geometry::PointCloud parse_pcd(std::string_view bytes) {
   std::vector<Field> fields;
-  std::size_t points = 0, width = 0, height = 1;
+  std::uint64_t points = 0, width = 0, height = 1;
   bool have_points = false;
   std::string data;
   std::size_t pos = 0;
@@ -81,42 +81,72 @@ geometry::PointCloud parse_pcd(std::string_view bytes) {
   while (pos < bytes.size() && data.empty()) {
     std::size_t eol = bytes.find('\n', pos);
     if (eol == std::string_view::npos) eol = bytes.size();
-    std::string line(bytes.substr(pos, eol - pos));
+    const std::string_view line = bytes.substr(pos, eol - pos);
     pos = std::min(eol + 1, bytes.size());
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
+    const std::vector<std::string_view> words = split_words(line);
+    if (words.empty() || words[0][0] == '#') continue;
+    const std::string key(words[0].substr(0, 40));
     const auto where = " (header line " + std::to_string(line_no) + ")";
-    std::string w;
+    // Every number of the header is a whole token of digits ('1e308' is not 1, nor 'abc' 0).
+    const auto count = [&](std::string_view w) {
+      const std::optional<std::uint64_t> v = parse_count(w);
+      if (!v) {
+        fail(key + " value '" + std::string(w.substr(0, 40)) + "' is not a whole number" + where +
+             "; expected decimal digits");
+      }
+      return *v;
+    };
+    const auto single = [&]() {
+      if (words.size() != 2) fail(key + " takes one whole number" + where + ", got " + std::to_string(words.size() - 1) + " values");
+      return count(words[1]);
+    };
     if (key == "VERSION" || key == "VIEWPOINT") continue;
     if (key == "FIELDS") {
-      while (words >> w) fields.push_back(Field{w});
+      for (std::size_t k = 1; k < words.size(); ++k) fields.push_back(Field{std::string(words[k])});
     } else if (key == "SIZE") {
-      while (words >> w) sizes.push_back(std::stoul(w));
+      for (std::size_t k = 1; k < words.size(); ++k) {
+        const std::uint64_t size = count(words[k]);
+        if (size != 1 && size != 2 && size != 4 && size != 8) {
+          fail("SIZE " + std::to_string(size) + where + ": expected 1, 2, 4 or 8 bytes");
+        }
+        sizes.push_back(static_cast<std::size_t>(size));
+      }
     } else if (key == "TYPE") {
-      while (words >> w) types.push_back(w.empty() ? '?' : w[0]);
+      for (std::size_t k = 1; k < words.size(); ++k) {
+        if (words[k].size() != 1 || std::string_view("FIU").find(words[k][0]) == std::string_view::npos) {
+          fail("TYPE '" + std::string(words[k].substr(0, 40)) + "'" + where + ": expected F, I or U");
+        }
+        types.push_back(words[k][0]);
+      }
     } else if (key == "COUNT") {
-      while (words >> w) counts.push_back(std::stoul(w));
+      for (std::size_t k = 1; k < words.size(); ++k) {
+        const std::uint64_t c = count(words[k]);
+        if (c < 1 || c > 65536) fail("COUNT " + std::string(words[k]) + where + ": expected a whole number in [1, 65536]");
+        counts.push_back(static_cast<std::size_t>(c));
+      }
     } else if (key == "WIDTH") {
-      words >> width;
+      width = single();
     } else if (key == "HEIGHT") {
-      words >> height;
+      height = single();
     } else if (key == "POINTS") {
-      words >> points;
-      have_points = static_cast<bool>(words);
+      points = single();
+      have_points = true;
     } else if (key == "DATA") {
-      words >> data;
-      if (data.empty()) fail("DATA without a kind" + where);
+      if (words.size() != 2) fail("DATA without a kind" + where + "; expected ascii, binary or binary_compressed");
+      data = std::string(words[1]);
     } else {
       fail("not a PCD header: unexpected '" + key + "'" + where);
     }
   }
   if (data.empty()) fail("not a PCD file (no DATA line)");
   if (fields.empty()) fail("no FIELDS");
-  if (!have_points) points = width * height;
+  if (!have_points) {
+    if (height != 0 && width > std::numeric_limits<std::uint64_t>::max() / height) {
+      fail("WIDTH " + std::to_string(width) + " times HEIGHT " + std::to_string(height) + " overflows");
+    }
+    points = width * height;
+  }
   if (sizes.size() != fields.size() || types.size() != fields.size()) fail("FIELDS, SIZE and TYPE differ in length");
   if (!counts.empty() && counts.size() != fields.size()) fail("FIELDS and COUNT differ in length");
   std::size_t stride = 0;
@@ -126,21 +156,27 @@ geometry::PointCloud parse_pcd(std::string_view bytes) {
     fields[k].size = sizes[k];
     fields[k].type = types[k];
     fields[k].count = counts.empty() ? 1 : counts[k];
-    if (fields[k].count < 1 || fields[k].count > 65536) {
-      fail("COUNT of field '" + fields[k].name + "' must be in [1, 65536], got " + std::to_string(fields[k].count));
-    }
     fields[k].scalar = to_scalar(fields[k].type, fields[k].size);
     offset[k] = stride;
-    stride += fields[k].size * fields[k].count;
+    stride += fields[k].size * fields[k].count;  // at most 8 × 65536 per field: no overflow
     if (fields[k].name == "x") ix = static_cast<int>(k);
     if (fields[k].name == "y") iy = static_cast<int>(k);
     if (fields[k].name == "z") iz = static_cast<int>(k);
   }
   if (ix < 0 || iy < 0 || iz < 0) fail("no x, y and z fields");
+  // Points × bytes per point against what the file holds, before anything is allocated (by
+  // division: the product of a hostile count may overflow). ASCII needs a digit and a blank per
+  // value; compressed data is checked against its own block sizes below.
   const std::size_t remaining = bytes.size() - std::min(pos, bytes.size());
-  const std::size_t min_item = data == "ascii" ? 6 : std::max<std::size_t>(stride, 1);
+  std::size_t total_values = 0;
+  for (const auto& f : fields) total_values += f.count;
+  const std::size_t min_item = data == "ascii" ? 2 * total_values : std::max<std::size_t>(stride, 1);
   if (data != "binary_compressed" && points > remaining / min_item + 1) {
-    fail("the header announces " + std::to_string(points) + " points, more than the file can hold");
+    fail("the header announces " + std::to_string(points) + " points, more than the file can hold (" +
+         std::to_string(remaining) + " bytes of data, at least " + std::to_string(min_item) + " needed per point)");
+  }
+  if (data == "binary_compressed" && points > std::numeric_limits<std::uint32_t>::max() / std::max<std::size_t>(stride, 1)) {
+    fail("the header announces " + std::to_string(points) + " points, more than a compressed block can hold");
   }
 
   geometry::PointCloud cloud;
@@ -149,8 +185,6 @@ geometry::PointCloud parse_pcd(std::string_view bytes) {
     const char* p = bytes.data() + pos;
     const char* end = bytes.data() + bytes.size();
     cloud.points.reserve(points);
-    std::size_t total_values = 0;
-    for (const auto& f : fields) total_values += f.count;
     std::vector<std::size_t> first_value(fields.size());
     for (std::size_t k = 1; k < fields.size(); ++k) first_value[k] = first_value[k - 1] + fields[k - 1].count;
     std::vector<double> values(total_values);

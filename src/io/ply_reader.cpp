@@ -3,8 +3,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -40,6 +41,119 @@ struct Element {
 
 enum class Format { ascii, binary_le, binary_be };
 
+struct Header {
+  Format format = Format::ascii;
+  std::vector<Element> elements;
+  std::vector<int> element_lines;  // the header line of each element, for messages
+  std::size_t body = 0;            // offset of the first byte after the 'end_header' line
+};
+
+// A header line as it may be quoted in a message: short, printable.
+std::string quoted(std::string_view line) {
+  std::string q(line.substr(0, 60));
+  for (char& c : q) {
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+  }
+  return "'" + q + (line.size() > 60 ? "...'" : "'");
+}
+
+// The header, line by line up to its own 'end_header' line (not the first occurrence of the
+// word, which a comment may hold). Every count is a whole token of digits.
+Header parse_header(std::string_view bytes) {
+  Header h;
+  bool have_format = false, ended = false;
+  std::size_t pos = 0;
+  int line_no = 0;
+  while (pos < bytes.size() && !ended) {
+    std::size_t eol = bytes.find('\n', pos);
+    if (eol == std::string_view::npos) eol = bytes.size();
+    const std::string_view line = bytes.substr(pos, eol - pos);
+    pos = std::min(eol + 1, bytes.size());
+    ++line_no;
+    const std::vector<std::string_view> words = split_words(line);
+    const std::string where = " (header line " + std::to_string(line_no) + " " + quoted(line) + ")";
+    if (line_no == 1) {
+      if (words.size() != 1 || words[0] != "ply") fail("not a PLY file (the first line must be 'ply')");
+      continue;
+    }
+    if (words.empty()) continue;
+    const std::string_view key = words[0];
+    if (key == "end_header") {
+      ended = true;
+    } else if (key == "comment" || key == "obj_info") {
+      continue;
+    } else if (key == "format") {
+      const std::string_view f = words.size() >= 2 ? words[1] : std::string_view();
+      if (f == "ascii") h.format = Format::ascii;
+      else if (f == "binary_little_endian") h.format = Format::binary_le;
+      else if (f == "binary_big_endian") h.format = Format::binary_be;
+      else fail("unknown format '" + std::string(f) + "'" + where + "; expected ascii, binary_little_endian or binary_big_endian");
+      have_format = true;
+    } else if (key == "element") {
+      if (words.size() != 3) fail("malformed element line" + where + "; expected 'element <name> <count>'");
+      const std::optional<std::uint64_t> count = parse_count(words[2]);
+      if (!count) {
+        fail("the count '" + std::string(words[2]) + "' is not a whole number" + where +
+             "; expected 'element <name> <count>' with the count in decimal digits, e.g. 'element vertex 1000'");
+      }
+      Element e;
+      e.name = std::string(words[1]);
+      e.count = static_cast<std::size_t>(*count);
+      h.elements.push_back(e);
+      h.element_lines.push_back(line_no);
+    } else if (key == "property") {
+      if (h.elements.empty()) fail("property before any element" + where);
+      Property p;
+      if (words.size() >= 2 && words[1] == "list") {
+        const auto ct = words.size() == 5 ? scalar_type(std::string(words[2])) : std::nullopt;
+        const auto it = words.size() == 5 ? scalar_type(std::string(words[3])) : std::nullopt;
+        if (!ct || !it) fail("malformed list property" + where + "; expected 'property list <count type> <item type> <name>'");
+        p.is_list = true;
+        p.count_type = *ct;
+        p.type = *it;
+        p.name = std::string(words[4]);
+      } else {
+        const auto t = words.size() == 3 ? scalar_type(std::string(words[1])) : std::nullopt;
+        if (!t) fail("malformed property" + where + "; expected 'property <type> <name>' with a type such as float or uchar");
+        p.type = *t;
+        p.name = std::string(words[2]);
+      }
+      h.elements.back().properties.push_back(p);
+    } else {
+      fail("unknown header keyword '" + std::string(key.substr(0, 40)) + "'" + where +
+           "; expected comment, format, element, property or end_header");
+    }
+  }
+  if (!ended) fail("not a PLY file (the header stops before its 'end_header' line)");
+  if (!have_format) fail("no 'format' line in the header");
+  h.body = pos;
+  return h;
+}
+
+// Checks, before anything is allocated, that the body can hold the items of elements
+// [0, last]: at least the fixed-size properties (and each list's length) in binary, at least
+// a digit and a separator per value in ASCII (one item of slack: the last value needs no
+// separator, and a short last item is reported while reading, with its place).
+void check_counts(const Header& h, std::size_t body_size, std::size_t last) {
+  std::uint64_t budget = body_size;
+  for (std::size_t k = 0; k <= last && k < h.elements.size(); ++k) {
+    const Element& e = h.elements[k];
+    std::uint64_t per_item = 0;
+    for (const Property& p : e.properties) {
+      per_item += h.format == Format::ascii ? 2 : scalar_size(p.is_list ? p.count_type : p.type);
+    }
+    if (per_item == 0 || e.count == 0) continue;  // nothing to read, however many items it claims
+    const std::uint64_t slack = h.format == Format::ascii ? per_item : 0;
+    if (e.count > (budget + slack) / per_item) {
+      const std::string what = e.name == "vertex" ? "vertices" : "'" + e.name + "' items";
+      fail("the header announces " + std::to_string(e.count) + " " + what + " (header line " +
+           std::to_string(h.element_lines[k]) + "), more than the file can hold: " + std::to_string(body_size) +
+           " bytes of data, at least " + std::to_string(per_item) + " needed per item");
+    }
+    budget -= std::min<std::uint64_t>(budget, e.count * per_item);
+  }
+}
+
 // Reads whitespace-separated numbers from the ASCII body.
 struct AsciiCursor {
   const char* p;
@@ -57,79 +171,31 @@ struct AsciiCursor {
 
 }  // namespace
 
-geometry::PointCloud parse_ply(std::string_view bytes) {
-  const std::size_t header_end = bytes.find("end_header");
-  if (bytes.substr(0, 3) != "ply" || header_end == std::string_view::npos) fail("not a PLY file (no 'ply' magic or no 'end_header')");
-  std::size_t body = bytes.find('\n', header_end);
-  if (body == std::string_view::npos) fail("nothing after 'end_header'");
-  ++body;
+void validate_ply(std::string_view head, std::uint64_t file_size) {
+  const Header h = parse_header(head);
+  check_counts(h, static_cast<std::size_t>(file_size - std::min<std::uint64_t>(file_size, h.body)), h.elements.size());
+}
 
-  std::istringstream header(std::string(bytes.substr(0, header_end)));
-  std::string line;
-  std::optional<Format> format;
-  std::vector<Element> elements;
-  int line_no = 0;
-  while (std::getline(header, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
-    const auto where = " (header line " + std::to_string(line_no) + ")";
-    if (key.empty() || key == "ply" || key == "comment" || key == "obj_info") continue;
-    if (key == "format") {
-      std::string f;
-      words >> f;
-      if (f == "ascii") format = Format::ascii;
-      else if (f == "binary_little_endian") format = Format::binary_le;
-      else if (f == "binary_big_endian") format = Format::binary_be;
-      else fail("unknown format '" + f + "'" + where);
-    } else if (key == "element") {
-      Element e;
-      long long count = -1;
-      words >> e.name >> count;
-      if (!words || count < 0) fail("malformed element line '" + line + "'" + where);
-      e.count = static_cast<std::size_t>(count);
-      elements.push_back(e);
-    } else if (key == "property") {
-      if (elements.empty()) fail("property before any element" + where);
-      Property p;
-      std::string type;
-      words >> type;
-      if (type == "list") {
-        std::string count_type, item_type;
-        words >> count_type >> item_type >> p.name;
-        const auto ct = scalar_type(count_type), it = scalar_type(item_type);
-        if (!ct || !it || p.name.empty()) fail("malformed list property '" + line + "'" + where);
-        p.is_list = true;
-        p.count_type = *ct;
-        p.type = *it;
-      } else {
-        words >> p.name;
-        const auto t = scalar_type(type);
-        if (!t || p.name.empty()) fail("malformed property '" + line + "'" + where);
-        p.type = *t;
-      }
-      elements.back().properties.push_back(p);
-    } else {
-      fail("unknown header keyword '" + key + "'" + where);
-    }
-  }
-  if (!format) fail("no 'format' line in the header");
+geometry::PointCloud parse_ply(std::string_view bytes) {
+  const Header header = parse_header(bytes);
+  const Format format = header.format;
+  const std::vector<Element>& elements = header.elements;
+  const std::size_t body = header.body;
+  const auto vertex = std::find_if(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; });
+  if (vertex == elements.end()) fail("no 'vertex' element");
+  check_counts(header, bytes.size() - body, static_cast<std::size_t>(vertex - elements.begin()));
 
   geometry::PointCloud cloud;
   const char* p = bytes.data() + body;
   const char* end = bytes.data() + bytes.size();
   AsciiCursor ascii{p, end};
-  const bool big = *format == Format::binary_be;
+  const bool big = format == Format::binary_be;
   bool have_vertices = false;
   for (const Element& e : elements) {
     const bool is_vertex = e.name == "vertex";
     int ix = -1, iy = -1, iz = -1;
-    std::size_t fixed_size = 0;
     for (std::size_t k = 0; k < e.properties.size(); ++k) {
       const Property& prop = e.properties[k];
-      fixed_size += prop.is_list ? 0 : scalar_size(prop.type);
       if (is_vertex && !prop.is_list) {
         if (prop.name == "x") ix = static_cast<int>(k);
         if (prop.name == "y") iy = static_cast<int>(k);
@@ -138,24 +204,13 @@ geometry::PointCloud parse_ply(std::string_view bytes) {
     }
     if (is_vertex) {
       if (ix < 0 || iy < 0 || iz < 0) fail("the vertex element lacks an x, y or z property");
-      // Guard against a count the file cannot hold before reserving memory for it.
-      const std::size_t min_item = *format == Format::ascii ? 6 : std::max<std::size_t>(fixed_size, 1);
-      if (e.count > static_cast<std::size_t>(end - (*format == Format::ascii ? ascii.p : p)) / min_item + 1) {
-        fail("the header announces " + std::to_string(e.count) + " vertices, more than the file can hold");
-      }
-      cloud.points.reserve(e.count);
+      cloud.points.reserve(e.count);  // check_counts bounded it by the file's length
       have_vertices = true;
     }
     if (e.properties.empty()) continue;  // nothing to read, however many items it claims
-    if (!is_vertex) {
-      const std::size_t min_other = *format == Format::ascii ? 2 : std::max<std::size_t>(fixed_size, 1);
-      if (e.count > static_cast<std::size_t>(end - (*format == Format::ascii ? ascii.p : p)) / min_other + 1) {
-        fail("the header announces " + std::to_string(e.count) + " '" + e.name + "' items, more than the file can hold");
-      }
-    }
     // One value of the given type, from whichever body the file has.
     const auto next_value = [&](ScalarType type) {
-      if (*format == Format::ascii) return ascii.next();
+      if (format == Format::ascii) return ascii.next();
       if (static_cast<std::size_t>(end - p) < scalar_size(type)) fail("the data is truncated");
       const double v = read_scalar(p, type, big);
       p += scalar_size(type);
@@ -168,7 +223,7 @@ geometry::PointCloud parse_ply(std::string_view bytes) {
         std::size_t n = 1;
         if (prop.is_list) {
           const double c = next_value(prop.count_type);
-          if (c < 0 || c > 1e9) fail("a list length is out of range");
+          if (!(c >= 0 && c <= 1e9) || c != std::floor(c)) fail("a list length is out of range (not a whole number in [0, 1e9])");
           n = static_cast<std::size_t>(c);
         }
         for (std::size_t j = 0; j < n; ++j) {

@@ -46,8 +46,17 @@ geometry::PointCloud read_point_cloud(const std::filesystem::path& path) {
     fail(path, e.what());
   }
   if (cloud.empty()) fail(path, "holds no points");
+  // The bounds every entry point that takes a cloud checks (geometry::validate_point_cloud),
+  // here with the file's name: a 1e308 read from a corrupt file is no position.
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
-    if (!cloud.points[i].allFinite()) fail(path, "point " + std::to_string(i) + " has a non-finite coordinate");
+    const Eigen::Vector3d& p = cloud.points[i];
+    if (!p.allFinite()) fail(path, "point " + std::to_string(i) + " has a non-finite coordinate (NaN or inf); expected finite x, y, z");
+    if (p.cwiseAbs().maxCoeff() > geometry::kMaxCoordinate_m) {
+      std::ostringstream text;
+      text << "point " << i << " (" << p.x() << ", " << p.y() << ", " << p.z()
+           << ") is beyond the coordinate bound; expected |x|, |y|, |z| <= " << geometry::kMaxCoordinate_m << " m";
+      fail(path, text.str());
+    }
   }
   return cloud;
 }

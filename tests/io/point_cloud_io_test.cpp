@@ -172,3 +172,64 @@ TEST_F(PointCloudIo, SurvivesHostileHeaders) {
 
 }  // namespace
 }  // namespace vbic::io
+
+namespace vbic::io {
+namespace {
+
+const std::string kPlyTail = "\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n";
+
+// Counts were read with '>>', which stops at the first non-digit: "1e3", "1,2" and "1e-320"
+// all loaded one vertex, as did PCD "POINTS 1e308". Each count is now a whole token.
+TEST_F(PointCloudIo, HeaderCountsAreWholeTokens) {
+  for (const std::string count : {"1e3", "1,2", "1e-320", "-1", "+1", "0x10", "1.0", "99999999999999999999"}) {
+    expect_error(write_text("c.ply", "ply\nformat ascii 1.0\nelement vertex " + count + kPlyTail),
+                 "PLY: the count '" + count + "' is not a whole number (header line 3 'element vertex " + count +
+                     "'); expected 'element <name> <count>'");
+  }
+  expect_error(write_text("d.ply", "ply\nformat ascii 1.0\nelement vertex 1 2" + kPlyTail),
+               "malformed element line (header line 3");
+  const std::string fields = "FIELDS x y z\n";
+  expect_error(write_text("p.pcd", fields + "SIZE 4 4 4\nTYPE F F F\nPOINTS 1e308\nDATA ascii\n1 2 3\n"),
+               "PCD: POINTS value '1e308' is not a whole number (header line 4); expected decimal digits");
+  expect_error(write_text("s.pcd", fields + "SIZE 4 abc 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+               "PCD: SIZE value 'abc' is not a whole number (header line 2)");
+  expect_error(write_text("s3.pcd", fields + "SIZE 4 3 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+               "SIZE 3 (header line 2): expected 1, 2, 4 or 8 bytes");
+  expect_error(write_text("t.pcd", fields + "SIZE 4 4 4\nTYPE F Q F\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+               "TYPE 'Q' (header line 3): expected F, I or U");
+  expect_error(write_text("n.pcd", fields + "SIZE 4 4 4\nTYPE F F F\nCOUNT 1 99999999999999999999 1\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+               "PCD: COUNT value '99999999999999999999' is not a whole number (header line 4)");
+  expect_error(write_text("w.pcd", fields + "SIZE 4 4 4\nTYPE F F F\nWIDTH 1.5\nDATA ascii\n1 2 3\n"),
+               "PCD: WIDTH value '1.5' is not a whole number (header line 4)");
+  expect_error(write_text("wh.pcd", fields + "SIZE 4 4 4\nTYPE F F F\nWIDTH 4294967296\nHEIGHT 4294967296\nDATA ascii\n1 2 3\n"),
+               "WIDTH 4294967296 times HEIGHT 4294967296 overflows");
+  expect_error(write_text("pp.pcd", fields + "SIZE 4 4 4\nTYPE F F F\nPOINTS 1 2\nDATA ascii\n1 2 3\n"),
+               "POINTS takes one whole number (header line 4), got 2 values");
+  // A compressed block whose points × stride wraps around 2^64 to the stored size.
+  std::string wrap = fields + "SIZE 4 4 4\nTYPE F F F\nPOINTS 4611686018427387904\nDATA binary_compressed\n";
+  const std::uint32_t sizes[2] = {1, 0};
+  wrap.append(reinterpret_cast<const char*>(sizes), 8);
+  wrap += '\0';
+  expect_error(write_text("wrap.pcd", wrap), "more than a compressed block can hold");
+  // Valid files still read; a comment may mention end_header.
+  const geometry::PointCloud ok =
+      read_point_cloud(write_text("ok.ply", "ply\nformat ascii 1.0\ncomment no end_header here\nelement vertex 1" + kPlyTail));
+  ASSERT_EQ(ok.size(), 1u);
+  EXPECT_EQ(ok.points[0], Eigen::Vector3d(1, 2, 3));
+}
+
+// A 1e308 (typed, or a binary file misread) crashed the projection's index; the readers refuse
+// any coordinate beyond ±1e6 m with the point's index.
+TEST_F(PointCloudIo, CoordinatesBeyondTheBoundAreRefused) {
+  const std::string expected = "point 1 (1e+308, 0, 0) is beyond the coordinate bound; expected |x|, |y|, |z| <= 1e+06 m";
+  expect_error(write_text("a.xyz", "0 0 0\n1e308 0 0\n"), expected);
+  expect_error(write_text("a.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                                   "property float z\nend_header\n0 0 0\n1e308 0 0\n"),
+               expected);
+  expect_error(write_text("a.pcd", "FIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n1e308 0 0\n"), expected);
+  expect_error(write_text("b.xyz", "0 0 -1000000.5\n"), "point 0 (0, 0, -1e+06) is beyond the coordinate bound");
+  EXPECT_EQ(read_point_cloud(write_text("c.xyz", "0 0 -1000000\n")).size(), 1u);
+}
+
+}  // namespace
+}  // namespace vbic::io

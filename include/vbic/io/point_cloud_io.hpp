@@ -8,11 +8,13 @@
 
 namespace vbic::io {
 
-/// Reads the x, y, z of every point of `path`, chosen by extension: `.ply` (ASCII or binary,
-/// via PCL), `.pcd` (via PCL), `.xyz` or `.txt` (whitespace- or comma-separated x y z per line;
-/// blank lines and `#` comments allowed; extra columns ignored). Throws std::runtime_error
-/// naming the file and the problem (missing, unreadable, malformed line N, no points,
-/// non-finite coordinate at point N, unknown extension).
+/// Reads the x, y, z of every point of `path`, chosen by extension: `.ply` (ASCII or binary),
+/// `.pcd` (ascii, binary, binary_compressed), `.xyz` or `.txt` (whitespace- or comma-separated
+/// x y z per line; blank lines and `#` comments allowed; extra columns ignored); the readers are
+/// the project's own. Throws std::runtime_error naming the file and the problem (missing,
+/// unreadable, unknown extension, a malformed header line N — every count must be a whole token
+/// of digits, and the counts times the item sizes must fit in the file —, malformed line N, no
+/// points, a coordinate at point N that is not finite or beyond ±geometry::kMaxCoordinate_m).
 [[nodiscard]] geometry::PointCloud read_point_cloud(const std::filesystem::path& path);
 
 /// Writes a binary little-endian PLY with float x, y, z. The file appears complete or not at
