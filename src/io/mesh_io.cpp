@@ -1,5 +1,6 @@
 // Meshes in through assimp (any format it reads), out as OBJ + MTL + PNG written by hand: the
 // OBJ writer is a few lines and keeps the output byte-for-byte deterministic.
+#include "cloud_readers.hpp"
 #include "image_codec.hpp"
 #include "vbic/io/atomic_file.hpp"
 #include "vbic/io/triangle_mesh.hpp"
@@ -11,8 +12,10 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -114,9 +117,38 @@ void append(std::string& s, float x) {
 
 }  // namespace
 
+namespace {
+
+// assimp's PLY reader (5.2.5) loops forever on a header that stops before 'end_header', and
+// trusts the header's counts: a PLY file (by extension or by its magic, which assimp also
+// sniffs) has its header checked by our own reader first.
+void check_ply_header(const std::filesystem::path& path) {
+  constexpr std::size_t kMaxHeader = 1 << 20;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open for reading");
+  std::string head(kMaxHeader, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const bool magic = head.rfind("ply", 0) == 0 && head.size() > 3 && (head[3] == '\n' || head[3] == '\r');
+  if (ext != ".ply" && !magic) return;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) fail(path, "cannot read its size: " + ec.message());
+  try {
+    detail::validate_ply(head, size);
+  } catch (const std::runtime_error& e) {
+    fail(path, e.what());
+  }
+}
+
+}  // namespace
+
 TriangleMesh load_mesh(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) fail(path, "no such file");
+  check_ply_header(path);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |

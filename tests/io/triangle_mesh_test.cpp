@@ -193,3 +193,45 @@ TEST(TriangleMeshValidate, NamesTheFirstProblem) {
 
 }  // namespace
 }  // namespace vbic::io
+
+namespace vbic::io {
+namespace {
+
+std::string load_error(const std::filesystem::path& p) {
+  try {
+    (void)load_mesh(p);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return {};
+}
+
+// A PLY header that stops before 'end_header' hung assimp 5.2.5's reader (a seek loop); our own
+// header check fails first, naming the file. Counts the file cannot hold fail the same way.
+TEST_F(MeshIo, PlyHeadersAreCheckedBeforeAssimp) {
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 1\nproperty list uchar int vertex_indices\n";
+  const fs::path cut = write_text("cut.ply", header);
+  std::string m = load_error(cut);
+  EXPECT_NE(m.find("mesh '" + cut.string() + "': PLY: not a PLY file (the header stops before its 'end_header' line)"),
+            std::string::npos) << m;
+  // The same without the '.ply' name: assimp sniffs the magic, so do we.
+  const fs::path sniffed = write_text("cut.mesh", header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  m = load_error(sniffed);
+  EXPECT_NE(m.find("unknown header keyword '0' (header line 9"), std::string::npos) << m;
+  const fs::path many = write_text("many.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                                               "property float y\nproperty float z\nelement face 4000000000\n"
+                                               "property list uchar int vertex_indices\nend_header\n" +
+                                               std::string(36, '\0'));
+  m = load_error(many);
+  EXPECT_NE(m.find("the header announces 4000000000 'face' items (header line 7), more than the file can hold"),
+            std::string::npos) << m;
+  const fs::path count = write_text("count.ply", "ply\nformat ascii 1.0\nelement vertex 3e0\nproperty float x\nend_header\n");
+  m = load_error(count);
+  EXPECT_NE(m.find("the count '3e0' is not a whole number (header line 3"), std::string::npos) << m;
+  // A complete header still loads through assimp.
+  EXPECT_EQ(load_mesh(write_text("ok.ply", header + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")).triangles.size(), 1u);
+}
+
+}  // namespace
+}  // namespace vbic::io
