@@ -4,6 +4,7 @@
 
 #include "vbic/geometry/se3.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Geometry>
@@ -11,13 +12,16 @@
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace vbic::io::detail {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr int kMaxDepth = 64;  // of nested maps and lists: a few suffice for every file read here
 
 class YamlReader {
  public:
@@ -125,16 +129,51 @@ class YamlReader {
     return p;
   }
 
-  /// Parses the file; syntax errors carry their line.
+  /// Parses the file; syntax errors carry their line. The file must hold one YAML document
+  /// whose maps never repeat a key (see check_unique_keys).
   [[nodiscard]] YAML::Node load() const {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path_, ec)) fail(YAML::Mark::null_mark(), "no such file");
+    std::vector<YAML::Node> documents;
     try {
-      return YAML::LoadFile(path_.string());
+      documents = YAML::LoadAllFromFile(path_.string());
+    } catch (const YAML::DeepRecursion& e) {
+      fail(e.mark, "nested " + std::to_string(e.depth()) + " levels deep, more than the YAML reader takes; "
+                   "expected a few levels of maps and lists");
     } catch (const YAML::ParserException& e) {
       fail(e.mark, "YAML syntax error: " + e.msg);
     } catch (const YAML::Exception& e) {
       fail(e.mark, e.msg);
+    }
+    // A second document would be ignored by every reader of the first: reject it.
+    if (documents.size() > 1) {
+      fail(documents[1].Mark(), "a second YAML document (after '---'); expected one document per file");
+    }
+    YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+    check_unique_keys(root, [this](const YAML::Mark& mark, const std::string& what) { fail(mark, what); });
+    return root;
+  }
+
+  /// yaml-cpp keeps every pair of a map, but `map[key]` finds the first: a repeated key would
+  /// be taken silently (the first winning). Rejects one anywhere under `node`, through
+  /// `report(mark, message)`, which must throw.
+  template <class Report>
+  static void check_unique_keys(const YAML::Node& node, const Report& report, int depth = 0) {
+    if (depth > kMaxDepth) report(node.Mark(), "nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    if (node.IsMap()) {
+      std::map<std::string, int> first_line;
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+        if (!it->first.IsScalar()) report(it->first.Mark(), "a map key must be a plain name");
+        const auto [at, fresh] = first_line.emplace(key, it->first.Mark().line + 1);
+        if (!fresh) {
+          report(it->first.Mark(), "duplicate key '" + key + "' (first given on line " + std::to_string(at->second) +
+                                       "); expected each key once");
+        }
+        check_unique_keys(it->second, report, depth + 1);
+      }
+    } else if (node.IsSequence()) {
+      for (const YAML::Node& item : node) check_unique_keys(item, report, depth + 1);
     }
   }
 

@@ -124,3 +124,21 @@ TEST_F(SceneFile, RejectsInconsistentContent) {
 
 }  // namespace
 }  // namespace vbic::io
+
+namespace vbic::io {
+namespace {
+
+// A repeated key was taken silently (the first winning), and a second document ignored.
+TEST_F(SceneFile, DuplicateKeysAndSecondDocumentsAreRefused) {
+  const std::string target = "targets:\n  - {mesh: ../meshes/board.obj}\n";
+  std::string m = error_of(target + "targets:\n  - {mesh: ../meshes/board.obj}\n");
+  EXPECT_NE(m.find("line 3: duplicate key 'targets' (first given on line 1); expected each key once"), std::string::npos) << m;
+  m = error_of("targets:\n  - {mesh: ../meshes/board.obj, name: a, name: b}\n");
+  EXPECT_NE(m.find("line 2: duplicate key 'name' (first given on line 2)"), std::string::npos) << m;
+  m = error_of(target + "---\ntargets: []\n");
+  EXPECT_NE(m.find("line 4: a second YAML document (after '---'); expected one document per file"), std::string::npos) << m;
+  EXPECT_EQ(error_of("---\n" + target), "");
+}
+
+}  // namespace
+}  // namespace vbic::io
