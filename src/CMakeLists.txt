@@ -17,8 +17,9 @@ find_package(assimp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 file(GLOB io_sources CONFIGURE_DEPENDS io/*.cpp)
+# io checks a scenario's curve through planning's own parsers when it reads the file.
 vbic_add_module(io SOURCES ${io_sources} PUBLIC_DEPS vbic::geometry
-  PRIVATE_DEPS assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
+  PRIVATE_DEPS vbic::planning assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
 
 # Off-screen rendering of textured meshes behind an interface, with two backends: OSMesa, and
 # surfaceless EGL (OSMesa leaves Mesa in 25.1). The GL code loads every entry point from the

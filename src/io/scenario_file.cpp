@@ -4,6 +4,14 @@
 
 #include "yaml_reader.hpp"
 
+#include "vbic/planning/curve_plane.hpp"
+#include "vbic/planning/curve_sampling.hpp"
+#include "vbic/planning/curve_spec.hpp"
+
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
 namespace vbic::io {
 
 ScenarioFile::Camera::Camera() {
@@ -14,6 +22,25 @@ ScenarioFile::Camera::Camera() {
 }
 
 namespace {
+
+// Physical ranges of the values a run cannot survive outside (docs/scenario.md lists them):
+// a frame rate or a speed far out makes simulated time stop or a flight last for ever, and a
+// position far out makes every duration derived from it infinite.
+constexpr double kMaxPosition_m = 1000.0;   // |coordinate| of any position in W
+constexpr double kMaxBoxSize_m = 100.0;
+constexpr double kMaxFlight_s = 3600.0;      // take-off and scan together, estimated before take-off
+
+std::string shortest(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+std::string vector_text(const Eigen::Vector3d& v) {
+  std::ostringstream out;  // (not "[" + std::string: GCC 12 warns falsely of an overlap there)
+  out << '[' << v.x() << ", " << v.y() << ", " << v.z() << ']';
+  return out.str();
+}
 
 class ScenarioParser : public detail::YamlReader {
  public:
@@ -27,6 +54,34 @@ class ScenarioParser : public detail::YamlReader {
         fail(n, std::string("'") + key + "': expected a number " + (allow_zero ? ">= 0" : "> 0") + ", got " + n.Scalar());
       }
     }
+  }
+  /// Reads `key` of `map` into `value` when present, checking lo <= value <= hi (`unit` for the message).
+  void ranged(const YAML::Node& map, const char* key, double& value, double lo, double hi, const char* unit) const {
+    if (const YAML::Node n = map[key]) {
+      const double v = number(n, key);
+      if (!(v >= lo && v <= hi)) {
+        fail(n, std::string("'") + key + "': expected a number in [" + shortest(lo) + ", " + shortest(hi) + "] " + unit +
+                    ", got " + n.Scalar());
+      }
+      value = v;
+    }
+  }
+  /// A position in W: three numbers within ±kMaxPosition_m.
+  Eigen::Vector3d position(const YAML::Node& node, const std::string& key) const {
+    const Eigen::Vector3d p = vector<3>(node, key);
+    if (p.cwiseAbs().maxCoeff() > kMaxPosition_m) {
+      fail(node, "'" + key + "': expected coordinates within ±" + shortest(kMaxPosition_m) + " m, got " + vector_text(p));
+    }
+    return p;
+  }
+  /// A pose whose position is within ±kMaxPosition_m.
+  geometry::Posed bounded_pose(const YAML::Node& node, const std::string& key) const {
+    const geometry::Posed X = pose(node);
+    if (X.translation().cwiseAbs().maxCoeff() > kMaxPosition_m) {
+      fail(node["position"] ? node["position"] : node, "'" + key + ".position': expected coordinates within ±" +
+                                                           shortest(kMaxPosition_m) + " m, got " + vector_text(X.translation()));
+    }
+    return X;
   }
   void any_number(const YAML::Node& map, const char* key, double& value) const {
     if (const YAML::Node n = map[key]) value = number(n, key);
@@ -62,13 +117,16 @@ class ScenarioParser : public detail::YamlReader {
     check_map(node, "target", {"mesh", "pose", "bounding_box", "stiffness_N_per_m", "damping_N_s_per_m", "friction"});
     if (!node["mesh"]) fail(node, "target: missing 'mesh'");
     t.mesh = existing_file(node["mesh"], "mesh");
-    if (const YAML::Node p = node["pose"]) t.X_WT = pose(p);
+    if (const YAML::Node p = node["pose"]) t.X_WT = bounded_pose(p, "pose");
     const YAML::Node box = node["bounding_box"];
     if (!box) fail(node, "target: missing 'bounding_box' (its rough centre and size: all the robot is told)");
     check_map(box, "bounding_box", {"centre", "size"});
-    t.box_centre_W = required_vector(box, "centre", "bounding_box");
+    if (!box["centre"]) fail(box, "bounding_box: missing 'centre'");
+    t.box_centre_W = position(box["centre"], "centre");
     t.box_size = required_vector(box, "size", "bounding_box");
-    if (t.box_size.minCoeff() <= 0) fail(box["size"], "'size': expected three numbers > 0");
+    if (!(t.box_size.minCoeff() > 0 && t.box_size.maxCoeff() <= kMaxBoxSize_m)) {
+      fail(box["size"], "'size': expected three numbers in (0, " + shortest(kMaxBoxSize_m) + "] m, got " + vector_text(t.box_size));
+    }
     positive(node, "stiffness_N_per_m", t.stiffness_N_per_m);
     positive(node, "damping_N_s_per_m", t.damping_N_s_per_m, true);
     positive(node, "friction", t.friction, true);
@@ -81,14 +139,14 @@ class ScenarioParser : public detail::YamlReader {
     if (std::abs(r.tilt_deg) >= 80) fail(node["tilt_deg"], "'tilt_deg': expected |tilt| < 80");
     positive(node, "tool_length_m", r.tool_length_m);
     positive(node, "max_thrust_N", r.max_thrust_N);
-    if (const YAML::Node p = node["start_position"]) r.start_position_W = vector<3>(p, "start_position");
+    if (const YAML::Node p = node["start_position"]) r.start_position_W = position(p, "start_position");
     any_number(node, "start_yaw_deg", r.start_yaw_deg);
   }
 
   void gains(const YAML::Node& node, ScenarioFile::Gains& g) const {
     check_map(node, "gains", {"control_rate_hz", "free_flight_N_per_m", "rotational_N_m_per_rad", "normal_N_per_m",
                               "tangential_N_per_m"});
-    positive(node, "control_rate_hz", g.control_rate_hz);
+    ranged(node, "control_rate_hz", g.control_rate_hz, 10, 2000, "Hz");  // what the flight loop takes
     positive(node, "free_flight_N_per_m", g.free_flight_N_per_m);
     positive(node, "rotational_N_m_per_rad", g.rotational_N_m_per_rad);
     positive(node, "normal_N_per_m", g.normal_N_per_m);
@@ -106,25 +164,26 @@ class ScenarioParser : public detail::YamlReader {
     positive(node, "hfov_deg", c.hfov_deg);
     if (c.hfov_deg >= 170) fail(node["hfov_deg"], "'hfov_deg': expected < 170");
     positive(node, "baseline_m", c.baseline_m);
-    positive(node, "rate_hz", c.rate_hz);
+    ranged(node, "rate_hz", c.rate_hz, 0.1, 100, "Hz");  // a real camera's; each frame is rendered
     if (const YAML::Node m = node["mount"]) c.X_BC = pose(m);
     positive(node, "image_noise_sigma", c.image_noise_sigma, true);
   }
 
   void scan(const YAML::Node& node, ScenarioFile::Scan& s) const {
     check_map(node, "scan", {"standoff_m", "arc_deg", "passes", "speed_mps"});
-    positive(node, "standoff_m", s.standoff_m);
+    ranged(node, "standoff_m", s.standoff_m, 0.1, 100, "m");
     positive(node, "arc_deg", s.arc_deg);
     if (s.arc_deg > 360) fail(node["arc_deg"], "'arc_deg': expected at most 360");
     whole(node, "passes", s.passes, 1, 10);
-    positive(node, "speed_mps", s.speed_mps);
+    ranged(node, "speed_mps", s.speed_mps, 0.01, 2, "m/s");
   }
 
   void curve(const YAML::Node& node, ScenarioFile::Curve& c) const {
     check_map(node, "curve", {"spec", "origin", "direction", "up", "samples", "roll_deg", "method", "smoothing_m",
                               "bridge_gaps_m"});
     if (const YAML::Node s = node["spec"]) c.spec = text(s, "spec");
-    c.origin_W = required_vector(node, "origin", "curve");
+    if (!node["origin"]) fail(node, "curve: missing 'origin'");
+    c.origin_W = position(node["origin"], "origin");
     if (const YAML::Node d = node["direction"]) c.direction_W = vector<3>(d, "direction");
     if (c.direction_W.norm() < 1e-9) fail(node["direction"], "'direction': expected a non-zero vector");
     if (const YAML::Node u = node["up"]) c.up_W = vector<3>(u, "up");
@@ -167,9 +226,9 @@ class ScenarioParser : public detail::YamlReader {
     }
     if (const YAML::Node n = root["timing"]) {
       check_map(n, "timing", {"slide_speed_mps", "max_accel_mps2", "approach_speed_mps"});
-      positive(n, "slide_speed_mps", s.timing.slide_speed_mps);
-      positive(n, "max_accel_mps2", s.timing.max_accel_mps2);
-      positive(n, "approach_speed_mps", s.timing.approach_speed_mps);
+      ranged(n, "slide_speed_mps", s.timing.slide_speed_mps, 0.001, 1, "m/s");
+      ranged(n, "max_accel_mps2", s.timing.max_accel_mps2, 0.001, 10, "m/s²");
+      ranged(n, "approach_speed_mps", s.timing.approach_speed_mps, 0.001, 1, "m/s");
     }
     choice(root, "state_source", s.state_source, {"mocap", "visual"});
     if (const YAML::Node n = root["noise"]) {
@@ -184,7 +243,80 @@ class ScenarioParser : public detail::YamlReader {
       positive(n, "vision_latency_s", s.noise.vision_latency_s, true);
       if (s.noise.vision_latency_s > 0.5) fail(n["vision_latency_s"], "'vision_latency_s': expected at most 0.5 s");
     }
+    check_flight(root, s);
+    check_curve(root["curve"], s);
     return s;
+  }
+
+  // What is derived from several keys, before anything flies: the start outside the box's
+  // footprint (plan_scan's condition), and a take-off and scan that end in reasonable time.
+  void check_flight(const YAML::Node& root, const ScenarioFile& s) const {
+    const YAML::Node robot = root["robot"], scan = root["scan"];
+    const Eigen::Vector2d to_start = (s.robot.start_position_W - s.target.box_centre_W).head<2>();
+    const double half_footprint = 0.5 * s.target.box_size.head<2>().norm();
+    if (to_start.norm() <= half_footprint) {
+      fail(robot && robot["start_position"] ? robot["start_position"] : root["target"],
+           "'start_position' " + vector_text(s.robot.start_position_W) +
+               " is inside the bounding box's footprint; expected a start more than " + shortest(half_footprint) +
+               " m across from the box's centre " + vector_text(s.target.box_centre_W));
+    }
+    // The path, as plan_scan lays it out: to the arc around the box, the arc on every pass,
+    // and the climbs between passes (an estimate within a few metres).
+    const double radius = s.scan.standoff_m + half_footprint + s.camera.X_BC.translation().x();
+    const double arc = s.scan.arc_deg * std::numbers::pi / 180;
+    const double path_m = to_start.norm() + radius + std::abs(s.robot.start_position_W.z() - s.target.box_centre_W.z()) +
+                          s.scan.passes * arc * radius + s.target.box_size.z();
+    const double flight_s = path_m / s.scan.speed_mps;
+    if (flight_s > kMaxFlight_s) {
+      fail(scan && scan["speed_mps"] ? scan["speed_mps"] : root,
+           "the take-off and scan would fly about " + shortest(std::round(path_m)) + " m at scan.speed_mps = " +
+               shortest(s.scan.speed_mps) + " m/s, about " + shortest(std::round(flight_s)) + " s; expected at most " +
+               shortest(kMaxFlight_s) + " s (a faster scan, a start nearer the box or a shorter arc)");
+    }
+  }
+
+  // The curve, its plane and what is drawn in the world, through planning's own parsers: an
+  // error found only in the plan phase would come after the whole take-off, scan and mapping.
+  void check_curve(const YAML::Node& node, const ScenarioFile& s) const {
+    const YAML::Node spec_node = node["spec"] ? node["spec"] : node;
+    const std::string spec_text = "'spec' '" + s.curve.spec + "': ";
+    std::unique_ptr<planning::Curve> curve;
+    try {
+      const planning::CurveSpec spec = planning::parse_curve_spec(s.curve.spec);
+      std::vector<Eigen::Vector2d> polyline;
+      if (spec.kind == "polyline") {
+        std::filesystem::path p(spec.path);
+        if (p.is_relative()) p = path().parent_path() / p;  // as the mission resolves it
+        std::ifstream in(p);
+        if (!in) fail(spec_node, spec_text + "cannot open the polyline file '" + p.string() + "'");
+        polyline = planning::parse_polyline_csv(in, p.string());
+      }
+      curve = planning::make_curve(spec, polyline);
+    } catch (const std::invalid_argument& e) {
+      fail(spec_node, spec_text + e.what());
+    }
+    planning::CurvePlane plane;
+    try {
+      plane = planning::make_curve_plane(s.curve.origin_W, s.curve.direction_W, s.curve.up_W);
+    } catch (const std::invalid_argument& e) {
+      const YAML::Node at = node["up"] ? node["up"] : (node["direction"] ? node["direction"] : node);
+      fail(at, "'up' " + (s.curve.up_W ? vector_text(*s.curve.up_W) : std::string("(world z)")) + " and 'direction' " +
+                   vector_text(s.curve.direction_W) + " make no curve plane: " + e.what() +
+                   "; expected an 'up' that is not parallel to 'direction'");
+    }
+    std::vector<planning::CurveSample> samples;
+    try {
+      samples = planning::sample_by_count(*curve, s.curve.samples);
+    } catch (const std::invalid_argument& e) {
+      fail(spec_node, spec_text + "cannot sample it: " + e.what());
+    }
+    for (const planning::CurveSample& sample : samples) {
+      const Eigen::Vector3d p = plane.to_world(sample.xy);
+      if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kMaxPosition_m) {
+        fail(spec_node, spec_text + "the curve reaches " + vector_text(p) + " in the world; expected within ±" +
+                            shortest(kMaxPosition_m) + " m (a smaller curve)");
+      }
+    }
   }
 };
 
@@ -204,6 +336,9 @@ ScenarioFile load_scenario_file(const std::filesystem::path& path, const std::ve
     } catch (const YAML::Exception& e) {
       throw std::runtime_error("--set '" + text + "': the value is not valid YAML (" + e.msg + ")");
     }
+    detail::YamlReader::check_unique_keys(value, [&](const YAML::Mark&, const std::string& what) {
+      throw std::runtime_error("--set '" + text + "': " + what);
+    });
     // Walk (and create) the maps down to the last key; the checks below then judge it.
     std::vector<std::string> keys;
     std::size_t from = 0;

@@ -32,10 +32,14 @@ const std::string kMinimal =
     "curve: {origin: [0.8, 0, 1.5]}\n";
 
 TEST(ScenarioFile, BundledScenariosLoad) {
-  for (const auto& entry : std::filesystem::directory_iterator("data/scenarios")) {
-    const ScenarioFile s = load_scenario_file(entry.path());
-    EXPECT_TRUE(std::filesystem::is_regular_file(s.target.mesh)) << entry.path();
-    EXPECT_GT(s.target.box_size.minCoeff(), 0) << entry.path();
+  // The tests' own scenarios too: the reader's range checks must pass every one in the tree.
+  for (const char* dir : {"data/scenarios", "tests/scenario/data"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().extension() != ".yaml") continue;
+      const ScenarioFile s = load_scenario_file(entry.path());
+      EXPECT_TRUE(std::filesystem::is_regular_file(s.target.mesh)) << entry.path();
+      EXPECT_GT(s.target.box_size.minCoeff(), 0) << entry.path();
+    }
   }
   const ScenarioFile h = load_scenario_file("data/scenarios/half_cylinder.yaml");
   EXPECT_EQ(h.curve.spec, "circle:r=0.1");
@@ -85,6 +89,76 @@ TEST(ScenarioFile, OverridesApplyBeforeTheChecks) {
   EXPECT_EQ(s.seed, 9u);
   EXPECT_NE(error_of(kMinimal, {"scan.bogus=1"}).find("unknown key 'bogus' in scan"), std::string::npos);
   EXPECT_NE(error_of(kMinimal, {"novalue"}).find("expected dotted.key=value"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vbic::io
+
+namespace vbic::io {
+namespace {
+
+void expect_error(const std::string& text, const std::string& fragment, const std::vector<std::string>& overrides = {}) {
+  const std::string e = error_of(text, overrides);
+  EXPECT_NE(e.find(fragment), std::string::npos) << "got: '" << e << "'\nwanted: '" << fragment << "'";
+}
+
+// Values that once made a run hang (no simulated time passing, a flight of 1e9 s) or fail late
+// with a message naming no key: each is refused with its key, its line and its range.
+TEST(ScenarioFile, ValuesOutsidePhysicalRangesAreRefused) {
+  expect_error(kMinimal + "camera: {rate_hz: 1e9}\n", "line 5: 'rate_hz': expected a number in [0.1, 100] Hz, got 1e9");
+  expect_error(kMinimal + "scan: {speed_mps: 1e-9}\n", "line 5: 'speed_mps': expected a number in [0.01, 2] m/s, got 1e-9");
+  expect_error(kMinimal + "gains:\n  control_rate_hz: 5\n",
+               "line 6: 'control_rate_hz': expected a number in [10, 2000] Hz, got 5");
+  expect_error(kMinimal + "timing: {slide_speed_mps: 1e-9}\n", "'slide_speed_mps': expected a number in [0.001, 1] m/s");
+  expect_error(kMinimal + "scan: {standoff_m: 1e300}\n", "'standoff_m': expected a number in [0.1, 100] m");
+  expect_error(kMinimal + "robot: {start_position: [1e300, 0, 0.3]}\n",
+               "line 5: 'start_position': expected coordinates within ±1000 m, got [1e+300, 0, 0.3]");
+  expect_error("target:\n  mesh: " + std::filesystem::absolute("data/targets/board/board.obj").string() +
+                   "\n  bounding_box: {centre: [1e300, 0, 1.5], size: [0.2, 1, 1]}\ncurve: {origin: [0.8, 0, 1.5]}\n",
+               "line 3: 'centre': expected coordinates within ±1000 m, got [1e+300, 0, 1.5]");
+  expect_error(kMinimal + "robot: {start_position: [1.5, 0.1, 0.3]}\n",
+               "line 5: 'start_position' [1.5, 0.1, 0.3] is inside the bounding box's footprint");
+  // Derived: each value in range, but together a take-off and scan of hours.
+  expect_error(kMinimal + "robot: {start_position: [900, 0, 0.3]}\nscan: {speed_mps: 0.05}\n",
+               "line 6: the take-off and scan would fly about 908 m at scan.speed_mps = 0.05 m/s, about 18151 s; "
+               "expected at most 3600 s");
+  EXPECT_EQ(error_of(kMinimal + "camera: {rate_hz: 30}\nscan: {speed_mps: 0.3}\ngains: {control_rate_hz: 500}\n"), "");
+}
+
+// yaml-cpp keeps the first of two equal keys and ignores a second document: both were taken
+// silently. Each is refused with the key and both lines.
+TEST(ScenarioFile, DuplicateKeysAndSecondDocumentsAreRefused) {
+  expect_error(kMinimal + "seed: 1\nseed: abc\n", "line 6: duplicate key 'seed' (first given on line 5); expected each key once");
+  expect_error(kMinimal + "target: {mesh: other.obj}\n", "line 5: duplicate key 'target' (first given on line 1)");
+  expect_error(kMinimal + "force: {start_N: 5, start_N: -5}\n", "line 5: duplicate key 'start_N' (first given on line 5)");
+  expect_error(kMinimal + "---\nseed: 2\n", "line 6: a second YAML document (after '---'); expected one document per file");
+  expect_error(kMinimal, "--set 'force={start_N: 5, start_N: -5}': duplicate key 'start_N'", {"force={start_N: 5, start_N: -5}"});
+  expect_error(kMinimal + "description: " + std::string(1000, '[') + std::string(1000, ']') + "\n", "nested");
+}
+
+// The curve, its plane and its size were checked only in the plan phase, after 28 s of flight
+// that had already replaced outputs; now when the file is read, through planning's parsers.
+TEST(ScenarioFile, TheCurveIsCheckedWhenTheFileIsRead) {
+  const std::string box = "target:\n  mesh: " + std::filesystem::absolute("data/targets/board/board.obj").string() +
+                          "\n  bounding_box: {centre: [1.5, 0, 1.5], size: [0.2, 1, 1]}\n";
+  expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  spec: circle:r=bogus\n", "line 6: 'spec' 'circle:r=bogus': ");
+  expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  spec: spiral:r=1\n", "line 6: 'spec' 'spiral:r=1': ");
+  expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  direction: [1, 0, 0]\n  up: [-2, 0, 0]\n",
+               "line 7: 'up' [-2, 0, 0] and 'direction' [1, 0, 0] make no curve plane: ");
+  expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  direction: [0, 0, 1]\n  up: [0, 0, 3]\n",
+               "make no curve plane");
+  expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  spec: circle:r=1e5\n",
+               "line 6: 'spec' 'circle:r=1e5': the curve reaches");
+  expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  spec: polyline:missing.csv\n",
+               "line 6: 'spec' 'polyline:missing.csv': cannot open the polyline file");
+  // A polyline beside the scenario file is read as the mission will read it.
+  const auto csv = scratch_file().parent_path() / "vbic_scenario_file_curve.csv";
+  std::ofstream(csv) << "x,y\n0,0\n0.1,0\n";
+  EXPECT_EQ(error_of(box + "curve:\n  origin: [0.8, 0, 1.5]\n  spec: polyline:" + csv.filename().string() + "\n"), "");
+  std::ofstream(csv) << "x,y\n0,0\n0,0\n";
+  expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  spec: polyline:" + csv.filename().string() + "\n",
+               "line 6: 'spec' 'polyline:vbic_scenario_file_curve.csv': ");
+  std::filesystem::remove(csv);
 }
 
 }  // namespace
