@@ -292,12 +292,27 @@ CameraCalibration read_camera_calibration(const fs::path& path) {
     return static_cast<int>(v);
   };
   CameraCalibration c;
-  c.fx = positive("fx");
-  c.fy = positive("fy");
-  c.cx = required("cx").second;
-  c.cy = required("cy").second;
   c.width = size("width");
   c.height = size("height");
+  // A focal length of a million pixels is a 0.04° view of a 640 px image: beyond it, a typo.
+  const auto focal = [&](const char* key) {
+    const double f = positive(key);
+    if (f > 1e6) reader.fail(root[key], std::string("'") + key + "': expected a focal length in (0, 1e6] px, got " + root[key].Scalar());
+    return f;
+  };
+  c.fx = focal("fx");
+  c.fy = focal("fy");
+  // The principal point lies in the image (in pixels, 0 at the first pixel's corner or centre).
+  const auto principal = [&](const char* key, int extent, const char* side) {
+    const auto [n, v] = required(key);
+    if (v < 0 || v > extent) {
+      reader.fail(n, std::string("'") + key + "': expected a principal point inside the image, in [0, " +
+                         std::to_string(extent) + "] px (the " + side + "), got " + n.Scalar());
+    }
+    return v;
+  };
+  c.cx = principal("cx", c.width, "width");
+  c.cy = principal("cy", c.height, "height");
   if (const YAML::Node n = root["baseline"]) {
     const double b = reader.number(n, "baseline");
     if (b < 0) reader.fail(n, "'baseline': expected metres >= 0, got " + n.Scalar());

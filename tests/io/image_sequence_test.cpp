@@ -209,5 +209,28 @@ TEST_F(ImageSequenceTest, CalibrationYaml) {
   EXPECT_NE(error_of([&] { (void)read_camera_calibration(dir_ / "none.yaml"); }).find("no such file"), std::string::npos);
 }
 
+// A principal point far outside the image, or a focal length of 1e308, mapped with exit 0; a
+// repeated key was taken silently (the first winning).
+TEST_F(ImageSequenceTest, CalibrationValuesOutOfRangeOrRepeatedAreRefused) {
+  const auto message = [&](const std::string& body) {
+    text("c.yaml", body);
+    return error_of([&] { (void)read_camera_calibration(dir_ / "c.yaml"); });
+  };
+  const std::string size = "width: 640\nheight: 480\n";
+  std::string m = message(size + "fx: 525\nfy: 525\ncx: 1e308\ncy: 239.5\n");
+  EXPECT_NE(m.find("line 5: 'cx': expected a principal point inside the image, in [0, 640] px (the width), got 1e308"),
+            std::string::npos) << m;
+  m = message(size + "fx: 525\nfy: 525\ncx: 319.5\ncy: -10\n");
+  EXPECT_NE(m.find("line 6: 'cy': expected a principal point inside the image, in [0, 480] px (the height), got -10"),
+            std::string::npos) << m;
+  m = message(size + "fx: 1e308\nfy: 525\ncx: 319.5\ncy: 239.5\n");
+  EXPECT_NE(m.find("line 3: 'fx': expected a focal length in (0, 1e6] px, got 1e308"), std::string::npos) << m;
+  m = message(size + "fx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\nfx: 600\n");
+  EXPECT_NE(m.find("line 7: duplicate key 'fx' (first given on line 3)"), std::string::npos) << m;
+  m = message(size + "fx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\n---\nfx: 600\n");
+  EXPECT_NE(m.find("a second YAML document"), std::string::npos) << m;
+  EXPECT_EQ(message(size + "fx: 525\nfy: 525\ncx: 0\ncy: 480\n"), "");
+}
+
 }  // namespace
 }  // namespace vbic::io

@@ -72,8 +72,10 @@ struct CameraCalibration {
   std::optional<double> depth_scale;  ///< absent: the layout's default (default_depth_scale)
 };
 
-/// Reads and checks (numbers finite; sizes whole and positive; focal lengths and depth_scale > 0;
-/// baseline >= 0, its plausibility is perception::StereoCalibration::validate's job).
+/// Reads and checks (one YAML document, no key repeated; numbers finite; sizes whole and
+/// positive; focal lengths in (0, 1e6] px; the principal point inside the image, cx in
+/// [0, width] and cy in [0, height]; depth_scale > 0; baseline >= 0, its plausibility is
+/// perception::StereoCalibration::validate's job). Throws std::runtime_error naming the key and line.
 [[nodiscard]] CameraCalibration read_camera_calibration(const std::filesystem::path& path);
 
 /// The depth_scale a layout implies when the calibration gives none: 5000 for TUM RGB-D (its
