@@ -301,8 +301,7 @@ class ScenarioParser : public detail::YamlReader {
     } catch (const std::invalid_argument& e) {
       const YAML::Node at = node["up"] ? node["up"] : (node["direction"] ? node["direction"] : node);
       fail(at, "'up' " + (s.curve.up_W ? vector_text(*s.curve.up_W) : std::string("(world z)")) + " and 'direction' " +
-                   vector_text(s.curve.direction_W) + " make no curve plane: " + e.what() +
-                   "; expected an 'up' that is not parallel to 'direction'");
+                   vector_text(s.curve.direction_W) + " make no curve plane (" + e.what() + ")");
     }
     std::vector<planning::CurveSample> samples;
     try {

@@ -144,7 +144,7 @@ TEST(ScenarioFile, TheCurveIsCheckedWhenTheFileIsRead) {
   expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  spec: circle:r=bogus\n", "line 6: 'spec' 'circle:r=bogus': ");
   expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  spec: spiral:r=1\n", "line 6: 'spec' 'spiral:r=1': ");
   expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  direction: [1, 0, 0]\n  up: [-2, 0, 0]\n",
-               "line 7: 'up' [-2, 0, 0] and 'direction' [1, 0, 0] make no curve plane: ");
+               "line 7: 'up' [-2, 0, 0] and 'direction' [1, 0, 0] make no curve plane (make_curve_plane: expected up not parallel");
   expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  direction: [0, 0, 1]\n  up: [0, 0, 3]\n",
                "make no curve plane");
   expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  spec: circle:r=1e5\n",
