@@ -115,8 +115,25 @@ void check_first_frame(const FrameImages& im, const io::SequenceFrame& f, const 
   }
 }
 
+// The output folder, checked before a mapping that may take minutes: it, or the nearest of its
+// parents that exists, must be a folder (the rest is made when the outputs are written).
+void check_output_folder(const std::string& text) {
+  std::error_code ec;
+  for (fs::path p = fs::absolute(fs::path(text), ec); !p.empty(); p = p.parent_path()) {
+    if (fs::exists(p, ec)) {
+      if (!fs::is_directory(p, ec)) {
+        throw std::invalid_argument("--out '" + text + "': '" + p.string() +
+                                    "' exists and is not a folder; expected a folder (made if missing)");
+      }
+      return;
+    }
+    if (p == p.parent_path()) return;
+  }
+}
+
 int run_map(const MapOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
+  check_output_folder(o.out);
   const io::SequenceFormat format = io::parse_sequence_format(o.format);
   const io::CameraCalibration file_calib = io::read_camera_calibration(o.calib);
   const io::ImageSequence seq = io::read_image_sequence(o.dataset, format);
@@ -278,7 +295,7 @@ std::function<int()> add_map_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "Output folder: trajectory.txt, keyframes.txt (TUM), map.ply [, dense.ply]")
       ->required();
   cmd->add_flag("--dense", o->dense, "Also a dense cloud from the keyframes' images (dense.ply)");
-  cmd->add_option("--max-frames", o->max_frames, "Map only the first N frames")->check(CLI::PositiveNumber);
+  cmd->add_option("--max-frames", o->max_frames, "Map only the first N frames")->check(kPositive);
   cmd->add_flag("--quiet", o->quiet, "No progress lines (errors and a failure are still reported)");
   cmd->add_flag("--no-loop-closure", o->no_loop_closure, "Do not detect or close loops (for comparison)");
   cmd->add_flag("--no-relocalisation", o->no_relocalisation,

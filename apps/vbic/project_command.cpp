@@ -90,7 +90,14 @@ int run_project(const ProjectOptions& o) {
 
   const geometry::PointCloud cloud = io::read_point_cloud(o.cloud);
   const auto t_loaded = std::chrono::steady_clock::now();
-  const planning::DirectedProjector projector(cloud, plane.direction, params);
+  // The projector names what is wrong with the cloud; the user needs the file too.
+  const planning::DirectedProjector projector = [&] {
+    try {
+      return planning::DirectedProjector(cloud, plane.direction, params);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--cloud '" + o.cloud + "': " + e.what());
+    }
+  }();
   const auto t_indexed = std::chrono::steady_clock::now();
 
   std::vector<Eigen::Vector3d> starts;
@@ -165,7 +172,7 @@ std::function<int()> add_project_command(CLI::App& app) {
                   "raster:width=W,height=H,lines=N | polyline:FILE.csv")->required();
   cmd->add_option("--samples", options->samples, "Number of curve samples")->check(CLI::Range(2, 10'000'000));
   cmd->add_option("--spacing", options->spacing, "Sample by arc length instead, this far apart (m)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   cmd->add_option("--method", options->method, "fit (default, local surface fit), dp (the paper's), dp_full")
       ->check(CLI::IsMember({"fit", "dp", "dp_full", "dp-full"}));
   cmd->add_option("--threads", options->threads, "Worker threads (results do not depend on it)")

@@ -239,14 +239,14 @@ std::function<int()> add_render_command(CLI::App& app) {
   cmd->add_option("--height", o->height, "Image height (px)")->check(CLI::Range(1, 16384));
   auto* hfov = cmd->add_option("--hfov-deg", o->hfov_deg, "Horizontal field of view (deg, default 69.4)")
                    ->check(CLI::Range(0.01, 179.0));
-  auto* fx = cmd->add_option("--fx", o->fx, "Focal length (px), instead of --hfov-deg")->check(CLI::PositiveNumber);
+  auto* fx = cmd->add_option("--fx", o->fx, "Focal length (px), instead of --hfov-deg")->check(kPositive);
   fx->excludes(hfov);
-  cmd->add_option("--fy", o->fy, "Focal length along v (px, default fx)")->check(CLI::PositiveNumber)->needs(fx);
+  cmd->add_option("--fy", o->fy, "Focal length along v (px, default fx)")->check(kPositive)->needs(fx);
   cmd->add_option("--cx", o->cx, "Principal point u (px, default (width - 1) / 2)");
   cmd->add_option("--cy", o->cy, "Principal point v (px, default (height - 1) / 2)");
-  cmd->add_option("--baseline", o->baseline_m, "Stereo baseline (m, default 0.061)")->check(CLI::PositiveNumber);
-  cmd->add_option("--near", o->near_m, "Near clip distance (m, default 0.05)")->check(CLI::PositiveNumber);
-  cmd->add_option("--far", o->far_m, "Far clip distance (m, default 50)")->check(CLI::PositiveNumber);
+  cmd->add_option("--baseline", o->baseline_m, "Stereo baseline (m, default 0.061)")->check(kPositive);
+  cmd->add_option("--near", o->near_m, "Near clip distance (m, default 0.05)")->check(kPositive);
+  cmd->add_option("--far", o->far_m, "Far clip distance (m, default 50)")->check(kPositive);
   cmd->add_option("--image-noise", o->image_noise, "Gaussian image noise (8-bit grey levels, default 0)")
       ->check(CLI::Range(0.0, 255.0));
   cmd->add_option("--anisotropy", o->max_anisotropy,
@@ -257,7 +257,7 @@ std::function<int()> add_render_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed of the depth and image noise (default 1)");
   cmd->add_option("--depth-units-per-metre", o->depth_units_per_metre,
                   "Depth PNG value per metre (default 1000: millimetres; 5000: TUM)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   return [o] { return run_render(*o); };
 }
 

@@ -96,8 +96,8 @@ std::function<int()> add_run_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", options->out, "Output folder (default: a new folder under runs/)");
   cmd->add_option("--dump-every", options->dump_every, "Write camera frames as PNG every N scan frames (0: none)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--seed", options->seed, "Override the scenario's seed")->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
+  cmd->add_option("--seed", options->seed, "Override the scenario's seed")->check(kNonNegative);
   cmd->add_option("--set", options->overrides, "Override a scenario key: dotted.key=value (YAML value), repeatable");
   cmd->add_flag("--quiet", options->quiet, "No progress lines");
   cmd->add_flag("!--no-figures", options->figures, "Do not write the PNG figures");

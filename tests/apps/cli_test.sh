@@ -43,6 +43,22 @@ expect_error "zero direction" "direction" --cloud "$work/c.ply" --origin 0,0,0.6
 expect_error "missing polyline" "nope.csv" --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve polyline:$work/nope.csv
 expect_error "overflowing curve" "not finite" --cloud "$work/c.ply" --origin 1.7976931348623157e308,0,0 --direction 0,0,-1 --curve circle:r=1e300
 expect_error "unknown method" "method" --cloud "$work/c.ply" "${good[@]}" --method magic
+# Clouds that once crashed the projector (SIGSEGV) or were misread as one vertex.
+printf '0 0 0\n' > "$work/one.xyz"
+expect_error "one point" "1 point(s), fewer than min_points = 10" --cloud "$work/one.xyz" "${good[@]}"
+printf '0 0 0\n0.01 0 0\n' > "$work/two.xyz"
+expect_error "two points" "2 point(s), fewer than min_points = 10" --cloud "$work/two.xyz" "${good[@]}"
+printf '0 0 0\n1e308 0 0\n' > "$work/huge.xyz"
+expect_error "a 1e308 coordinate" "point 1 (1e+308, 0, 0) is beyond the coordinate bound" --cloud "$work/huge.xyz" "${good[@]}"
+for count in 1e3 1,2 1e-320; do
+  printf 'ply\nformat ascii 1.0\nelement vertex %s\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n' \
+    "$count" > "$work/count.ply"
+  expect_error "element vertex $count" "the count '$count' is not a whole number (header line 3" --cloud "$work/count.ply" "${good[@]}"
+done
+printf 'FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1e308\nDATA ascii\n0 0 0\n' > "$work/points.pcd"
+expect_error "POINTS 1e308" "POINTS value '1e308' is not a whole number (header line 4)" --cloud "$work/points.pcd" "${good[@]}"
+printf 'FIELDS x y z\nSIZE 4 abc 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n0 0 0\n' > "$work/size.pcd"
+expect_error "SIZE abc" "SIZE value 'abc' is not a whole number (header line 2)" --cloud "$work/size.pcd" "${good[@]}"
 
 printf 'x,y\n0,0\n0.1,0\n0.1,0.1\n' > "$work/path.csv"
 "$vbic" project --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve "polyline:$work/path.csv" \

@@ -73,6 +73,16 @@ bad "empty sequence" "empty sequence" --dataset "$work/empty" --format vbic --ca
 rm "$seq/right/000004.png"
 bad "missing image" "000004.png' not found" --dataset "$seq" --format vbic --calib "$seq/camera.yaml"
 
+# An --out that is a file is refused before the mapping, and left as it was.
+echo precious > "$work/file"
+"$vbic" map --dataset "$seq" --format vbic --calib "$seq/camera.yaml" --out "$work/file" 2>"$work/err"; code=$?
+check "--out is a file: exit 2 (got $code)" "[ $code -eq 2 ]"
+check "--out is a file: says so" "grep -q \"exists and is not a folder\" $work/err || { cat $work/err; false; }"
+check "--out is a file: before mapping" "! grep -q 'vbic map: frame' $work/err"
+check "--out is a file: untouched" "[ \"\$(cat $work/file)\" = precious ]"
+sed 's/^cx:.*/cx: 1e308/' "$seq/camera.yaml" > "$work/cx.yaml"
+bad "principal point outside the image" "'cx': expected a principal point inside the image" --dataset "$seq" --format vbic --calib "$work/cx.yaml"
+
 # A featureless target is a mapping failure, not bad input: exit 1, nothing written.
 "$vbic" render --scene "$root/data/scenes/board_featureless.yaml" --camera-pose 0.651472,0,1.202081 \
     --look-at 1.5,0,0.353553 --stereo --anisotropy 1 --out "$work/blank" 2>/dev/null

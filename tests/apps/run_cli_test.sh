@@ -45,6 +45,34 @@ curve: {origin: [0.8, 0, 1.5]}"
 expect_error "missing mesh file" "not found" "target: {mesh: nope.obj, $box}
 curve: {origin: [0.8, 0, 1.5]}"
 expect_error "yaml syntax" "YAML syntax error" "target: {mesh: [unclosed"
+# Values that made runs hang, or fail after the flight: refused at once, naming key and line.
+expect_error "camera rate" "line 3: 'rate_hz': expected a number in \[0.1, 100\] Hz, got 1e9" "target: {mesh: $mesh, $box}
+curve: {origin: [0.8, 0, 1.5]}
+camera: {rate_hz: 1e9}"
+expect_error "scan speed" "line 3: 'speed_mps': expected a number in \[0.01, 2\] m/s, got 1e-9" "target: {mesh: $mesh, $box}
+curve: {origin: [0.8, 0, 1.5]}
+scan: {speed_mps: 1e-9}"
+expect_error "start far away" "line 3: 'start_position': expected coordinates within ±1000 m" "target: {mesh: $mesh, $box}
+curve: {origin: [0.8, 0, 1.5]}
+robot: {start_position: [1e300, 0, 0.3]}"
+expect_error "control rate" "line 3: 'control_rate_hz': expected a number in \[10, 2000\] Hz" "target: {mesh: $mesh, $box}
+curve: {origin: [0.8, 0, 1.5]}
+gains: {control_rate_hz: 5}"
+expect_error "duplicate key" "line 4: duplicate key 'seed' (first given on line 3)" "target: {mesh: $mesh, $box}
+curve: {origin: [0.8, 0, 1.5]}
+seed: 1
+seed: abc"
+expect_error "second document" "line 4: a second YAML document" "target: {mesh: $mesh, $box}
+curve: {origin: [0.8, 0, 1.5]}
+---
+seed: 2"
+expect_error "bad curve spec" "line 2: 'spec' 'circle:r=bogus'" "target: {mesh: $mesh, $box}
+curve: {origin: [0.8, 0, 1.5], spec: 'circle:r=bogus'}"
+expect_error "up parallel to the direction" "line 2: 'up' \[2, 0, 0\] and 'direction' \[1, 0, 0\] make no curve plane" "target: {mesh: $mesh, $box}
+curve: {origin: [0.8, 0, 1.5], up: [2, 0, 0]}"
+"$vbic" run "$quick" --seed -1 --out "$work/seed" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
+check "--seed -1: exit 2" "[ $rc -eq 2 ]"
+check "--seed -1: a short message" "grep -q \"expected a number >= 0, got '-1'\" $work/err && ! grep -q 308 $work/err"
 "$vbic" run "$quick" --set scan.bogus=1 --out "$work/set" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
 check "--set with an unknown key: exit 2" "[ $rc -eq 2 ]"
 check "--set with an unknown key: message names it" "grep -q \"unknown key 'bogus' in scan\" $work/err"
