@@ -133,7 +133,10 @@ geometry::PointCloud parse_pcd(std::string_view bytes) {
       points = single();
       have_points = true;
     } else if (key == "DATA") {
-      if (words.size() != 2) fail("DATA without a kind" + where + "; expected ascii, binary or binary_compressed");
+      if (words.size() != 2) {
+        fail(std::string(words.size() < 2 ? "DATA without a kind" : "DATA with more than one kind") + where +
+             "; expected one of ascii, binary or binary_compressed");
+      }
       data = std::string(words[1]);
     } else {
       fail("not a PCD header: unexpected '" + key + "'" + where);
