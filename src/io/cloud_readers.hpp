@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -18,6 +19,10 @@ geometry::PointCloud parse_xyz(std::string_view text);
 
 // The whitespace-separated words of a header line.
 [[nodiscard]] std::vector<std::string_view> split_words(std::string_view line);
+
+// Text from a file as it may be quoted in a message: at most `max` characters, each control or
+// non-ASCII byte shown as '?', "..." when cut.
+[[nodiscard]] std::string printable(std::string_view text, std::size_t max);
 
 // A header count: the whole token in decimal digits, fitting in 64 bits. `>>` would stop at the
 // first non-digit and take "1e3", "1,2" or "1e-320" for 1; those are errors here.

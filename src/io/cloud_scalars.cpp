@@ -33,6 +33,14 @@ std::vector<std::string_view> split_words(std::string_view line) {
   return words;
 }
 
+std::string printable(std::string_view text, std::size_t max) {
+  std::string out(text.substr(0, max));
+  for (char& c : out) {
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+  }
+  return text.size() > max ? out + "..." : out;
+}
+
 std::optional<std::uint64_t> parse_count(std::string_view token) {
   if (token.empty() || !std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; })) {
     return std::nullopt;

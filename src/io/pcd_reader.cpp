@@ -86,13 +86,13 @@ geometry::PointCloud parse_pcd(std::string_view bytes) {
     ++line_no;
     const std::vector<std::string_view> words = split_words(line);
     if (words.empty() || words[0][0] == '#') continue;
-    const std::string key(words[0].substr(0, 40));
+    const std::string key = printable(words[0], 40);
     const auto where = " (header line " + std::to_string(line_no) + ")";
     // Every number of the header is a whole token of digits ('1e308' is not 1, nor 'abc' 0).
     const auto count = [&](std::string_view w) {
       const std::optional<std::uint64_t> v = parse_count(w);
       if (!v) {
-        fail(key + " value '" + std::string(w.substr(0, 40)) + "' is not a whole number" + where +
+        fail(key + " value '" + printable(w, 40) + "' is not a whole number" + where +
              "; expected decimal digits");
       }
       return *v;
@@ -115,7 +115,7 @@ geometry::PointCloud parse_pcd(std::string_view bytes) {
     } else if (key == "TYPE") {
       for (std::size_t k = 1; k < words.size(); ++k) {
         if (words[k].size() != 1 || std::string_view("FIU").find(words[k][0]) == std::string_view::npos) {
-          fail("TYPE '" + std::string(words[k].substr(0, 40)) + "'" + where + ": expected F, I or U");
+          fail("TYPE '" + printable(words[k], 40) + "'" + where + ": expected F, I or U");
         }
         types.push_back(words[k][0]);
       }

@@ -50,11 +50,10 @@ struct Header {
 
 // A header line as it may be quoted in a message: short, printable.
 std::string quoted(std::string_view line) {
-  std::string q(line.substr(0, 60));
-  for (char& c : q) {
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
-  }
-  return "'" + q + (line.size() > 60 ? "...'" : "'");
+  std::string q(1, '\'');  // (not "'" + std::string: GCC 12 warns falsely of an overlap there)
+  q += printable(line, 60);
+  q += '\'';
+  return q;
 }
 
 // The header, line by line up to its own 'end_header' line (not the first occurrence of the
@@ -154,16 +153,24 @@ void check_counts(const Header& h, std::size_t body_size, std::size_t last) {
   }
 }
 
-// Reads whitespace-separated numbers from the ASCII body.
+// Reads whitespace-separated numbers from the ASCII body; errors name the item being read.
 struct AsciiCursor {
   const char* p;
   const char* end;
+  const Element* element = nullptr;
+  std::size_t item = 0;
   double next() {
     while (p < end && (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r')) ++p;
-    if (p >= end) fail("the data ends before the header's element counts are met");
+    // Built only on failure: this runs once per value.
+    const auto where = [&] { return element ? " (" + element->name + " " + std::to_string(item) + ")" : std::string(); };
+    if (p >= end) fail("the data ends before the header's element counts are met" + where());
     double v = 0;
     const auto r = std::from_chars(p, end, v);
-    if (r.ec != std::errc()) fail("malformed number in the data: '" + std::string(p, std::min<std::size_t>(20, static_cast<std::size_t>(end - p))) + "'");
+    if (r.ec != std::errc()) {
+      const char* word_end = std::find_if(p, end, [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; });
+      fail("malformed number in the data" + where() + ": '" +
+           printable(std::string_view(p, static_cast<std::size_t>(word_end - p)), 20) + "'; expected a decimal number");
+    }
     p = r.ptr;
     return v;
   }
@@ -217,7 +224,9 @@ geometry::PointCloud parse_ply(std::string_view bytes) {
       return v;
     };
     double xyz[3] = {0, 0, 0};
+    ascii.element = &e;
     for (std::size_t item = 0; item < e.count; ++item) {
+      ascii.item = item;
       for (std::size_t k = 0; k < e.properties.size(); ++k) {
         const Property& prop = e.properties[k];
         std::size_t n = 1;

@@ -211,6 +211,13 @@ TEST_F(PointCloudIo, HeaderCountsAreWholeTokens) {
   wrap.append(reinterpret_cast<const char*>(sizes), 8);
   wrap += '\0';
   expect_error(write_text("wrap.pcd", wrap), "more than a compressed block can hold");
+  // Data errors name the item, and quote only printable text.
+  expect_error(write_text("m.ply", "ply\nformat ascii 1.0\nelement vertex 2" + kPlyTail + "4 \x01x 6\n"),
+               "PLY: malformed number in the data (vertex 1): '?x'; expected a decimal number");
+  expect_error(write_text("e.ply", "ply\nformat ascii 1.0\nelement vertex 2" + kPlyTail),
+               "the data ends before the header's element counts are met (vertex 1)");
+  expect_error(write_text("q.pcd", fields + "SIZE 4 4 4\nTYPE F F F\nPOINTS \x02\nDATA ascii\n1 2 3\n"),
+               "POINTS value '?' is not a whole number");
   // Valid files still read; a comment may mention end_header.
   const geometry::PointCloud ok =
       read_point_cloud(write_text("ok.ply", "ply\nformat ascii 1.0\ncomment no end_header here\nelement vertex 1" + kPlyTail));
