@@ -28,12 +28,13 @@ geometry::PointCloud parse_xyz(std::string_view text);
 // first non-digit and take "1e3", "1,2" or "1e-320" for 1; those are errors here.
 [[nodiscard]] std::optional<std::uint64_t> parse_count(std::string_view token);
 
-// Checks a PLY file's header (magic, format, elements and properties, the 'end_header' line)
-// and that a file of `file_size` bytes can hold the items every element announces, without
-// reading the body: `head` is the file's start, holding at least the header. Throws
-// std::runtime_error naming the header line. Used before handing a PLY mesh to assimp, whose
-// reader (5.2.5) hangs on a header without 'end_header'.
-void validate_ply(std::string_view head, std::uint64_t file_size);
+// Checks a whole PLY mesh before assimp reads it: the header (magic, format, elements and
+// properties, the 'end_header' line), the counts against the file's length, then every value:
+// finite, list lengths whole, each face a polygon (3 or more indices) of existing vertices.
+// Throws std::runtime_error naming the header line or the item. assimp's PLY reader (5.2.5)
+// hangs on a header without 'end_header' and aborts (ai_assert) on faces of fewer than 3
+// indices.
+void validate_ply_mesh(std::string_view bytes);
 
 // Scalar types shared by PLY and PCD: reads one value of `type` at `p` as a double.
 enum class ScalarType { i8, u8, i16, u16, i32, u32, i64, u64, f32, f64 };

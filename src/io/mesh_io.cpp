@@ -119,25 +119,21 @@ void append(std::string& s, float x) {
 
 namespace {
 
-// assimp's PLY reader (5.2.5) loops forever on a header that stops before 'end_header', and
-// trusts the header's counts: a PLY file (by extension or by its magic, which assimp also
-// sniffs) has its header checked by our own reader first.
-void check_ply_header(const std::filesystem::path& path) {
-  constexpr std::size_t kMaxHeader = 1 << 20;
+// assimp's PLY reader (5.2.5) loops forever on a header that stops before 'end_header', aborts
+// (ai_assert) on a face of fewer than 3 indices, and trusts the header's counts: a PLY file (by
+// extension or by its magic, which assimp also sniffs) is checked by our own reader first.
+void check_ply(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open for reading");
-  std::string head(kMaxHeader, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
+  char magic[5] = {};
+  in.read(magic, 4);
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  const bool magic = head.rfind("ply", 0) == 0 && head.size() > 3 && (head[3] == '\n' || head[3] == '\r');
-  if (ext != ".ply" && !magic) return;
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) fail(path, "cannot read its size: " + ec.message());
+  const bool sniffed = std::string_view(magic, 3) == "ply" && (magic[3] == '\n' || magic[3] == '\r');
+  if (ext != ".ply" && !sniffed) return;
   try {
-    detail::validate_ply(head, size);
+    const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
+    detail::validate_ply_mesh(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
   } catch (const std::runtime_error& e) {
     fail(path, e.what());
   }
@@ -148,7 +144,7 @@ void check_ply_header(const std::filesystem::path& path) {
 TriangleMesh load_mesh(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) fail(path, "no such file");
-  check_ply_header(path);
+  check_ply(path);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |

@@ -178,9 +178,61 @@ struct AsciiCursor {
 
 }  // namespace
 
-void validate_ply(std::string_view head, std::uint64_t file_size) {
-  const Header h = parse_header(head);
-  check_counts(h, static_cast<std::size_t>(file_size - std::min<std::uint64_t>(file_size, h.body)), h.elements.size());
+void validate_ply_mesh(std::string_view bytes) {
+  const Header h = parse_header(bytes);
+  check_counts(h, bytes.size() - h.body, h.elements.size());
+  const char* p = bytes.data() + h.body;
+  const char* end = bytes.data() + bytes.size();
+  AsciiCursor ascii{p, end};
+  const bool big = h.format == Format::binary_be;
+  const auto next_value = [&](ScalarType type) {
+    if (h.format == Format::ascii) return ascii.next();
+    if (static_cast<std::size_t>(end - p) < scalar_size(type)) fail("the data is truncated");
+    const double v = read_scalar(p, type, big);
+    p += scalar_size(type);
+    return v;
+  };
+  // Every value is read: assimp aborts (ai_assert) on faces that are not polygons, and reads
+  // indices and lengths from misaligned data as they come.
+  std::uint64_t vertices = 0;
+  bool have_vertices = false;
+  for (const Element& e : h.elements) {
+    const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
+    if (is_vertex) {
+      vertices = e.count;
+      have_vertices = true;
+    }
+    if (is_face && !have_vertices) fail("the 'face' element comes before the 'vertex' element");
+    ascii.element = &e;
+    for (std::size_t item = 0; item < e.count; ++item) {
+      ascii.item = item;
+      for (const Property& prop : e.properties) {
+        const bool indices = is_face && prop.is_list && (prop.name == "vertex_indices" || prop.name == "vertex_index");
+        std::size_t n = 1;
+        if (prop.is_list) {
+          const double c = next_value(prop.count_type);
+          if (!(c >= 0 && c <= 1e6) || c != std::floor(c)) {
+            fail(e.name + " " + std::to_string(item) + ": list length " + std::to_string(c) + " of '" + prop.name +
+                 "' is not a whole number in [0, 1e6]");
+          }
+          if (indices && c < 3) {
+            fail("face " + std::to_string(item) + " has " + std::to_string(static_cast<int>(c)) +
+                 " vertex indices; expected at least 3 (a polygon)");
+          }
+          n = static_cast<std::size_t>(c);
+        }
+        for (std::size_t j = 0; j < n; ++j) {
+          const double v = next_value(prop.type);
+          if (!std::isfinite(v)) fail(e.name + " " + std::to_string(item) + ": '" + prop.name + "' is not finite");
+          if (indices && (v < 0 || v >= static_cast<double>(vertices) || v != std::floor(v))) {
+            fail("face " + std::to_string(item) + ": vertex index " + std::to_string(v) + " is not one of the " +
+                 std::to_string(vertices) + " vertices");
+          }
+        }
+      }
+    }
+  }
+  if (!have_vertices) fail("no 'vertex' element");
 }
 
 geometry::PointCloud parse_ply(std::string_view bytes) {

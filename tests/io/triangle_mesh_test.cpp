@@ -229,6 +229,14 @@ TEST_F(MeshIo, PlyHeadersAreCheckedBeforeAssimp) {
   const fs::path count = write_text("count.ply", "ply\nformat ascii 1.0\nelement vertex 3e0\nproperty float x\nend_header\n");
   m = load_error(count);
   EXPECT_NE(m.find("the count '3e0' is not a whole number (header line 3"), std::string::npos) << m;
+  // Faces that are no polygons, or name no vertex, made assimp abort (ai_assert, SIGABRT).
+  const std::string ok_header = header + "end_header\n0 0 0\n1 0 0\n0 1 0\n";
+  m = load_error(write_text("line.ply", ok_header + "2 0 1\n"));
+  EXPECT_NE(m.find("PLY: face 0 has 2 vertex indices; expected at least 3 (a polygon)"), std::string::npos) << m;
+  m = load_error(write_text("index.ply", ok_header + "3 0 1 7\n"));
+  EXPECT_NE(m.find("PLY: face 0: vertex index 7.000000 is not one of the 3 vertices"), std::string::npos) << m;
+  m = load_error(write_text("junk.ply", header + "end_header\n0 0 0double\n1 0 0\n0 1 0\n3 0 1 2\n"));
+  EXPECT_NE(m.find("PLY: malformed number in the data (vertex 1): 'double'"), std::string::npos) << m;
   // A complete header still loads through assimp.
   EXPECT_EQ(load_mesh(write_text("ok.ply", header + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")).triangles.size(), 1u);
 }
