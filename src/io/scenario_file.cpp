@@ -322,7 +322,7 @@ class ScenarioParser : public detail::YamlReader {
 }  // namespace
 
 ScenarioFile load_scenario_file(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
-  const ScenarioParser parser(path);
+  ScenarioParser parser(path);
   YAML::Node root = parser.load();
   for (const std::string& text : overrides) {
     const std::size_t eq = text.find('=');
@@ -357,6 +357,7 @@ ScenarioFile load_scenario_file(const std::filesystem::path& path, const std::ve
       chain.push_back(next);
     }
     chain.back()[keys.back()] = value;
+    parser.add_origin(value, "--set '" + text + "'");
   }
   return parser.scenario(root);
 }

@@ -30,7 +30,17 @@ class YamlReader {
 
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
 
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const { fail(at.Mark(), what); }
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const {
+    for (const auto& [value, origin] : origins_) {
+      if (holds(value, at)) throw std::runtime_error(origin + ": " + what);
+    }
+    fail(at.Mark(), what);
+  }
+
+  /// Marks `value`, and everything under it, as given elsewhere than in the file (a command
+  /// line's "--set 'key=value'"): an error found in it names `origin`, not a line of the file
+  /// (its marks count lines of the override's own text).
+  void add_origin(const YAML::Node& value, std::string origin) { origins_.emplace_back(value, std::move(origin)); }
   [[noreturn]] void fail(const YAML::Mark& mark, const std::string& what) const {
     std::string where = kind_ + " '" + path_.string() + "'";
     if (mark.line >= 0) where += " line " + std::to_string(mark.line + 1);
@@ -157,6 +167,26 @@ class YamlReader {
   /// yaml-cpp keeps every pair of a map, but `map[key]` finds the first: a repeated key would
   /// be taken silently (the first winning). Rejects one anywhere under `node`, through
   /// `report(mark, message)`, which must throw.
+  // Whether `at` is `tree` or a node under it (by identity, not by value).
+  static bool holds(const YAML::Node& tree, const YAML::Node& at, int depth = 0) {
+    try {
+      if (tree.is(at)) return true;
+    } catch (const YAML::Exception&) {
+      return false;  // an invalid node is under nothing
+    }
+    if (depth > kMaxDepth) return false;
+    if (tree.IsMap()) {
+      for (auto it = tree.begin(); it != tree.end(); ++it) {
+        if (holds(it->first, at, depth + 1) || holds(it->second, at, depth + 1)) return true;
+      }
+    } else if (tree.IsSequence()) {
+      for (const YAML::Node& item : tree) {
+        if (holds(item, at, depth + 1)) return true;
+      }
+    }
+    return false;
+  }
+
   template <class Report>
   static void check_unique_keys(const YAML::Node& node, const Report& report, int depth = 0) {
     if (depth > kMaxDepth) report(node.Mark(), "nested deeper than " + std::to_string(kMaxDepth) + " levels");
@@ -180,6 +210,7 @@ class YamlReader {
  private:
   std::string kind_;
   std::filesystem::path path_;
+  std::vector<std::pair<YAML::Node, std::string>> origins_;
 };
 
 }  // namespace vbic::io::detail

@@ -89,6 +89,12 @@ TEST(ScenarioFile, OverridesApplyBeforeTheChecks) {
   EXPECT_EQ(s.seed, 9u);
   EXPECT_NE(error_of(kMinimal, {"scan.bogus=1"}).find("unknown key 'bogus' in scan"), std::string::npos);
   EXPECT_NE(error_of(kMinimal, {"novalue"}).find("expected dotted.key=value"), std::string::npos);
+  // An error in an override's value names the override, not "line 1" of the file.
+  const std::string e = error_of(kMinimal, {"scan.passes=many"});
+  EXPECT_NE(e.find("--set 'scan.passes=many': 'passes': expected a number, got 'many'"), std::string::npos) << e;
+  EXPECT_EQ(e.find("line 1"), std::string::npos) << e;
+  const std::string r = error_of(kMinimal, {"camera={rate_hz: 1e9}"});
+  EXPECT_NE(r.find("--set 'camera={rate_hz: 1e9}': 'rate_hz': expected a number in [0.1, 100] Hz"), std::string::npos) << r;
 }
 
 }  // namespace
