@@ -1,5 +1,6 @@
 // Meshes in through assimp (any format it reads), out as OBJ + MTL + PNG written by hand: the
 // OBJ writer is a few lines and keeps the output byte-for-byte deterministic.
+#include "cloud_readers.hpp"
 #include "image_codec.hpp"
 #include "vbic/io/atomic_file.hpp"
 #include "vbic/io/triangle_mesh.hpp"
@@ -11,8 +12,10 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -114,9 +117,34 @@ void append(std::string& s, float x) {
 
 }  // namespace
 
+namespace {
+
+// assimp's PLY reader (5.2.5) loops forever on a header that stops before 'end_header', aborts
+// (ai_assert) on a face of fewer than 3 indices, and trusts the header's counts: a PLY file (by
+// extension or by its magic, which assimp also sniffs) is checked by our own reader first.
+void check_ply(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open for reading");
+  char magic[5] = {};
+  in.read(magic, 4);
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const bool sniffed = std::string_view(magic, 3) == "ply" && (magic[3] == '\n' || magic[3] == '\r');
+  if (ext != ".ply" && !sniffed) return;
+  try {
+    const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
+    detail::validate_ply_mesh(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  } catch (const std::runtime_error& e) {
+    fail(path, e.what());
+  }
+}
+
+}  // namespace
+
 TriangleMesh load_mesh(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) fail(path, "no such file");
+  check_ply(path);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
