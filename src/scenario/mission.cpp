@@ -227,6 +227,7 @@ void Mission::third_person_view(const geometry::Posed& X_WB) const {
 
 MissionResult Mission::run() {
   const auto wall0 = std::chrono::steady_clock::now();
+  last_report_wall_ = wall0;
   std::optional<PhaseFailure> failure;
   double phase_start_s = world_->time_s();
   try {
@@ -247,7 +248,7 @@ MissionResult Mission::run() {
     if (!failure) failure = retreat();
   } catch (const VisionLost& lost) {
     failure = PhaseFailure{"tracking_lost", phase_ + ": " + lost.message};
-    result_.phases.push_back({phase_, "tracking_lost", lost.message, phase_start_s, world_->time_s()});
+    report({phase_, "tracking_lost", lost.message, phase_start_s, world_->time_s()});
   }
   // What the controller was told against the truth, at every control tick.
   double position_sq = 0, attitude_sq = 0;

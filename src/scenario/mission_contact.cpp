@@ -29,13 +29,13 @@ std::optional<PhaseFailure> Mission::approach() {
   while (!touched() && world_->time_s() < creep_end_s) fly(tick_s);
   if (!touched()) {
     const std::string why = "no touch within " + std::to_string(kOvertravelM * 100).substr(0, 3) + " cm beyond the mapped surface";
-    result_.phases.push_back({"approach", "no_contact", why, t0, world_->time_s()});
+    report({"approach", "no_contact", why, t0, world_->time_s()});
     return PhaseFailure{"no_contact", "approach: " + why};
   }
   touch_s_ = world_->time_s();
   touch_log_index_ = log_.size() - 1;
   if (!loop_->set_gains(contact_gains_)) {
-    result_.phases.push_back({"approach", "tank_empty", "cannot pay for the interaction gains", t0, world_->time_s()});
+    report({"approach", "tank_empty", "cannot pay for the interaction gains", t0, world_->time_s()});
     return PhaseFailure{"tank_empty", "the tank cannot pay for switching to the interaction gains"};
   }
   // The touch tells where the surface is along the normal, as the robot sees it (the map's error
@@ -83,10 +83,10 @@ std::optional<PhaseFailure> Mission::approach() {
   std::snprintf(line, sizeof line, "touched at %.2f s, %+.1f mm from the mapped surface; pressing %.2f N (f_d %.2f N) %.2f s later, peak %.2f N",
                 touch_s_ - t0, 1e3 * surface_shift_m_, normal_force(), first.f_d, world_->time_s() - touch_s_, m.first_touch_peak_N);
   if (std::isnan(in_band_since)) {
-    result_.phases.push_back({"approach", "force_not_settled", line, t0, world_->time_s()});
+    report({"approach", "force_not_settled", line, t0, world_->time_s()});
     return PhaseFailure{"force_not_settled", std::string("approach: the force did not settle within 5 % of f_d (") + line + ")"};
   }
-  result_.phases.push_back({"approach", "ok", line, t0, world_->time_s()});
+  report({"approach", "ok", line, t0, world_->time_s()});
   say(std::string("approach: ") + line);
   return std::nullopt;
 }
@@ -149,7 +149,7 @@ std::optional<PhaseFailure> Mission::slide() {
   char line[160];
   std::snprintf(line, sizeof line, "force RMS error %.3f N, path RMS error %.1f mm, contact %.1f %%, tank min %.1f J",
                 m.force_rmse_N, 1e3 * m.path_rmse_m, 100 * m.contact_fraction, m.tank_min_J);
-  result_.phases.push_back({"slide", failure ? failure->status : "ok", failure ? failure->message : line, t0, world_->time_s()});
+  report({"slide", failure ? failure->status : "ok", failure ? failure->message : line, t0, world_->time_s()});
   say(std::string("slide: ") + line);
   return failure;
 }
@@ -165,7 +165,7 @@ std::optional<PhaseFailure> Mission::retreat() {
   fly_ramp(clear, sc_.timing.approach_speed_mps, 0.5, last.f_d, 0.0);
   const bool switched = loop_->set_gains(free_gains_);
   fly_ramp(away, sc_.timing.approach_speed_mps * 2, 1.0);
-  result_.phases.push_back({"retreat", "ok", switched ? "clear of the surface" : "clear (kept the interaction gains)", t0,
+  report({"retreat", "ok", switched ? "clear of the surface" : "clear (kept the interaction gains)", t0,
                             world_->time_s()});
   return std::nullopt;
 }

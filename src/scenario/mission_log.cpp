@@ -83,7 +83,7 @@ void write_metrics_json(const std::filesystem::path& path, const MissionResult& 
       const PhaseReport& p = r.phases[k];
       out << (k ? "," : "") << "\n    {\"name\": " << json_string(p.name) << ", \"status\": " << json_string(p.status)
           << ", \"message\": " << json_string(p.message) << ", \"start_s\": " << num(p.start_s)
-          << ", \"end_s\": " << num(p.end_s) << "}";
+          << ", \"end_s\": " << num(p.end_s) << ", \"wall_s\": " << num(p.wall_s) << "}";
     }
     out << "\n  ],\n";
     out << "  \"mapping\": {\"ate_rmse_m\": " << num(m.ate_rmse_m) << ", \"map_median_err_m\": " << num(m.map_median_err_m)

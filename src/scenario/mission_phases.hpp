@@ -120,6 +120,13 @@ class Mission {
     options_.progress(prefix + line);
   }
   [[nodiscard]] double normal_force() const;
+  // Adds a phase's report, with the wall-clock time spent since the previous one.
+  void report(PhaseReport phase) {
+    const auto now = std::chrono::steady_clock::now();
+    phase.wall_s = std::chrono::duration<double>(now - last_report_wall_).count();
+    last_report_wall_ = now;
+    result_.phases.push_back(std::move(phase));
+  }
   [[nodiscard]] bool touched() const;
 
   const io::ScenarioFile& sc_;
@@ -177,6 +184,7 @@ class Mission {
   double surface_shift_m_ = 0;        // where the touch found the surface, along the first normal, from the map's
   MissionResult result_;
   std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_report_wall_ = wall_start_;
 };
 
 }  // namespace vbic::scenario::detail

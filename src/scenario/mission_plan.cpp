@@ -20,7 +20,7 @@ std::optional<PhaseFailure> Mission::plan() {
   const std::unique_ptr<planning::Curve> curve = planning::make_curve(spec, polyline);
   const std::vector<planning::CurveSample> samples = planning::sample_by_count(*curve, sc_.curve.samples);
   if (map_W_.size() < 50) {
-    result_.phases.push_back({"plan", "too_few_map_points", std::to_string(map_W_.size()) + " map points", t0, t0});
+    report({"plan", "too_few_map_points", std::to_string(map_W_.size()) + " map points", t0, t0});
     return PhaseFailure{"too_few_map_points", "the map has " + std::to_string(map_W_.size()) + " points"};
   }
   planning::ProjectionParams params;
@@ -83,7 +83,7 @@ std::optional<PhaseFailure> Mission::plan() {
     const std::string why = "footpoint " + std::to_string(*first_bad) + " is " +
                             std::string(planning::to_string(footpoints[*first_bad].status)) + " (" + std::to_string(ok) + "/" +
                             std::to_string(footpoints.size()) + " ok)";
-    result_.phases.push_back({"plan", "footpoint_not_ok", why, t0, t0});
+    report({"plan", "footpoint_not_ok", why, t0, t0});
     return PhaseFailure{"footpoint_not_ok", why};
   }
   const double f0 = sc_.force.start_N, f1 = sc_.force.end_N;
@@ -99,7 +99,7 @@ std::optional<PhaseFailure> Mission::plan() {
   std::snprintf(line, sizeof line,
                 "%zu footpoints ok (%d from the dense cloud, %d bridged), RMS error %.1f mm, normals %.1f deg; slide %.1f s",
                 footpoints.size(), filled, bridged, 1e3 * m.footpoint_rmse_m, m.normal_mean_err_deg, trajectory_->duration());
-  result_.phases.push_back({"plan", "ok", line, t0, t0});
+  report({"plan", "ok", line, t0, t0});
   say(std::string("plan: ") + line);
   return std::nullopt;
 }
@@ -150,7 +150,7 @@ std::optional<PhaseFailure> Mission::rescan_holes() {
   char line[160];
   std::snprintf(line, sizeof line, "%zu hole(s) looked at from %.2f m: %zu frames used, %zu dense points added",
                 hole_points_W_.size(), standoff, frames, added_M.size());
-  result_.phases.push_back({"rescan", added_M.empty() ? "nothing_seen" : "ok", line, t0, world_->time_s()});
+  report({"rescan", added_M.empty() ? "nothing_seen" : "ok", line, t0, world_->time_s()});
   say(std::string("rescan: ") + line);
   return std::nullopt;
 }

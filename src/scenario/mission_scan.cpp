@@ -20,7 +20,7 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
   }
   fly(0.05);  // the first motion-capture samples arrive
   fly_ramp(plan.X_WB.front() * robot_.tool.X_BE, sc_.scan.speed_mps, 2.0);
-  result_.phases.push_back({"takeoff", "ok", "at the first viewpoint", 0, world_->time_s()});
+  report({"takeoff", "ok", "at the first viewpoint", 0, world_->time_s()});
 
   phase_ = "scan";
   const double t0 = world_->time_s();
@@ -30,7 +30,7 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
       std::to_string(static_cast<int>(plan.duration_s)) + " s");
   fly(plan.duration_s + 1e-3);
   if (lost_in_a_row_ >= 10) {
-    result_.phases.push_back({"scan", "tracking_lost", last_track_message_, t0, world_->time_s()});
+    report({"scan", "tracking_lost", last_track_message_, t0, world_->time_s()});
     return PhaseFailure{"tracking_lost", "scan: no pose for 10 frames in a row (" + last_track_message_ + ")"};
   }
   if (!dumped_t_.empty()) {  // the frame folder's pose list and calibration, as vbic render writes them
@@ -39,7 +39,7 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
                           {calibration_.intrinsics, sc_.camera.mode == "stereo" ? sc_.camera.baseline_m : 0.0, 1000.0,
                            sc_.camera.mode});
   }
-  result_.phases.push_back({"scan", "ok", std::to_string(cameras_.size()) + " frames", t0, world_->time_s()});
+  report({"scan", "ok", std::to_string(cameras_.size()) + " frames", t0, world_->time_s()});
   return std::nullopt;
 }
 
@@ -53,7 +53,7 @@ std::optional<PhaseFailure> Mission::build_map() {
   m.frames_lost = summary.frames_lost;
   m.keyframes = summary.keyframes;
   if (!summary.ok || !X_WM_) {
-    result_.phases.push_back({"mapping", "mapping_failed", summary.message, t0, t0});
+    report({"mapping", "mapping_failed", summary.message, t0, t0});
     return PhaseFailure{"mapping_failed", "global bundle adjustment: " + summary.message};
   }
   const std::vector<perception::TrajectoryPose> estimated = mapper_->trajectory();
@@ -113,7 +113,7 @@ std::optional<PhaseFailure> Mission::build_map() {
   std::snprintf(line, sizeof line, "%d points, %d keyframes; ATE %.1f mm, map median error %.1f mm; dense %d points, %.1f mm",
                 m.map_points, m.keyframes, 1e3 * m.ate_rmse_m, 1e3 * m.map_median_err_m, m.dense_points,
                 1e3 * m.dense_median_err_m);
-  result_.phases.push_back({"mapping", "ok", line, t0, world_->time_s()});
+  report({"mapping", "ok", line, t0, world_->time_s()});
   say(std::string("mapping: ") + line);
   return std::nullopt;
 }

@@ -30,6 +30,7 @@ struct PhaseReport {
   std::string status;   ///< "ok" or why not
   std::string message;
   double start_s = 0, end_s = 0;  ///< simulated time
+  double wall_s = NAN;            ///< wall-clock time spent since the previous phase's report (s)
 };
 
 struct MissionMetrics {
