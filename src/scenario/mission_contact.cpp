@@ -38,12 +38,12 @@ std::optional<PhaseFailure> Mission::approach() {
     report({"approach", "tank_empty", "cannot pay for the interaction gains", t0, world_->time_s()});
     return PhaseFailure{"tank_empty", "the tank cannot pay for switching to the interaction gains"};
   }
-  // The touch tells where the surface is along the normal, as the robot sees it (the map's error
-  // and the state's bias there together): δ_off is counted from the felt surface from now on.
+  // Where the touch found the surface along the normal, as the robot sees it (the map's error
+  // there and the state's): reported, not used. Counting δ_off from it was tried: the map's error
+  // varies along the path, so carrying the first footpoint's into the slide made the force worse.
   const Eigen::Vector3d p_WE_touch = (believed_X_WB() * robot_.tool.X_BE).translation();
-  surface_shift_m_ = std::clamp((p_WE_touch - first.p_WF).dot(first.n_W), -kOvertravelM, kTouchZoneM);
-  geometry::Posed press_goal = first.X_WD;
-  press_goal.translation() += surface_shift_m_ * first.n_W;
+  surface_shift_m_ = (p_WE_touch - first.p_WF).dot(first.n_W);
+  const geometry::Posed& press_goal = first.X_WD;
   // The force rises with the press ramp's lag matched to the normal axis' damper (setpoint_ramp.hpp).
   const double lag_s = contact_gains_.damping(3, 3) / normal_stiffness_N_per_m(contact_gains_);
   // (A zero f_d only asks the tool to stay on the surface: it moves there without a press.)
@@ -57,8 +57,9 @@ std::optional<PhaseFailure> Mission::approach() {
   const double give_up_s = world_->time_s() + press.duration_s + kMaxSettleS;
   while (world_->time_s() < give_up_s) {
     fly(tick_s);
-    // The robot decides on its force sensor: the pressing force along the tool, −f_x in E.
-    const double sensed_N = -log_.back().sample.W_E_contact[3];
+    // The robot decides on its force sensor: the pressing force along the tool, −f_x in E,
+    // averaged over kForceWindowS as a force/torque sensor's reading is filtered.
+    const double sensed_N = window_mean(log_.size() - 1, [](const LogRow& r) { return -r.sample.W_E_contact[3]; });
     const bool in_band = first.f_d <= 0 || std::abs(sensed_N - first.f_d) <= 0.05 * first.f_d;
     if (!in_band) in_band_since = NAN;
     if (in_band && std::isnan(in_band_since)) in_band_since = world_->time_s();
@@ -68,10 +69,11 @@ std::optional<PhaseFailure> Mission::approach() {
     }
   }
   MissionMetrics& m = result_.metrics;
-  // Evaluated on the true contact force: the last entry into the 5 % band before the slide.
+  // Evaluated on the true contact force (averaged as the sensor's): the last entry into the 5 %
+  // band before the slide.
   m.force_settle_s = NAN;
   for (std::size_t k = touch_log_index_; k < log_.size(); ++k) {
-    const bool in = std::abs(log_[k].normal_force_N - first.f_d) <= 0.05 * first.f_d;
+    const bool in = std::abs(window_mean(k, [](const LogRow& r) { return r.normal_force_N; }) - first.f_d) <= 0.05 * first.f_d;
     if (!in) m.force_settle_s = NAN;
     if (in && std::isnan(m.force_settle_s)) m.force_settle_s = log_[k].sample.time_s - touch_s_;
   }
@@ -80,7 +82,7 @@ std::optional<PhaseFailure> Mission::approach() {
     m.first_touch_peak_N = std::max(m.first_touch_peak_N, log_[k].normal_force_N);
   }
   char line[200];
-  std::snprintf(line, sizeof line, "touched at %.2f s, %+.1f mm from the mapped surface; pressing %.2f N (f_d %.2f N) %.2f s later, peak %.2f N",
+  std::snprintf(line, sizeof line, "touched at %.2f s, %+.1f mm from the mapped surface as believed; pressing %.2f N (f_d %.2f N) %.2f s later, peak %.2f N",
                 touch_s_ - t0, 1e3 * surface_shift_m_, normal_force(), first.f_d, world_->time_s() - touch_s_, m.first_touch_peak_N);
   if (std::isnan(in_band_since)) {
     report({"approach", "force_not_settled", line, t0, world_->time_s()});
@@ -89,6 +91,15 @@ std::optional<PhaseFailure> Mission::approach() {
   report({"approach", "ok", line, t0, world_->time_s()});
   say(std::string("approach: ") + line);
   return std::nullopt;
+}
+
+// The mean of value(row) over the rows of the last kForceWindowS up to row `last` (from the touch on).
+double Mission::window_mean(std::size_t last, double (*value)(const LogRow&)) const {
+  const std::size_t rows = std::max<std::size_t>(1, std::lround(kForceWindowS * sc_.gains.control_rate_hz));
+  const std::size_t first = last + 1 >= touch_log_index_ + rows ? last + 1 - rows : touch_log_index_;
+  double sum = 0;
+  for (std::size_t k = first; k <= last; ++k) sum += value(log_[k]);
+  return sum / static_cast<double>(last - first + 1);
 }
 
 // The touch, as the tool's force/torque sensor tells it (no ground truth): a force above kTouchForceN.
@@ -100,12 +111,7 @@ std::optional<PhaseFailure> Mission::slide() {
   phase_ = "slide";
   const double t0 = world_->time_s();
   const planning::InteractionTrajectory& traj = *trajectory_;
-  // The plan, with δ_off counted from the surface the touch felt (along each sample's normal).
-  loop_->set_setpoint([&traj, shift = surface_shift_m_](double tau) {
-    planning::DesiredState d = traj.at(tau);
-    d.X_WD.translation() += shift * d.n_W;
-    return interaction_setpoint(d);
-  });
+  loop_->set_setpoint(interaction_setpoint_source(traj));
   double force_sq = 0, path_sq = 0, tank_min = INFINITY;
   int ticks = 0, contact = 0, out_of_contact = 0, stalled = 0;
   std::optional<PhaseFailure> failure;

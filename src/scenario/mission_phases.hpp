@@ -77,6 +77,8 @@ constexpr double kTouchForceN = 0.2;
 // and rebounds (a lightly damped contact); pressing from nothing would let it bounce off.
 constexpr double kTouchPreload = 0.25;
 constexpr double kSettledS = 0.3;
+// The force is judged on its mean over this window, as a force/torque sensor's reading is filtered.
+constexpr double kForceWindowS = 0.05;
 constexpr double kMaxSettleS = 3.0;
 
 // Seconds at rest before take-off in which the IMU's biases are measured (state_source visual).
@@ -128,6 +130,7 @@ class Mission {
     result_.phases.push_back(std::move(phase));
   }
   [[nodiscard]] bool touched() const;
+  [[nodiscard]] double window_mean(std::size_t last, double (*value)(const LogRow&)) const;
 
   const io::ScenarioFile& sc_;
   MissionOptions options_;
@@ -181,7 +184,7 @@ class Mission {
   std::optional<geometry::Posed> X_WB_mid_slide_;
   double touch_s_ = NAN;              // when the force sensor first felt the surface
   std::size_t touch_log_index_ = 0;   // its row in log_
-  double surface_shift_m_ = 0;        // where the touch found the surface, along the first normal, from the map's
+  double surface_shift_m_ = 0;        // where the touch found the surface (believed), along the first normal, from the map's
   MissionResult result_;
   std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_report_wall_ = wall_start_;
