@@ -101,6 +101,17 @@ TEST(FlightLoopContact, PressingOnAWallGivesTheDesiredStaticForce) {
   }
 }
 
+// D sliding along the wall from y0 over `length` at `speed`, pressing f_d.
+SetpointSource wall_slide(double y0, double length, double speed, double f_d, double k_normal) {
+  return [=](double tau) {
+    SetpointSample s;
+    s.X_WD = pressing_pose(y0 + std::min(speed * tau, length), f_d, k_normal);
+    s.V_D[4] = speed * tau < length ? speed : 0.0;
+    s.desired_force_N = f_d;
+    return s;
+  };
+}
+
 struct SlideStats {
   int ticks = 0, in_contact = 0;
   double force_sq = 0, path_sq = 0, worst_path = 0;
@@ -126,14 +137,7 @@ TEST(FlightLoopContact, SlidesAlongAWallAtFiveCentimetresPerSecond) {
   const double y0 = -length / 2;
   loop.run_for(0.1);
   approach(loop, pressing_pose(y0, f_d, rig.k_normal()));
-  loop.set_setpoint([&](double tau) {
-    SetpointSample s;
-    const double y = y0 + std::min(speed * tau, length);
-    s.X_WD = pressing_pose(y, f_d, rig.k_normal());
-    s.V_D[4] = speed * tau < length ? speed : 0.0;
-    s.desired_force_N = f_d;
-    return s;
-  });
+  loop.set_setpoint(wall_slide(y0, length, speed, f_d, rig.k_normal()));
   SlideStats stats;
   loop.run_for(length / speed, [&](const LoopSample& s) {
     // Tangential path error: E against D within the wall's plane.
@@ -160,14 +164,7 @@ TEST(FlightLoopContact, ATankTooSmallForTheSlideStopsItWithoutPressingHarder) {
   loop.run_for(0.1);
   approach(loop, pressing_pose(y0, f_d, rig.k_normal()));
   const double available_J = loop.tank().energy_J() - rig.params.tank.min_J + rig.world->kinetic_energy_J();
-  loop.set_setpoint([&](double tau) {
-    SetpointSample s;
-    const double y = y0 + std::min(speed * tau, length);
-    s.X_WD = pressing_pose(y, f_d, rig.k_normal());
-    s.V_D[4] = speed * tau < length ? speed : 0.0;
-    s.desired_force_N = f_d;
-    return s;
-  });
+  loop.set_setpoint(wall_slide(y0, length, speed, f_d, rig.k_normal()));
   double peak = 0, lowest_tank = INFINITY, last_fraction = 1;
   int in_contact = 0, ticks = 0;
   loop.run_for(length / speed, [&](const LoopSample& s) {
