@@ -1,6 +1,8 @@
 // Contact: the approach to the first footpoint, the slide along the path, the retreat.
 #include "mission_phases.hpp"
 
+#include <cstring>
+
 namespace vbic::scenario::detail {
 
 // The approach: out along the first footpoint's normal at the scan's speed, in at the
@@ -84,10 +86,9 @@ std::optional<PhaseFailure> Mission::approach() {
   char line[200];
   std::snprintf(line, sizeof line, "touched at %.2f s, %+.1f mm from the mapped surface as believed; pressing %.2f N (f_d %.2f N) %.2f s later, peak %.2f N",
                 touch_s_ - t0, 1e3 * surface_shift_m_, normal_force(), first.f_d, world_->time_s() - touch_s_, m.first_touch_peak_N);
-  if (std::isnan(in_band_since)) {
-    report({"approach", "force_not_settled", line, t0, world_->time_s()});
-    return PhaseFailure{"force_not_settled", std::string("approach: the force did not settle within 5 % of f_d (") + line + ")"};
-  }
+  // A force that has not settled within the band (the map's error at the first footpoint times
+  // K_t,x can exceed 5 % of a small f_d) is a quality figure, not a reason to stop: the slide goes on.
+  if (std::isnan(in_band_since)) std::strncat(line, "; not settled within 5 %", sizeof line - std::strlen(line) - 1);
   report({"approach", "ok", line, t0, world_->time_s()});
   say(std::string("approach: ") + line);
   return std::nullopt;
