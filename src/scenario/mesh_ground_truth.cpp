@@ -1,46 +1,11 @@
 #include "vbic/scenario/mesh_ground_truth.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 namespace vbic::scenario {
-namespace {
-
-// Closest point on triangle abc to p, as barycentric weights (Ericson, Real-Time Collision
-// Detection, 5.1.5: Voronoi regions of vertices, edges and the face).
-Eigen::Vector3d closest_barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                    const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return {1, 0, 0};
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return {0, 1, 0};
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    const double v = d1 / (d1 - d3);
-    return {1 - v, v, 0};
-  }
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return {0, 0, 1};
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    const double w = d2 / (d2 - d6);
-    return {1 - w, 0, w};
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    return {0, 1 - w, w};
-  }
-  const double denominator = 1.0 / (va + vb + vc);
-  const double v = vb * denominator, w = vc * denominator;
-  return {1 - v - w, v, w};
-}
-
-}  // namespace
 
 MeshGroundTruth::MeshGroundTruth(const io::TriangleMesh& mesh, const geometry::Posed& X_WT) {
   mesh.validate();
@@ -66,15 +31,43 @@ MeshGroundTruth::MeshGroundTruth(const io::TriangleMesh& mesh, const geometry::P
     t.radius = std::max({(t.a - t.centre).norm(), (t.b - t.centre).norm(), (t.c - t.centre).norm()});
     triangles_.push_back(t);
   }
+  std::vector<geometry::Triangle3> soup;
+  soup.reserve(triangles_.size());
+  for (const Triangle& t : triangles_) soup.push_back({t.a, t.b, t.c});
+  bvh_ = std::make_unique<geometry::TriangleBvh>(std::move(soup));
+}
+
+ClosestPoint MeshGroundTruth::from_hit(const geometry::TriangleHit& hit) const {
+  ClosestPoint c;
+  c.distance_m = hit.distance;
+  if (hit.triangle == geometry::TriangleHit::kNone) return c;  // only degenerate triangles: as the loop did
+  const Triangle& t = triangles_[hit.triangle];
+  const Eigen::Vector3d& w = hit.barycentric;
+  c.p_W = hit.point;
+  c.n_W = (w[0] * t.na + w[1] * t.nb + w[2] * t.nc).normalized();
+  return c;
 }
 
 ClosestPoint MeshGroundTruth::closest(const Eigen::Vector3d& p_W) const {
   if (!p_W.allFinite()) throw std::invalid_argument("MeshGroundTruth::closest: point must be finite");
+  return from_hit(bvh_->closest(p_W));
+}
+
+std::vector<ClosestPoint> MeshGroundTruth::closest(std::span<const Eigen::Vector3d> p_W, int threads) const {
+  const std::vector<geometry::TriangleHit> hits = bvh_->closest(p_W, threads);
+  std::vector<ClosestPoint> out;
+  out.reserve(hits.size());
+  for (const geometry::TriangleHit& h : hits) out.push_back(from_hit(h));
+  return out;
+}
+
+ClosestPoint MeshGroundTruth::closest_brute_force(const Eigen::Vector3d& p_W) const {
+  if (!p_W.allFinite()) throw std::invalid_argument("MeshGroundTruth::closest_brute_force: point must be finite");
   ClosestPoint best;
   best.distance_m = std::numeric_limits<double>::infinity();
   for (const Triangle& t : triangles_) {
     if ((p_W - t.centre).norm() - t.radius >= best.distance_m) continue;  // cannot be closer
-    const Eigen::Vector3d w = closest_barycentric(p_W, t.a, t.b, t.c);
+    const Eigen::Vector3d w = geometry::closest_barycentric(p_W, t.a, t.b, t.c);
     const Eigen::Vector3d q = w[0] * t.a + w[1] * t.b + w[2] * t.c;
     const double d = (p_W - q).norm();
     if (d < best.distance_m) {

@@ -2,13 +2,17 @@
 /// \file
 /// Distances to the true target surface, for the metrics the paper could not have: the map
 /// points' error, the footpoints' error and the normals' error against the mesh the simulator
-/// used. Exact closest points on triangles, pruned by bounding spheres.
+/// used. Exact closest points on triangles, found through a bounding-volume hierarchy
+/// (geometry/triangle_bvh.hpp) with the very answer of a loop over every triangle.
 
 #include "vbic/geometry/se3.hpp"
+#include "vbic/geometry/triangle_bvh.hpp"
 #include "vbic/io/triangle_mesh.hpp"
 
 #include <Eigen/Core>
 
+#include <memory>
+#include <span>
 #include <vector>
 
 namespace vbic::scenario {
@@ -25,6 +29,12 @@ class MeshGroundTruth {
   MeshGroundTruth(const io::TriangleMesh& mesh, const geometry::Posed& X_WT);
   /// Throws std::invalid_argument for a non-finite point.
   [[nodiscard]] ClosestPoint closest(const Eigen::Vector3d& p_W) const;
+  /// `closest` of every point, in order, on up to `threads` threads (1 to 64); the same answers
+  /// for any count. Throws std::invalid_argument for a bad count or a non-finite point.
+  [[nodiscard]] std::vector<ClosestPoint> closest(std::span<const Eigen::Vector3d> p_W, int threads = 1) const;
+  /// The loop over every triangle (pruned by bounding spheres) that `closest` replaced, kept as
+  /// its reference in tests and benchmarks. Throws std::invalid_argument for a non-finite point.
+  [[nodiscard]] ClosestPoint closest_brute_force(const Eigen::Vector3d& p_W) const;
 
  private:
   struct Triangle {
@@ -33,7 +43,10 @@ class MeshGroundTruth {
     Eigen::Vector3d centre;
     double radius;
   };
+  [[nodiscard]] ClosestPoint from_hit(const geometry::TriangleHit& hit) const;
+
   std::vector<Triangle> triangles_;
+  std::unique_ptr<geometry::TriangleBvh> bvh_;
 };
 
 }  // namespace vbic::scenario
