@@ -36,3 +36,10 @@ if(TARGET vbic::perception AND TARGET vbic::render)
   target_compile_definitions(bench_mapping PRIVATE VBIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   vbic_set_warnings(bench_mapping)
 endif()
+
+# Closest points on the true target: the loop over every triangle against the triangle
+# hierarchy, on the bundled targets and a 100 k-triangle sphere (docs/benchmarks.md "Ground truth").
+add_executable(bench_ground_truth bench_ground_truth.cpp)
+target_link_libraries(bench_ground_truth PRIVATE vbic::scenario vbic::io benchmark::benchmark)
+target_compile_definitions(bench_ground_truth PRIVATE VBIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+vbic_set_warnings(bench_ground_truth)
