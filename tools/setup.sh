@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Shared by the README's commands: install the Debian 12 packages vbic builds with (only the
 # missing ones), then configure and build into build/. Run as root on a fresh machine.
+# Usage: bash tools/setup.sh [target...]   builds only the named CMake targets (and what they
+# need), e.g. `vbic` for the demo, which then needs about half of the build; no target: all of
+# them (tests, benchmarks, tools), as the test command does.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -20,7 +23,12 @@ if ((${#missing[@]})); then
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
+# ccache (installed above) makes a rebuild after a checkout or a clean mostly cache hits.
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DVBIC_WERROR=ON "${launcher[@]}" >/dev/null
-cmake --build build -j "$(nproc)"
+if (($#)); then
+  cmake --build build -j "$(nproc)" --target "$@"
+else
+  cmake --build build -j "$(nproc)"
+fi
