@@ -29,16 +29,31 @@ constexpr double kPadEdge = 1e-9;
 constexpr double kPadCoordinate = 1e-12;
 constexpr double kPruneMargin = 1e-9;
 constexpr double kSliverArea = 1e-3;
-constexpr std::uint32_t kLeafSize = 4;
-constexpr int kMaxDepth = 64;  // halving 2^31 triangles to leaves of 4 takes 30 levels
+// Leaves of 8 measured best (against 2 and 4) on the bundled targets: fewer nodes to miss in the
+// cache, and each triangle's own box spares most exact tests.
+constexpr std::uint32_t kLeafSize = 8;
+constexpr int kMaxDepth = 64;  // the stack holds at most one entry per level, and halving 2^31 triangles takes 31
 
-double box_distance_sq(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+template <class Box>
+double box_distance_sq(const Eigen::Vector3d& p, const Box& b) {
   double d2 = 0;
   for (int i = 0; i < 3; ++i) {
-    const double g = std::max({lo[i] - p[i], 0.0, p[i] - hi[i]});
+    const double g = std::max({static_cast<double>(b.lo[i]) - p[i], 0.0, p[i] - static_cast<double>(b.hi[i])});
     d2 += g * g;
   }
   return d2;
+}
+
+template <class Box>
+Box outward(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  Box b;
+  for (int i = 0; i < 3; ++i) {
+    b.lo[i] = static_cast<float>(lo[i]);
+    if (static_cast<double>(b.lo[i]) > lo[i]) b.lo[i] = std::nextafter(b.lo[i], -INFINITY);
+    b.hi[i] = static_cast<float>(hi[i]);
+    if (static_cast<double>(b.hi[i]) < hi[i]) b.hi[i] = std::nextafter(b.hi[i], INFINITY);
+  }
+  return b;
 }
 
 bool better(const TriangleHit& h, std::size_t index, const TriangleHit& best) {
@@ -120,7 +135,9 @@ TriangleBvh::TriangleBvh(std::vector<Triangle3> triangles) {
     }
     const double edge = std::max({(t.b - t.a).norm(), (t.c - t.b).norm(), (t.a - t.c).norm()});
     const double coordinate = std::max({t.a.cwiseAbs().maxCoeff(), t.b.cwiseAbs().maxCoeff(), t.c.cwiseAbs().maxCoeff()});
-    if ((t.b - t.a).cross(t.c - t.a).norm() < kSliverArea * edge * edge) {
+    // A repeated corner is safe: its closest point is then a corner, a point of the edge, or NaN.
+    const bool repeated = t.a == t.b || t.b == t.c || t.c == t.a;
+    if (!repeated && (t.b - t.a).cross(t.c - t.a).norm() < kSliverArea * edge * edge) {
       slivers_.push_back(i);
       sliver_triangles_.push_back(t);
       continue;
@@ -136,7 +153,11 @@ TriangleBvh::TriangleBvh(std::vector<Triangle3> triangles) {
     build(0, static_cast<std::uint32_t>(order_.size()), centroids, lo, hi);
   }
   leaf_triangles_.reserve(order_.size());
-  for (const std::uint32_t i : order_) leaf_triangles_.push_back(triangles[i]);
+  leaf_boxes_.reserve(order_.size());
+  for (const std::uint32_t i : order_) {
+    leaf_triangles_.push_back(triangles[i]);
+    leaf_boxes_.push_back(outward<Box>(lo[i], hi[i]));
+  }
 }
 
 // Median split of the centroids along the longest axis of their box: balanced, so the depth
@@ -146,16 +167,16 @@ std::uint32_t TriangleBvh::build(std::uint32_t begin, std::uint32_t end, const s
   const auto self = static_cast<std::uint32_t>(nodes_.size());
   nodes_.emplace_back();
   Node node;
-  node.lo = lo[order_[begin]];
-  node.hi = hi[order_[begin]];
+  Eigen::Vector3d b_lo = lo[order_[begin]], b_hi = hi[order_[begin]];
   Eigen::Vector3d c_lo = centroids[order_[begin]], c_hi = c_lo;
   for (std::uint32_t k = begin + 1; k < end; ++k) {
     const std::uint32_t i = order_[k];
-    node.lo = node.lo.cwiseMin(lo[i]);
-    node.hi = node.hi.cwiseMax(hi[i]);
+    b_lo = b_lo.cwiseMin(lo[i]);
+    b_hi = b_hi.cwiseMax(hi[i]);
     c_lo = c_lo.cwiseMin(centroids[i]);
     c_hi = c_hi.cwiseMax(centroids[i]);
   }
+  node.box = outward<Box>(b_lo, b_hi);
   if (end - begin <= kLeafSize) {
     node.first_or_second = begin;
     node.count = end - begin;
@@ -183,13 +204,15 @@ void TriangleBvh::closest_in_tree(const Eigen::Vector3d& p, TriangleHit& best) c
   };
   std::array<Entry, kMaxDepth> stack;
   int top = 0;
-  stack[top++] = {0, box_distance_sq(p, nodes_[0].lo, nodes_[0].hi)};
+  stack[top++] = {0, box_distance_sq(p, nodes_[0].box)};
   while (top > 0) {
     const Entry e = stack[--top];
     if (e.d2 > limit()) continue;
     const Node& node = nodes_[e.node];
     if (node.count > 0) {
       for (std::uint32_t k = node.first_or_second; k < node.first_or_second + node.count; ++k) {
+        // The triangle's own box first: a few operations against the forty of the exact test.
+        if (box_distance_sq(p, leaf_boxes_[k]) > limit()) continue;
         const TriangleHit h = closest_on_triangle(p, leaf_triangles_[k]);
         if (better(h, order_[k], best)) {
           best = h;
@@ -200,8 +223,8 @@ void TriangleBvh::closest_in_tree(const Eigen::Vector3d& p, TriangleHit& best) c
     }
     // The nearer child is searched first (pushed last), so the best tightens early.
     const std::uint32_t left = e.node + 1, right = node.first_or_second;
-    const double dl = box_distance_sq(p, nodes_[left].lo, nodes_[left].hi);
-    const double dr = box_distance_sq(p, nodes_[right].lo, nodes_[right].hi);
+    const double dl = box_distance_sq(p, nodes_[left].box);
+    const double dr = box_distance_sq(p, nodes_[right].box);
     if (dl <= dr) {
       stack[top++] = {right, dr};
       stack[top++] = {left, dl};

@@ -103,7 +103,6 @@ TEST(TriangleBvh, EqualsBruteForceWithTiesOnAHeightField) {
 TEST(TriangleBvh, EqualsBruteForceWithDegenerateTriangles) {
   std::mt19937_64 rng(11);
   std::vector<Triangle3> soup = height_field(12);
-  const std::size_t regular = soup.size();
   for (int i = 0; i < 200; ++i) {
     const Eigen::Vector3d a = random_in(rng, 1.0), d = random_in(rng, 0.2);
     soup.push_back({a, a, a});                                   // a point
@@ -112,8 +111,9 @@ TEST(TriangleBvh, EqualsBruteForceWithDegenerateTriangles) {
     soup.push_back({a, a + d, a + 0.5 * d + random_in(rng, 1e-9)});  // a sliver
   }
   const TriangleBvh bvh(soup);
-  EXPECT_GE(bvh.sliver_count(), 600u);
-  EXPECT_LE(bvh.sliver_count(), soup.size() - regular);
+  // The collinear ones and the slivers are tested on every query; a repeated corner is safe
+  // in the tree.
+  EXPECT_EQ(bvh.sliver_count(), 400u);
   expect_equal_to_brute_force(soup, queries_for(soup, rng, 3000));
 }
 

@@ -66,18 +66,24 @@ class TriangleBvh {
   [[nodiscard]] std::size_t sliver_count() const { return slivers_.size(); }
 
  private:
+  // Boxes in float, rounded outwards (so they still hold the double boxes): half the memory,
+  // and the queries' cost is mostly cache misses on nodes.
+  struct Box {
+    float lo[3], hi[3];
+  };
   // An inner node's children are nodes_[self + 1] and nodes_[second]; a leaf holds
   // leaf_triangles_[first, first + count).
-  struct Node {
-    Eigen::Vector3d lo, hi;
+  struct alignas(32) Node {
+    Box box;
     std::uint32_t first_or_second = 0;
     std::uint32_t count = 0;  // 0 for an inner node
   };
-  std::uint32_t build(std::uint32_t begin, std::uint32_t end, const std::vector<Eigen::Vector3d>& centroids, const std::vector<Eigen::Vector3d>& lo,
-                      const std::vector<Eigen::Vector3d>& hi);
+  std::uint32_t build(std::uint32_t begin, std::uint32_t end, const std::vector<Eigen::Vector3d>& centroids,
+                      const std::vector<Eigen::Vector3d>& lo, const std::vector<Eigen::Vector3d>& hi);
   void closest_in_tree(const Eigen::Vector3d& p, TriangleHit& best) const;
 
   std::vector<Triangle3> leaf_triangles_;  // in leaf order, for locality
+  std::vector<Box> leaf_boxes_;            // each leaf triangle's own (grown) box
   std::vector<std::uint32_t> order_;       // leaf_triangles_[k] is triangle order_[k] of the soup
   std::vector<Node> nodes_;
   std::vector<std::uint32_t> slivers_;     // soup indices tested on every query (see .cpp)
