@@ -197,41 +197,46 @@ std::uint32_t TriangleBvh::build(std::uint32_t begin, std::uint32_t end, const s
 void TriangleBvh::closest_in_tree(const Eigen::Vector3d& p, TriangleHit& best) const {
   if (nodes_.empty()) return;
   // The squared distance beyond which a box cannot hold a triangle at least as close as best.
-  const auto limit = [&] { return best.distance * best.distance * (1 + kPruneMargin); };
+  double limit = best.distance * best.distance * (1 + kPruneMargin);
   struct Entry {
     std::uint32_t node;
     double d2;
   };
   std::array<Entry, kMaxDepth> stack;
   int top = 0;
-  stack[top++] = {0, box_distance_sq(p, nodes_[0].box)};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (e.d2 > limit()) continue;
-    const Node& node = nodes_[e.node];
+  std::uint32_t at = 0;
+  if (box_distance_sq(p, nodes_[0].box) > limit) return;
+  for (;;) {
+    const Node& node = nodes_[at];
     if (node.count > 0) {
       for (std::uint32_t k = node.first_or_second; k < node.first_or_second + node.count; ++k) {
         // The triangle's own box first: a few operations against the forty of the exact test.
-        if (box_distance_sq(p, leaf_boxes_[k]) > limit()) continue;
+        if (box_distance_sq(p, leaf_boxes_[k]) > limit) continue;
         const TriangleHit h = closest_on_triangle(p, leaf_triangles_[k]);
         if (better(h, order_[k], best)) {
           best = h;
           best.triangle = order_[k];
+          limit = best.distance * best.distance * (1 + kPruneMargin);
         }
       }
-      continue;
-    }
-    // The nearer child is searched first (pushed last), so the best tightens early.
-    const std::uint32_t left = e.node + 1, right = node.first_or_second;
-    const double dl = box_distance_sq(p, nodes_[left].box);
-    const double dr = box_distance_sq(p, nodes_[right].box);
-    if (dl <= dr) {
-      stack[top++] = {right, dr};
-      stack[top++] = {left, dl};
     } else {
-      stack[top++] = {left, dl};
-      stack[top++] = {right, dr};
+      // Down the nearer child at once, the farther one kept for later: the best tightens early.
+      std::uint32_t near = at + 1, far = node.first_or_second;
+      double d_near = box_distance_sq(p, nodes_[near].box), d_far = box_distance_sq(p, nodes_[far].box);
+      if (d_far < d_near) {
+        std::swap(near, far);
+        std::swap(d_near, d_far);
+      }
+      if (d_near <= limit) {
+        if (d_far <= limit) stack[top++] = {far, d_far};
+        at = near;
+        continue;
+      }
     }
+    // Back to the nearest box kept that may still hold a closer triangle.
+    while (top > 0 && stack[top - 1].d2 > limit) --top;
+    if (top == 0) return;
+    at = stack[--top].node;
   }
 }
 
