@@ -162,7 +162,8 @@ TriangleBvh::TriangleBvh(std::vector<Triangle3> triangles) {
 
 // Median split of the centroids along the longest axis of their box: balanced, so the depth
 // stays within kMaxDepth whatever the mesh, and good enough for closest-point queries.
-std::uint32_t TriangleBvh::build(std::uint32_t begin, std::uint32_t end, const std::vector<Eigen::Vector3d>& centroids, const std::vector<Eigen::Vector3d>& lo,
+std::uint32_t TriangleBvh::build(std::uint32_t begin, std::uint32_t end, const std::vector<Eigen::Vector3d>& centroids,
+                                 const std::vector<Eigen::Vector3d>& lo,
                                  const std::vector<Eigen::Vector3d>& hi) {
   const auto self = static_cast<std::uint32_t>(nodes_.size());
   nodes_.emplace_back();

@@ -23,10 +23,10 @@ struct Triangle3 {
 /// The closest point of one triangle, or of a whole soup.
 struct TriangleHit {
   static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-  std::size_t triangle = kNone;                                     ///< index into the soup; kNone when no triangle gave a distance
-  Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();           ///< weights of a, b, c
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();                 ///< w_a a + w_b b + w_c c
-  double distance = std::numeric_limits<double>::infinity();        ///< |p - point|
+  std::size_t triangle = kNone;                               ///< index into the soup; kNone: no distance (all degenerate)
+  Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();      ///< weights of a, b, c
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();            ///< w_a a + w_b b + w_c c
+  double distance = std::numeric_limits<double>::infinity();  ///< |p - point|
 };
 
 /// Closest point on triangle abc to p, as barycentric weights of a, b, c (Ericson, Real-Time
