@@ -1,6 +1,7 @@
 // vbic run: the whole mission of a scenario file in the simulated world, with its outputs.
 #include "commands.hpp"
 #include "vbic/io/scenario_file.hpp"
+#include "run_output.hpp"
 #include "vbic/scenario/mission.hpp"
 
 #include <chrono>
@@ -60,30 +61,46 @@ void print_metrics(const scenario::MissionResult& r, const std::filesystem::path
   std::printf("timing:      %.1f s simulated in %.1f s\noutputs:     %s\n", m.sim_s, m.wall_s, out.string().c_str());
 }
 
+// Figures through matplotlib (tools/plot_run.py); a missing Python is a note, not a failure.
+void write_figures(const std::filesystem::path& run_dir) {
+  const std::filesystem::path script = data_dir().parent_path() / "tools" / "plot_run.py";
+  const std::filesystem::path installed = std::filesystem::path(VBIC_INSTALL_DATA_DIR) / "plot_run.py";
+  const std::filesystem::path use = std::filesystem::exists(script) ? script : installed;
+  // Debian's interpreter carries python3-matplotlib; another python3 first in PATH may not.
+  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " '" + use.string() + "' '" + run_dir.string() + "'";
+  if (!std::filesystem::exists(use) || std::system(command.c_str()) != 0) {
+    std::fprintf(stderr, "vbic run: note: figures not written (needs python3 with matplotlib and %s)\n",
+                 use.string().c_str());
+  }
+}
+
 int run(const RunOptions& o) {
   const std::filesystem::path scenario_path =
       o.scenario.empty() ? data_dir() / "scenarios" / "half_cylinder.yaml" : std::filesystem::path(o.scenario);
   io::ScenarioFile scenario = io::load_scenario_file(scenario_path, o.overrides);
   if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
+  // The mission writes beside --out and its outputs move into place only once it succeeded.
+  RunOutput output(o.out.empty() ? fresh_run_dir(scenario_path) : std::filesystem::path(o.out));
   scenario::MissionOptions options;
-  options.out_dir = o.out.empty() ? fresh_run_dir(scenario_path) : std::filesystem::path(o.out);
+  options.out_dir = output.staging();
   options.dump_every = o.dump_every;
   if (!o.quiet) options.progress = [](const std::string& line) { std::fprintf(stderr, "vbic run: %s\n", line.c_str()); };
-  const scenario::MissionResult result = scenario::run_mission(scenario, options);
-  if (o.figures) {
-    // Figures through matplotlib (tools/plot_run.py); a missing Python is a note, not a failure.
-    const std::filesystem::path script = data_dir().parent_path() / "tools" / "plot_run.py";
-    const std::filesystem::path installed = std::filesystem::path(VBIC_INSTALL_DATA_DIR) / "plot_run.py";
-    const std::filesystem::path use = std::filesystem::exists(script) ? script : installed;
-    // Debian's interpreter carries python3-matplotlib; another python3 first in PATH may not.
-    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string command = python + " '" + use.string() + "' '" + options.out_dir.string() + "'";
-    if (!std::filesystem::exists(use) || std::system(command.c_str()) != 0) {
-      std::fprintf(stderr, "vbic run: note: figures not written (needs python3 with matplotlib and %s)\n",
-                   use.string().c_str());
-    }
+  scenario::MissionResult result;
+  try {
+    result = scenario::run_mission(scenario, options);
+    if (o.figures) write_figures(options.out_dir);
+  } catch (...) {
+    (void)output.failed("the run stopped with an error");
+    throw;
   }
-  print_metrics(result, options.out_dir);
+  std::filesystem::path where = output.out();
+  if (result.status == "ok") {
+    output.succeeded();
+  } else {
+    where = output.failed("the run failed (" + result.status + ")");
+  }
+  print_metrics(result, where);
   return result.status == "ok" ? 0 : kExitMissionFailed;
 }
 

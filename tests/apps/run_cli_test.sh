@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end checks of `vbic run`: a short mission succeeds with its outputs; a failing phase
-# exits 1 with its status; bad scenario files exit 2 with a message naming the key and line.
+# exits 1 with its status; bad scenario files exit 2 with a message naming the key and line; a
+# run that fails never replaces an earlier run's outputs.
 set -u
 vbic="$1"; src="$2"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -24,6 +25,28 @@ sed -e "s|../../../data/targets/half_cylinder/half_cylinder.obj|$src/data/target
 "$vbic" run "$work/featureless.yaml" --out "$work/f" --quiet --no-figures > "$work/out" 2>&1; rc=$?
 check "a failed phase exits 1" "[ $rc -eq 1 ]"
 check "the status says why" "grep -q 'tracking_lost' $work/f/metrics.json"
+
+# A failed run over an earlier one: the earlier run stays byte for byte, the failed one is kept
+# beside it in <out>.failed, and nothing half-written is left behind.
+cp "$work/run/metrics.json" "$work/metrics.before"; cp "$work/run/log.csv" "$work/log.before"
+"$vbic" run "$work/featureless.yaml" --out "$work/run" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
+check "a failed run over an earlier one exits 1" "[ $rc -eq 1 ]"
+check "the earlier metrics.json is untouched" "cmp -s $work/metrics.before $work/run/metrics.json"
+check "the earlier log.csv is untouched" "cmp -s $work/log.before $work/run/log.csv"
+check "the failed run is kept in run.failed" "grep -q tracking_lost $work/run.failed/metrics.json"
+check "stderr says where the failed run went" "grep -q 'run.failed' $work/err && grep -q 'left as it was' $work/err"
+check "no partial folder left" "! ls -d $work/run.partial-* $work/run.replaced-* 2>/dev/null"
+# Bad input over an earlier run writes nothing at all.
+"$vbic" run "$quick" --set scan.bogus=1 --out "$work/run" --quiet --no-figures > /dev/null 2>&1
+check "bad input leaves the earlier run untouched" "cmp -s $work/metrics.before $work/run/metrics.json"
+# A folder that is not a run's is never replaced or written into.
+mkdir "$work/mine"; echo notes > "$work/mine/notes.txt"
+"$vbic" run "$work/featureless.yaml" --out "$work/mine" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
+check "--out of a folder with other files: exit 2" "[ $rc -eq 2 ] && grep -q \"holds 'notes.txt'\" $work/err"
+check "--out of a folder with other files: left alone" "[ \"\$(ls $work/mine)\" = notes.txt ]"
+touch "$work/afile"
+"$vbic" run "$quick" --out "$work/afile" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
+check "--out of a file: exit 2" "[ $rc -eq 2 ] && grep -q 'is a file' $work/err"
 
 expect_error() {  # name, message fragment, scenario text
   printf '%s\n' "$3" > "$work/bad.yaml"
@@ -78,6 +101,11 @@ check "--set with an unknown key: exit 2" "[ $rc -eq 2 ]"
 check "--set with an unknown key: message names it" "grep -q \"unknown key 'bogus' in scan\" $work/err"
 "$vbic" run "$quick" --set "curve.origin=[0.8, 1.5, 1.5]" --out "$work/set2" --quiet --no-figures > /dev/null 2>&1; rc=$?
 check "--set moves the curve off the target: the plan stops the run" "[ $rc -eq 1 ] && grep -q footpoint_not_ok $work/set2/metrics.json"
+# A run that succeeds replaces the earlier one whole (another seed: another metrics.json).
+"$vbic" run "$quick" --seed 2 --out "$work/run" --quiet --no-figures > /dev/null 2>&1; rc=$?
+check "a good run over an earlier one exits 0" "[ $rc -eq 0 ] && grep -q '\"status\": \"ok\"' $work/run/metrics.json"
+check "a good run replaces the earlier outputs" "! cmp -s $work/log.before $work/run/log.csv"
+check "no backup folder left" "! ls -d $work/run.partial-* $work/run.replaced-* 2>/dev/null"
 "$vbic" run "$work/does-not-exist.yaml" > /dev/null 2>&1; rc=$?
 check "a missing scenario file exits 2" "[ $rc -eq 2 ]"
 exit $fail
