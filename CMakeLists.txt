@@ -4,6 +4,7 @@ project(vbic VERSION 0.1.0 DESCRIPTION "Vision-based impedance control" LANGUAGE
 option(VBIC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VBIC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(VBIC_BUILD_APPS "Build the vbic command-line tool" ON)
+option(VBIC_FUZZ_TESTS "Register the (minutes-long) parser fuzzing under ctest, label fuzz" OFF)
 option(VBIC_WERROR "Treat warnings in vbic's own code as errors" OFF)
 option(BUILD_SHARED_LIBS "Build the vbic modules as shared libraries" ON)
 

@@ -28,6 +28,7 @@ if(TARGET vbic_perception_tests AND TARGET vbic::render)
 endif()
 
 add_subdirectory(install)
+add_subdirectory(fuzz)
 
 if(VBIC_BUILD_APPS)
   add_test(NAME cli.project COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh
