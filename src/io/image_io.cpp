@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -31,8 +32,27 @@ std::vector<std::uint8_t> read_file_bytes(const std::filesystem::path& path) {
   return bytes;
 }
 
+// What OpenCV would report only as its internal assertion text: an empty file, or a PNG whose
+// header announces more pixels than anyone maps (65535 × 65535 on a few bytes of data).
+void check_encoded_image(const std::vector<std::uint8_t>& bytes, const std::string& label) {
+  if (bytes.empty()) throw std::runtime_error(label + ": empty file; expected a PNG or JPEG image");
+  constexpr std::uint8_t kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (bytes.size() < 24 || !std::equal(kPng, kPng + 8, bytes.begin())) return;  // not PNG: OpenCV decides
+  const auto be32 = [&](std::size_t at) {
+    return (std::uint64_t{bytes[at]} << 24) | (std::uint64_t{bytes[at + 1]} << 16) | (std::uint64_t{bytes[at + 2]} << 8) |
+           bytes[at + 3];
+  };
+  const std::uint64_t width = be32(16), height = be32(20);  // IHDR, the first chunk
+  constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 26;  // 8192 × 8192
+  if (width == 0 || height == 0 || width * height > kMaxPixels) {
+    throw std::runtime_error(label + ": the PNG header gives " + std::to_string(width) + " x " + std::to_string(height) +
+                             " pixels; expected a size > 0 of at most " + std::to_string(kMaxPixels) +
+                             " pixels (8192 x 8192)");
+  }
+}
+
 RgbImage decode_rgb(const std::vector<std::uint8_t>& bytes, const std::string& what) {
-  if (bytes.empty()) throw std::runtime_error("image '" + what + "': empty file");
+  check_encoded_image(bytes, "image '" + what + "'");
   cv::Mat bgr;
   try {
     bgr = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<std::uint8_t*>(bytes.data())),
@@ -122,6 +142,7 @@ void write_depth_png(const std::filesystem::path& path, const DepthImage& depth,
 DepthImage read_depth_png(const std::filesystem::path& path, double units_per_metre) {
   check_units(units_per_metre);
   const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
+  detail::check_encoded_image(bytes, "depth image '" + path.string() + "'");
   cv::Mat raw;
   try {
     raw = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<std::uint8_t*>(bytes.data())),

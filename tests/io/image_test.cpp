@@ -111,5 +111,31 @@ TEST_F(ImageIo, FailedWritesLeaveNoFile) {
   EXPECT_EQ(files_in_dir(), 1u);
 }
 
+// Found by the fuzzer's corpus (issue 14): OpenCV reports these only as its assertion text.
+TEST_F(ImageIo, EmptyFilesAndHugeHeadersSayWhatIsWrong) {
+  const auto message = [](const auto& read) -> std::string {
+    try {
+      read();
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  std::ofstream(dir_ / "empty.png", std::ios::binary).flush();
+  EXPECT_NE(message([&] { (void)read_depth_png(dir_ / "empty.png"); }).find("empty.png': empty file; expected a PNG"),
+            std::string::npos);
+  EXPECT_NE(message([&] { (void)read_rgb_image(dir_ / "empty.png"); }).find("empty file"), std::string::npos);
+  // A 65535 x 65535 IHDR (its CRC does not matter: the size is checked before decoding).
+  const unsigned char header[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+                                  0, 0, 0xFF, 0xFF, 0, 0, 0xFF, 0xFF, 16, 0, 0, 0, 0, 0, 0, 0, 0};
+  std::ofstream(dir_ / "huge.png", std::ios::binary).write(reinterpret_cast<const char*>(header), sizeof header);
+  for (const std::string& got : {message([&] { (void)read_depth_png(dir_ / "huge.png"); }),
+                                 message([&] { (void)read_rgb_image(dir_ / "huge.png"); })}) {
+    EXPECT_NE(got.find("huge.png': the PNG header gives 65535 x 65535 pixels; expected a size > 0 of at most"),
+              std::string::npos)
+        << got;
+  }
+}
+
 }  // namespace
 }  // namespace vbic::io
