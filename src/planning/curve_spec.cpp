@@ -1,5 +1,7 @@
 #include "vbic/planning/curve_spec.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -180,6 +182,15 @@ std::vector<Eigen::Vector2d> parse_polyline_csv(std::istream& in, std::string_vi
     }
     const Eigen::Vector2d p(parse_number(line.substr(0, comma), where + ": x"),
                             parse_number(line.substr(comma + 1), where + ": y"));
+    // A 1e300 is finite but no drawing: its arc length overflows the curve's parameter range.
+    for (int k = 0; k < 2; ++k) {
+      if (std::abs(p[k]) > geometry::kMaxCoordinate_m) {
+        std::ostringstream text;
+        text << where << ": " << (k == 0 ? 'x' : 'y') << ": expected a coordinate within ±" << geometry::kMaxCoordinate_m
+             << " m, got " << p[k];
+        throw std::invalid_argument(text.str());
+      }
+    }
     if (!points.empty() && (p - points.back()).norm() <= 1e-12) {
       throw std::invalid_argument(where + ": expected a point different from the previous one (line " +
                                   std::to_string(previous_line) + "), got the same point");

@@ -113,6 +113,9 @@ TEST(ParsePolylineCsv, ErrorsNameTheSourceAndLine) {
   expect_throws_with([] { (void)parse_csv("x,y\n1,1\n"); },
                      "path.csv: expected at least 2 points, got 1");
   expect_throws_with([] { (void)parse_csv(""); }, "got 0");
+  // Finite but no drawing: the arc length would overflow the curve's parameter (issue 14).
+  expect_throws_with([] { (void)parse_csv("0,0\n1e300,0\n"); }, "path.csv:2: x: expected a coordinate within ±1e+06 m, got 1e+300");
+  expect_throws_with([] { (void)parse_csv("0,0\n0,-2e6\n"); }, "path.csv:2: y: expected a coordinate within");
 }
 
 }  // namespace

@@ -43,8 +43,9 @@ struct CurveSpec {
 /// Reads a polyline CSV: one "x,y" point per line (metres). Blank lines, '#' comments (whole
 /// line or after the values), surrounding spaces, CRLF endings and one header line "x,y" before
 /// the first point are accepted. Throws std::invalid_argument whose message starts with
-/// "<source_name>:<line>:" for a malformed or non-finite value, or a point repeating the
-/// previous one, and "<source_name>:" when fewer than 2 points were read.
+/// "<source_name>:<line>:" for a malformed or non-finite value, one beyond ±1e6 m
+/// (geometry::kMaxCoordinate_m), or a point repeating the previous one, and "<source_name>:"
+/// when fewer than 2 points were read.
 [[nodiscard]] std::vector<Eigen::Vector2d> parse_polyline_csv(std::istream& in,
                                                               std::string_view source_name);
 
