@@ -1,0 +1,4 @@
+targets:
+  - mesh: @DATA@/targets/board/board.obj
+---
+targets: []
