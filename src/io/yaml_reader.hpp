@@ -3,16 +3,20 @@
 // of each error (yaml-cpp's Mark), so a typo is found without guessing. Private to vbic_io.
 
 #include "vbic/geometry/se3.hpp"
+#include "yaml_documents.hpp"
 
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -144,9 +148,29 @@ class YamlReader {
   [[nodiscard]] YAML::Node load() const {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path_, ec)) fail(YAML::Mark::null_mark(), "no such file");
-    std::vector<YAML::Node> documents;
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) fail(YAML::Mark::null_mark(), "cannot open for reading");
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    const std::string text = buffer.str();
+    YamlDocuments documents;
+    YAML::Node root;
     try {
-      documents = YAML::LoadAllFromFile(path_.string());
+      documents = scan_yaml_documents(text);
+      if (documents.stuck) {
+        const std::size_t at = static_cast<std::size_t>(std::max(documents.stuck_at.pos, 0));
+        std::string snippet;
+        for (std::size_t i = at; i < text.size() && snippet.size() < 20 && text[i] != '\n'; ++i) {
+          snippet += (text[i] >= 32 && text[i] < 127) ? text[i] : '?';
+        }
+        fail(documents.stuck_at, "YAML syntax error: cannot read what starts here ('" + snippet +
+                                     "'); expected a key, a value or '- ' item");
+      }
+      // A second document would be ignored by every reader of the first: reject it.
+      if (documents.count > 1) {
+        fail(documents.second, "a second YAML document (after '---'); expected one document per file");
+      }
+      if (documents.count == 1) root = YAML::Load(text);
     } catch (const YAML::DeepRecursion& e) {
       fail(e.mark, "nested " + std::to_string(e.depth()) + " levels deep, more than the YAML reader takes; "
                    "expected a few levels of maps and lists");
@@ -155,11 +179,6 @@ class YamlReader {
     } catch (const YAML::Exception& e) {
       fail(e.mark, e.msg);
     }
-    // A second document would be ignored by every reader of the first: reject it.
-    if (documents.size() > 1) {
-      fail(documents[1].Mark(), "a second YAML document (after '---'); expected one document per file");
-    }
-    YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
     check_unique_keys(root, [this](const YAML::Mark& mark, const std::string& what) { fail(mark, what); });
     return root;
   }

@@ -1,0 +1,1 @@
+{fx: 525.0, fy: 525.0, cx: 319.5, cy: 239.5, width: 640, height: 480, depth_scale: 5000},
