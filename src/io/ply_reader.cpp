@@ -159,8 +159,20 @@ struct AsciiCursor {
   const char* end;
   const Element* element = nullptr;
   std::size_t item = 0;
+  // Meshes go to assimp, whose ASCII reader takes one item per line (a lone '\r' ends a line
+  // for it, and a face misread that way aborts its triangulation): then each item must be
+  // on a line of its own. Clouds are read here and may wrap.
+  bool one_item_per_line = false;
   double next() {
-    while (p < end && (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r')) ++p;
+    if (one_item_per_line) {
+      while (p < end && (*p == ' ' || *p == '\t')) ++p;
+      if (p < end && (*p == '\n' || *p == '\r')) {
+        fail("the line of " + element->name + " " + std::to_string(item) +
+             " ends before its values do; expected each item on one line, ending in \\n or \\r\\n");
+      }
+    } else {
+      while (p < end && (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r')) ++p;
+    }
     // Built only on failure: this runs once per value.
     const auto where = [&] { return element ? " (" + element->name + " " + std::to_string(item) + ")" : std::string(); };
     if (p >= end) fail("the data ends before the header's element counts are met" + where());
@@ -173,6 +185,27 @@ struct AsciiCursor {
     }
     p = r.ptr;
     return v;
+  }
+  // Before an item: assimp aborts on a blank line inside the data as well.
+  void begin_line() {
+    while (p < end && (*p == ' ' || *p == '\t')) ++p;
+    if (p < end && (*p == '\n' || *p == '\r')) {
+      fail("a blank line where " + element->name + " " + std::to_string(item) +
+           " should be; expected each item on one line, with no blank lines in the data");
+    }
+  }
+  // After an item: nothing but spaces until the line ends.
+  void end_line() {
+    while (p < end && (*p == ' ' || *p == '\t')) ++p;
+    if (p == end) return;
+    if (*p == '\n' || (*p == '\r' && p + 1 < end && p[1] == '\n')) {
+      p += *p == '\n' ? 1 : 2;
+      return;
+    }
+    const char* line_end = std::find_if(p, end, [](char c) { return c == '\n' || c == '\r'; });
+    fail(element->name + " " + std::to_string(item) + ": '" +
+         printable(std::string_view(p, static_cast<std::size_t>(line_end - p)), 20) +
+         "' after its values; expected each item on one line, ending in \\n or \\r\\n");
   }
 };
 
@@ -204,8 +237,10 @@ void validate_ply_mesh(std::string_view bytes) {
     }
     if (is_face && !have_vertices) fail("the 'face' element comes before the 'vertex' element");
     ascii.element = &e;
+    ascii.one_item_per_line = h.format == Format::ascii;
     for (std::size_t item = 0; item < e.count; ++item) {
       ascii.item = item;
+      if (ascii.one_item_per_line) ascii.begin_line();
       for (const Property& prop : e.properties) {
         const bool indices = is_face && prop.is_list && (prop.name == "vertex_indices" || prop.name == "vertex_index");
         std::size_t n = 1;
@@ -230,6 +265,7 @@ void validate_ply_mesh(std::string_view bytes) {
           }
         }
       }
+      if (ascii.one_item_per_line) ascii.end_line();
     }
   }
   if (!have_vertices) fail("no 'vertex' element");

@@ -236,7 +236,11 @@ TEST_F(MeshIo, PlyHeadersAreCheckedBeforeAssimp) {
   m = load_error(write_text("index.ply", ok_header + "3 0 1 7\n"));
   EXPECT_NE(m.find("PLY: face 0: vertex index 7.000000 is not one of the 3 vertices"), std::string::npos) << m;
   m = load_error(write_text("junk.ply", header + "end_header\n0 0 0double\n1 0 0\n0 1 0\n3 0 1 2\n"));
-  EXPECT_NE(m.find("PLY: malformed number in the data (vertex 1): 'double'"), std::string::npos) << m;
+  EXPECT_NE(m.find("PLY: vertex 0: 'double' after its values; expected each item on one line"), std::string::npos) << m;
+  // A lone '\r' ends a line for assimp, which then aborted in its triangulation (found by tests/fuzz).
+  m = load_error(write_text("cr.ply", header + "end_header\n0 0 0\n1 0\r 0\n0 1 0\n3 0 1 2\n"));
+  EXPECT_NE(m.find("PLY: the line of vertex 1 ends before its values do"), std::string::npos) << m;
+  EXPECT_EQ(load_mesh(write_text("crlf.ply", header + "end_header\r\n0 0 0\r\n1 0 0\r\n0 1 0\r\n3 0 1 2\r\n")).triangles.size(), 1u);
   // A complete header still loads through assimp.
   EXPECT_EQ(load_mesh(write_text("ok.ply", header + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")).triangles.size(), 1u);
 }
