@@ -1,7 +1,7 @@
 // vbic run: the whole mission of a scenario file in the simulated world, with its outputs.
 #include "commands.hpp"
-#include "vbic/io/scenario_file.hpp"
 #include "run_output.hpp"
+#include "vbic/io/scenario_file.hpp"
 #include "vbic/scenario/mission.hpp"
 
 #include <chrono>
