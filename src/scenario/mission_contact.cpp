@@ -45,14 +45,13 @@ std::optional<PhaseFailure> Mission::approach() {
   // varies along the path, so carrying the first footpoint's into the slide made the force worse.
   const Eigen::Vector3d p_WE_touch = (believed_X_WB() * robot_.tool.X_BE).translation();
   surface_shift_m_ = (p_WE_touch - first.p_WF).dot(first.n_W);
-  const geometry::Posed& press_goal = first.X_WD;
   // The force rises with the press ramp's lag matched to the normal axis' damper (setpoint_ramp.hpp).
   const double lag_s = contact_gains_.damping(3, 3) / normal_stiffness_N_per_m(contact_gains_);
   // (A zero f_d only asks the tool to stay on the surface: it moves there without a press.)
   const SetpointRamp press =
-      first.f_d > 0 ? make_press_ramp(loop_->last().X_WD, press_goal, sc_.timing.force_rise_s, lag_s,
+      first.f_d > 0 ? make_press_ramp(loop_->last().X_WD, first.X_WD, sc_.timing.force_rise_s, lag_s,
                                       kTouchPreload * first.f_d, first.f_d)
-                    : make_setpoint_ramp(loop_->last().X_WD, press_goal, sc_.timing.touch_speed_mps);
+                    : make_setpoint_ramp(loop_->last().X_WD, first.X_WD, sc_.timing.touch_speed_mps);
   loop_->set_setpoint(press.source);
   // Hold until the force has stayed within 5 % of f_d for kSettledS, or give up after the ramp plus kMaxSettleS.
   double in_band_since = NAN;
