@@ -31,12 +31,20 @@ add_subdirectory(install)
 add_subdirectory(fuzz)
 
 if(VBIC_BUILD_APPS)
+  # The scripts run vbic themselves; under the sanitizers they get the launcher wrapped around it.
+  set(vbic_under_test $<TARGET_FILE:vbic>)
+  if(VBIC_TEST_LAUNCHER)
+    set(vbic_under_test ${CMAKE_CURRENT_BINARY_DIR}/launch/vbic)
+    file(GENERATE OUTPUT ${vbic_under_test}
+         CONTENT "#!/bin/sh\nexec '${VBIC_TEST_LAUNCHER}' '$<TARGET_FILE:vbic>' \"$@\"\n"
+         FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE)
+  endif()
   add_test(NAME cli.project COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh
-                                    $<TARGET_FILE:vbic> $<TARGET_FILE:make_synthetic_cloud>)
+                                    ${vbic_under_test} $<TARGET_FILE:make_synthetic_cloud>)
   add_test(NAME cli.render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/render_cli_test.sh
-                                   $<TARGET_FILE:vbic> ${PROJECT_SOURCE_DIR})
+                                   ${vbic_under_test} ${PROJECT_SOURCE_DIR})
   add_test(NAME cli.map COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/map_cli_test.sh
-                                $<TARGET_FILE:vbic> ${PROJECT_SOURCE_DIR})
+                                ${vbic_under_test} ${PROJECT_SOURCE_DIR})
   add_test(NAME cli.run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/run_cli_test.sh
-                                $<TARGET_FILE:vbic> ${PROJECT_SOURCE_DIR})
+                                ${vbic_under_test} ${PROJECT_SOURCE_DIR})
 endif()
