@@ -50,7 +50,9 @@ def read_tum(path):
 def save(fig, out_dir, name):
     os.makedirs(out_dir, exist_ok=True)
     tmp = os.path.join(out_dir, "." + name + ".tmp.png")
-    fig.savefig(tmp, bbox_inches="tight")
+    # One layout pass and one draw: bbox_inches="tight" draws every figure twice.
+    fig.tight_layout()
+    fig.savefig(tmp)
     os.replace(tmp, os.path.join(out_dir, name))
     plt.close(fig)
 

@@ -88,9 +88,9 @@ void CameraRig::add_image_noise(io::RgbImage& image) {
   }
 }
 
-StereoFrame CameraRig::render_stereo(const geometry::Posed& X_WC) {
+StereoFrame CameraRig::render_stereo(const geometry::Posed& X_WC, bool with_left_depth) {
   StereoFrame frame;
-  frame.left = render_colour(X_WC, &frame.left_depth);
+  frame.left = render_colour(X_WC, with_left_depth ? &frame.left_depth : nullptr);
   frame.right = render_colour(right_camera_pose(X_WC), nullptr);
   add_image_noise(frame.left);
   add_image_noise(frame.right);

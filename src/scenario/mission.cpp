@@ -38,7 +38,10 @@ Mission::Mission(const io::ScenarioFile& sc, const MissionOptions& options) : sc
   rig_ = std::make_unique<render::CameraRig>(*renderer_, rig);
   calibration_.intrinsics = rig.intrinsics;
   calibration_.baseline_m = sc.camera.baseline_m;
-  mapper_ = std::make_unique<perception::FeatureMapper>(calibration_);
+  perception::MappingSessionParams mapping;
+  mapping.camera = sc.camera.mode == "stereo" ? perception::CameraKind::stereo : perception::CameraKind::rgbd;
+  mapping.dense = sc.mapping.dense;
+  mapping_ = std::make_unique<perception::MappingSession>(calibration_, mapping);
 
   GainChoice choice;
   choice.translational_N_per_m = sc.gains.free_flight_N_per_m;
@@ -101,6 +104,7 @@ void Mission::fly(double duration_s, const std::function<void(const LoopSample&)
     const double chunk = std::min(end, next_frame_s_) - world_->time_s();
     loop_->run_for(std::max(h, h * std::round(chunk / h)), on_tick);
   }
+  take_all_frame_results();
   // The scan reports its own loss (the map may simply never start); elsewhere a flight on the
   // visual state source cannot go on without poses.
   if (estimator_ && lost_in_a_row_ >= kMaxFramesWithoutPose && phase_ != "scan") {
@@ -130,6 +134,10 @@ void Mission::start_visual_state_source() {
   loop_->set_state_source(
       [this, h](double t, const sim::BodyState& truth) {
         estimator_->propagate(imu_->measure(t, truth, h), h);
+        // A frame's pose is due noise.vision_latency_s after it: its tracking must be done by then.
+        while (!in_flight_.empty() && in_flight_.front().time_s + sc_.noise.vision_latency_s <= t + 1e-9) {
+          take_frame_result();
+        }
         while (!pending_poses_.empty() && pending_poses_.front().arrives_s <= t + 1e-9) {
           (void)estimator_->correct(pending_poses_.front().measured_s, pending_poses_.front().X_WB, frame_period_s_);
           pending_poses_.pop_front();
@@ -142,60 +150,74 @@ void Mission::start_visual_state_source() {
   say(line);
 }
 
-// Renders the cameras at the true pose and tracks the frame; keeps the keyframes' images for
-// the dense cloud and dumps frames.
+// Renders the cameras at the true pose and hands the frame to the mapping session, which tracks
+// it while the flight goes on to the next frame; dumps frames.
 void Mission::capture_frame() {
   const int k = static_cast<int>(cameras_.size());
   const geometry::Posed X_WC = world_->body_state().X_WB * sc_.camera.X_BC;
   const double t = world_->time_s();
   const bool dump = options_.dump_every > 0 && k % options_.dump_every == 0;
   const std::string name = io::frame_file_name(static_cast<int>(dumped_t_.size()));  // contiguous: n-th file, n-th pose
-  perception::Frame frame;
-  KeyframeImages kept;
+  perception::CameraImages images;
+  images.timestamp_s = t;
   if (sc_.camera.mode == "stereo") {
-    render::StereoFrame images = rig_->render_stereo(X_WC);
-    frame = perception::make_stereo_frame(images.left, images.right, calibration_, {}, t);
+    // The left depth only for the dump: stereo mapping never reads it.
+    render::StereoFrame stereo = rig_->render_stereo(X_WC, dump);
     if (dump) {
-      io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, images.left);
-      io::write_rgb_png(options_.out_dir / "frames" / "right" / name, images.right);
-      io::write_depth_png(options_.out_dir / "frames" / "depth" / name, images.left_depth);
+      io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, stereo.left);
+      io::write_rgb_png(options_.out_dir / "frames" / "right" / name, stereo.right);
+      io::write_depth_png(options_.out_dir / "frames" / "depth" / name, stereo.left_depth);
     }
-    kept.left = std::move(images.left);
-    kept.right = std::move(images.right);
+    images.colour = std::move(stereo.left);
+    images.right = std::move(stereo.right);
   } else {
-    render::RgbdFrame images = rig_->render_rgbd(X_WC);
-    frame = perception::make_rgbd_frame(images.colour, images.depth, calibration_, {}, t);
+    render::RgbdFrame rgbd = rig_->render_rgbd(X_WC);
     if (dump) {
-      io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, images.colour);
-      io::write_depth_png(options_.out_dir / "frames" / "depth" / name, images.depth);
+      io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, rgbd.colour);
+      io::write_depth_png(options_.out_dir / "frames" / "depth" / name, rgbd.depth);
     }
-    kept.depth = std::move(images.depth);
+    images.colour = std::move(rgbd.colour);
+    images.depth = std::move(rgbd.depth);
   }
   if (dump) {
     dumped_t_.push_back(t);
     dumped_X_WC_.push_back(X_WC);
   }
-  const perception::TrackResult tracked = mapper_->track(frame);
-  cameras_.push_back({t, X_WC, believed_X_WB() * sc_.camera.X_BC, tracked.status});
-  if (phase_ == "rescan" && tracked.status == perception::TrackingStatus::ok) {
-    rescan_views_.emplace_back(std::move(kept), tracked.X_MC);
-  } else if (tracked.keyframe && sc_.mapping.dense && !map_built_) {
-    keyframe_images_.emplace(k, std::move(kept));
+  cameras_.push_back({t, X_WC, believed_X_WB() * sc_.camera.X_BC, perception::TrackingStatus::not_initialized});
+  FrameInFlight frame{t, phase_, std::nullopt};
+  if (phase_ == "rescan") frame.rescan_images = images;
+  in_flight_.push_back(std::move(frame));
+  mapping_->add_frame(std::move(images));
+  // The earlier frames' results are due now. This frame's may wait while the flight goes on,
+  // unless it can be the one that stops the flight (the loss that reaches the limit).
+  while (in_flight_.size() > 1) take_frame_result();
+  if (lost_in_a_row_ + 1 >= kMaxFramesWithoutPose) take_frame_result();
+}
+
+void Mission::take_frame_result() {
+  const int k = mapping_->results_taken();
+  FrameInFlight frame = std::move(in_flight_.front());
+  in_flight_.pop_front();
+  const perception::TrackResult tracked = mapping_->take_result();
+  CameraRecord& camera = cameras_[static_cast<std::size_t>(k)];
+  camera.status = tracked.status;
+  if (frame.phase == "rescan" && tracked.status == perception::TrackingStatus::ok) {
+    rescan_views_.emplace_back(std::move(*frame.rescan_images), tracked.X_MC);
   }
   if (tracked.status == perception::TrackingStatus::ok) {
-    // The map frame: the first tracked camera where the robot believes it is (not the truth).
-    if (!X_WM_) X_WM_ = believed_X_WB() * sc_.camera.X_BC;
+    // The map frame: the first tracked camera where the robot believed it was (not the truth).
+    if (!X_WM_) X_WM_ = camera.X_WC_believed;
     if (estimator_) {
       const geometry::Posed X_WB_seen = *X_WM_ * tracked.X_MC * geometry::inverse(sc_.camera.X_BC);
-      pending_poses_.push_back({t + sc_.noise.vision_latency_s, t, X_WB_seen});
+      pending_poses_.push_back({frame.time_s + sc_.noise.vision_latency_s, frame.time_s, X_WB_seen});
     }
   }
   // On the way to the first viewpoint the target may not be in view yet: no map is no failure.
-  const bool counts = !(phase_ == "takeoff" && tracked.status == perception::TrackingStatus::not_initialized);
+  const bool counts = !(frame.phase == "takeoff" && tracked.status == perception::TrackingStatus::not_initialized);
   lost_in_a_row_ = tracked.status == perception::TrackingStatus::ok ? 0 : lost_in_a_row_ + (counts ? 1 : 0);
   last_track_message_ = tracked.message;
   if (k % 10 == 0) {
-    say(phase_ + ": frame " + std::to_string(k + 1) + " " + perception::to_string(tracked.status) + " (" +
+    say(frame.phase + ": frame " + std::to_string(k + 1) + " " + perception::to_string(tracked.status) + " (" +
         std::to_string(tracked.inliers) + " inliers)");
   }
 }

@@ -12,6 +12,7 @@
 #include "vbic/perception/dense_cloud.hpp"
 #include "vbic/perception/front_end.hpp"
 #include "vbic/perception/map_output.hpp"
+#include "vbic/perception/mapping_session.hpp"
 #include "vbic/planning/curve_plane.hpp"
 #include "vbic/planning/curve_sampling.hpp"
 #include "vbic/planning/curve_spec.hpp"
@@ -103,6 +104,11 @@ class Mission {
 
   void fly(double duration_s, const std::function<void(const LoopSample&)>& per_tick = {});
   void capture_frame();
+  // Takes the oldest frame result from the mapping session (waiting for it) and acts on it.
+  void take_frame_result();
+  void take_all_frame_results() {
+    while (!in_flight_.empty()) take_frame_result();
+  }
   void start_visual_state_source();
   /// The camera runs during the scan; with the visual state source it runs all flight long,
   /// since the controller's state depends on it.
@@ -140,7 +146,7 @@ class Mission {
   std::unique_ptr<render::Renderer> renderer_;
   std::unique_ptr<render::CameraRig> rig_;
   perception::StereoCalibration calibration_;
-  std::unique_ptr<perception::FeatureMapper> mapper_;
+  std::unique_ptr<perception::MappingSession> mapping_;
   std::unique_ptr<FlightLoop> loop_;
   std::unique_ptr<MeshGroundTruth> truth_;
   control::ImpedanceGains free_gains_, contact_gains_;
@@ -158,13 +164,16 @@ class Mission {
   std::vector<LogRow> log_;
   std::vector<CameraRecord> cameras_;
   std::optional<geometry::Posed> X_WM_;  // the map frame: the first tracked camera, from the state estimate
-  struct KeyframeImages {
-    io::RgbImage left, right;  // stereo
-    io::DepthImage depth;      // RGB-D
+  // Frames handed to the mapping session whose result has not been taken: the mapper tracks a
+  // frame while the next one renders. What acting on a result needs from its capture time.
+  struct FrameInFlight {
+    double time_s;
+    std::string phase;
+    std::optional<perception::CameraImages> rescan_images;  // kept in the rescan, for the dense cloud
   };
-  std::map<int, KeyframeImages> keyframe_images_;  // by frame index, for the dense cloud
+  std::deque<FrameInFlight> in_flight_;
   // Frames taken while looking again at the curve's holes, with their tracked poses.
-  std::vector<std::pair<KeyframeImages, geometry::Posed>> rescan_views_;
+  std::vector<std::pair<perception::CameraImages, geometry::Posed>> rescan_views_;
   // Where the surface is expected under each run of failed footpoints (from its ok neighbours'
   // depth along the ray): what rescan_holes() looks at. Empty when nothing is worth a look.
   std::vector<Eigen::Vector3d> hole_points_W_;
@@ -174,7 +183,6 @@ class Mission {
   double frame_period_s_ = 0.1;
   double next_frame_s_ = 0.0;
   int lost_in_a_row_ = 0;
-  bool map_built_ = false;
   std::string last_track_message_;
   std::vector<double> dumped_t_;                   // frames written with --dump-every
   std::vector<geometry::Posed> dumped_X_WC_;

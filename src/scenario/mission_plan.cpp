@@ -137,9 +137,7 @@ std::optional<PhaseFailure> Mission::rescan_holes() {
   perception::DenseCloudParams params;
   perception::DenseCloudBuilder builder(params);
   for (const auto& [images, X_MC] : rescan_views_) {
-    builder.add(sc_.camera.mode == "stereo" ? perception::stereo_points_C(images.left, images.right, calibration_, params)
-                                            : perception::depth_points_C(images.depth, calibration_, params),
-                X_MC);
+    builder.add(mapping_->dense_points_C(images), X_MC);
   }
   const geometry::PointCloud added_M = builder.build();
   for (const Eigen::Vector3d& p : added_M.points) dense_W_.points.push_back(*X_WM_ * p);

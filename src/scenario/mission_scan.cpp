@@ -45,9 +45,8 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
 
 std::optional<PhaseFailure> Mission::build_map() {
   phase_ = "mapping";
-  map_built_ = true;
   const double t0 = world_->time_s();
-  const perception::MapperSummary summary = mapper_->finish();
+  const perception::MapperSummary summary = mapping_->finish();
   MissionMetrics& m = result_.metrics;
   m.frames = summary.frames;
   m.frames_lost = summary.frames_lost;
@@ -56,7 +55,7 @@ std::optional<PhaseFailure> Mission::build_map() {
     report({"mapping", "mapping_failed", summary.message, t0, t0});
     return PhaseFailure{"mapping_failed", "global bundle adjustment: " + summary.message};
   }
-  const std::vector<perception::TrajectoryPose> estimated = mapper_->trajectory();
+  const std::vector<perception::TrajectoryPose> estimated = mapping_->trajectory();
   // The map frame in W. Flown on motion capture, it is registered on every tracked scan frame,
   // as the mean of X_WC_believed · X_MC⁻¹: anchored on the first frame alone, the motion
   // capture's 1 mrad of attitude noise tilted a map 1.2 m away by about a millimetre. Flown on
@@ -91,7 +90,7 @@ std::optional<PhaseFailure> Mission::build_map() {
   io::write_tum_poses(options_.out_dir / "trajectory_true.txt", t_true, X_true);
   io::write_tum_poses(options_.out_dir / "trajectory_estimated.txt", t_est, X_est);
 
-  std::vector<perception::MappedPoint> points = mapper_->map_points();
+  std::vector<perception::MappedPoint> points = mapping_->map_points();
   std::vector<double> errors;
   for (perception::MappedPoint& p : points) {
     p.p_M = *X_WM_ * p.p_M;  // written in W, where the curve is given
@@ -121,19 +120,7 @@ std::optional<PhaseFailure> Mission::build_map() {
 // Stereo (or depth) points of every keyframe at its bundle-adjusted pose, fused in voxels: the
 // sparse feature map clusters on the texture's marks and leaves holes, which this fills.
 void Mission::build_dense_cloud() {
-  perception::DenseCloudParams params;
-  const std::vector<perception::KeyframePose> keyframes = mapper_->keyframes();
-  if (keyframes.size() < 2) params.min_views = 1;
-  perception::DenseCloudBuilder builder(params);
-  for (const perception::KeyframePose& kf : keyframes) {
-    const auto it = keyframe_images_.find(kf.frame_index);
-    if (it == keyframe_images_.end()) continue;
-    const KeyframeImages& images = it->second;
-    builder.add(sc_.camera.mode == "stereo" ? perception::stereo_points_C(images.left, images.right, calibration_, params)
-                                            : perception::depth_points_C(images.depth, calibration_, params),
-                kf.X_MC);
-  }
-  const geometry::PointCloud dense_M = builder.build();
+  const geometry::PointCloud dense_M = mapping_->dense_cloud_M();
   geometry::PointCloud dense_W;
   dense_W.points.reserve(dense_M.size());
   std::vector<double> errors;
@@ -141,7 +128,6 @@ void Mission::build_dense_cloud() {
     dense_W.points.push_back(*X_WM_ * p);
     errors.push_back(truth_->closest(dense_W.points.back()).distance_m);
   }
-  keyframe_images_.clear();
   if (!dense_W.empty()) io::write_point_cloud_ply(options_.out_dir / "dense.ply", dense_W);
   MissionMetrics& m = result_.metrics;
   m.dense_points = static_cast<int>(dense_W.size());

@@ -145,6 +145,23 @@ TEST(CameraRig, ImageNoiseIsOffByDefaultAndHasTheStatedSigma) {
   EXPECT_NEAR(std::sqrt(sum_sq / static_cast<double>(image.rgb.size())), 4.0, 0.1);  // rounding adds 1/12 grey²
 }
 
+// The mission asks for no left depth when it does not dump frames: the pair and its noise stay
+// the same, only the depth is not read back.
+TEST(CameraRig, StereoPairWithoutTheLeftDepthIsTheSamePair) {
+  auto renderer = wall_scene(2.0, 6.0, {{0.5, 0.5}});
+  CameraRigParams params = rig_params();
+  params.image_noise.sigma = 3.0;
+  CameraRig with(*renderer, params), without(*renderer, params);
+  for (int frame = 0; frame < 2; ++frame) {
+    const StereoFrame a = with.render_stereo(camera_pose());
+    const StereoFrame b = without.render_stereo(camera_pose(), false);
+    EXPECT_EQ(a.left.rgb, b.left.rgb);
+    EXPECT_EQ(a.right.rgb, b.right.rgb);
+    EXPECT_FALSE(a.left_depth.empty());
+    EXPECT_TRUE(b.left_depth.empty());
+  }
+}
+
 TEST(CameraRig, MotionBlurSmearsAlongTheMotionAndKeepsTheMidExposurePose) {
   const double Z = 2.0, side = 3.0;
   auto renderer = wall_scene(Z, side, {{0.5, 0.5}});

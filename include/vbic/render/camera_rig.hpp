@@ -64,7 +64,8 @@ struct CameraRigParams {
   void validate() const;
 };
 
-/// Left and right colour images; `left_depth` is the exact depth of the left camera.
+/// Left and right colour images; `left_depth` is the exact depth of the left camera (empty when
+/// render_stereo was asked for none).
 struct StereoFrame {
   io::RgbImage left;
   io::RgbImage right;
@@ -83,7 +84,9 @@ class CameraRig {
   /// Throws std::invalid_argument for invalid params.
   CameraRig(Renderer& renderer, const CameraRigParams& params);
 
-  [[nodiscard]] StereoFrame render_stereo(const geometry::Posed& X_WC);
+  /// The pair for a left camera at X_WC; the left depth is read back only when asked for (the
+  /// colour is the same either way).
+  [[nodiscard]] StereoFrame render_stereo(const geometry::Posed& X_WC, bool with_left_depth = true);
   [[nodiscard]] RgbdFrame render_rgbd(const geometry::Posed& X_WC);
 
   /// X_WR of the right camera for a left camera at X_WC.
