@@ -17,24 +17,26 @@ void FlightLoopParams::validate() const {
   mocap.validate();
 }
 
+namespace {
+
+control::InteractionControllerParams controller_params(const FlightLoopParams& params) {
+  params.validate();
+  control::InteractionControllerParams out;
+  out.control_rate_hz = params.control_rate_hz;
+  out.gains = params.gains;
+  out.tank = params.tank;
+  out.compensate_motor_lag = params.compensate_motor_lag;
+  return out;
+}
+
+}  // namespace
+
 FlightLoop::FlightLoop(sim::World& world, const FlightLoopParams& params)
     : world_(world),
       params_(params),
-      allocator_(world.robot()),
-      tank_(params.tank),
-      mocap_(params.mocap),
-      motors_(params.compensate_motor_lag ? world.robot().motor_time_constant_s : 0.0, 1.0 / params.control_rate_hz,
-              world.robot().min_thrust_N, world.robot().max_thrust_N, world.rotor_thrusts_N()) {
-  params_.validate();
-  const robot::MultirotorDescription& robot = world.robot();
-  if (std::abs(params_.gains.mass_kg - robot.mass_kg) > 1e-9 * robot.mass_kg) {
-    throw std::invalid_argument("FlightLoop: gains.mass_kg " + std::to_string(params_.gains.mass_kg) +
-                                " differs from the robot's " + std::to_string(robot.mass_kg));
-  }
-  if (!params_.gains.X_BE.isApprox(robot.tool.X_BE, 1e-9)) {
-    throw std::invalid_argument("FlightLoop: gains.X_BE differs from the robot's tool");
-  }
-  hold(world.body_state().X_WB * robot.tool.X_BE);
+      controller_(world.robot(), controller_params(params), world.rotor_thrusts_N()),
+      mocap_(params.mocap) {
+  hold(world.body_state().X_WB * world.robot().tool.X_BE);
   next_tick_s_ = world.time_s();
   environment_at_start_J_ = world.environment_work_J();
 }
@@ -61,56 +63,48 @@ void FlightLoop::hold(const geometry::Posed& X_WD) {
 }
 
 bool FlightLoop::set_gains(const control::ImpedanceGains& gains) {
-  gains.validate();
-  if (std::abs(gains.mass_kg - params_.gains.mass_kg) > 1e-12 || !gains.X_BE.isApprox(params_.gains.X_BE, 1e-12)) {
-    throw std::invalid_argument("FlightLoop::set_gains: mass and tool must stay the robot's");
-  }
-  // The spring's energy at the elongation the controller sees now, before and after.
+  // The spring's energy is judged at the elongation the controller sees now.
   const auto measured = state_ ? state_(world_.time_s()) : mocap_.latest(world_.time_s());
   const sim::BodyState state = measured ? *measured : world_.body_state();
-  const geometry::Posed X_DE =
-      geometry::inverse(source_(trajectory_time_).X_WD) * state.X_WB * params_.gains.X_BE;
-  const double added_J =
-      control::spring_energy(X_DE, gains.stiffness) - control::spring_energy(X_DE, params_.gains.stiffness);
-  if (added_J > 0 && tank_.energy_J() - added_J < tank_.params().min_J) return false;
-  last_.spilled_J += tank_.step(0.0, added_J, 1.0).spilled_W;  // a one-off transfer of added_J joules
+  const control::InteractionController::GainSwitch change =
+      controller_.switch_gains(gains, state, source_(trajectory_time_).X_WD);
+  if (!change.accepted) return false;
+  last_.spilled_J += change.spilled_J;
   params_.gains = gains;
   return true;
 }
 
 bool FlightLoop::control_tick() {
   const double t = world_.time_s();
-  const double dt = 1.0 / params_.control_rate_hz;
+  const double dt = controller_.period_s();
   const auto measured = state_ ? state_(t) : mocap_.latest(t);
   if (!measured) return false;  // nothing delivered yet: the motors keep their last command
-  SetpointSample sp = source_(trajectory_time_);
-  // The tank pays for the setpoint's motion; what it cannot pay for, the setpoint does not move.
-  const control::TankLimitedCommand tanked =
-      control::tank_limited_impedance(measured->X_WB, measured->V_B, sp.X_WD, sp.V_D, params_.gains, tank_, dt);
-  const control::ImpedanceCommand& cmd = tanked.command;
-  trajectory_time_ += tanked.speed_fraction * dt;
-  const control::AllocationResult allocation = allocator_.allocate(cmd.W_B, cmd.W_gravity_B);
-  world_.command_thrusts(motors_.command(allocation.thrusts_N));
+  const SetpointSample sp = source_(trajectory_time_);
+  const control::ControlTick tick = controller_.tick(*measured, sp.X_WD, sp.V_D);
+  const control::ImpedanceCommand& cmd = tick.law.command;
+  trajectory_time_ += tick.law.speed_fraction * dt;
+  world_.command_thrusts(tick.rotor_commands_N);
 
+  const control::ImpedanceGains& gains = controller_.gains();
   const sim::BodyState truth = world_.body_state();
   last_.time_s = t;
   last_.trajectory_time_s = trajectory_time_;
   last_.X_WB = truth.X_WB;
   last_.X_WB_measured = measured->X_WB;
-  last_.X_WE = truth.X_WB * params_.gains.X_BE;
+  last_.X_WE = truth.X_WB * gains.X_BE;
   last_.X_WD = sp.X_WD;
   last_.W_E_contact = world_.contact().W_E;
   last_.in_contact = world_.contact().in_contact;
   last_.desired_force_N = sp.desired_force_N;
-  last_.tank_J = tank_.energy_J();
-  last_.spring_J = control::spring_energy(geometry::inverse(sp.X_WD) * last_.X_WE, params_.gains.stiffness);
+  last_.tank_J = controller_.tank().energy_J();
+  last_.spring_J = control::spring_energy(geometry::inverse(sp.X_WD) * last_.X_WE, gains.stiffness);
   last_.kinetic_J = world_.kinetic_energy_J();
-  last_.granted_fraction = tanked.speed_fraction;
+  last_.granted_fraction = tick.law.speed_fraction;
   last_.dissipated_J += cmd.dissipated_W * dt;
-  last_.spilled_J += tanked.tank.spilled_W * dt;
+  last_.spilled_J += tick.law.tank.spilled_W * dt;
   last_.environment_J = world_.environment_work_J() - environment_at_start_J_;
-  last_.allocation_scale = allocation.scale;
-  last_.thrusts_N = allocation.thrusts_N;
+  last_.allocation_scale = tick.allocation.scale;
+  last_.thrusts_N = tick.allocation.thrusts_N;
   return true;
 }
 

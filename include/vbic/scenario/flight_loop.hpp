@@ -16,12 +16,9 @@
 /// Everything else (spring, damper, gravity compensation) is passive by construction. Each tick
 /// logs an energy audit from the simulator's side (LoopSample::energy_balance_J).
 
-#include "vbic/control/allocation.hpp"
-#include "vbic/control/energy_tank.hpp"
-#include "vbic/control/impedance_controller.hpp"
-#include "vbic/control/tank_limited_impedance.hpp"
-#include "vbic/control/motor_lag_compensator.hpp"
+#include "vbic/control/interaction_controller.hpp"
 #include "vbic/geometry/se3.hpp"
+#include "vbic/planning/setpoint.hpp"
 #include "vbic/sim/motion_capture.hpp"
 #include "vbic/sim/world.hpp"
 
@@ -33,13 +30,8 @@
 
 namespace vbic::scenario {
 
-/// Where the desired frame D is at trajectory time τ, and how fast it moves per unit of τ.
-struct SetpointSample {
-  geometry::Posed X_WD = geometry::Posed::Identity();
-  geometry::Twistd V_D = geometry::Twistd::Zero();  ///< dX_WD/dτ as a body twist of D, in D
-  double desired_force_N = 0.0;                      ///< f_d along x_D (logged; δ_off is in X_WD)
-};
-using SetpointSource = std::function<SetpointSample(double trajectory_time_s)>;
+using SetpointSample = planning::SetpointSample;
+using SetpointSource = planning::SetpointSource;
 
 struct FlightLoopParams {
   double control_rate_hz = 200.0;
@@ -104,8 +96,8 @@ class FlightLoop {
   void run_for(double duration_s, const std::function<void(const LoopSample&)>& on_tick = {});
 
   [[nodiscard]] double trajectory_time_s() const { return trajectory_time_; }
-  [[nodiscard]] const control::EnergyTank& tank() const { return tank_; }
-  [[nodiscard]] const control::ImpedanceGains& gains() const { return params_.gains; }
+  [[nodiscard]] const control::EnergyTank& tank() const { return controller_.tank(); }
+  [[nodiscard]] const control::ImpedanceGains& gains() const { return controller_.gains(); }
   [[nodiscard]] const LoopSample& last() const { return last_; }
 
  private:
@@ -113,10 +105,8 @@ class FlightLoop {
 
   sim::World& world_;
   FlightLoopParams params_;
-  control::WrenchAllocator allocator_;
-  control::EnergyTank tank_;
+  control::InteractionController controller_;  // what a robot runs; the loop around it is the simulator's
   sim::MotionCapture mocap_;
-  control::MotorLagCompensator motors_;
   SetpointSource source_;
   std::function<void(double, const sim::BodyState&)> on_physics_step_;
   std::function<std::optional<sim::BodyState>(double)> state_;

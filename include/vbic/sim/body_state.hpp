@@ -1,14 +1,11 @@
 #pragma once
 /// \file
-/// The rigid-body state of the vehicle as a motion-capture system reports it.
-
-#include "vbic/geometry/se3.hpp"
+/// The true rigid-body state the simulator reports: the robot's own state type, so the same
+/// code reads a simulated and a real vehicle's state.
+#include "vbic/robot/body_state.hpp"
 
 namespace vbic::sim {
 
-struct BodyState {
-  geometry::Posed X_WB = geometry::Posed::Identity();  ///< body (centre of mass) in world
-  geometry::Twistd V_B = geometry::Twistd::Zero();     ///< body twist relative to W, in B: (ω_B; v_B)
-};
+using BodyState = robot::BodyState;
 
 }  // namespace vbic::sim

@@ -6,6 +6,7 @@
 /// bias drawn once from the seed. What a visual–inertial estimator predicts with between
 /// camera frames.
 
+#include "vbic/robot/imu_sample.hpp"
 #include "vbic/sim/body_state.hpp"
 
 #include <Eigen/Core>
@@ -27,11 +28,7 @@ struct ImuParams {
   void validate() const;
 };
 
-struct ImuSample {
-  double time_s = 0;
-  Eigen::Vector3d gyro_B = Eigen::Vector3d::Zero();   ///< rad/s
-  Eigen::Vector3d accel_B = Eigen::Vector3d::Zero();  ///< specific force, m/s²
-};
+using ImuSample = robot::ImuSample;  // the robot's own sample type: a real IMU's reads the same
 
 class Imu {
  public:
