@@ -11,9 +11,9 @@
 #include "vbic/control/motor_lag_compensator.hpp"
 #include "vbic/geometry/so3.hpp"
 #include "vbic/io/triangle_mesh.hpp"
-#include "vbic/scenario/default_gains.hpp"
+#include "vbic/autonomy/default_gains.hpp"
 #include "vbic/scenario/flight_loop.hpp"
-#include "vbic/scenario/setpoint_ramp.hpp"
+#include "vbic/autonomy/setpoint_ramp.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -51,7 +51,7 @@ void BM_AllocationOnly(benchmark::State& state) {
 BENCHMARK(BM_AllocationOnly);
 
 void BM_ControlStep(benchmark::State& state) {
-  const control::ImpedanceGains gains = scenario::interaction_gains(hexarotor());
+  const control::ImpedanceGains gains = autonomy::interaction_gains(hexarotor());
   const control::WrenchAllocator allocator(hexarotor());
   control::MotorLagCompensator motors(hexarotor().motor_time_constant_s, 0.005, 0.0, 12.5, hover_thrusts());
   geometry::Posed X_WB = geometry::Posed::Identity(), X_WD = geometry::Posed::Identity();
@@ -107,11 +107,11 @@ BENCHMARK(BM_PhysicsStep)->Arg(0)->Arg(1)->ArgName("contact");
 void BM_ClosedLoopSecondInContact(benchmark::State& state) {
   auto world = pressed_world(false);
   scenario::FlightLoopParams params;
-  params.gains = scenario::interaction_gains(hexarotor());
+  params.gains = autonomy::interaction_gains(hexarotor());
   scenario::FlightLoop loop(*world, params);
   geometry::Posed X_WD = geometry::Posed::Identity();
   X_WD.translation() = Eigen::Vector3d(1.0 + 5.0 / 60.0, 0, 1.5);
-  const auto ramp = scenario::make_setpoint_ramp(world->body_state().X_WB * hexarotor().tool.X_BE, X_WD, 0.1);
+  const auto ramp = autonomy::make_setpoint_ramp(world->body_state().X_WB * hexarotor().tool.X_BE, X_WD, 0.1);
   loop.set_setpoint(ramp.source);
   loop.run_for(ramp.duration_s + 2.0);
   for (auto _ : state) loop.run_for(1.0);

@@ -45,8 +45,15 @@ file(GLOB perception_sources CONFIGURE_DEPENDS perception/*.cpp)
 vbic_add_module(perception SOURCES ${perception_sources} PUBLIC_DEPS vbic::geometry vbic::io
   PRIVATE_DEPS Ceres::ceres opencv_core opencv_imgproc opencv_features2d opencv_calib3d)
 
+# What a robot runs, above the control, planning and perception it uses and below the simulator:
+# the state estimate, the scan and contact setpoints, the gains. It includes no sim/ or render/
+# header and links none of ODE, OSMesa, EGL or assimp (tests/autonomy/runtime_dependencies_test.sh).
+file(GLOB autonomy_sources CONFIGURE_DEPENDS autonomy/*.cpp)
+vbic_add_module(autonomy SOURCES ${autonomy_sources}
+  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning)
+
 # Ties the modules into missions: the closed loop in the simulated world, phases, metrics.
 file(GLOB scenario_sources CONFIGURE_DEPENDS scenario/*.cpp)
 vbic_add_module(scenario SOURCES ${scenario_sources}
-  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning vbic::io vbic::sim
+  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning vbic::io vbic::sim vbic::autonomy
   PRIVATE_DEPS vbic::render vbic::perception)

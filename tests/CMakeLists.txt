@@ -10,7 +10,7 @@ set_target_properties(vbic_test_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vbic_set_warnings(vbic_test_support)
 
 # One test program per module; a test file per public header, mirroring its path.
-foreach(module geometry planning robot control io render sim scenario perception)
+foreach(module geometry planning robot control autonomy io render sim scenario perception)
   file(GLOB_RECURSE module_tests CONFIGURE_DEPENDS ${module}/*_test.cpp)
   if(module_tests AND TARGET vbic::${module})
     add_executable(vbic_${module}_tests ${module_tests})
@@ -26,6 +26,15 @@ endforeach()
 if(TARGET vbic_perception_tests AND TARGET vbic::render)
   target_link_libraries(vbic_perception_tests PRIVATE vbic::render vbic::io)
 endif()
+
+# The autonomy tests close the loop around the simulated IMU and world (the plant), which the
+# library itself never links; the script checks that it does not.
+if(TARGET vbic_autonomy_tests)
+  target_link_libraries(vbic_autonomy_tests PRIVATE vbic::sim vbic::scenario)
+endif()
+add_test(NAME autonomy.runtime_dependencies
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/autonomy/runtime_dependencies_test.sh
+                 ${PROJECT_SOURCE_DIR} $<TARGET_FILE:vbic_autonomy>)
 
 add_subdirectory(install)
 add_subdirectory(fuzz)

@@ -23,14 +23,14 @@
 #include "vbic/planning/projection_table.hpp"
 #include "vbic/render/camera_rig.hpp"
 #include "vbic/render/renderer_backend.hpp"
-#include "vbic/scenario/default_gains.hpp"
-#include "vbic/scenario/imu_rest_calibration.hpp"
-#include "vbic/scenario/interaction_setpoint.hpp"
+#include "vbic/autonomy/default_gains.hpp"
+#include "vbic/autonomy/imu_rest_calibration.hpp"
+#include "vbic/autonomy/interaction_setpoint.hpp"
 #include "vbic/scenario/mesh_ground_truth.hpp"
 #include "vbic/scenario/robot_model.hpp"
-#include "vbic/scenario/scan_path.hpp"
-#include "vbic/scenario/setpoint_ramp.hpp"
-#include "vbic/scenario/visual_inertial_estimator.hpp"
+#include "vbic/autonomy/scan_path.hpp"
+#include "vbic/autonomy/setpoint_ramp.hpp"
+#include "vbic/autonomy/visual_inertial_estimator.hpp"
 #include "vbic/sim/imu.hpp"
 #include "vbic/io/atomic_file.hpp"
 
@@ -51,6 +51,22 @@
 #include <vector>
 
 namespace vbic::scenario::detail {
+
+// What the robot runs, from the autonomy module.
+using autonomy::free_flight_gains;
+using autonomy::GainChoice;
+using autonomy::ImuBiases;
+using autonomy::ImuRestCalibration;
+using autonomy::interaction_gains;
+using autonomy::interaction_setpoint_source;
+using autonomy::make_press_ramp;
+using autonomy::make_setpoint_ramp;
+using autonomy::normal_stiffness_N_per_m;
+using autonomy::plan_scan;
+using autonomy::ScanParams;
+using autonomy::ScanPlan;
+using autonomy::SetpointRamp;
+using autonomy::VisualInertialEstimator;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 

@@ -3,8 +3,8 @@
 #include "vbic/scenario/flight_loop.hpp"
 
 #include "support/test_meshes.hpp"
-#include "vbic/scenario/default_gains.hpp"
-#include "vbic/scenario/setpoint_ramp.hpp"
+#include "vbic/autonomy/default_gains.hpp"
+#include "vbic/autonomy/setpoint_ramp.hpp"
 
 #include <gtest/gtest.h>
 
@@ -55,7 +55,7 @@ struct ContactRig {
     geometry::Wrenchd W = geometry::Wrenchd::Zero();
     W[5] = robot.mass_kg * world_params.gravity_mps2;
     world->reset_robot(start, Eigen::MatrixXd(robot::wrench_map(robot)).fullPivLu().solve(W));
-    params.gains = interaction_gains(robot);
+    params.gains = autonomy::interaction_gains(robot);
   }
   double k_normal() const { return params.gains.stiffness.K_t(0, 0); }
 };
@@ -63,7 +63,7 @@ struct ContactRig {
 // Moves D from where the tool is to X_WD at 5 cm/s (the tool meets the surface at a speed
 // the contact takes: a step would drive the 5 mm tip through a 10⁴ N/m surface) and waits.
 void approach(FlightLoop& loop, const Posed& X_WD) {
-  const SetpointRamp ramp = make_setpoint_ramp(loop.last().X_WE, X_WD, 0.05, 0.3);
+  const autonomy::SetpointRamp ramp = autonomy::make_setpoint_ramp(loop.last().X_WE, X_WD, 0.05, 0.3);
   loop.set_setpoint(ramp.source);
   loop.run_for(ramp.duration_s + 3.0);
 }

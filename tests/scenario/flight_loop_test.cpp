@@ -2,7 +2,7 @@
 #include "vbic/scenario/flight_loop.hpp"
 
 #include "vbic/geometry/so3.hpp"
-#include "vbic/scenario/default_gains.hpp"
+#include "vbic/autonomy/default_gains.hpp"
 
 #include <gtest/gtest.h>
 
@@ -30,7 +30,7 @@ struct Rig {
     sim::BodyState start;
     start.X_WB.translation() = p_WB;
     world.reset_robot(start, hover_thrusts());
-    params.gains = free_flight_gains(robot);
+    params.gains = autonomy::free_flight_gains(robot);
   }
   Eigen::VectorXd hover_thrusts() const {
     geometry::Wrenchd W = geometry::Wrenchd::Zero();
@@ -230,7 +230,7 @@ TEST(FlightLoop, RejectsGainsOfAnotherRobot) {
   rig.params.gains.mass_kg = 1.0;
   EXPECT_THROW(FlightLoop(rig.world, rig.params), std::invalid_argument);
   rig.params = {};
-  rig.params.gains = free_flight_gains(rig.robot);
+  rig.params.gains = autonomy::free_flight_gains(rig.robot);
   rig.params.control_rate_hz = 0;
   EXPECT_THROW(FlightLoop(rig.world, rig.params), std::invalid_argument);
 }

@@ -1,4 +1,4 @@
-#include "vbic/scenario/scan_path.hpp"
+#include "vbic/autonomy/scan_path.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 
 void ScanParams::validate() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
@@ -80,4 +80,4 @@ ScanPlan plan_scan(const Eigen::Vector3d& c, const Eigen::Vector3d& size, const 
   return plan;
 }
 
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

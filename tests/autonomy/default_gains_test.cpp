@@ -2,7 +2,7 @@
 // tool's lever) is integrated by RK4 under the wrench the impedance controller computes from
 // the gains, after a small step of the setpoint, and the damping ratio is measured from the
 // response. Nothing here re-types the gains' formula.
-#include "vbic/scenario/default_gains.hpp"
+#include "vbic/autonomy/default_gains.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 namespace {
 
 using geometry::Posed;
@@ -247,4 +247,4 @@ TEST(DefaultGains, TheFreeBodyWithItsToolIsAtLeastAsDampedAsChosen) {
 }
 
 }  // namespace
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

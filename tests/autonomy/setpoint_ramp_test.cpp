@@ -1,7 +1,7 @@
-#include "vbic/scenario/setpoint_ramp.hpp"
+#include "vbic/autonomy/setpoint_ramp.hpp"
 
 #include "vbic/geometry/so3.hpp"
-#include "vbic/scenario/default_gains.hpp"
+#include "vbic/autonomy/default_gains.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 namespace {
 
 using geometry::Posed;
@@ -29,7 +29,7 @@ TEST(SetpointRamp, RunsTheGeodesicAtTheSpeedLimitWithAConsistentTwist) {
   EXPECT_NEAR(ramp.source(ramp.duration_s / 2).desired_force_N, 2.5, 1e-12);
   // V_D is the body twist of D: X(τ + h) ≈ X(τ) exp(h V_D).
   const double tau = 3.0, h = 1e-6;
-  const SetpointSample s = ramp.source(tau);
+  const planning::SetpointSample s = ramp.source(tau);
   const geometry::Posed predicted = s.X_WD * geometry::exp_se3(geometry::Twistd(h * s.V_D));
   EXPECT_TRUE(predicted.isApprox(ramp.source(tau + h).X_WD, 1e-12));
 }
@@ -62,7 +62,7 @@ TEST(PressRamp, TheToolAtRestIsPressedWithTheSmoothstepForceAndNoOvershoot) {
   EXPECT_NEAR(press.duration_s, rise + 5 * lag, 1e-12);
   double previous = -1, peak = 0;
   for (double tau = 0; tau <= press.duration_s + 2.0; tau += 1e-3) {
-    const SetpointSample s = press.source(tau);
+    const planning::SetpointSample s = press.source(tau);
     const control::ImpedanceCommand c = control::impedance_wrench(X_WB, geometry::Twistd::Zero(), s.X_WD, s.V_D, gains);
     // The force the tool exerts along x_D (into the surface): minus the wrench on the tool.
     const double pressing = (c.W_spring_B + c.W_damping_B).tail<3>().dot(X_WB.linear().transpose() * X_WE.linear().col(0));
@@ -88,7 +88,7 @@ TEST(PressRamp, ItsTwistIsTheDerivativeOfItsPose) {
   const SetpointRamp press = make_press_ramp(A, B, 1.0, 0.3, 0.0, 5.0);
   const double h = 1e-6;
   for (const double tau : {0.0, 0.2, 0.5, 0.999, 1.0, 1.001, 1.7, 2.4}) {
-    const SetpointSample s = press.source(tau);
+    const planning::SetpointSample s = press.source(tau);
     const Posed predicted = s.X_WD * geometry::exp_se3(geometry::Twistd(h * s.V_D));
     EXPECT_TRUE(predicted.isApprox(press.source(tau + h).X_WD, 1e-11)) << "τ " << tau;
   }
@@ -102,4 +102,4 @@ TEST(PressRamp, ItsTwistIsTheDerivativeOfItsPose) {
 }
 
 }  // namespace
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

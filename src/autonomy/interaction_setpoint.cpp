@@ -1,9 +1,9 @@
-#include "vbic/scenario/interaction_setpoint.hpp"
+#include "vbic/autonomy/interaction_setpoint.hpp"
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 
-SetpointSample interaction_setpoint(const planning::DesiredState& desired) {
-  SetpointSample s;
+planning::SetpointSample interaction_setpoint(const planning::DesiredState& desired) {
+  planning::SetpointSample s;
   s.X_WD = desired.X_WD;
   // For X_WD = (R, p) moving with ω_W and v = dp/dt, X_WD⁻¹ dX_WD/dt has ω_D = R_DW ω_W and
   // v_D = R_DW v: p is D's origin, so no lever term appears.
@@ -13,8 +13,8 @@ SetpointSample interaction_setpoint(const planning::DesiredState& desired) {
   return s;
 }
 
-SetpointSource interaction_setpoint_source(const planning::InteractionTrajectory& trajectory) {
+planning::SetpointSource interaction_setpoint_source(const planning::InteractionTrajectory& trajectory) {
   return [&trajectory](double tau) { return interaction_setpoint(trajectory.at(tau)); };
 }
 
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

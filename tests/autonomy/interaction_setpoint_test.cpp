@@ -1,9 +1,9 @@
 // The slide's setpoint: the trajectory's W-frame twist turned into D's body twist (checked
 // against finite differences of the desired pose), and the plan's force offset taken from the
 // gains the controller flies with (the spring then presses with f_d).
-#include "vbic/scenario/interaction_setpoint.hpp"
+#include "vbic/autonomy/interaction_setpoint.hpp"
 
-#include "vbic/scenario/default_gains.hpp"
+#include "vbic/autonomy/default_gains.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include <cmath>
 #include <vector>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 namespace {
 
 using geometry::Posed;
@@ -48,7 +48,7 @@ planning::InteractionTrajectory trajectory(const CylinderPath& path, double stif
 TEST(InteractionSetpoint, ItsBodyTwistIsTheDerivativeOfTheDesiredPose) {
   const CylinderPath path = cylinder_path(30);
   const planning::InteractionTrajectory traj = trajectory(path, 60.0, 5.0);
-  const SetpointSource source = interaction_setpoint_source(traj);
+  const planning::SetpointSource source = interaction_setpoint_source(traj);
   const double h = 1e-6;
   int checked = 0;
   for (double tau = 0.05; tau < traj.duration(); tau += 0.173) {
@@ -56,7 +56,7 @@ TEST(InteractionSetpoint, ItsBodyTwistIsTheDerivativeOfTheDesiredPose) {
     // a sample falls between τ and τ + h.
     const double theta_a = traj.at(tau).theta, theta_b = traj.at(tau + h).theta;
     if (std::any_of(path.theta.begin(), path.theta.end(), [&](double t) { return t >= theta_a && t <= theta_b; })) continue;
-    const SetpointSample s = source(tau);
+    const planning::SetpointSample s = source(tau);
     const geometry::Twistd finite = geometry::log_se3(Posed(geometry::inverse(s.X_WD) * source(tau + h).X_WD)) / h;
     EXPECT_LT((finite - s.V_D).norm(), 1e-5 * (1 + s.V_D.norm())) << "τ " << tau << "\n" << finite.transpose()
                                                                   << "\n" << s.V_D.transpose();
@@ -92,4 +92,4 @@ TEST(InteractionSetpoint, ThePlansOffsetPressesWithTheDesiredForceAtTheControlle
 }
 
 }  // namespace
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

@@ -1,6 +1,8 @@
-#include "vbic/scenario/visual_inertial_estimator.hpp"
+#include "vbic/autonomy/visual_inertial_estimator.hpp"
 
 #include "vbic/geometry/so3.hpp"
+
+#include "vbic/sim/imu.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +10,7 @@
 #include <cstdio>
 #include <deque>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 namespace {
 
 // A body at height 1.5 m on a circle of radius r about the z axis, at angular rate w, turning
@@ -154,4 +156,4 @@ TEST(VisualInertialEstimator, RejectsBadInput) {
 }
 
 }  // namespace
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

@@ -1,13 +1,15 @@
-#include "vbic/scenario/imu_rest_calibration.hpp"
+#include "vbic/autonomy/imu_rest_calibration.hpp"
 
 #include "vbic/geometry/so3.hpp"
+
+#include "vbic/sim/imu.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 namespace {
 
 TEST(ImuRestCalibration, RecoversTheDrawnBiasesWithinTheNoise) {
@@ -47,4 +49,4 @@ TEST(ImuRestCalibration, RejectsBadInput) {
 }
 
 }  // namespace
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

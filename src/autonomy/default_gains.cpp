@@ -1,8 +1,8 @@
-#include "vbic/scenario/default_gains.hpp"
+#include "vbic/autonomy/default_gains.hpp"
 
 #include <cmath>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 namespace {
 
 // Damping that gives each axis the damping ratio ζ for its stiffness and inertia: 2 ζ √(k m).
@@ -58,4 +58,4 @@ double normal_stiffness_N_per_m(const control::ImpedanceGains& gains) {
   return gains.stiffness.K_t(0, 0);
 }
 
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

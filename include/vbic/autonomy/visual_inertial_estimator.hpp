@@ -16,12 +16,12 @@
 /// about β T / k_θ of attitude error.
 
 #include "vbic/geometry/se3.hpp"
-#include "vbic/sim/body_state.hpp"
-#include "vbic/sim/imu.hpp"
+#include "vbic/robot/body_state.hpp"
+#include "vbic/robot/imu_sample.hpp"
 
 #include <deque>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 
 struct VisualInertialParams {
   double position_frequency_radps = 3.0;  ///< ω of the position/velocity correction
@@ -39,17 +39,17 @@ struct VisualInertialParams {
 class VisualInertialEstimator {
  public:
   /// Starts at `initial` (the take-off state the robot knows). Throws for invalid params.
-  VisualInertialEstimator(const sim::BodyState& initial, double t_s, const VisualInertialParams& params = {});
+  VisualInertialEstimator(const robot::BodyState& initial, double t_s, const VisualInertialParams& params = {});
 
   /// Biases subtracted from every later sample (zero until set). Throws for non-finite ones.
   void set_imu_biases(const Eigen::Vector3d& gyro_B, const Eigen::Vector3d& accel_B);
   /// Integrates one IMU sample over dt (s).
-  void propagate(const sim::ImuSample& imu, double dt_s);
+  void propagate(const robot::ImuSample& imu, double dt_s);
   /// A pose of the body measured for time `t_measured_s` (≤ now), `period_s` after the previous
   /// one. Older than the history: ignored (returns false).
   bool correct(double t_measured_s, const geometry::Posed& X_WB_measured, double period_s);
 
-  [[nodiscard]] sim::BodyState estimate() const;
+  [[nodiscard]] robot::BodyState estimate() const;
   /// The residual accelerometer bias estimated so far, in B (m/s²), on top of the known one.
   [[nodiscard]] const Eigen::Vector3d& residual_accel_bias_B() const { return residual_accel_bias_B_; }
   [[nodiscard]] double time_s() const { return now_.t; }
@@ -68,4 +68,4 @@ class VisualInertialEstimator {
   Eigen::Vector3d residual_accel_bias_B_ = Eigen::Vector3d::Zero();
 };
 
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

@@ -1,11 +1,11 @@
-#include "vbic/scenario/setpoint_ramp.hpp"
+#include "vbic/autonomy/setpoint_ramp.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 
 namespace {
 
@@ -35,7 +35,7 @@ SetpointRamp make_setpoint_ramp(const geometry::Posed& X_WA, const geometry::Pos
   ramp.duration_s = duration;
   ramp.source = [X_WA, xi, duration, force_from_N, force_to_N](double tau) {
     const double s = std::clamp(tau / duration, 0.0, 1.0);
-    SetpointSample sample;
+    planning::SetpointSample sample;
     sample.X_WD = X_WA * geometry::exp_se3(geometry::Twistd(s * xi));
     // The geodesic's body twist is constant, ξ / T, while it moves.
     if (tau < duration) sample.V_D = xi / duration;
@@ -85,7 +85,7 @@ SetpointRamp make_press_ramp(const geometry::Posed& X_WA, const geometry::Posed&
     const double t = std::max(tau, 0.0);
     const double s = sigma(t);
     const double ds = c > 0 ? (h(t, 0) - s) / c : h(t, 1);
-    SetpointSample sample;
+    planning::SetpointSample sample;
     sample.X_WD = X_WA * geometry::exp_se3(geometry::Twistd(s * xi));
     sample.V_D = ds * xi;  // along one geodesic the body twist is ξ times the rate of σ
     sample.desired_force_N = force_to_N * h(t, 0);
@@ -94,4 +94,4 @@ SetpointRamp make_press_ramp(const geometry::Posed& X_WA, const geometry::Posed&
   return ramp;
 }
 
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

@@ -6,11 +6,11 @@
 /// σ/√n. What a flight controller does on the ground before arming; it leaves the
 /// visual–inertial estimator only a small residual bias to drift on until vision takes over.
 
-#include "vbic/sim/imu.hpp"
+#include "vbic/robot/imu_sample.hpp"
 
 #include <Eigen/Core>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 
 struct ImuBiases {
   Eigen::Vector3d gyro_B = Eigen::Vector3d::Zero();   ///< rad/s
@@ -23,7 +23,7 @@ class ImuRestCalibration {
   ImuRestCalibration(const Eigen::Matrix3d& R_WB, double gravity_mps2 = 9.81);
 
   /// One sample taken at rest (finite, or std::invalid_argument).
-  void add(const sim::ImuSample& sample);
+  void add(const robot::ImuSample& sample);
   [[nodiscard]] int samples() const { return count_; }
   /// The biases from the samples so far; throws std::logic_error before the first.
   [[nodiscard]] ImuBiases biases() const;
@@ -34,4 +34,4 @@ class ImuRestCalibration {
   int count_ = 0;
 };
 
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

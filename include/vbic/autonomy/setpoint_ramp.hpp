@@ -4,16 +4,16 @@
 /// X(τ) = X_a exp(s(τ) ξ̂), ξ = log(X_a⁻¹ X_b), s rising linearly from 0 to 1: the approach to
 /// a surface (slowly, so the tool meets it at a speed the contact can take) and the retreat.
 
-#include "vbic/scenario/flight_loop.hpp"
+#include "vbic/planning/setpoint.hpp"
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 
 /// The ramp from X_WA to X_WB whose translation moves at `speed_mps` and rotation at no more
 /// than `angular_speed_radps`; the desired force rises linearly from `force_from_N` to
 /// `force_to_N` along it. Returns the source and its duration (s). Throws std::invalid_argument
 /// for non-rigid poses or speeds that are not > 0.
 struct SetpointRamp {
-  SetpointSource source;
+  planning::SetpointSource source;
   double duration_s = 0;
 };
 [[nodiscard]] SetpointRamp make_setpoint_ramp(const geometry::Posed& X_WA, const geometry::Posed& X_WB,
@@ -37,4 +37,4 @@ struct SetpointRamp {
 [[nodiscard]] SetpointRamp make_press_ramp(const geometry::Posed& X_WA, const geometry::Posed& X_WB, double rise_s,
                                            double lag_s, double force_from_N, double force_to_N);
 
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

@@ -1,4 +1,4 @@
-#include "vbic/scenario/scan_path.hpp"
+#include "vbic/autonomy/scan_path.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 namespace {
 
 geometry::Posed camera_mount() {
@@ -66,4 +66,4 @@ TEST(ScanPath, RejectsAStartInsideTheBoxAndBadParameters) {
 }
 
 }  // namespace
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

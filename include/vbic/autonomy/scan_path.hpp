@@ -6,13 +6,13 @@
 /// actuation lets it keep the camera's attitude while it translates).
 
 #include "vbic/geometry/se3.hpp"
-#include "vbic/scenario/setpoint_ramp.hpp"
+#include "vbic/autonomy/setpoint_ramp.hpp"
 
 #include <Eigen/Core>
 
 #include <vector>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 
 struct ScanParams {
   double standoff_m = 1.0;    ///< camera distance to the box's nearest side
@@ -28,7 +28,7 @@ struct ScanParams {
 
 struct ScanPlan {
   std::vector<geometry::Posed> X_WB;  ///< viewpoints of the body, in flight order
-  SetpointSource source;              ///< D = X_WB X_BE moving through them
+  planning::SetpointSource source;              ///< D = X_WB X_BE moving through them
   double duration_s = 0;
 };
 
@@ -43,4 +43,4 @@ struct ScanPlan {
 [[nodiscard]] SetpointRamp chain_ramps(const std::vector<geometry::Posed>& X_WD, double speed_mps,
                                        double angular_speed_radps);
 
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

@@ -5,14 +5,14 @@
 /// the loop wants D's body twist, the same motion in D's axes: V_D = (R_DW ω; R_DW v).
 
 #include "vbic/planning/interaction_trajectory.hpp"
-#include "vbic/scenario/flight_loop.hpp"
+#include "vbic/planning/setpoint.hpp"
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 
 /// The setpoint at trajectory time τ, with f_d logged. Pure.
-[[nodiscard]] SetpointSample interaction_setpoint(const planning::DesiredState& desired);
+[[nodiscard]] planning::SetpointSample interaction_setpoint(const planning::DesiredState& desired);
 
 /// A source that reads `trajectory` (not owned: it must outlive the source).
-[[nodiscard]] SetpointSource interaction_setpoint_source(const planning::InteractionTrajectory& trajectory);
+[[nodiscard]] planning::SetpointSource interaction_setpoint_source(const planning::InteractionTrajectory& trajectory);
 
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

@@ -1,11 +1,11 @@
-#include "vbic/scenario/visual_inertial_estimator.hpp"
+#include "vbic/autonomy/visual_inertial_estimator.hpp"
 
 #include "vbic/geometry/so3.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 
 void VisualInertialParams::validate() const {
   const bool ok = std::isfinite(position_frequency_radps) && position_frequency_radps > 0 && std::isfinite(position_damping) &&
@@ -17,7 +17,7 @@ void VisualInertialParams::validate() const {
   }
 }
 
-VisualInertialEstimator::VisualInertialEstimator(const sim::BodyState& initial, double t_s, const VisualInertialParams& params)
+VisualInertialEstimator::VisualInertialEstimator(const robot::BodyState& initial, double t_s, const VisualInertialParams& params)
     : params_(params) {
   params_.validate();
   if (!initial.X_WB.matrix().allFinite() || !initial.V_B.allFinite() || !std::isfinite(t_s)) {
@@ -39,7 +39,7 @@ void VisualInertialEstimator::set_imu_biases(const Eigen::Vector3d& gyro_B, cons
   accel_bias_B_ = accel_B;
 }
 
-void VisualInertialEstimator::propagate(const sim::ImuSample& imu, double dt_s) {
+void VisualInertialEstimator::propagate(const robot::ImuSample& imu, double dt_s) {
   if (!(std::isfinite(dt_s) && dt_s > 0) || !imu.gyro_B.allFinite() || !imu.accel_B.allFinite()) {
     throw std::invalid_argument("VisualInertialEstimator::propagate: needs a finite sample and dt > 0");
   }
@@ -90,11 +90,11 @@ bool VisualInertialEstimator::correct(double t_measured_s, const geometry::Posed
   return true;
 }
 
-sim::BodyState VisualInertialEstimator::estimate() const {
-  sim::BodyState s;
+robot::BodyState VisualInertialEstimator::estimate() const {
+  robot::BodyState s;
   s.X_WB = geometry::make_pose(now_.R_WB, now_.p_W);
   s.V_B << now_.omega_B, now_.R_WB.transpose() * now_.v_W;
   return s;
 }
 
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

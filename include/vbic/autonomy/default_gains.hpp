@@ -9,7 +9,7 @@
 #include "vbic/control/impedance_controller.hpp"
 #include "vbic/robot/multirotor.hpp"
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 
 struct GainChoice {
   double translational_N_per_m = 25.0;        ///< free flight, every axis
@@ -30,4 +30,4 @@ struct GainChoice {
 /// stiffness, so that the plan's offset presses with the force the controller will give.
 [[nodiscard]] double normal_stiffness_N_per_m(const control::ImpedanceGains& gains);
 
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy

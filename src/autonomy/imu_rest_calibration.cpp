@@ -1,11 +1,11 @@
-#include "vbic/scenario/imu_rest_calibration.hpp"
+#include "vbic/autonomy/imu_rest_calibration.hpp"
 
 #include "vbic/geometry/so3.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace vbic::scenario {
+namespace vbic::autonomy {
 
 ImuRestCalibration::ImuRestCalibration(const Eigen::Matrix3d& R_WB, double gravity_mps2) {
   if (!R_WB.allFinite() || !geometry::is_rotation(R_WB)) {
@@ -17,7 +17,7 @@ ImuRestCalibration::ImuRestCalibration(const Eigen::Matrix3d& R_WB, double gravi
   expected_accel_B_ = R_WB.transpose() * Eigen::Vector3d(0, 0, gravity_mps2);
 }
 
-void ImuRestCalibration::add(const sim::ImuSample& sample) {
+void ImuRestCalibration::add(const robot::ImuSample& sample) {
   if (!sample.gyro_B.allFinite() || !sample.accel_B.allFinite()) {
     throw std::invalid_argument("ImuRestCalibration::add: the sample must be finite");
   }
@@ -34,4 +34,4 @@ ImuBiases ImuRestCalibration::biases() const {
   return b;
 }
 
-}  // namespace vbic::scenario
+}  // namespace vbic::autonomy
