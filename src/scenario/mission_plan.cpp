@@ -113,9 +113,10 @@ std::optional<PhaseFailure> Mission::rescan_holes() {
   const double t0 = world_->time_s();
   const Eigen::Vector3d n = planning::make_curve_plane(sc_.curve.origin_W, sc_.curve.direction_W, sc_.curve.up_W).direction;
   // The camera looks along x_B with the body level: along the projection direction's
-  // horizontal part, or (a direction near vertical) the way the vehicle faces now.
+  // horizontal part, or (a direction near vertical) the way the vehicle believes it faces now
+  // (its state estimate or motion capture: the robot cannot read the simulator's truth).
   Eigen::Vector3d look(n.x(), n.y(), 0.0);
-  if (look.norm() < 0.3) look = world_->body_state().X_WB.linear().col(0).cwiseProduct(Eigen::Vector3d(1, 1, 0));
+  if (look.norm() < 0.3) look = believed_X_WB().linear().col(0).cwiseProduct(Eigen::Vector3d(1, 1, 0));
   if (look.norm() < 1e-6) look = Eigen::Vector3d::UnitX();
   look.normalize();
   const Eigen::Matrix3d R_WB = Eigen::AngleAxisd(std::atan2(look.y(), look.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
