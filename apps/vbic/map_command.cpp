@@ -8,6 +8,7 @@
 #include "vbic/io/image_sequence.hpp"
 #include "vbic/io/point_cloud_io.hpp"
 #include "vbic/perception/dense_cloud.hpp"
+#include "vbic/perception/mapping_session.hpp"
 #include "vbic/perception/feature_mapper.hpp"
 #include "vbic/perception/front_end.hpp"
 #include "vbic/perception/map_output.hpp"
@@ -150,43 +151,39 @@ int run_map(const MapOptions& o) {
                  seq.stereo ? "" : (" (virtual), depth_scale " + number(depth_scale)).c_str());
   }
 
-  perception::MapperParams mapper_params;
-  mapper_params.loop_closure = !o.no_loop_closure;
-  mapper_params.relocalisation = !o.no_relocalisation;
-  perception::FeatureMapper mapper(calib, mapper_params);
-  const perception::FrontEndParams front_end;
-  // Only the keyframes' images are kept, for the dense cloud: a few per metre of scan, not all.
-  std::map<int, FrameImages> keyframe_images;
+  perception::MappingSessionParams session_params;
+  session_params.camera = seq.stereo ? perception::CameraKind::stereo : perception::CameraKind::rgbd;
+  session_params.mapper.loop_closure = !o.no_loop_closure;
+  session_params.mapper.relocalisation = !o.no_relocalisation;
+  session_params.dense = o.dense;  // each keyframe's dense points, computed when it is made
+  // Frames are tracked in the session's worker thread while the next images are read.
+  perception::MappingSession session(calib, session_params);
   double total_ms = 0.0, track_ms = 0.0, window_ms = 0.0;
   // Per stage (ms, summed over frames): image reading, front end, tracking, keyframe insertion,
   // waiting for the background local BA, and that BA's own solve time in its thread.
   double load_ms = 0.0, front_ms = 0.0, tracking_ms = 0.0, mapping_ms = 0.0, wait_ms = 0.0, local_ba_ms = 0.0;
-  double max_frame_ms = 0.0;
+  double dense_ms = 0.0, max_frame_ms = 0.0;
   // Loop detection at keyframes (place recognition included), relocalisation of failed frames.
   double loop_ms = 0.0, max_loop_ms = 0.0, reloc_ms = 0.0, max_reloc_ms = 0.0;
   int keyframes_seen = 0, reloc_tries = 0;
-  for (int i = 0; i < n; ++i) {
+  const auto take = [&] {
+    const int i = session.results_taken();
     const io::SequenceFrame& f = seq.frames[static_cast<std::size_t>(i)];
-    const auto t0 = std::chrono::steady_clock::now();
-    FrameImages im = load(f, seq.stereo, depth_scale);
-    if (i == 0) check_first_frame(im, f, calib, seq.stereo, depth_scale);
-    const auto t1 = std::chrono::steady_clock::now();
-    perception::Frame frame;
+    perception::SessionFrameResult result;
     try {
-      frame = seq.stereo ? perception::make_stereo_frame(im.colour, im.right, calib, front_end, f.timestamp_s)
-                         : perception::make_rgbd_frame(im.colour, im.depth, calib, front_end, f.timestamp_s);
+      result = session.take_result();
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument("frame " + std::to_string(i) + " ('" + f.colour.string() + "'): " + e.what());
     }
-    const auto t_front = std::chrono::steady_clock::now();
-    const perception::TrackResult r = mapper.track(frame);
-    const auto t2 = std::chrono::steady_clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(t2 - t0).count();
+    const perception::TrackResult& r = result.track;
+    // The worker's time on this frame: front end, tracking, keyframe insertion (with its waits).
+    const double path_ms = result.front_end_ms + r.tracking_ms + r.mapping_ms + r.ba_wait_ms;
+    const double ms = path_ms + result.dense_ms;
     total_ms += ms;
-    track_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
-    max_frame_ms = std::max(max_frame_ms, std::chrono::duration<double, std::milli>(t2 - t1).count());
-    load_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
-    front_ms += std::chrono::duration<double, std::milli>(t_front - t1).count();
+    track_ms += path_ms;
+    max_frame_ms = std::max(max_frame_ms, path_ms);
+    front_ms += result.front_end_ms;
+    dense_ms += result.dense_ms;
     tracking_ms += r.tracking_ms;
     mapping_ms += r.mapping_ms;
     wait_ms += r.ba_wait_ms;
@@ -202,7 +199,6 @@ int run_map(const MapOptions& o) {
       max_reloc_ms = std::max(max_reloc_ms, r.relocalisation_ms);
     }
     window_ms += ms;
-    if (o.dense && r.keyframe) keyframe_images.emplace(i, std::move(im));
     if (!o.quiet && r.relocalised) {
       std::fprintf(stderr, "vbic map: frame %d relocalised, %d inliers (%.1f ms)\n", i + 1, r.inliers, r.relocalisation_ms);
     }
@@ -213,10 +209,22 @@ int run_map(const MapOptions& o) {
                    perception::to_string(r.status), r.inliers, window_ms / in_window);
       window_ms = 0.0;
     }
+  };
+  for (int i = 0; i < n; ++i) {
+    const io::SequenceFrame& f = seq.frames[static_cast<std::size_t>(i)];
+    const auto t0 = std::chrono::steady_clock::now();
+    FrameImages im = load(f, seq.stereo, depth_scale);
+    if (i == 0) check_first_frame(im, f, calib, seq.stereo, depth_scale);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    load_ms += ms;
+    total_ms += ms;
+    (void)session.add_frame({std::move(im.colour), std::move(im.right), std::move(im.depth), f.timestamp_s});
+    while (session.frames_added() - session.results_taken() > 1) take();  // one frame behind the reading
   }
+  while (session.results_taken() < session.frames_added()) take();
 
   const auto t_ba = std::chrono::steady_clock::now();
-  const perception::MapperSummary summary = mapper.finish();
+  const perception::MapperSummary summary = session.finish();
   const auto t_done_ba = std::chrono::steady_clock::now();
   const double ba_ms = std::chrono::duration<double, std::milli>(t_done_ba - t_ba).count();
   if (!o.quiet || !summary.ok) {
@@ -227,8 +235,9 @@ int run_map(const MapOptions& o) {
   if (!o.quiet) {
     std::fprintf(stderr,
                  "vbic map: per frame: read %.1f, front end %.1f, tracking %.1f, keyframe insertion %.1f, "
-                 "local BA wait %.1f ms; local BA in the background %.1f ms/frame\n",
-                 load_ms / n, front_ms / n, tracking_ms / n, mapping_ms / n, wait_ms / n, local_ba_ms / n);
+                 "local BA wait %.1f, dense points %.1f ms; local BA in the background %.1f ms/frame (reading "
+                 "overlaps the rest)\n",
+                 load_ms / n, front_ms / n, tracking_ms / n, mapping_ms / n, wait_ms / n, dense_ms / n, local_ba_ms / n);
     std::fprintf(stderr,
                  "vbic map: loop detection %.1f ms per keyframe (max %.1f, in keyframe insertion); relocalisation "
                  "tried on %d frame(s), %.1f ms each (max %.1f, in tracking)\n",
@@ -239,29 +248,20 @@ int run_map(const MapOptions& o) {
 
   const fs::path out(o.out);
   fs::create_directories(out);
-  perception::write_tum_trajectory(out / "trajectory.txt", mapper.trajectory());
-  const std::vector<perception::KeyframePose> keyframes = mapper.keyframes();
+  perception::write_tum_trajectory(out / "trajectory.txt", session.trajectory());
+  const std::vector<perception::KeyframePose> keyframes = session.keyframes();
   perception::write_tum_keyframes(out / "keyframes.txt", keyframes);
-  const std::vector<perception::MappedPoint> points = mapper.map_points();
+  const std::vector<perception::MappedPoint> points = session.map_points();
   perception::write_map_ply(out / "map.ply", points);
   if (points.empty()) {
     // Not a failure (the poses are good), but the planner will have nothing to project onto.
     std::fprintf(stderr, "vbic map: warning: map.ply is empty (no point seen in %d keyframes: too short a scan?)\n",
-                 mapper_params.min_output_observations);
+                 session_params.mapper.min_output_observations);
   }
 
   std::size_t dense_points = 0;
   if (o.dense) {
-    perception::DenseCloudBuilder builder;
-    for (const perception::KeyframePose& kf : keyframes) {
-      const auto it = keyframe_images.find(kf.frame_index);
-      if (it == keyframe_images.end()) continue;  // cannot happen: every keyframe was one when tracked
-      const FrameImages& im = it->second;
-      builder.add(seq.stereo ? perception::stereo_points_C(im.colour, im.right, calib)
-                             : perception::depth_points_C(im.depth, calib),
-                  kf.X_MC);
-    }
-    const geometry::PointCloud cloud = builder.build();
+    const geometry::PointCloud cloud = session.dense_cloud_M();
     dense_points = cloud.size();
     if (cloud.empty()) {
       std::fprintf(stderr, "vbic map: warning: the dense cloud is empty (no view agreed on any surface)\n");

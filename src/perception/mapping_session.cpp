@@ -2,6 +2,7 @@
 // thread that processes the queued frames in order.
 #include "vbic/perception/mapping_session.hpp"
 
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -31,19 +32,27 @@ struct MappingSession::Impl {
   Impl(const StereoCalibration& c, const MappingSessionParams& p) : calib(c), params(p), mapper(c, p.mapper) {}
 
   struct Outcome {
-    TrackResult result;
+    SessionFrameResult result;
     std::exception_ptr error;
   };
 
   // Everything one frame costs: features, tracking, and a keyframe's dense points.
   Outcome process(const CameraImages& images, int index) {
+    using Clock = std::chrono::steady_clock;
+    const auto ms_since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
     Outcome out;
     try {
+      const auto t0 = Clock::now();
       const Frame frame = params.camera == CameraKind::stereo
                               ? make_stereo_frame(images.colour, images.right, calib, params.front_end, images.timestamp_s)
                               : make_rgbd_frame(images.colour, images.depth, calib, params.front_end, images.timestamp_s);
-      out.result = mapper.track(frame);
-      if (out.result.keyframe && params.dense && !finished) keyframe_points_C.emplace(index, points_C(images));
+      out.result.front_end_ms = ms_since(t0);
+      out.result.track = mapper.track(frame);
+      if (out.result.track.keyframe && params.dense && !finished) {
+        const auto t1 = Clock::now();
+        keyframe_points_C.emplace(index, points_C(images));
+        out.result.dense_ms = ms_since(t1);
+      }
     } catch (...) {
       out.error = std::current_exception();
     }
@@ -151,7 +160,7 @@ int MappingSession::add_frame(CameraImages images) {
   return index;
 }
 
-TrackResult MappingSession::take_result() {
+SessionFrameResult MappingSession::take_result() {
   Impl& m = *impl_;
   if (m.taken == m.added) throw std::logic_error("MappingSession::take_result: every frame's result was taken");
   Impl::Outcome out;

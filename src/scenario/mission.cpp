@@ -198,7 +198,7 @@ void Mission::take_frame_result() {
   const int k = mapping_->results_taken();
   FrameInFlight frame = std::move(in_flight_.front());
   in_flight_.pop_front();
-  const perception::TrackResult tracked = mapping_->take_result();
+  const perception::TrackResult tracked = mapping_->take_result().track;
   CameraRecord& camera = cameras_[static_cast<std::size_t>(k)];
   camera.status = tracked.status;
   if (frame.phase == "rescan" && tracked.status == perception::TrackingStatus::ok) {

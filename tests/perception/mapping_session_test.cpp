@@ -110,9 +110,9 @@ TEST_P(MappingSessionOnBoard, GivesWhatTheCallsByHandGiveBitForBit) {
   std::vector<TrackResult> results;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     EXPECT_EQ(session.add_frame(frames[i]), static_cast<int>(i));
-    if (in_flight != 3 && session.frames_added() - session.results_taken() > 1) results.push_back(session.take_result());
+    if (in_flight != 3 && session.frames_added() - session.results_taken() > 1) results.push_back(session.take_result().track);
   }
-  while (session.results_taken() < session.frames_added()) results.push_back(session.take_result());
+  while (session.results_taken() < session.frames_added()) results.push_back(session.take_result().track);
   expect_same(expected, results, session);
   int keyframes = 0;
   for (const TrackResult& r : results) keyframes += r.keyframe ? 1 : 0;
@@ -132,7 +132,7 @@ TEST(MappingSession, ReadingTheMapWhileFramesAreInFlightIsAnError) {
   EXPECT_THROW((void)session.finish(), std::logic_error);
   EXPECT_THROW((void)session.trajectory(), std::logic_error);
   EXPECT_THROW((void)session.dense_cloud_M(), std::logic_error);
-  EXPECT_EQ(session.take_result().status, TrackingStatus::ok);  // the first frame starts the map
+  EXPECT_EQ(session.take_result().track.status, TrackingStatus::ok);  // the first frame starts the map
   EXPECT_THROW((void)session.take_result(), std::logic_error);
   EXPECT_EQ(session.trajectory().size(), 1u);
   EXPECT_TRUE(session.dense_cloud_M().empty());  // params.dense is off
@@ -157,7 +157,7 @@ TEST(MappingSession, RejectsBadImagesAtOnceAndReportsFrameErrorsInOrder) {
   (void)session.add_frame(millimetres);
   (void)session.add_frame(scan.rgbd[0]);
   EXPECT_THROW((void)session.take_result(), std::invalid_argument);
-  EXPECT_EQ(session.take_result().status, TrackingStatus::ok);
+  EXPECT_EQ(session.take_result().track.status, TrackingStatus::ok);
 }
 
 TEST(MappingSession, RejectsInvalidParamsAndCalibration) {

@@ -55,6 +55,13 @@ struct MappingSessionParams {
   void validate() const;
 };
 
+/// A frame's tracking result, and what its processing cost in the thread that ran it.
+struct SessionFrameResult {
+  TrackResult track;
+  double front_end_ms = 0.0;  ///< features (and stereo matching of them), make_*_frame
+  double dense_ms = 0.0;      ///< a keyframe's dense points (0 for other frames)
+};
+
 class MappingSession {
  public:
   /// Throws std::invalid_argument for an invalid calibration (stereo needs a baseline) or params.
@@ -69,7 +76,7 @@ class MappingSession {
   int add_frame(CameraImages images);
   /// The result of the oldest frame whose result was not taken yet, waiting for it.
   /// Throws std::logic_error when every result has been taken.
-  TrackResult take_result();
+  SessionFrameResult take_result();
   [[nodiscard]] int frames_added() const;
   [[nodiscard]] int results_taken() const;
 
