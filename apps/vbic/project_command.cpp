@@ -4,6 +4,7 @@
 #include "vbic/io/atomic_file.hpp"
 #include "vbic/io/point_cloud_io.hpp"
 #include "vbic/planning/curve_plane.hpp"
+#include "vbic/planning/curve_projection.hpp"
 #include "vbic/planning/curve_sampling.hpp"
 #include "vbic/planning/curve_spec.hpp"
 #include "vbic/planning/directed_projection.hpp"
@@ -100,42 +101,14 @@ int run_project(const ProjectOptions& o) {
   }();
   const auto t_indexed = std::chrono::steady_clock::now();
 
-  std::vector<Eigen::Vector3d> starts;
-  starts.reserve(samples.size());
-  for (const auto& s : samples) starts.push_back(plane.to_world(s.xy));
-  for (std::size_t k = 0; k < starts.size(); ++k) {
-    if (!starts[k].allFinite()) {
-      throw std::invalid_argument("curve sample " + std::to_string(k) +
-                                  " is not finite in the world (origin or curve size too large?)");
-    }
-  }
-  std::vector<planning::Footpoint> footpoints(starts.size());
-  // Footpoints are independent; the projector is immutable, so threads may share it. Each
-  // thread takes an interleaved share, so the output does not depend on the thread count.
-  const int threads = std::max(1, std::min<int>(o.threads, static_cast<int>(starts.size())));
-  std::vector<std::thread> pool;
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-  for (int w = 0; w < threads; ++w) {
-    pool.emplace_back([&, w] {
-      try {
-        for (std::size_t k = static_cast<std::size_t>(w); k < starts.size(); k += static_cast<std::size_t>(threads)) {
-          footpoints[k] = projector.project(starts[k]);
-        }
-      } catch (...) {
-        errors[static_cast<std::size_t>(w)] = std::current_exception();
-      }
-    });
-  }
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
+  // Footpoints are independent: the threads share the samples, the output does not depend on them.
+  const planning::CurveProjection projection = planning::project_curve(samples, plane, projector, nullptr, o.threads);
+  const std::vector<planning::Footpoint>& footpoints = projection.footpoints;
   const auto t_projected = std::chrono::steady_clock::now();
 
-  std::vector<double> theta;
-  theta.reserve(samples.size());
-  for (const auto& s : samples) theta.push_back(s.theta);
-  const auto write = [&](std::ostream& out) { planning::write_projection_table(out, theta, starts, footpoints); };
+  const auto write = [&](std::ostream& out) {
+    planning::write_projection_table(out, projection.theta, projection.starts_W, footpoints);
+  };
   if (o.out.empty()) {
     write(std::cout);
     std::cout.flush();

@@ -14,6 +14,7 @@
 #include "vbic/perception/map_output.hpp"
 #include "vbic/perception/mapping_session.hpp"
 #include "vbic/planning/curve_plane.hpp"
+#include "vbic/planning/curve_projection.hpp"
 #include "vbic/planning/curve_sampling.hpp"
 #include "vbic/planning/curve_spec.hpp"
 #include "vbic/planning/directed_projection.hpp"

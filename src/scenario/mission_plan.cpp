@@ -31,23 +31,11 @@ std::optional<PhaseFailure> Mission::plan() {
   const planning::DirectedProjector projector(map_W_, plane.direction, params);
   std::optional<planning::DirectedProjector> dense;
   if (dense_W_.size() >= 50) dense.emplace(dense_W_, plane.direction, params);
-  std::vector<double> theta;
-  std::vector<Eigen::Vector3d> starts;
-  std::vector<planning::Footpoint> footpoints;
-  int filled = 0;
-  for (const planning::CurveSample& s : samples) {
-    theta.push_back(s.theta);
-    starts.push_back(plane.to_world(s.xy));
-    planning::Footpoint f = projector.project(starts.back());
-    if (f.status != planning::FootpointStatus::ok && dense) {
-      planning::Footpoint g = dense->project(starts.back());
-      if (g.status == planning::FootpointStatus::ok) {
-        f = g;
-        ++filled;
-      }
-    }
-    footpoints.push_back(f);
-  }
+  planning::CurveProjection projection = planning::project_curve(samples, plane, projector, dense ? &*dense : nullptr);
+  const std::vector<double>& theta = projection.theta;
+  const std::vector<Eigen::Vector3d>& starts = projection.starts_W;
+  std::vector<planning::Footpoint>& footpoints = projection.footpoints;
+  const int filled = projection.from_fallback;
   io::write_file_atomically(options_.out_dir / "projected.csv",
                             [&](std::ostream& out) { planning::write_projection_table(out, theta, starts, footpoints); });
   const auto raw_ok = std::count_if(footpoints.begin(), footpoints.end(), [](const planning::Footpoint& f) { return f.ok(); });

@@ -1,0 +1,37 @@
+#pragma once
+/// \file
+/// A whole curve projected onto a cloud (the paper's Sec. III-A): every sample of the curve,
+/// placed on its plane in W, cast along the plane's direction n̂ onto the cloud. A second
+/// projector may fill what the first misses, e.g. a dense stereo cloud under the holes of a
+/// bundle-adjusted feature map, whose points and normals are the better ones where it has any.
+///
+///     const CurveProjection p = project_curve(samples, plane, feature_map_projector, &dense_projector);
+///     write_projection_table(out, p.theta, p.starts_W, p.footpoints);
+#include "vbic/planning/curve_plane.hpp"
+#include "vbic/planning/curve_sampling.hpp"
+#include "vbic/planning/directed_projection.hpp"
+#include "vbic/planning/footpoint.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace vbic::planning {
+
+struct CurveProjection {
+  std::vector<double> theta;               ///< each sample's curve parameter
+  std::vector<Eigen::Vector3d> starts_W;   ///< the samples on the curve plane, in W
+  std::vector<Footpoint> footpoints;       ///< one per sample, in order
+  int from_fallback = 0;                   ///< footpoints the fallback found where the primary found none
+};
+
+/// Projects the samples along plane.direction with `primary`, and with `fallback` (if given)
+/// where `primary` finds no surface. `threads` workers share the samples; the result does not
+/// depend on their number. Throws std::invalid_argument for threads outside [1, 256], a
+/// projector built along another direction than the plane's, or a sample that is not finite in
+/// W (an origin or a curve too large), naming the sample.
+[[nodiscard]] CurveProjection project_curve(const std::vector<CurveSample>& samples, const CurvePlane& plane,
+                                            const DirectedProjector& primary, const DirectedProjector* fallback = nullptr,
+                                            int threads = 1);
+
+}  // namespace vbic::planning
