@@ -28,6 +28,7 @@
 #include "vbic/autonomy/imu_rest_calibration.hpp"
 #include "vbic/autonomy/interaction_setpoint.hpp"
 #include "vbic/scenario/mesh_ground_truth.hpp"
+#include "vbic/scenario/mission_evaluation.hpp"
 #include "vbic/scenario/robot_model.hpp"
 #include "vbic/autonomy/scan_path.hpp"
 #include "vbic/autonomy/setpoint_ramp.hpp"

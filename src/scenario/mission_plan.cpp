@@ -44,32 +44,23 @@ std::optional<PhaseFailure> Mission::plan() {
   // in projected.csv); the metrics measure these against the true mesh.
   footpoints = planning::smooth_along_path(starts, plane.direction, footpoints, sc_.curve.smoothing_m, curve->is_closed());
   MissionMetrics& m = result_.metrics;
-  double sum_sq = 0, sum_angle = 0;
-  int ok = 0;
   std::optional<std::size_t> first_bad;
-  for (std::size_t k = 0; k < footpoints.size(); ++k) {
-    const planning::Footpoint& f = footpoints[k];
-    if (f.status != planning::FootpointStatus::ok) {
-      if (!first_bad) first_bad = k;
-      continue;
-    }
-    const ClosestPoint c = truth_->closest(f.p_WF);
-    sum_sq += c.distance_m * c.distance_m;
-    sum_angle += std::acos(std::clamp(f.n_WF.dot(c.n_W), -1.0, 1.0)) / kDeg;
-    ++ok;
+  for (std::size_t k = 0; k < footpoints.size() && !first_bad; ++k) {
+    if (footpoints[k].status != planning::FootpointStatus::ok) first_bad = k;
   }
+  const FootpointAccuracy accuracy = evaluate_footpoints(footpoints, *truth_);
   m.ok_fraction = static_cast<double>(raw_ok) / static_cast<double>(footpoints.size());  // of the projection itself
   m.footpoints_from_dense = filled;
   m.footpoints_bridged = bridged;
-  m.footpoint_rmse_m = ok ? std::sqrt(sum_sq / ok) : NAN;
-  m.normal_mean_err_deg = ok ? sum_angle / ok : NAN;
+  m.footpoint_rmse_m = accuracy.rmse_m;
+  m.normal_mean_err_deg = accuracy.normal_mean_err_deg;
   // A closer look is worth it for up to 3 holes in the cloud (not for grazing rays, the target's
   // edge or a curve off the target), and only with a dense cloud to fill them.
   hole_points_W_.clear();
   if (first_bad && sc_.mapping.dense) hole_points_W_ = planning::hole_look_points(starts, plane.direction, footpoints, 3);
   if (first_bad) {
     const std::string why = "footpoint " + std::to_string(*first_bad) + " is " +
-                            std::string(planning::to_string(footpoints[*first_bad].status)) + " (" + std::to_string(ok) + "/" +
+                            std::string(planning::to_string(footpoints[*first_bad].status)) + " (" + std::to_string(accuracy.ok) + "/" +
                             std::to_string(footpoints.size()) + " ok)";
     report({"plan", "footpoint_not_ok", why, t0, t0});
     return PhaseFailure{"footpoint_not_ok", why};

@@ -91,22 +91,18 @@ std::optional<PhaseFailure> Mission::build_map() {
   io::write_tum_poses(options_.out_dir / "trajectory_estimated.txt", t_est, X_est);
 
   std::vector<perception::MappedPoint> points = mapping_->map_points();
-  std::vector<double> errors;
   for (perception::MappedPoint& p : points) {
     p.p_M = *X_WM_ * p.p_M;  // written in W, where the curve is given
     p.view_direction_M = X_WM_->linear() * p.view_direction_M;
     map_W_.points.push_back(p.p_M);
-    errors.push_back(truth_->closest(p.p_M).distance_m);
   }
   perception::write_map_ply(options_.out_dir / "map.ply", points, "world frame W (z up)");
   m.map_points = static_cast<int>(points.size());
   if (sc_.mapping.dense) build_dense_cloud();
-  if (!errors.empty()) {
-    std::vector<double> sorted = errors;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
-    m.map_median_err_m = sorted[sorted.size() / 2];
-    m.map_within_1cm = static_cast<double>(std::count_if(errors.begin(), errors.end(), [](double e) { return e <= 0.01; })) /
-                       static_cast<double>(errors.size());
+  if (!map_W_.empty()) {
+    const CloudAccuracy accuracy = evaluate_cloud(map_W_.points, *truth_);
+    m.map_median_err_m = accuracy.median_m;
+    m.map_within_1cm = accuracy.within_1cm;
   }
   char line[200];
   std::snprintf(line, sizeof line, "%d points, %d keyframes; ATE %.1f mm, map median error %.1f mm; dense %d points, %.1f mm",
@@ -123,18 +119,11 @@ void Mission::build_dense_cloud() {
   const geometry::PointCloud dense_M = mapping_->dense_cloud_M();
   geometry::PointCloud dense_W;
   dense_W.points.reserve(dense_M.size());
-  std::vector<double> errors;
-  for (const Eigen::Vector3d& p : dense_M.points) {
-    dense_W.points.push_back(*X_WM_ * p);
-    errors.push_back(truth_->closest(dense_W.points.back()).distance_m);
-  }
+  for (const Eigen::Vector3d& p : dense_M.points) dense_W.points.push_back(*X_WM_ * p);
   if (!dense_W.empty()) io::write_point_cloud_ply(options_.out_dir / "dense.ply", dense_W);
   MissionMetrics& m = result_.metrics;
   m.dense_points = static_cast<int>(dense_W.size());
-  if (!errors.empty()) {
-    std::nth_element(errors.begin(), errors.begin() + static_cast<long>(errors.size() / 2), errors.end());
-    m.dense_median_err_m = errors[errors.size() / 2];
-  }
+  if (!dense_W.empty()) m.dense_median_err_m = evaluate_cloud(dense_W.points, *truth_).median_m;
   dense_W_ = std::move(dense_W);
 }
 
