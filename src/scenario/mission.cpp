@@ -107,7 +107,7 @@ void Mission::fly(double duration_s, const std::function<void(const LoopSample&)
   take_all_frame_results();
   // The scan reports its own loss (the map may simply never start); elsewhere a flight on the
   // visual state source cannot go on without poses.
-  if (estimator_ && lost_in_a_row_ >= kMaxFramesWithoutPose && phase_ != "scan") {
+  if (estimator_ && lost_in_a_row_ >= kMaxFramesWithoutPose && phase_ != Phase::scan) {
     throw VisionLost{"no camera pose for " + std::to_string(lost_in_a_row_) + " frames in a row (" + last_track_message_ + ")"};
   }
 }
@@ -185,7 +185,7 @@ void Mission::capture_frame() {
   }
   cameras_.push_back({t, X_WC, believed_X_WB() * sc_.camera.X_BC, perception::TrackingStatus::not_initialized});
   FrameInFlight frame{t, phase_, std::nullopt};
-  if (phase_ == "rescan") frame.rescan_images = images;
+  if (phase_ == Phase::rescan) frame.rescan_images = images;
   in_flight_.push_back(std::move(frame));
   mapping_->add_frame(std::move(images));
   // The earlier frames' results are due now. This frame's may wait while the flight goes on,
@@ -201,7 +201,7 @@ void Mission::take_frame_result() {
   const perception::TrackResult tracked = mapping_->take_result().track;
   CameraRecord& camera = cameras_[static_cast<std::size_t>(k)];
   camera.status = tracked.status;
-  if (frame.phase == "rescan" && tracked.status == perception::TrackingStatus::ok) {
+  if (frame.phase == Phase::rescan && tracked.status == perception::TrackingStatus::ok) {
     rescan_views_.emplace_back(std::move(*frame.rescan_images), tracked.X_MC);
   }
   if (tracked.status == perception::TrackingStatus::ok) {
@@ -213,11 +213,11 @@ void Mission::take_frame_result() {
     }
   }
   // On the way to the first viewpoint the target may not be in view yet: no map is no failure.
-  const bool counts = !(frame.phase == "takeoff" && tracked.status == perception::TrackingStatus::not_initialized);
+  const bool counts = !(frame.phase == Phase::takeoff && tracked.status == perception::TrackingStatus::not_initialized);
   lost_in_a_row_ = tracked.status == perception::TrackingStatus::ok ? 0 : lost_in_a_row_ + (counts ? 1 : 0);
   last_track_message_ = tracked.message;
   if (k % 10 == 0) {
-    say(frame.phase + ": frame " + std::to_string(k + 1) + " " + perception::to_string(tracked.status) + " (" +
+    say(std::string(to_string(frame.phase)) + ": frame " + std::to_string(k + 1) + " " + perception::to_string(tracked.status) + " (" +
         std::to_string(tracked.inliers) + " inliers)");
   }
 }
@@ -269,8 +269,8 @@ MissionResult Mission::run() {
     phase_start_s = world_->time_s();
     if (!failure) failure = retreat();
   } catch (const VisionLost& lost) {
-    failure = PhaseFailure{"tracking_lost", phase_ + ": " + lost.message};
-    report({phase_, "tracking_lost", lost.message, phase_start_s, world_->time_s()});
+    failure = PhaseFailure{"tracking_lost", std::string(to_string(phase_)) + ": " + lost.message};
+    report({to_string(phase_), "tracking_lost", lost.message, phase_start_s, world_->time_s()});
   }
   // What the controller was told against the truth, at every control tick.
   double position_sq = 0, attitude_sq = 0;

@@ -10,7 +10,7 @@ namespace vbic::scenario::detail {
 // tool's force sensor feels the surface. Only then does the force rise (the paper: approach,
 // then build up the force), smoothly, to f_d; the slide starts once it has settled.
 std::optional<PhaseFailure> Mission::approach() {
-  phase_ = "approach";
+  phase_ = Phase::approach;
   const double t0 = world_->time_s();
   const planning::DesiredState first = trajectory_->at(0.0);
   const auto surface_offset = [&](double out_m) {
@@ -19,7 +19,7 @@ std::optional<PhaseFailure> Mission::approach() {
     return X;
   };
   fly_ramp(surface_offset(kStandoffM), sc_.scan.speed_mps, 2.0);
-  phase_ = "contact";
+  phase_ = Phase::contact;
   // Still on the free-flight gains: the stiff interaction gains are for a tool held by the
   // surface; in free air they ring under the state's noise and latency (docs/control.md).
   fly_ramp(surface_offset(kTouchZoneM), sc_.timing.approach_speed_mps, 0.5);
@@ -108,7 +108,7 @@ bool Mission::touched() const {
 }
 
 std::optional<PhaseFailure> Mission::slide() {
-  phase_ = "slide";
+  phase_ = Phase::slide;
   const double t0 = world_->time_s();
   const planning::InteractionTrajectory& traj = *trajectory_;
   loop_->set_setpoint(interaction_setpoint_source(traj));
@@ -161,7 +161,7 @@ std::optional<PhaseFailure> Mission::slide() {
 }
 
 std::optional<PhaseFailure> Mission::retreat() {
-  phase_ = "retreat";
+  phase_ = Phase::retreat;
   const double t0 = world_->time_s();
   const planning::DesiredState last = trajectory_->at(trajectory_->duration());
   geometry::Posed clear = last.X_WD, away = last.X_WD;

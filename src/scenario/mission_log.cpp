@@ -54,7 +54,7 @@ void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>&
     out << '\n';
     for (const LogRow& r : rows) {
       const LoopSample& s = r.sample;
-      out << num(s.time_s) << ',' << r.phase;
+      out << num(s.time_s) << ',' << to_string(r.phase);
       pose_columns(out, s.X_WB);
       out << ',' << num(s.X_WE.translation().x()) << ',' << num(s.X_WE.translation().y()) << ','
           << num(s.X_WE.translation().z());

@@ -130,7 +130,7 @@ class Mission {
   void start_visual_state_source();
   /// The camera runs during the scan; with the visual state source it runs all flight long,
   /// since the controller's state depends on it.
-  [[nodiscard]] bool capturing() const { return estimator_ || phase_ == "scan" || phase_ == "rescan"; }
+  [[nodiscard]] bool capturing() const { return estimator_ || phase_ == Phase::scan || phase_ == Phase::rescan; }
   /// Where the robot believes it is now: its state estimate, or the start before any.
   [[nodiscard]] geometry::Posed believed_X_WB() const {
     if (estimator_) return estimator_->estimate().X_WB;
@@ -178,7 +178,7 @@ class Mission {
   };
   std::deque<PendingPose> pending_poses_;
 
-  std::string phase_;
+  Phase phase_ = Phase::none;
   std::vector<LogRow> log_;
   std::vector<CameraRecord> cameras_;
   std::optional<geometry::Posed> X_WM_;  // the map frame: the first tracked camera, from the state estimate
@@ -186,7 +186,7 @@ class Mission {
   // frame while the next one renders. What acting on a result needs from its capture time.
   struct FrameInFlight {
     double time_s;
-    std::string phase;
+    Phase phase;
     std::optional<perception::CameraImages> rescan_images;  // kept in the rescan, for the dense cloud
   };
   std::deque<FrameInFlight> in_flight_;

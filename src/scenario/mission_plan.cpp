@@ -5,7 +5,7 @@
 namespace vbic::scenario::detail {
 
 std::optional<PhaseFailure> Mission::plan() {
-  phase_ = "plan";
+  phase_ = Phase::plan;
   const double t0 = world_->time_s();
   const planning::CurvePlane plane = planning::make_curve_plane(sc_.curve.origin_W, sc_.curve.direction_W, sc_.curve.up_W);
   const planning::CurveSpec spec = planning::parse_curve_spec(sc_.curve.spec);
@@ -87,7 +87,7 @@ std::optional<PhaseFailure> Mission::plan() {
 // projection direction at 60 % of the scan's standoff, holds for a second while the camera
 // tracks, and the dense points of those frames (at their tracked poses) join the dense cloud.
 std::optional<PhaseFailure> Mission::rescan_holes() {
-  phase_ = "rescan";
+  phase_ = Phase::rescan;
   rescanned_ = true;
   const double t0 = world_->time_s();
   const Eigen::Vector3d n = planning::make_curve_plane(sc_.curve.origin_W, sc_.curve.direction_W, sc_.curve.up_W).direction;

@@ -13,7 +13,7 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
   params.speed_mps = sc_.scan.speed_mps;
   const ScanPlan plan = plan_scan(sc_.target.box_centre_W, sc_.target.box_size, sc_.robot.start_position_W,
                                   sc_.camera.X_BC, robot_.tool.X_BE, params);
-  phase_ = "takeoff";
+  phase_ = Phase::takeoff;
   if (sc_.state_source == "visual") {
     start_visual_state_source();
     next_frame_s_ = world_->time_s();
@@ -22,7 +22,7 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
   fly_ramp(plan.X_WB.front() * robot_.tool.X_BE, sc_.scan.speed_mps, 2.0);
   report({"takeoff", "ok", "at the first viewpoint", 0, world_->time_s()});
 
-  phase_ = "scan";
+  phase_ = Phase::scan;
   const double t0 = world_->time_s();
   loop_->set_setpoint(plan.source);
   if (!estimator_) next_frame_s_ = world_->time_s();  // else the camera keeps its cadence
@@ -44,7 +44,7 @@ std::optional<PhaseFailure> Mission::takeoff_and_scan() {
 }
 
 std::optional<PhaseFailure> Mission::build_map() {
-  phase_ = "mapping";
+  phase_ = Phase::mapping;
   const double t0 = world_->time_s();
   const perception::MapperSummary summary = mapping_->finish();
   MissionMetrics& m = result_.metrics;
