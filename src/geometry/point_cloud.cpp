@@ -28,7 +28,12 @@ void validate_point_cloud(const PointCloud& cloud, const char* what) {
 Bounds3 bounds_of(const PointCloud& cloud) {
   if (cloud.empty()) throw std::invalid_argument("bounds_of: expected a non-empty cloud");
   Bounds3 b{cloud.points.front(), cloud.points.front()};
-  for (const auto& p : cloud.points) {
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const Eigen::Vector3d& p = cloud.points[i];
+    // min/max of a NaN is no bound at all: say so instead of returning one.
+    if (!p.allFinite()) {
+      throw std::invalid_argument("bounds_of: point " + std::to_string(i) + " has a non-finite coordinate");
+    }
     b.min = b.min.cwiseMin(p);
     b.max = b.max.cwiseMax(p);
   }

@@ -1,5 +1,7 @@
 #include "vbic/geometry/pose_mean.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <stdexcept>
@@ -14,6 +16,11 @@ Posed chordal_mean(const std::vector<Posed>& samples) {
   for (std::size_t k = 0; k < samples.size(); ++k) {
     if (!samples[k].matrix().allFinite()) {
       throw std::invalid_argument("chordal_mean: sample " + std::to_string(k) + " is not finite");
+    }
+    // Far beyond any scene, and where the sum of the positions could overflow.
+    if (samples[k].translation().cwiseAbs().maxCoeff() > kMaxCoordinate_m) {
+      throw std::invalid_argument("chordal_mean: sample " + std::to_string(k) +
+                                  " has a position beyond the coordinate bound; expected |x|, |y|, |z| <= 1e6 m");
     }
     R_sum += samples[k].linear();
     p_sum += samples[k].translation();

@@ -60,8 +60,18 @@ bool better(const TriangleHit& h, std::size_t index, const TriangleHit& best) {
   return h.distance < best.distance || (h.distance == best.distance && index < best.triangle);
 }
 
+// Queries farther out than this would square into infinity (|p|² overflows near 1.3e154): every
+// distance is then +inf, and the hierarchy and the loop would disagree on which triangle is
+// "closest". Far below that, and far beyond the triangles' own bound, every answer is exact.
+constexpr double kMaxQueryCoordinate_m = 1e150;
+
+bool query_ok(const Eigen::Vector3d& p) { return p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxQueryCoordinate_m; }
+
 void check_point(const Eigen::Vector3d& p, const char* what) {
-  if (!p.allFinite()) throw std::invalid_argument(std::string(what) + ": point must be finite");
+  if (!query_ok(p)) {
+    throw std::invalid_argument(std::string(what) + ": point must be finite and within ±1e+150 m (squared distances "
+                                "overflow beyond)");
+  }
 }
 
 }  // namespace
@@ -258,8 +268,9 @@ TriangleHit TriangleBvh::closest(const Eigen::Vector3d& p) const {
 std::vector<TriangleHit> TriangleBvh::closest(std::span<const Eigen::Vector3d> points, int threads) const {
   if (threads < 1 || threads > 64) throw std::invalid_argument("TriangleBvh::closest: threads must be 1 to 64");
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!points[i].allFinite()) {
-      throw std::invalid_argument("TriangleBvh::closest: point " + std::to_string(i) + " is not finite");
+    if (!query_ok(points[i])) {
+      throw std::invalid_argument("TriangleBvh::closest: point " + std::to_string(i) +
+                                  " is not finite or beyond ±1e+150 m (squared distances overflow beyond)");
     }
   }
   std::vector<TriangleHit> hits(points.size());

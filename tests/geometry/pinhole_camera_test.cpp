@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <unsupported/Eigen/AutoDiff>
 
 #include <numbers>
@@ -112,6 +114,45 @@ TEST(LookAtCameraPose, TargetProjectsOnThePrincipalPointAndUpIsUpInTheImage) {
   EXPECT_LT(k.project(X_WC.inverse() * (p_WT + Eigen::Vector3d(0, 0, 0.1))).y(), k.cy);
   EXPECT_THROW((void)look_at_camera_pose(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 1)), std::invalid_argument);
   EXPECT_THROW((void)look_at_camera_pose(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()), std::invalid_argument);
+}
+
+TEST(PinholeCamera, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const PinholeIntrinsics good = PinholeIntrinsics::from_horizontal_fov(64, 48, 1.0);
+  const auto with = [&](auto change) {
+    PinholeIntrinsics k = good;
+    change(k);
+    return k;
+  };
+  const Eigen::Vector3d p(0, 0, 1), target(2, 0, 1), up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d nan3 = Eigen::Vector3d::Constant(kNaN), inf3(kInf, 0, 0), huge3(kHuge, 0, 0);
+  vbic::testing::expect_all_rejected({
+      {"width 0", [&] { with([](auto& k) { k.width = 0; }).validate(); }, "width"},
+      {"height -1", [&] { with([](auto& k) { k.height = -1; }).validate(); }, "height"},
+      {"fx NaN", [&] { with([&](auto& k) { k.fx = kNaN; }).validate(); }, "fx"},
+      {"fx inf", [&] { with([&](auto& k) { k.fx = kInf; }).validate(); }, "fx"},
+      {"fx 0", [&] { with([](auto& k) { k.fx = 0; }).validate(); }, "fx"},
+      {"fy -1", [&] { with([](auto& k) { k.fy = -1; }).validate(); }, "fy"},
+      {"cx NaN", [&] { with([&](auto& k) { k.cx = kNaN; }).validate(); }, "cx"},
+      {"cy -inf", [&] { with([&](auto& k) { k.cy = -kInf; }).validate(); }, "cy"},
+      {"fov NaN", [&] { (void)PinholeIntrinsics::from_horizontal_fov(64, 48, kNaN); }, "hfov"},
+      {"fov inf", [&] { (void)PinholeIntrinsics::from_horizontal_fov(64, 48, kInf); }, "hfov"},
+      {"fov 0", [&] { (void)PinholeIntrinsics::from_horizontal_fov(64, 48, 0.0); }, "hfov"},
+      {"fov pi", [&] { (void)PinholeIntrinsics::from_horizontal_fov(64, 48, std::numbers::pi); }, "hfov"},
+      {"fov width 0", [&] { (void)PinholeIntrinsics::from_horizontal_fov(0, 48, 1.0); }, "width"},
+      {"fov height -5", [&] { (void)PinholeIntrinsics::from_horizontal_fov(64, -5, 1.0); }, "height"},
+      {"look_at p NaN", [&] { (void)look_at_camera_pose(nan3, target, up); }, "p_WC"},
+      {"look_at p inf", [&] { (void)look_at_camera_pose(inf3, target, up); }, "p_WC"},
+      {"look_at target NaN", [&] { (void)look_at_camera_pose(p, nan3, up); }, "p_W_target"},
+      {"look_at up NaN", [&] { (void)look_at_camera_pose(p, target, nan3); }, "up_W"},
+      {"look_at up zero", [&] { (void)look_at_camera_pose(p, target, Eigen::Vector3d::Zero()); }, "up_W"},
+      {"look_at up huge", [&] { (void)look_at_camera_pose(p, target, Eigen::Vector3d(0, 0, kHuge)); }, "up_W"},
+      {"look_at coincident", [&] { (void)look_at_camera_pose(p, p, up); }, "coincides"},
+      {"look_at 1e300 apart", [&] { (void)look_at_camera_pose(p, huge3, up); }, "apart"},
+      {"look_at parallel", [&] { (void)look_at_camera_pose(p, Eigen::Vector3d(0, 0, 5), up); }, "parallel"},
+  });
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -54,6 +56,29 @@ TEST(ChordalMean, RejectsWhatHasNoMean) {
                                      make_pose(exp_so3(Eigen::Vector3d(0, pi, 0)), Eigen::Vector3d::Zero()),
                                      make_pose(exp_so3(Eigen::Vector3d(0, 0, pi)), Eigen::Vector3d::Zero())};
   EXPECT_THROW(chordal_mean(spread), std::invalid_argument);
+}
+
+TEST(ChordalMean, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const auto at = [](double x) {
+    Posed X = Posed::Identity();
+    X.translation().x() = x;
+    return X;
+  };
+  Posed nan_rotation = Posed::Identity();
+  nan_rotation.linear()(0, 1) = kNaN;
+  Posed zero_rotation = Posed::Identity();
+  zero_rotation.linear().setZero();
+  vbic::testing::expect_all_rejected({
+      {"no samples", [] { (void)chordal_mean({}); }, "no samples"},
+      {"NaN position", [&] { (void)chordal_mean({at(0), at(kNaN)}); }, "sample 1"},
+      {"inf position", [&] { (void)chordal_mean({at(kInf)}); }, "sample 0"},
+      {"NaN rotation", [&] { (void)chordal_mean({at(0), nan_rotation}); }, "sample 1"},
+      {"1e300 positions (their sum overflows)", [&] { (void)chordal_mean({at(kHuge), at(1.7e308), at(1.7e308)}); }, "sample 0"},
+      {"zero rotation", [&] { (void)chordal_mean({zero_rotation}); }, "spread"},
+  });
 }
 
 }  // namespace

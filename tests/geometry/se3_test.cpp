@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <unsupported/Eigen/AutoDiff>
 
 #include <numbers>
@@ -202,6 +204,20 @@ TEST(Se3, AutoDiffOfLogOfExpIsTheIdentity) {
     for (int i = 0; i < 6; ++i) d.row(i) = y(i).derivatives().transpose();
     EXPECT_LE(max_abs(d - Matrix6d::Identity()), 1e-9) << t.transpose();
   }
+}
+
+// se3.hpp validates nothing (see its file comment): non-finite twists and poses give non-finite
+// results, never a crash or a hang; callers check poses with is_rotation() where they enter.
+TEST(Se3, UncheckedMathsPassNonFiniteInputsThrough) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  Twistd t = Twistd::Zero();
+  t[0] = kNaN;
+  EXPECT_FALSE(exp_se3(t).matrix().allFinite());
+  Posed X = Posed::Identity();
+  X.translation().x() = kInf;
+  EXPECT_FALSE(log_se3(X).allFinite());
+  EXPECT_FALSE(inverse(X).matrix().allFinite());
 }
 
 }  // namespace

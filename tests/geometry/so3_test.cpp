@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 #include <unsupported/Eigen/AutoDiff>
 
@@ -246,6 +248,28 @@ TEST(So3, AutoDiffOfLogOfExpIsTheIdentity) {
     EXPECT_LE((y.unaryExpr([](const Ad3& v) { return v.value(); }) - w).norm(), 1e-13 * w.norm());
     EXPECT_LE(max_abs(derivatives(y) - Eigen::Matrix3d::Identity()), 1e-9) << w.transpose();
   }
+}
+
+// The Lie-group functions validate nothing (they run inside solvers); what guards them is
+// is_rotation() at an API boundary. It must say no to whatever is not a finite rotation.
+TEST(So3, IsRotationRejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  for (const double bad : {kNaN, kInf, -kInf, kHuge}) {
+    Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+    m(1, 2) = bad;
+    EXPECT_FALSE(is_rotation(m)) << bad;
+    EXPECT_FALSE(is_rotation(Eigen::Matrix3d(Eigen::Matrix3d::Identity() * bad))) << bad;
+  }
+  EXPECT_FALSE(is_rotation(Eigen::MatrixXd(0, 0)));
+  EXPECT_FALSE(is_rotation(Eigen::MatrixXd::Identity(4, 4)));
+  EXPECT_FALSE(is_rotation(Eigen::Matrix3d::Zero()));
+  // Non-finite in, non-finite out, and no crash: the documented contract of the unchecked maths.
+  EXPECT_FALSE(exp_so3(Eigen::Vector3d(kNaN, 0, 0)).allFinite());
+  EXPECT_FALSE(log_so3(Eigen::Matrix3d::Constant(kNaN)).allFinite());
+  EXPECT_TRUE(is_rotation(exp_so3(Eigen::Vector3d(1e100, 0, 0))));  // any angle whose square is finite
+  EXPECT_FALSE(exp_so3(Eigen::Vector3d(kHuge, 0, 0)).allFinite());   // |ω|² overflows: NaN, as documented
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <bit>
 #include <cmath>
 #include <random>
@@ -164,6 +166,43 @@ TEST(TriangleBvh, RejectsBadInput) {
   EXPECT_THROW((void)bvh.closest(std::span(points).first(1), 65), std::invalid_argument);
   const std::vector<Triangle3> soup = {t};
   EXPECT_THROW((void)closest_brute_force(soup, Eigen::Vector3d(NAN, 0, 0)), std::invalid_argument);
+}
+
+TEST(TriangleBvh, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const Triangle3 unit{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  const auto soup_with = [&](Eigen::Vector3d corner) {
+    return std::vector<Triangle3>{unit, Triangle3{{0, 0, 1}, {1, 0, 1}, corner}};
+  };
+  const TriangleBvh bvh({unit});
+  const std::vector<Eigen::Vector3d> queries{{0.2, 0.2, 1}, {kNaN, 0, 0}};
+  const std::vector<Eigen::Vector3d> far_queries{{0.2, 0.2, 1}, {0, kHuge, 0}};
+  vbic::testing::expect_all_rejected({
+      {"no triangles", [] { TriangleBvh b({}); }, "no triangles"},
+      {"NaN corner", [&] { TriangleBvh b(soup_with({kNaN, 1, 1})); }, "triangle 1"},
+      {"inf corner", [&] { TriangleBvh b(soup_with({0, kInf, 1})); }, "triangle 1"},
+      {"1e300 corner", [&] { TriangleBvh b(soup_with({0, 1, kHuge})); }, "triangle 1"},
+      {"NaN query", [&] { (void)bvh.closest(Eigen::Vector3d(kNaN, 0, 0)); }, "finite"},
+      {"inf query", [&] { (void)bvh.closest(Eigen::Vector3d(0, -kInf, 0)); }, "finite"},
+      {"1e300 query", [&] { (void)bvh.closest(Eigen::Vector3d(0, 0, kHuge)); }, "1e+150"},
+      {"NaN in a batch", [&] { (void)bvh.closest(queries); }, "point 1"},
+      {"1e300 in a batch", [&] { (void)bvh.closest(far_queries); }, "point 1"},
+      {"0 threads", [&] { (void)bvh.closest(std::span<const Eigen::Vector3d>(), 0); }, "threads"},
+      {"65 threads", [&] { (void)bvh.closest(std::span<const Eigen::Vector3d>(), 65); }, "threads"},
+      {"brute force NaN", [&] { (void)closest_brute_force(std::vector<Triangle3>{unit}, Eigen::Vector3d(kNaN, 0, 0)); }, "finite"},
+      {"brute force 1e300", [&] { (void)closest_brute_force(std::vector<Triangle3>{unit}, Eigen::Vector3d(kHuge, 0, 0)); }, "1e+150"},
+  });
+  // Far (but not overflowing) queries still agree with the loop over every triangle.
+  const Eigen::Vector3d far(1e12, -3e11, 5e11);
+  const TriangleHit a = bvh.closest(far), b = closest_brute_force(std::vector<Triangle3>{unit}, far);
+  EXPECT_EQ(a.triangle, 0u);
+  EXPECT_EQ(a.triangle, b.triangle);
+  EXPECT_EQ(a.distance, b.distance);
+  // An empty soup has no closest point: the documented kNone, not an exception.
+  EXPECT_EQ(closest_brute_force({}, Eigen::Vector3d::Zero()).triangle, TriangleHit::kNone);
+  EXPECT_TRUE(bvh.closest(std::span<const Eigen::Vector3d>()).empty());
 }
 
 }  // namespace

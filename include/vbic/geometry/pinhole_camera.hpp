@@ -99,13 +99,24 @@ struct PinholeIntrinsics {
 };
 
 /// X_WC of a camera at p_WC whose optical axis z_C points at p_W_target, with y_C (image down)
-/// as close as possible to −up_W, so the image is upright. Throws std::invalid_argument when the
-/// target coincides with p_WC or the viewing direction is parallel to up_W.
+/// as close as possible to −up_W, so the image is upright. Throws std::invalid_argument when an
+/// argument is not finite, up_W is zero or so long its square overflows, the target coincides
+/// with p_WC or is so far from it that the squared distance overflows (beyond ~1e154 m), or the
+/// viewing direction is parallel to up_W.
 [[nodiscard]] inline Eigen::Isometry3d look_at_camera_pose(const Eigen::Vector3d& p_WC,
                                                            const Eigen::Vector3d& p_W_target,
                                                            const Eigen::Vector3d& up_W = Eigen::Vector3d::UnitZ()) {
+  if (!p_WC.allFinite()) throw std::invalid_argument("look_at_camera_pose: p_WC must be finite");
+  if (!p_W_target.allFinite()) throw std::invalid_argument("look_at_camera_pose: p_W_target must be finite");
+  if (!(up_W.allFinite() && up_W.squaredNorm() > 0.0 && std::isfinite(up_W.squaredNorm()))) {
+    throw std::invalid_argument("look_at_camera_pose: up_W must be a finite, non-zero vector (its squared norm finite)");
+  }
   const Eigen::Vector3d d = p_W_target - p_WC;
   if (!(d.norm() > 0.0)) throw std::invalid_argument("look_at_camera_pose: target coincides with the camera");
+  if (!std::isfinite(d.squaredNorm())) {
+    throw std::invalid_argument("look_at_camera_pose: camera and target are too far apart (the squared distance "
+                                "overflows); expected them within ~1e154 m");
+  }
   const Eigen::Vector3d z_C = d.normalized();
   const Eigen::Vector3d up_perp = up_W - up_W.dot(z_C) * z_C;
   if (!(up_perp.norm() > 1e-9 * up_W.norm())) {

@@ -34,7 +34,8 @@ inline constexpr double kMaxCoordinate_m = 1.0e6;
 /// point).
 void validate_point_cloud(const PointCloud& cloud, const char* what = "point cloud");
 
-/// Bounds of a non-empty cloud. Throws std::invalid_argument when the cloud is empty.
+/// Bounds of a non-empty cloud. Throws std::invalid_argument when the cloud is empty or a
+/// coordinate is not finite (naming the point).
 [[nodiscard]] Bounds3 bounds_of(const PointCloud& cloud);
 
 }  // namespace vbic::geometry

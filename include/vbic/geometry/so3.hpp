@@ -109,7 +109,8 @@ typename Derived::PlainObject as(const Eigen::MatrixBase<Derived>& a) {
   return (a - a.transpose()) / S(2);
 }
 
-/// The rotation exp(ω̂) for a rotation vector ω (radians; any length).
+/// The rotation exp(ω̂) for a rotation vector ω (radians; any length whose square is finite:
+/// beyond |ω| ≈ 1e154 the result is NaN, and a non-finite ω gives NaN).
 template <typename Derived>
 Eigen::Matrix3<typename Derived::Scalar> exp_so3(const Eigen::MatrixBase<Derived>& omega) {
   EIGEN_STATIC_ASSERT_VECTOR_SPECIFIC_SIZE(Derived, 3);

@@ -42,7 +42,8 @@ struct TriangleHit {
 
 /// The reference the hierarchy is tested against: every triangle in index order, keeping the
 /// first at the least distance (a NaN distance, from a degenerate triangle, is never kept).
-/// Throws std::invalid_argument for a non-finite point.
+/// No triangles: kNone. Throws std::invalid_argument for a point that is not finite or beyond
+/// ±1e150 m (where squared distances overflow).
 [[nodiscard]] TriangleHit closest_brute_force(std::span<const Triangle3> triangles, const Eigen::Vector3d& p);
 
 class TriangleBvh {
@@ -52,12 +53,13 @@ class TriangleBvh {
   explicit TriangleBvh(std::vector<Triangle3> triangles);
 
   /// Equal, field by field and bit by bit, to closest_brute_force over the triangles given.
-  /// Throws std::invalid_argument for a non-finite point.
+  /// Throws std::invalid_argument for a point that is not finite or beyond ±1e150 m.
   [[nodiscard]] TriangleHit closest(const Eigen::Vector3d& p) const;
 
   /// `closest` of every point, in order, on up to `threads` threads (1 to 64; each takes a
   /// contiguous share, so the answer does not depend on the count). Throws
-  /// std::invalid_argument for a bad thread count or a non-finite point (naming its index).
+  /// std::invalid_argument for a bad thread count or a point that is not finite or beyond
+  /// ±1e150 m (naming its index).
   [[nodiscard]] std::vector<TriangleHit> closest(std::span<const Eigen::Vector3d> points, int threads = 1) const;
 
   [[nodiscard]] std::size_t size() const { return order_.size(); }
