@@ -38,6 +38,11 @@ AllocationResult WrenchAllocator::allocate(const geometry::Wrenchd& W_B, const g
   AllocationResult r;
   Eigen::VectorXd lambda_g = M_inv_ * W_gravity_B;
   const Eigen::VectorXd lambda_rest = M_inv_ * (W_B - W_gravity_B);
+  // A finite request so large that M⁻¹ W overflows would give 0 · inf = NaN thrusts below.
+  if (!lambda_g.allFinite() || !lambda_rest.allFinite()) {
+    throw std::invalid_argument("WrenchAllocator::allocate: the wrenches are too large (the thrusts they ask for "
+                                "overflow); expected wrenches of physical size");
+  }
   if ((lambda_g.array() < min_thrust_ - 1e-12).any() || (lambda_g.array() > max_thrust_ + 1e-12).any()) {
     r.gravity_feasible = false;
     r.thrusts_N = lambda_g.cwiseMax(min_thrust_).cwiseMin(max_thrust_);

@@ -1,10 +1,13 @@
 #include "vbic/control/impedance_controller.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace vbic::control {
 
@@ -35,6 +38,13 @@ ImpedanceCommand impedance_wrench(const geometry::Posed& X_WB, const geometry::T
   if (!geometry::is_rotation(Eigen::Matrix3d(X_WB.linear()), 1e-6) || !geometry::is_rotation(Eigen::Matrix3d(X_WD.linear()), 1e-6)) {
     throw std::invalid_argument("impedance_wrench: X_WB and X_WD must hold rotations (orthonormal, det +1)");
   }
+  // Far beyond any scene, where the spring's energy (quadratic in the offset) overflows.
+  for (const auto& [X, name] : {std::pair{&X_WB, "X_WB"}, std::pair{&X_WD, "X_WD"}}) {
+    if (X->translation().cwiseAbs().maxCoeff() > geometry::kMaxCoordinate_m) {
+      throw std::invalid_argument(std::string("impedance_wrench: ") + name +
+                                  " is beyond the coordinate bound; expected |x|, |y|, |z| <= 1e6 m");
+    }
+  }
   ImpedanceCommand c;
   const geometry::Posed X_WE = X_WB * gains.X_BE;
   c.X_DE = geometry::inverse(X_WD) * X_WE;
@@ -55,6 +65,13 @@ ImpedanceCommand impedance_wrench(const geometry::Posed& X_WB, const geometry::T
   // V_Bᵀ W_di = −Δᵀ K_d Δ + V_refᵀ W_di (Δ = V_B − V_ref): the second term is the moving
   // reference pushing the body through the damper, energy the dissipation does not account for.
   c.reference_damping_power_W = V_ref_B.dot(c.W_damping_B);
+  // Finite inputs of absurd size (a twist of 1e300, a stiffness of 1e300) overflow somewhere;
+  // a command with an infinity in it must not reach the allocation or the tank.
+  if (!c.W_B.allFinite() || !std::isfinite(c.spring_energy_J) || !std::isfinite(c.dissipated_W) ||
+      !std::isfinite(c.setpoint_power_W) || !std::isfinite(c.reference_damping_power_W)) {
+    throw std::invalid_argument("impedance_wrench: the command is not finite (it overflows): the state, the "
+                                "setpoint's twist or the gains are too large");
+  }
   return c;
 }
 

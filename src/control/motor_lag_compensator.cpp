@@ -20,6 +20,11 @@ MotorLagCompensator::MotorLagCompensator(double time_constant_s, double control_
   }
   if (!initial_thrusts_N.allFinite()) throw std::invalid_argument("MotorLagCompensator: initial thrusts must be finite");
   blend_ = time_constant_s > 0 ? 1.0 - std::exp(-control_period_s / time_constant_s) : 1.0;
+  if (!(blend_ > 0)) {  // exp(−Δ/τ) rounds to 1: the model would never move, and command() divides by 0
+    throw std::invalid_argument("MotorLagCompensator: time_constant_s " + std::to_string(time_constant_s) +
+                                " is so long against control_period_s " + std::to_string(control_period_s) +
+                                " that the motors would never move");
+  }
   predicted_ = predicted_.cwiseMax(min_).cwiseMin(max_);
 }
 

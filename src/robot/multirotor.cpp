@@ -47,6 +47,9 @@ MultirotorDescription make_tilted_hexarotor(const TiltedHexarotorParams& p) {
   if (!(std::isfinite(p.tilt_deg) && std::abs(p.tilt_deg) < 90)) {
     throw std::invalid_argument("TiltedHexarotorParams: tilt_deg must be in (-90, 90)");
   }
+  if (!std::isfinite(p.first_arm_deg)) {
+    throw std::invalid_argument("TiltedHexarotorParams: first_arm_deg must be finite, got " + std::to_string(p.first_arm_deg));
+  }
   MultirotorDescription d;
   d.mass_kg = p.mass_kg;
   d.inertia_B = p.inertia_diag_kg_m2.asDiagonal();

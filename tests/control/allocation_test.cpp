@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -116,6 +119,40 @@ TEST(Allocation, RejectsAnUnderactuatedLayout) {
   robot::TiltedHexarotorParams p;
   p.tilt_deg = 0;  // a flat hexarotor cannot push sideways
   EXPECT_THROW(WrenchAllocator(robot::make_tilted_hexarotor(p)), std::invalid_argument);
+}
+
+TEST(Allocation, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  constexpr double kMax = std::numeric_limits<double>::max();
+  const robot::MultirotorDescription hexa = robot::make_tilted_hexarotor();
+  const WrenchAllocator allocator(hexa);
+  const Wrenchd g = gravity_compensation(hexa);
+  robot::MultirotorDescription no_rotors = hexa;
+  no_rotors.rotors.clear();
+  const auto with_component = [](double v, int i) {
+    Wrenchd W = Wrenchd::Zero();
+    W[i] = v;
+    return W;
+  };
+  vbic::testing::expect_all_rejected({
+      {"invalid description", [&] { WrenchAllocator a(no_rotors); }, "rotor"},
+      {"NaN wrench", [&] { (void)allocator.allocate(with_component(kNaN, 2), g); }, "finite"},
+      {"inf gravity", [&] { (void)allocator.allocate(g, with_component(kInf, 5)); }, "finite"},
+      {"DBL_MAX against -DBL_MAX (their difference overflows)",
+       [&] { (void)allocator.allocate(with_component(kMax, 5), with_component(-kMax, 5)); }, "overflow"},
+      {"no thrusts", [&] { (void)allocator.rotor_speeds(Eigen::VectorXd()); }, "6"},
+      {"NaN thrust", [&] { (void)allocator.rotor_speeds(Eigen::VectorXd::Constant(6, kNaN)); }, "finite"},
+      {"negative thrust", [&] { (void)allocator.rotor_speeds(Eigen::VectorXd::Constant(6, -1.0)); }, "non-negative"},
+  });
+  // Large requests whose thrusts stay representable saturate as documented, with finite thrusts.
+  for (const double big : {1e150, kHuge, kMax}) {
+    const AllocationResult r = allocator.allocate(with_component(big, 3), g);
+    EXPECT_TRUE(r.thrusts_N.allFinite()) << big;
+    EXPECT_TRUE(r.saturated) << big;
+    EXPECT_GE(r.scale, 0.0);
+  }
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -140,6 +142,39 @@ TEST(EnergyTank, RejectsBadInput) {
   EXPECT_THROW(t.step(-1, 0, 0.01), std::invalid_argument);
   EXPECT_THROW(t.step(0, std::nan(""), 0.01), std::invalid_argument);
   EXPECT_THROW(t.step(0, 0, 0), std::invalid_argument);
+}
+
+TEST(EnergyTank, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const auto tank_with = [](double initial, double min, double max) {
+    return [=] { EnergyTank t(EnergyTankParams{initial, min, max}); };
+  };
+  EnergyTank tank;
+  vbic::testing::expect_all_rejected({
+      {"initial NaN", tank_with(kNaN, 5, 500), "initial_J"},
+      {"max inf", tank_with(100, 5, kInf), "max_J"},
+      {"min 0", tank_with(100, 0, 500), "min_J"},
+      {"min above initial", tank_with(100, 200, 500), "min_J"},
+      {"initial above max", tank_with(600, 5, 500), "max_J"},
+      {"dissipated NaN", [&] { (void)tank.step(kNaN, 0, 0.01); }, "dissipated"},
+      {"dissipated inf", [&] { (void)tank.step(kInf, 0, 0.01); }, "dissipated"},
+      {"dissipated < 0", [&] { (void)tank.step(-1, 0, 0.01); }, "dissipated"},
+      {"requested NaN", [&] { (void)tank.step(0, kNaN, 0.01); }, "requested"},
+      {"requested -inf", [&] { (void)tank.step(0, -kInf, 0.01); }, "requested"},
+      {"dt 0", [&] { (void)tank.step(0, 0, 0.0); }, "dt"},
+      {"dt NaN", [&] { (void)tank.step(0, 0, kNaN); }, "dt"},
+      {"dt inf", [&] { (void)tank.step(0, 0, kInf); }, "dt"},
+  });
+  // Huge finite powers and steps keep the tank within its limits (no overflow into them).
+  for (const auto& [in, out, dt] : {std::tuple{kHuge, 0.0, 1.0}, {0.0, kHuge, 1.0}, {kHuge, kHuge, 1e300}, {1.0, 1.0, 1e-320}}) {
+    EnergyTank t;
+    const TankStep s = t.step(in, out, dt);
+    EXPECT_GE(t.energy_J(), t.params().min_J);
+    EXPECT_LE(t.energy_J(), t.params().max_J);
+    EXPECT_TRUE(std::isfinite(s.granted_fraction) && s.granted_fraction >= 0 && s.granted_fraction <= 1);
+  }
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -140,6 +142,43 @@ TEST(SpatialSpringPrecision, SmallRotationsKeepTheirEnergy) {
   const Eigen::Vector3d theta(1e-6, -2e-6, 0.5e-6);
   const Posed X = geometry::make_pose(geometry::exp_so3(theta), Eigen::Vector3d::Zero());
   EXPECT_NEAR(spring_energy(X, k) / (0.5 * theta.dot(k.K_o * theta)), 1.0, 1e-9);
+}
+
+TEST(ImpedanceController, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const Posed I = Posed::Identity();
+  const Twistd zero = Twistd::Zero();
+  const auto at = [](double x) {
+    Posed X = Posed::Identity();
+    X.translation().x() = x;
+    return X;
+  };
+  const auto gains_with = [](auto change) {
+    ImpedanceGains g = gains();
+    change(g);
+    return g;
+  };
+  const auto call = [&](const Posed& X_WB, const Twistd& V_B, const Posed& X_WD, const Twistd& V_D,
+                        const ImpedanceGains& g) { return [=] { (void)impedance_wrench(X_WB, V_B, X_WD, V_D, g); }; };
+  vbic::testing::expect_all_rejected({
+      {"mass NaN", call(I, zero, I, zero, gains_with([](auto& g) { g.mass_kg = kNaN; })), "mass_kg"},
+      {"gravity inf", call(I, zero, I, zero, gains_with([](auto& g) { g.gravity_mps2 = kInf; })), "gravity"},
+      {"damping NaN", call(I, zero, I, zero, gains_with([](auto& g) { g.damping(2, 2) = kNaN; })), "damping"},
+      {"stiffness NaN", call(I, zero, I, zero, gains_with([](auto& g) { g.stiffness.K_t(0, 0) = kNaN; })), "K_t"},
+      {"X_BE NaN", call(I, zero, I, zero, gains_with([](auto& g) { g.X_BE.translation().z() = kNaN; })), "X_BE"},
+      {"X_WB NaN", call(at(kNaN), zero, I, zero, gains()), "finite"},
+      {"X_WD inf", call(I, zero, at(kInf), zero, gains()), "finite"},
+      {"V_B NaN", call(I, Twistd::Constant(kNaN), I, zero, gains()), "finite"},
+      {"V_D inf", call(I, zero, I, Twistd::Constant(kInf), gains()), "finite"},
+      {"X_WB 1e300 away", call(at(kHuge), zero, I, zero, gains()), "X_WB"},
+      {"X_WD 1e300 away", call(I, zero, at(-kHuge), zero, gains()), "X_WD"},
+      {"V_B 1e300", call(I, Twistd::Constant(kHuge), I, zero, gains()), "not finite"},
+      {"stiffness 1e300", call(at(1e5), zero, I, zero, gains_with([](auto& g) {
+                             g.stiffness = SpringStiffness::diagonal(Eigen::Vector3d::Constant(kHuge), {1, 1, 1});
+                           })), "not finite"},
+  });
 }
 
 }  // namespace

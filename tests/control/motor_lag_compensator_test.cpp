@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 
 namespace vbic::control {
@@ -50,6 +52,31 @@ TEST(MotorLagCompensator, RejectsBadInput) {
   EXPECT_THROW(MotorLagCompensator(0.01, 0.005, 5, 1, Eigen::VectorXd::Zero(3)), std::invalid_argument);
   MotorLagCompensator comp(0.01, 0.005, 0, 10, Eigen::VectorXd::Zero(3));
   EXPECT_THROW((void)comp.command(Eigen::VectorXd::Zero(2)), std::invalid_argument);
+}
+
+TEST(MotorLagCompensator, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const Eigen::VectorXd six = Eigen::VectorXd::Constant(6, 3.0);
+  const auto make = [&](double tau, double period, double lo, double hi, const Eigen::VectorXd& initial) {
+    return [=] { MotorLagCompensator m(tau, period, lo, hi, initial); };
+  };
+  MotorLagCompensator m(0.02, 0.005, 0.0, 10.0, six);
+  vbic::testing::expect_all_rejected({
+      {"tau NaN", make(kNaN, 0.005, 0, 10, six), "time_constant_s"},
+      {"tau inf", make(kInf, 0.005, 0, 10, six), "time_constant_s"},
+      {"tau -1", make(-1, 0.005, 0, 10, six), "time_constant_s"},
+      {"tau so long the model never moves", make(1e300, 0.005, 0, 10, six), "time_constant_s"},
+      {"period 0", make(0.02, 0.0, 0, 10, six), "control_period_s"},
+      {"period NaN", make(0.02, kNaN, 0, 10, six), "control_period_s"},
+      {"min NaN", make(0.02, 0.005, kNaN, 10, six), "thrust"},
+      {"max inf", make(0.02, 0.005, 0, kInf, six), "thrust"},
+      {"min above max", make(0.02, 0.005, 5, 1, six), "thrust"},
+      {"initial NaN", make(0.02, 0.005, 0, 10, Eigen::VectorXd::Constant(6, kNaN)), "initial"},
+      {"command of the wrong size", [&] { (void)m.command(Eigen::VectorXd::Zero(4)); }, "expected 6"},
+      {"empty command", [&] { (void)m.command(Eigen::VectorXd()); }, "expected 6"},
+      {"NaN command", [&] { (void)m.command(Eigen::VectorXd::Constant(6, kNaN)); }, "finite"},
+  });
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <random>
@@ -84,6 +86,25 @@ TEST(SpatialSpring, RejectsInvalidStiffness) {
   EXPECT_THROW(k.validate(), std::invalid_argument);
   EXPECT_THROW(SpringStiffness::diagonal({-1, 1, 1}, {1, 1, 1}), std::invalid_argument);
   EXPECT_THROW(SpringStiffness::diagonal({1, std::nan(""), 1}, {1, 1, 1}), std::invalid_argument);
+}
+
+TEST(SpatialSpring, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const auto stiffness_with = [](auto change) {
+    return [=] {
+      SpringStiffness k = SpringStiffness::diagonal({1, 2, 3}, {4, 5, 6});
+      change(k);
+      k.validate();
+    };
+  };
+  vbic::testing::expect_all_rejected({
+      {"diagonal NaN", [] { (void)SpringStiffness::diagonal({kNaN, 1, 1}, {1, 1, 1}); }, "K_t"},
+      {"diagonal inf", [] { (void)SpringStiffness::diagonal({1, 1, 1}, {1, kInf, 1}); }, "K_o"},
+      {"diagonal negative", [] { (void)SpringStiffness::diagonal({1, -1, 1}, {1, 1, 1}); }, "K_t"},
+      {"K_c NaN", stiffness_with([](auto& k) { k.K_c(0, 1) = kNaN; }), "K_c"},
+      {"K_o asymmetric", stiffness_with([](auto& k) { k.K_o(0, 1) = 1; }), "K_o"},
+  });
 }
 
 }  // namespace

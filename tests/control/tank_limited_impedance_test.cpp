@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -131,6 +133,24 @@ TEST(TankLimitedImpedance, SpeedFractionIsTheLargestTheTankAffords) {
   }
   EnergyTank tank;
   EXPECT_THROW((void)tank_limited_impedance(X_WB, V_B, D.X_WD(0), D.V_D(0), g, tank, 0.0), std::invalid_argument);
+}
+
+TEST(TankLimitedImpedance, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  EnergyTank tank;
+  const Posed I = Posed::Identity();
+  const auto tick = [&](double dt, const Twistd& V_B) {
+    return [&, dt, V_B] { (void)tank_limited_impedance(I, V_B, I, Twistd::Zero(), relative_damper_gains(), tank, dt); };
+  };
+  vbic::testing::expect_all_rejected({
+      {"dt 0", tick(0.0, Twistd::Zero()), "dt"},
+      {"dt -1", tick(-1.0, Twistd::Zero()), "dt"},
+      {"dt NaN", tick(kNaN, Twistd::Zero()), "dt"},
+      {"dt inf", tick(kInf, Twistd::Zero()), "dt"},
+      {"V_B NaN", tick(0.005, Twistd::Constant(kNaN)), "finite"},
+  });
+  EXPECT_EQ(tank.energy_J(), EnergyTankParams{}.initial_J);  // nothing was taken from the tank
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -67,6 +69,52 @@ TEST(Multirotor, RejectsBadDescriptions) {
   TiltedHexarotorParams p;
   p.tilt_deg = 95;
   EXPECT_THROW((void)make_tilted_hexarotor(p), std::invalid_argument);
+}
+
+TEST(Multirotor, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const MultirotorDescription good = make_tilted_hexarotor();
+  const auto validate_with = [&](auto change) {
+    return [=] {
+      MultirotorDescription d = good;
+      change(d);
+      d.validate();
+    };
+  };
+  const auto hexarotor_with = [](auto change) {
+    return [=] {
+      TiltedHexarotorParams p;
+      change(p);
+      (void)make_tilted_hexarotor(p);
+    };
+  };
+  vbic::testing::expect_all_rejected({
+      {"mass NaN", validate_with([](auto& d) { d.mass_kg = kNaN; }), "mass_kg"},
+      {"mass 0", validate_with([](auto& d) { d.mass_kg = 0; }), "mass_kg"},
+      {"inertia inf", validate_with([](auto& d) { d.inertia_B(0, 0) = kInf; }), "inertia_B"},
+      {"inertia negative", validate_with([](auto& d) { d.inertia_B(2, 2) = -1; }), "inertia_B"},
+      {"no rotors", validate_with([](auto& d) { d.rotors.clear(); }), "rotor"},
+      {"rotor position NaN", validate_with([](auto& d) { d.rotors[3].p_BR.x() = kNaN; }), "rotor 3"},
+      {"rotor axis zero", validate_with([](auto& d) { d.rotors[1].n_B.setZero(); }), "rotor 1"},
+      {"spin 0", validate_with([](auto& d) { d.rotors[0].spin = 0; }), "spin"},
+      {"drag NaN", validate_with([](auto& d) { d.drag_to_thrust_m = kNaN; }), "drag_to_thrust_m"},
+      {"k_f inf", validate_with([](auto& d) { d.thrust_coefficient = kInf; }), "thrust_coefficient"},
+      {"max thrust inf", validate_with([](auto& d) { d.max_thrust_N = kInf; }), "max_thrust_N"},
+      {"min above max", validate_with([](auto& d) { d.min_thrust_N = 20; }), "min_thrust_N"},
+      {"motor tau NaN", validate_with([](auto& d) { d.motor_time_constant_s = kNaN; }), "motor_time_constant_s"},
+      {"tool radius 0", validate_with([](auto& d) { d.tool.tip_radius_m = 0; }), "tip_radius_m"},
+      {"arm NaN", hexarotor_with([](auto& p) { p.arm_length_m = kNaN; }), "arm_length_m"},
+      {"arm 0", hexarotor_with([](auto& p) { p.arm_length_m = 0; }), "arm_length_m"},
+      {"tilt 90", hexarotor_with([](auto& p) { p.tilt_deg = 90; }), "tilt_deg"},
+      {"tilt NaN", hexarotor_with([](auto& p) { p.tilt_deg = kNaN; }), "tilt_deg"},
+      {"first arm NaN", hexarotor_with([](auto& p) { p.first_arm_deg = kNaN; }), "first_arm_deg"},
+      {"first arm inf", hexarotor_with([](auto& p) { p.first_arm_deg = kInf; }), "first_arm_deg"},
+      {"mass inf", hexarotor_with([](auto& p) { p.mass_kg = kInf; }), "mass_kg"},
+      {"inertia NaN", hexarotor_with([](auto& p) { p.inertia_diag_kg_m2.x() = kNaN; }), "inertia_B"},
+      {"tool length NaN", hexarotor_with([](auto& p) { p.tool_length_m = kNaN; }), "length_m"},
+      {"wrench map of an invalid description", [] { (void)wrench_map(MultirotorDescription{}); }, "mass_kg"},
+  });
 }
 
 }  // namespace

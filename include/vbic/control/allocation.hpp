@@ -29,10 +29,12 @@ class WrenchAllocator {
   explicit WrenchAllocator(const robot::MultirotorDescription& robot);
 
   /// Thrusts for the commanded wrench `W_B` (in B, about its origin) with `W_gravity_B` the part
-  /// that must be kept (gravity compensation). Throws std::invalid_argument on non-finite input.
+  /// that must be kept (gravity compensation). Throws std::invalid_argument on non-finite input
+  /// or a wrench so large that the thrusts it asks for overflow.
   [[nodiscard]] AllocationResult allocate(const geometry::Wrenchd& W_B, const geometry::Wrenchd& W_gravity_B) const;
 
-  /// Rotor speeds (rad/s) that produce the thrusts: ω = √(λ / k_f).
+  /// Rotor speeds (rad/s) that produce the thrusts: ω = √(λ / k_f). Throws
+  /// std::invalid_argument unless there is one finite, non-negative thrust per rotor.
   [[nodiscard]] Eigen::VectorXd rotor_speeds(const Eigen::VectorXd& thrusts_N) const;
 
   [[nodiscard]] const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrench_map() const { return M_; }

@@ -51,7 +51,8 @@ struct ImpedanceCommand {
 /// The control law for the body at X_WB with body twist V_B (B relative to W, in B), and the
 /// desired frame X_WD moving with body twist V_D (D relative to W, in D).
 /// Throws std::invalid_argument for non-finite input, poses whose rotations are not
-/// orthonormal, or invalid gains.
+/// orthonormal or whose positions are beyond ±1e6 m (geometry::kMaxCoordinate_m), invalid
+/// gains, or inputs so large that the command overflows.
 [[nodiscard]] ImpedanceCommand impedance_wrench(const geometry::Posed& X_WB, const geometry::Twistd& V_B,
                                                 const geometry::Posed& X_WD, const geometry::Twistd& V_D,
                                                 const ImpedanceGains& gains);

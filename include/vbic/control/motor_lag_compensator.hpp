@@ -13,13 +13,15 @@ namespace vbic::control {
 
 class MotorLagCompensator {
  public:
-  /// τ ≥ 0 (0: no lag, commands pass through), Δ > 0, 0 ≤ λ_min < λ_max. Throws
-  /// std::invalid_argument otherwise. The model starts at `initial_thrusts_N`.
+  /// τ ≥ 0 (0: no lag, commands pass through), Δ > 0, 0 ≤ λ_min < λ_max, all finite, and τ not
+  /// so long against Δ that exp(−Δ/τ) rounds to 1. Throws std::invalid_argument otherwise. The
+  /// model starts at `initial_thrusts_N` (finite).
   MotorLagCompensator(double time_constant_s, double control_period_s, double min_thrust_N, double max_thrust_N,
                       const Eigen::VectorXd& initial_thrusts_N);
 
   /// The command that brings the modelled thrusts to `desired_N` after one period (as close
-  /// as the limits allow); advances the model by that period. Throws on a size mismatch.
+  /// as the limits allow); advances the model by that period. Throws std::invalid_argument on a
+  /// size mismatch or a non-finite value.
   [[nodiscard]] Eigen::VectorXd command(const Eigen::VectorXd& desired_N);
   [[nodiscard]] const Eigen::VectorXd& predicted_thrusts_N() const { return predicted_; }
 

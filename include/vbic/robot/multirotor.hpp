@@ -51,10 +51,12 @@ struct TiltedHexarotorParams {
   double tool_length_m = 0.55;        ///< boom from the centre of mass to the tip, along +x_B
   double tool_tip_radius_m = 0.005;
 };
+/// Throws std::invalid_argument naming the first bad field (here, or in the description it makes).
 [[nodiscard]] MultirotorDescription make_tilted_hexarotor(const TiltedHexarotorParams& params = {});
 
 /// Body-wrench map M (6 × rotors): the wrench on B, about its origin and in B's axes, angular
 /// part first, is W_B = M λ for rotor thrusts λ (N). Column i = [p_i × n_i − spin_i c n_i; n_i].
+/// Throws std::invalid_argument for an invalid description (MultirotorDescription::validate).
 [[nodiscard]] Eigen::Matrix<double, 6, Eigen::Dynamic> wrench_map(const MultirotorDescription& robot);
 
 }  // namespace vbic::robot

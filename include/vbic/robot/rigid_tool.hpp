@@ -24,6 +24,7 @@ struct RigidTool {
 };
 
 /// A straight boom of `length_m` from the centre of mass along +x_B (forward), E at its end.
+/// Throws std::invalid_argument unless both lengths are finite and > 0.
 [[nodiscard]] RigidTool make_forward_boom(double length_m, double tip_radius_m = 0.005);
 
 }  // namespace vbic::robot
