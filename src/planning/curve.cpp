@@ -1,5 +1,7 @@
 #include "vbic/planning/curve.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -22,10 +24,13 @@ std::string num(double value) {
   return out.str();
 }
 
+// Sizes up to the bound on coordinates (geometry::kMaxCoordinate_m): a curve drawn in the
+// world fits in it, and lengths and speeds computed from it stay far from overflow (a circle
+// of radius 1e300 has an infinite length; a polyline through 1e200 an infinite segment).
 void require_size(const char* curve, const char* name, double value) {
-  if (!std::isfinite(value) || value <= 0.0) {
+  if (!std::isfinite(value) || value <= 0.0 || value > geometry::kMaxCoordinate_m) {
     throw std::invalid_argument(std::string(curve) + ": expected " + name +
-                                " to be a finite number > 0 (metres), got " + num(value));
+                                " to be a finite number > 0 and at most 1e6 (metres), got " + num(value));
   }
 }
 
@@ -127,6 +132,11 @@ std::unique_ptr<Curve> polyline_from(std::vector<Eigen::Vector2d> points, std::s
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) {
       throw std::invalid_argument("polyline: expected finite coordinates, got point " +
+                                  std::to_string(i) + " = (" + num(points[i].x()) + ", " +
+                                  num(points[i].y()) + ")");
+    }
+    if (points[i].cwiseAbs().maxCoeff() > geometry::kMaxCoordinate_m) {
+      throw std::invalid_argument("polyline: expected coordinates within ±1e6 m, got point " +
                                   std::to_string(i) + " = (" + num(points[i].x()) + ", " +
                                   num(points[i].y()) + ")");
     }

@@ -1,5 +1,7 @@
 #include "vbic/planning/curve_plane.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -21,8 +23,8 @@ std::string str(const Eigen::Vector3d& v) {
 
 CurvePlane make_curve_plane(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                             const std::optional<Eigen::Vector3d>& up) {
-  if (!origin.allFinite()) {
-    throw std::invalid_argument("make_curve_plane: expected a finite origin, got " + str(origin));
+  if (!origin.allFinite() || origin.cwiseAbs().maxCoeff() > geometry::kMaxCoordinate_m) {
+    throw std::invalid_argument("make_curve_plane: expected a finite origin within ±1e6 m, got " + str(origin));
   }
   const double length = direction.norm();
   if (!direction.allFinite() || !(length > 0.0) || !std::isfinite(length)) {

@@ -249,8 +249,9 @@ struct DirectedProjector::Impl {
 DirectedProjector::DirectedProjector(const geometry::PointCloud& cloud, const Eigen::Vector3d& direction,
                                      const ProjectionParams& params) {
   geometry::validate_point_cloud(cloud, "DirectedProjector: cloud");
-  if (!direction.allFinite() || direction.norm() < 1e-12) {
-    throw std::invalid_argument("DirectedProjector: direction must be finite and non-zero");
+  // A norm that overflows (1e300) would normalise the direction to zero.
+  if (!direction.allFinite() || direction.norm() < 1e-12 || !std::isfinite(direction.norm())) {
+    throw std::invalid_argument("DirectedProjector: direction must be finite and non-zero, with a finite norm");
   }
   params.validate();
   // No footpoint can be ok on fewer points than a surface estimate rests on: say so here

@@ -14,8 +14,9 @@ void check_rays(const char* who, const std::vector<Eigen::Vector3d>& starts_W, c
     throw std::invalid_argument(name + ": " + std::to_string(starts_W.size()) + " ray starts for " +
                                 std::to_string(footpoints.size()) + " footpoints");
   }
-  if (!direction_W.allFinite() || direction_W.norm() == 0.0) {
-    throw std::invalid_argument(name + ": the direction must be finite and non-zero");
+  // A norm that overflows (1e300) would normalise the direction to zero.
+  if (!direction_W.allFinite() || direction_W.norm() == 0.0 || !std::isfinite(direction_W.norm())) {
+    throw std::invalid_argument(name + ": the direction must be finite and non-zero, with a finite norm");
   }
   for (std::size_t k = 0; k < starts_W.size(); ++k) {
     if (!starts_W[k].allFinite()) throw std::invalid_argument(name + ": ray start " + std::to_string(k) + " is not finite");

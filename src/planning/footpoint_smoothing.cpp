@@ -15,17 +15,24 @@ std::vector<Footpoint> smooth_along_path(const std::vector<Eigen::Vector3d>& sta
                                 std::to_string(footpoints.size()) + " footpoints");
   }
   if (!(std::isfinite(sigma_m) && sigma_m >= 0)) throw std::invalid_argument("smooth_along_path: sigma_m must be >= 0");
-  if (!direction_W.allFinite() || direction_W.norm() < 1e-12) {
-    throw std::invalid_argument("smooth_along_path: direction must be finite and non-zero");
+  // A norm that overflows (1e300) would normalise the direction to zero.
+  if (!direction_W.allFinite() || direction_W.norm() < 1e-12 || !std::isfinite(direction_W.norm())) {
+    throw std::invalid_argument("smooth_along_path: direction must be finite and non-zero, with a finite norm");
   }
   const std::size_t n = footpoints.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!starts_W[k].allFinite()) throw std::invalid_argument("smooth_along_path: start " + std::to_string(k) + " is not finite");
+    // An ok footpoint's NaN would spread into every neighbour's fit.
+    if (footpoints[k].ok() && (!footpoints[k].p_WF.allFinite() || !footpoints[k].n_WF.allFinite())) {
+      throw std::invalid_argument("smooth_along_path: footpoint " + std::to_string(k) + " is ok but not finite");
+    }
+  }
   if (sigma_m == 0 || n < 3) return footpoints;
   const Eigen::Vector3d d = direction_W.normalized();
   // Arc length along the footpoints (ok ones; a failed sample keeps its ray start's place).
   std::vector<double> s(n, 0.0);
   std::vector<double> depth(n, 0.0);
   for (std::size_t k = 0; k < n; ++k) {
-    if (!starts_W[k].allFinite()) throw std::invalid_argument("smooth_along_path: start " + std::to_string(k) + " is not finite");
     const Eigen::Vector3d here = footpoints[k].ok() ? footpoints[k].p_WF : starts_W[k];
     if (k > 0) {
       const Eigen::Vector3d before = footpoints[k - 1].ok() ? footpoints[k - 1].p_WF : starts_W[k - 1];
@@ -36,6 +43,9 @@ std::vector<Footpoint> smooth_along_path(const std::vector<Eigen::Vector3d>& sta
   const Eigen::Vector3d first = footpoints.front().ok() ? footpoints.front().p_WF : starts_W.front();
   const Eigen::Vector3d last = footpoints.back().ok() ? footpoints.back().p_WF : starts_W.back();
   const double period = s.back() + (last - first).norm();  // closed: the way back to the start
+  if (!std::isfinite(period)) {
+    throw std::invalid_argument("smooth_along_path: the path's arc length overflows (points beyond ~1e154 m)");
+  }
 
   std::vector<Footpoint> out = footpoints;
   for (std::size_t k = 0; k < n; ++k) {

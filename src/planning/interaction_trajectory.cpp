@@ -1,5 +1,7 @@
 #include "vbic/planning/interaction_trajectory.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -61,7 +63,9 @@ std::vector<double> checked_arc_length(const std::vector<double>& theta,
       throw std::invalid_argument(which + ": expected status ok, got status " +
                                   std::string(to_string(fp.status)));
     }
-    if (!fp.p_WF.allFinite()) throw std::invalid_argument(which + ": expected a finite p_WF");
+    if (!fp.p_WF.allFinite() || fp.p_WF.cwiseAbs().maxCoeff() > geometry::kMaxCoordinate_m) {
+      throw std::invalid_argument(which + ": expected a finite p_WF within ±1e6 m");
+    }
     if (!is_unit(fp.n_WF)) {
       throw std::invalid_argument(which + ": expected a unit normal n_WF, got norm " +
                                   num(fp.n_WF.norm()));
@@ -127,6 +131,10 @@ InteractionTrajectory::InteractionTrajectory(std::vector<double> theta,
     if (!std::isfinite(roll[k])) {
       throw std::invalid_argument("InteractionTrajectory: expected a finite roll, got " +
                                   num(roll[k]) + " at theta " + num(theta_[k]));
+    }
+    if (!std::isfinite(f_d_[k] / stiffness_)) {
+      throw std::invalid_argument("InteractionTrajectory: the offset delta_off = f_d / stiffness_x_N_per_m = " +
+                                  num(f_d_[k]) + " / " + num(stiffness_) + " overflows at theta " + num(theta_[k]));
     }
     p_WF_[k] = footpoints[k].p_WF;
     R[k] = desired_rotation(footpoints[k].n_WF, roll[k]);

@@ -45,6 +45,10 @@ std::vector<double> cumulative_chord_length(const std::vector<Eigen::Vector3d>& 
                                   std::to_string(k) + " non-finite");
     }
     if (k > 0) s[k] = s[k - 1] + (p[k] - p[k - 1]).norm();
+    if (!std::isfinite(s[k])) {
+      throw std::invalid_argument("cumulative_chord_length: the length overflows at point " + std::to_string(k) +
+                                  " (points beyond ~1e154 m)");
+    }
   }
   return s;
 }
@@ -71,6 +75,14 @@ PathTiming::PathTiming(std::vector<double> arc_length, const TimingParams& param
   const double cruise_time =
       peak_speed_ > 0.0 ? std::max(0.0, length_ - peak_speed_ * ramp_time_) / peak_speed_ : 0.0;
   duration_ = 2.0 * ramp_time_ + cruise_time;
+  if (!std::isfinite(length_)) {
+    throw std::invalid_argument("PathTiming: the path's length s[N-1] - s[0] = " + num(s_.back()) + " - " +
+                                num(s_.front()) + " overflows");
+  }
+  if (!std::isfinite(duration_)) {
+    throw std::invalid_argument("PathTiming: the duration overflows (length " + num(length_) + " m at speed_mps " +
+                                num(params.speed_mps) + ", max_accel_mps2 " + num(params.max_accel_mps2) + ")");
+  }
 }
 
 double PathTiming::arc_length_at(double t) const {

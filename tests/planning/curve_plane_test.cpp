@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <random>
 #include <stdexcept>
 
@@ -77,6 +79,28 @@ TEST(CurvePlane, RejectsBadInputs) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("not parallel"), std::string::npos) << e.what();
   }
+}
+
+TEST(CurvePlane, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const Eigen::Vector3d o(1, 0, 1), x = Eigen::Vector3d::UnitX();
+  vbic::testing::expect_all_rejected({
+      {"origin NaN", [&] { (void)make_curve_plane({kNaN, 0, 0}, x); }, "origin"},
+      {"origin inf", [&] { (void)make_curve_plane({0, kInf, 0}, x); }, "origin"},
+      {"origin 1e300", [&] { (void)make_curve_plane({0, 0, kHuge}, x); }, "origin"},
+      {"direction NaN", [&] { (void)make_curve_plane(o, {kNaN, 0, 0}); }, "direction"},
+      {"direction zero", [&] { (void)make_curve_plane(o, Eigen::Vector3d::Zero()); }, "direction"},
+      {"direction 1e300", [&] { (void)make_curve_plane(o, {kHuge, 0, 0}); }, "direction"},
+      {"up NaN", [&] { (void)make_curve_plane(o, x, Eigen::Vector3d(0, 0, kNaN)); }, "up"},
+      {"up zero", [&] { (void)make_curve_plane(o, x, Eigen::Vector3d::Zero()); }, "up"},
+      {"up 1e300", [&] { (void)make_curve_plane(o, x, Eigen::Vector3d(0, 0, kHuge)); }, "up"},
+      {"up along direction", [&] { (void)make_curve_plane(o, x, Eigen::Vector3d(-3, 0, 0)); }, "parallel"},
+  });
+  // Directions of any finite length whose square is finite are fine.
+  EXPECT_NEAR(make_curve_plane(o, {1e150, 0, 0}).direction.x(), 1.0, 1e-15);
+  EXPECT_NEAR(make_curve_plane(o, {1e-150, 0, 0}).direction.x(), 1.0, 1e-15);
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #include "vbic/planning/curve_sampling.hpp"
+#include "vbic/geometry/point_cloud.hpp"
 
 #include <gtest/gtest.h>
+
+#include "support/expect_rejects.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -128,6 +131,28 @@ TEST(SampleBySpacing, RejectsBadSpacing) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("cap"), std::string::npos) << e.what();
   }
+}
+
+TEST(CurveSampling, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const auto line = make_line(1.0);
+  const auto long_line = make_line(geometry::kMaxCoordinate_m);
+  vbic::testing::expect_all_rejected({
+      {"count 0", [&] { (void)sample_by_count(*line, 0); }, "count"},
+      {"count 1", [&] { (void)sample_by_count(*line, 1); }, "count"},
+      {"count -1", [&] { (void)sample_by_count(*line, -1); }, "count"},
+      {"count 2^31-1", [&] { (void)sample_by_count(*line, 2147483647); }, "count"},
+      {"spacing NaN", [&] { (void)sample_by_spacing(*line, kNaN); }, "spacing"},
+      {"spacing inf", [&] { (void)sample_by_spacing(*line, kInf); }, "spacing"},
+      {"spacing 0", [&] { (void)sample_by_spacing(*line, 0.0); }, "spacing"},
+      {"spacing -1", [&] { (void)sample_by_spacing(*line, -1.0); }, "spacing"},
+      {"spacing 1e-300", [&] { (void)sample_by_spacing(*line, 1e-300); }, "cap"},
+      {"spacing 1e-3 on 1e6 m", [&] { (void)sample_by_spacing(*long_line, 1e-3); }, "cap"},
+  });
+  EXPECT_EQ(sample_by_spacing(*line, kHuge).size(), 2u);  // a spacing longer than the curve: its two ends
+  EXPECT_TRUE(std::isfinite(curve_length(*make_circle(geometry::kMaxCoordinate_m))));
 }
 
 }  // namespace

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -116,6 +119,31 @@ TEST(ParsePolylineCsv, ErrorsNameTheSourceAndLine) {
   // Finite but no drawing: the arc length would overflow the curve's parameter (issue 14).
   expect_throws_with([] { (void)parse_csv("0,0\n1e300,0\n"); }, "path.csv:2: x: expected a coordinate within ±1e+06 m, got 1e+300");
   expect_throws_with([] { (void)parse_csv("0,0\n0,-2e6\n"); }, "path.csv:2: y: expected a coordinate within");
+}
+
+TEST(CurveSpec, RejectsEmptyNonFiniteAndHugeInputs) {
+  const auto spec = [](std::string kind, std::map<std::string, double> params, std::string path = {}) {
+    return CurveSpec{std::move(kind), std::move(params), std::move(path)};
+  };
+  std::istringstream empty_csv(""), nan_csv("0,0\nnan,1\n"), huge_csv("0,0\n1e300,0\n");
+  vbic::testing::expect_all_rejected({
+      {"empty text", [] { (void)parse_curve_spec(""); }, "kind:key=value"},
+      {"only a colon", [] { (void)parse_curve_spec(":"); }, "kind"},
+      {"NaN radius", [] { (void)parse_curve_spec("circle:r=nan"); }, "finite"},
+      {"inf radius", [] { (void)parse_curve_spec("circle:r=inf"); }, "finite"},
+      {"1e400 radius", [] { (void)parse_curve_spec("circle:r=1e400"); }, "finite"},
+      {"1e300 radius", [] { (void)make_curve(parse_curve_spec("circle:r=1e300")); }, "radius"},
+      {"1e300 lines", [] { (void)make_curve(parse_curve_spec("raster:width=1,height=1,lines=1e300")); }, "lines"},
+      {"hand-made spec without its key", [&] { (void)make_curve(spec("circle", {})); }, "'r'"},
+      {"hand-made spec with a NaN", [&] { (void)make_curve(spec("circle", {{"r", std::nan("")}})); }, "finite"},
+      {"hand-made unknown kind", [&] { (void)make_curve(spec("spiral", {{"r", 1.0}})); }, "spiral"},
+      {"hand-made empty kind", [&] { (void)make_curve(spec("", {})); }, "kind"},
+      {"polyline without points", [&] { (void)make_curve(spec("polyline", {}, "p.csv")); }, "polyline"},
+      {"points for a circle", [&] { (void)make_curve(spec("circle", {{"r", 1.0}}), {{0, 0}, {1, 0}}); }, "circle"},
+      {"empty CSV", [&] { (void)parse_polyline_csv(empty_csv, "p.csv"); }, "p.csv"},
+      {"NaN in CSV", [&] { (void)parse_polyline_csv(nan_csv, "p.csv"); }, "p.csv:2"},
+      {"1e300 in CSV", [&] { (void)parse_polyline_csv(huge_csv, "p.csv"); }, "p.csv:2"},
+  });
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #include "vbic/planning/curve.hpp"
+#include "vbic/geometry/point_cloud.hpp"
 
 #include <gtest/gtest.h>
+
+#include "support/expect_rejects.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -186,6 +189,42 @@ TEST(Curve, PolylineRejectsBadPoints) {
                      "point 2 equal to point 1");
   expect_throws_with([] { (void)make_polyline({{0, 0}, {std::nan(""), 0}}); },
                      "expected finite coordinates, got point 1");
+}
+
+TEST(Curve, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const auto circle = make_circle(1.0);
+  vbic::testing::expect_all_rejected({
+      {"line NaN", [] { (void)make_line(kNaN); }, "length"},
+      {"line inf", [] { (void)make_line(kInf); }, "length"},
+      {"line 1e300", [] { (void)make_line(kHuge); }, "length"},
+      {"circle 0", [] { (void)make_circle(0.0); }, "radius"},
+      {"circle -1", [] { (void)make_circle(-1.0); }, "radius"},
+      {"circle 1e300 (its length overflows)", [] { (void)make_circle(kHuge); }, "radius"},
+      {"ellipse b NaN", [] { (void)make_ellipse(1.0, kNaN); }, "semi-axis b"},
+      {"ellipse a 1e300", [] { (void)make_ellipse(kHuge, 1.0); }, "semi-axis a"},
+      {"lemniscate inf", [] { (void)make_lemniscate(kInf); }, "lemniscate"},
+      {"raster width 1e300", [] { (void)make_raster(kHuge, 1.0, 3); }, "width"},
+      {"raster height NaN", [] { (void)make_raster(1.0, kNaN, 3); }, "height"},
+      {"raster 0 lines", [] { (void)make_raster(1.0, 1.0, 0); }, "lines"},
+      {"raster 2^31-1 lines", [] { (void)make_raster(1.0, 1.0, 2147483647); }, "lines"},
+      {"polyline empty", [] { (void)make_polyline({}); }, "at least 2"},
+      {"polyline one point", [] { (void)make_polyline({{0, 0}}); }, "at least 2"},
+      {"polyline NaN", [] { (void)make_polyline({{0, 0}, {kNaN, 1}}); }, "point 1"},
+      {"polyline inf", [] { (void)make_polyline({{0, 0}, {1, 1}, {1, -kInf}}); }, "point 2"},
+      {"polyline 1e300 (lengths overflow)", [] { (void)make_polyline({{0, 0}, {kHuge, 0}, {-kHuge, 0}}); }, "point 1"},
+      {"polyline 1e200 (squares overflow)", [] { (void)make_polyline({{0, 0}, {1e200, 1e200}}); }, "point 1"},
+      {"polyline repeated", [] { (void)make_polyline({{0, 0}, {0, 0}}); }, "point 1"},
+      {"point(NaN)", [&] { (void)circle->point(kNaN); }, "theta"},
+      {"tangent(inf)", [&] { (void)circle->tangent(kInf); }, "theta"},
+      {"point(1e300)", [&] { (void)circle->point(kHuge); }, "theta"},
+  });
+  // The largest sizes allowed still have finite lengths and points.
+  const auto big = make_circle(geometry::kMaxCoordinate_m);
+  EXPECT_TRUE(big->point(1.0).allFinite());
+  EXPECT_NO_THROW((void)make_polyline({{-geometry::kMaxCoordinate_m, 0}, {geometry::kMaxCoordinate_m, 0}}));
 }
 
 }  // namespace

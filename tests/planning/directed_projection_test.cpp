@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -437,6 +439,65 @@ TEST(DirectedProjection, WorksOnSparseFeatureMapLikeClouds) {
     EXPECT_EQ(m.missing_ok, 0);
     EXPECT_LE(m.rms_along_ray_m, 1.5e-3);
     EXPECT_LE(m.normal_mean_deg, 3.0);
+  }
+}
+
+TEST(DirectedProjection, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const geometry::PointCloud good = flat_grid(20, 0.01);
+  const Eigen::Vector3d down = -Eigen::Vector3d::UnitZ();
+  const auto cloud_with = [&](Eigen::Vector3d p) {
+    geometry::PointCloud c = good;
+    c.points[33] = p;
+    return c;
+  };
+  const auto params_with = [](auto change) {
+    ProjectionParams p;
+    change(p);
+    return p;
+  };
+  const auto make = [&](const geometry::PointCloud& c, const Eigen::Vector3d& d, const ProjectionParams& p = {}) {
+    return [=] { DirectedProjector projector(c, d, p); };
+  };
+  const DirectedProjector projector(good, down);
+  vbic::testing::expect_all_rejected({
+      {"empty cloud", make(geometry::PointCloud{}, down), "empty"},
+      {"NaN point", make(cloud_with({kNaN, 0, 0}), down), "point 33"},
+      {"inf point", make(cloud_with({0, kInf, 0}), down), "point 33"},
+      {"1e300 point", make(cloud_with({0, 0, kHuge}), down), "point 33"},
+      {"too few points", make(flat_grid(3, 0.01), down), "min_points"},
+      {"direction zero", make(good, Eigen::Vector3d::Zero()), "direction"},
+      {"direction NaN", make(good, {0, kNaN, -1}), "direction"},
+      {"direction inf", make(good, {0, 0, -kInf}), "direction"},
+      {"direction 1e300 (its norm overflows)", make(good, {0, 0, -kHuge}), "direction"},
+      {"cylinder NaN", make(good, down, params_with([](auto& p) { p.cylinder_radius_m = kNaN; })), "cylinder_radius_m"},
+      {"cylinder inf", make(good, down, params_with([](auto& p) { p.cylinder_radius_m = kInf; })), "cylinder_radius_m"},
+      {"tolerance -1", make(good, down, params_with([](auto& p) { p.tolerance_m = -1; })), "tolerance_m"},
+      {"behind NaN", make(good, down, params_with([](auto& p) { p.behind_plane_m = kNaN; })), "behind_plane_m"},
+      {"iterations 0", make(good, down, params_with([](auto& p) { p.max_iterations = 0; })), "max_iterations"},
+      {"iterations 2^31-1", make(good, down, params_with([](auto& p) { p.max_iterations = 2147483647; })), "max_iterations"},
+      {"min_points 2", make(good, down, params_with([](auto& p) { p.min_points = 2; })), "min_points"},
+      {"incidence NaN", make(good, down, params_with([](auto& p) { p.max_incidence_deg = kNaN; })), "max_incidence_deg"},
+      {"neighbourhood 0", make(good, down, params_with([](auto& p) { p.neighbourhood_points = 0; })), "neighbourhood_points"},
+      {"normal noise inf", make(good, down, params_with([](auto& p) { p.target_normal_noise_deg = kInf; })), "target_normal_noise_deg"},
+      {"normal neighbours -1", make(good, down, params_with([](auto& p) { p.normal_neighbours = -1; })), "normal_neighbours"},
+      {"project NaN", [&] { (void)projector.project(Eigen::Vector3d(kNaN, 0, 1)); }, "finite"},
+      {"project inf", [&] { (void)projector.project(Eigen::Vector3d(0, 0, kInf)); }, "finite"},
+      {"project a list with a NaN", [&] { (void)projector.project(std::vector<Eigen::Vector3d>{{0, 0, 1}, {0, kNaN, 1}}); }, "finite"},
+      {"unknown method", [] { (void)parse_projection_method(""); }, "method"},
+  });
+  // Far (finite) ray starts are answered, not rejected: beside the cloud a miss, above it a hit.
+  EXPECT_EQ(projector.project(Eigen::Vector3d(kHuge, 0, 1)).status, FootpointStatus::miss);
+  EXPECT_TRUE(projector.project(Eigen::Vector3d(0.001, 0.002, 1e12)).ok());
+  EXPECT_TRUE(projector.project(std::vector<Eigen::Vector3d>{}).empty());
+  // Huge (finite) parameters cost no more than the cloud: they are clamped by what it holds.
+  for (const ProjectionParams& p : {params_with([](auto& q) { q.neighbourhood_points = 2147483647; }),
+                                    params_with([](auto& q) { q.cylinder_radius_m = kHuge; }),
+                                    params_with([](auto& q) { q.tolerance_m = kHuge; })}) {
+    const Footpoint f = DirectedProjector(good, down, p).project(Eigen::Vector3d(0.001, 0.002, 1));
+    EXPECT_TRUE(!f.ok() || f.p_WF.allFinite());
   }
 }
 

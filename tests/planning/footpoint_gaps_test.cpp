@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -136,6 +138,48 @@ TEST(HoleLookPoints, NothingWorthALookGivesNoPoints) {
   none_ok.fail(0, 6, FootpointStatus::miss);  // a curve beside the target
   EXPECT_TRUE(hole_look_points(none_ok.starts, none_ok.direction, none_ok.footpoints, 3).empty());
   EXPECT_THROW((void)hole_look_points(none_ok.starts, none_ok.direction, none_ok.footpoints, 0), std::invalid_argument);
+}
+
+TEST(FootpointGaps, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const TiltedPlaneRays rays(6);
+  const auto bridge = [&](auto change, double gap = 0.05) {
+    return [=] {
+      TiltedPlaneRays r = rays;
+      change(r);
+      (void)bridge_gaps(r.starts, r.direction, r.footpoints, gap);
+    };
+  };
+  const auto look = [&](auto change, int runs = 3) {
+    return [=] {
+      TiltedPlaneRays r = rays;
+      change(r);
+      (void)hole_look_points(r.starts, r.direction, r.footpoints, runs);
+    };
+  };
+  const auto same = [](TiltedPlaneRays&) {};
+  vbic::testing::expect_all_rejected({
+      {"sizes differ", bridge([](auto& r) { r.starts.pop_back(); }), "ray starts for"},
+      {"direction zero", bridge([](auto& r) { r.direction.setZero(); }), "direction"},
+      {"direction NaN", bridge([&](auto& r) { r.direction.x() = kNaN; }), "direction"},
+      {"direction 1e300 (its norm overflows)", bridge([&](auto& r) { r.direction.z() = -kHuge; }), "direction"},
+      {"start NaN", bridge([&](auto& r) { r.starts[2].y() = kNaN; }), "ray start 2"},
+      {"start inf", bridge([&](auto& r) { r.starts[4].x() = kInf; }), "ray start 4"},
+      {"ok footpoint NaN", bridge([&](auto& r) { r.footpoints[3].p_WF.z() = kNaN; }), "footpoint 3"},
+      {"gap NaN", bridge(same, kNaN), "max_gap_m"},
+      {"gap inf", bridge(same, kInf), "max_gap_m"},
+      {"gap -1", bridge(same, -1.0), "max_gap_m"},
+      {"look: sizes differ", look([](auto& r) { r.footpoints.pop_back(); }), "ray starts for"},
+      {"look: direction 1e300", look([&](auto& r) { r.direction.y() = kHuge; }), "direction"},
+      {"look: start NaN", look([&](auto& r) { r.starts[0].z() = kNaN; }), "ray start 0"},
+      {"look: 0 runs", look(same, 0), "max_runs"},
+      {"look: -1 runs", look(same, -1), "max_runs"},
+  });
+  std::vector<Footpoint> none;
+  EXPECT_EQ(bridge_gaps({}, rays.direction, none, 1.0), 0);  // an empty path: nothing to fill
+  EXPECT_TRUE(hole_look_points({}, rays.direction, none, 1).empty());
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -97,6 +99,36 @@ TEST(FootpointSmoothing, WrapsAClosedPathAndSkipsFailedSamples) {
   }
   EXPECT_THROW((void)smooth_along_path(starts, Eigen::Vector3d::UnitX(), f, -1.0, true), std::invalid_argument);
   EXPECT_THROW((void)smooth_along_path({}, Eigen::Vector3d::UnitX(), f, 0.01, true), std::invalid_argument);
+}
+
+TEST(FootpointSmoothing, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const Path path = make_path(8, 0.2, [](double) { return 0.5; }, [](double) { return Eigen::Vector3d(-1, 0, 0); });
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  const auto smooth = [&](auto change, Eigen::Vector3d direction, double sigma) {
+    return [=] {
+      Path p = path;
+      change(p);
+      (void)smooth_along_path(p.starts, direction, p.exact, sigma, false);
+    };
+  };
+  const auto same = [](Path&) {};
+  vbic::testing::expect_all_rejected({
+      {"sizes differ", smooth([](auto& p) { p.starts.pop_back(); }, x, 0.01), "starts for"},
+      {"sigma NaN", smooth(same, x, kNaN), "sigma_m"},
+      {"sigma inf", smooth(same, x, kInf), "sigma_m"},
+      {"sigma -1", smooth(same, x, -1.0), "sigma_m"},
+      {"direction zero", smooth(same, Eigen::Vector3d::Zero(), 0.01), "direction"},
+      {"direction NaN", smooth(same, Eigen::Vector3d(kNaN, 0, 0), 0.01), "direction"},
+      {"direction 1e300 (its norm overflows)", smooth(same, Eigen::Vector3d(kHuge, 0, 0), 0.01), "direction"},
+      {"start NaN", smooth([&](auto& p) { p.starts[5].x() = kNaN; }, x, 0.01), "start 5"},
+      {"ok footpoint inf", smooth([&](auto& p) { p.exact[6].n_WF.y() = kInf; }, x, 0.01), "6"},
+  });
+  EXPECT_TRUE(smooth_along_path({}, x, {}, 0.01, true).empty());
+  // A huge σ is a plain least-squares line over the whole path: still finite.
+  for (const Footpoint& f : smooth_along_path(path.starts, x, path.exact, kHuge, false)) EXPECT_TRUE(f.p_WF.allFinite());
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+
 #include <set>
 
 namespace vbic::planning {
@@ -19,6 +20,15 @@ TEST(Footpoint, StatusNamesAreDistinctLowerCaseWords) {
   const Footpoint f;
   EXPECT_FALSE(f.ok());
   EXPECT_TRUE(f.p_WF.array().isNaN().all());
+}
+
+// footpoint.hpp holds plain data; its one function names every status, and a value outside the
+// enumeration (a corrupt byte) gets a name too rather than undefined behaviour.
+TEST(Footpoint, AStatusOutsideTheEnumerationStillHasAName) {
+  EXPECT_FALSE(to_string(static_cast<FootpointStatus>(200)).empty());
+  const Footpoint none;
+  EXPECT_FALSE(none.ok());
+  EXPECT_FALSE(none.p_WF.allFinite());
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -303,6 +305,47 @@ TEST(InteractionTrajectory, RejectsBadInputs) {
   const InteractionTrajectory traj = build(c.theta, c.footpoints, kForce);
   EXPECT_THROW((void)traj.at(NAN), std::invalid_argument);
   EXPECT_THROW((void)traj.sample_R_WD(5), std::invalid_argument);
+}
+
+TEST(InteractionTrajectory, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const SphereCase c = sphere_case(5);
+  const auto build = [&](auto change, ThetaProfile f = kForce, InteractionParams params = {500.0, {}}) {
+    return [=] {
+      SphereCase d = c;
+      change(d);
+      InteractionTrajectory t(d.theta, d.footpoints, f, constant_profile(0.0), params);
+    };
+  };
+  const auto same = [](SphereCase&) {};
+  const InteractionTrajectory traj(c.theta, c.footpoints, kForce, constant_profile(0.0), {500.0, {}});
+  vbic::testing::expect_all_rejected({
+      {"rotation: normal NaN", [] { (void)desired_rotation({kNaN, 0, 0}, 0.0); }, "normal"},
+      {"rotation: normal zero", [] { (void)desired_rotation(Eigen::Vector3d::Zero(), 0.0); }, "normal"},
+      {"rotation: normal 1e300", [] { (void)desired_rotation({kHuge, 0, 0}, 0.0); }, "normal"},
+      {"rotation: roll NaN", [] { (void)desired_rotation({-1, 0, 0}, kNaN); }, "roll"},
+      {"rotation: roll inf", [] { (void)desired_rotation({-1, 0, 0}, kInf); }, "roll"},
+      {"no footpoints", build([](auto& d) { d.theta.clear(); d.footpoints.clear(); }), ">= 2 footpoints"},
+      {"theta NaN", build([&](auto& d) { d.theta[2] = kNaN; }), "theta"},
+      {"theta inf", build([&](auto& d) { d.theta[4] = kInf; }), "theta"},
+      {"footpoint NaN", build([&](auto& d) { d.footpoints[3].p_WF.y() = kNaN; }), "footpoint 3"},
+      {"footpoint 1e300 (the chord lengths overflow)", build([&](auto& d) { d.footpoints[3].p_WF.y() = kHuge; }), "footpoint 3"},
+      {"normal NaN", build([&](auto& d) { d.footpoints[1].n_WF.x() = kNaN; }), "footpoint 1"},
+      {"stiffness NaN", build(same, kForce, {kNaN, {}}), "stiffness_x_N_per_m"},
+      {"stiffness inf", build(same, kForce, {kInf, {}}), "stiffness_x_N_per_m"},
+      {"stiffness -1", build(same, kForce, {-1.0, {}}), "stiffness_x_N_per_m"},
+      {"speed NaN", build(same, kForce, {500.0, {kNaN, 0.1}}), "speed_mps"},
+      {"accel inf", build(same, kForce, {500.0, {0.05, kInf}}), "max_accel_mps2"},
+      {"force inf", build(same, constant_profile(kInf)), "f_d"},
+      {"force 1e300 over a 1e-300 spring (the offset overflows)", build(same, constant_profile(kHuge), {1e-300, {}}), "delta_off"},
+      {"at(NaN)", [&] { (void)traj.at(kNaN); }, "finite t"},
+      {"at(-inf)", [&] { (void)traj.at(-kInf); }, "finite t"},
+      {"sample_R_WD(SIZE_MAX)", [&] { (void)traj.sample_R_WD(static_cast<std::size_t>(-1)); }, "k <"},
+  });
+  EXPECT_EQ(traj.at(kHuge).t, traj.duration());  // far times clamp to the end
+  EXPECT_EQ(traj.at(-kHuge).t, 0.0);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -117,6 +119,36 @@ TEST(CumulativeChordLength, SumsSegmentLengths) {
   EXPECT_NEAR(s[3], 7.0, 1e-15);
   EXPECT_THROW((void)cumulative_chord_length({{0, 0, 0}, {std::nan(""), 0, 0}}),
                std::invalid_argument);
+}
+
+TEST(PathTiming, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const auto timing = [](std::vector<double> s, TimingParams p = {}) { return [=] { PathTiming t(s, p); }; };
+  const PathTiming good({0.0, 1.0, 2.0}, {});
+  vbic::testing::expect_all_rejected({
+      {"params speed NaN", [] { validate(TimingParams{kNaN, 0.1}); }, "speed_mps"},
+      {"params speed 0", [] { validate(TimingParams{0.0, 0.1}); }, "speed_mps"},
+      {"params accel inf", [] { validate(TimingParams{0.05, kInf}); }, "max_accel_mps2"},
+      {"params accel -1", [] { validate(TimingParams{0.05, -1.0}); }, "max_accel_mps2"},
+      {"chord NaN", [] { (void)cumulative_chord_length({{0, 0, 0}, {kNaN, 0, 0}}); }, "point 1"},
+      {"chord inf", [] { (void)cumulative_chord_length({{0, 0, kInf}}); }, "point 0"},
+      {"chord 1e300 (the lengths overflow)", [] { (void)cumulative_chord_length({{0, 0, 0}, {kHuge, 0, 0}}); }, "point 1"},
+      {"empty table", timing({}), "at least 2"},
+      {"one sample", timing({0.0}), "at least 2"},
+      {"NaN sample", timing({0.0, kNaN}), "s[1]"},
+      {"decreasing", timing({0.0, 2.0, 1.0}), "s[2]"},
+      {"span overflows", timing({-1.7e308, 1.7e308}), "length"},
+      {"duration overflows", timing({0.0, 1e300}, {1e-300, 1e-300}), "duration"},
+      {"arc_length_at NaN", [&] { (void)good.arc_length_at(kNaN); }, "finite"},
+      {"speed_at inf", [&] { (void)good.speed_at(kInf); }, "finite"},
+      {"accel_at NaN", [&] { (void)good.accel_at(kNaN); }, "finite"},
+      {"fractional index NaN", [&] { (void)good.fractional_index_of_arc_length(kNaN); }, "finite"},
+  });
+  EXPECT_TRUE(cumulative_chord_length({}).empty());
+  EXPECT_EQ(good.arc_length_at(kHuge), 2.0);
+  EXPECT_EQ(good.fractional_index_of_arc_length(-kHuge), 0.0);
 }
 
 }  // namespace

@@ -59,8 +59,8 @@ class Curve {
 };
 
 /// Straight segment along x centred on the origin: γ(θ) = (θ, 0), θ ∈ [−length/2, length/2].
-/// Throws std::invalid_argument unless length is finite and > 0 (the same holds for all sizes
-/// below).
+/// Throws std::invalid_argument unless length is finite, > 0 and at most 1e6 m
+/// (geometry::kMaxCoordinate_m; the same holds for all sizes below).
 [[nodiscard]] std::unique_ptr<Curve> make_line(double length);
 
 /// Circle centred on the origin, counter-clockwise from (r, 0): γ(θ) = r (cos θ, sin θ),
@@ -84,8 +84,9 @@ class Curve {
 [[nodiscard]] std::unique_ptr<Curve> make_raster(double width, double height, int lines);
 
 /// Polyline through `points` (metres), arc-length parameterized: θ ∈ [0, total length].
-/// Throws std::invalid_argument for fewer than 2 points, a non-finite coordinate, or two
-/// consecutive equal points (zero-length segment); the message gives the index.
+/// Throws std::invalid_argument for fewer than 2 points, a coordinate that is not finite or
+/// beyond ±1e6 m (geometry::kMaxCoordinate_m), or two consecutive equal points (zero-length
+/// segment); the message gives the index.
 [[nodiscard]] std::unique_ptr<Curve> make_polyline(std::vector<Eigen::Vector2d> points);
 
 }  // namespace vbic::planning

@@ -31,7 +31,8 @@ struct CurvePlane {
 /// Builds the plane through `origin` (W, metres) facing the projection `direction` (any
 /// length > 0): n = direction/‖direction‖; U = `up` if given (any length > 0), else world z,
 /// or world y when |n · z| > 0.9; e2 = normalize(U − (U·n) n); e1 = e2 × n.
-/// Throws std::invalid_argument for non-finite inputs, a zero direction or up, or an up
+/// Throws std::invalid_argument for non-finite inputs, an origin beyond ±1e6 m
+/// (geometry::kMaxCoordinate_m), a zero direction or up or one whose norm overflows, or an up
 /// within about 1e-6 rad of ±direction (‖Û − (Û·n) n‖ < 1e-6 with Û = U/‖U‖).
 [[nodiscard]] CurvePlane make_curve_plane(const Eigen::Vector3d& origin,
                                           const Eigen::Vector3d& direction,

@@ -88,7 +88,7 @@ class DirectedProjector {
  public:
   /// Throws std::invalid_argument for a cloud with fewer than `params.min_points` points, a
   /// coordinate that is not finite or beyond ±geometry::kMaxCoordinate_m, a zero or non-finite
-  /// direction, or invalid parameters.
+  /// direction (or one whose norm overflows), or invalid parameters.
   DirectedProjector(const geometry::PointCloud& cloud, const Eigen::Vector3d& direction,
                     const ProjectionParams& params = {});
   ~DirectedProjector();

@@ -19,8 +19,9 @@ namespace vbic::planning {
 /// is; so do runs of any status (a bridge needs no reason, only its length). Bridged footpoints
 /// are ok with `points_used = 0` (no cloud point supports them). Returns how many were filled;
 /// max_gap_m = 0 fills none. `starts_W[k]` is the ray start of footpoint k, `direction_W` the
-/// projection direction (any length > 0). Throws std::invalid_argument for mismatched sizes,
-/// non-finite input or a negative gap.
+/// projection direction (any length > 0 whose square is finite). Throws std::invalid_argument for
+/// mismatched sizes, non-finite input (ray starts, ok footpoints, the direction, the gap) or a
+/// negative gap.
 int bridge_gaps(const std::vector<Eigen::Vector3d>& starts_W, const Eigen::Vector3d& direction_W,
                 std::vector<Footpoint>& footpoints, double max_gap_m);
 
@@ -32,7 +33,7 @@ int bridge_gaps(const std::vector<Eigen::Vector3d>& starts_W, const Eigen::Vecto
 /// failed (an edge at the path's end, a grazing ray, ...: looking again does not change those),
 /// when no footpoint is ok, or when more than `max_runs` runs remain (scattered failures are not
 /// a few holes). Throws std::invalid_argument for mismatched
-/// sizes, non-finite input or max_runs < 1.
+/// sizes, non-finite input (as bridge_gaps) or max_runs < 1.
 [[nodiscard]] std::vector<Eigen::Vector3d> hole_look_points(const std::vector<Eigen::Vector3d>& starts_W,
                                                             const Eigen::Vector3d& direction_W,
                                                             const std::vector<Footpoint>& footpoints, int max_runs);

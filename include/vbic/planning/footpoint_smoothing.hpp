@@ -23,7 +23,8 @@ namespace vbic::planning {
 /// `starts_W[k]` is the ray start of footpoint k, `direction_W` the projection direction (any
 /// length > 0). `closed`: the path wraps around (its last sample is next to its first).
 /// sigma_m = 0 returns the footpoints unchanged. Throws std::invalid_argument for mismatched
-/// sizes, non-finite input or a negative σ.
+/// sizes, non-finite input (ray starts, ok footpoints, the direction, σ), a negative σ, or a
+/// path so long its arc length overflows.
 [[nodiscard]] std::vector<Footpoint> smooth_along_path(const std::vector<Eigen::Vector3d>& starts_W,
                                                        const Eigen::Vector3d& direction_W,
                                                        const std::vector<Footpoint>& footpoints, double sigma_m,

@@ -92,9 +92,10 @@ struct DesiredState {
 class InteractionTrajectory {
  public:
   /// `theta[k]` is the curve parameter of `footpoints[k]` (same size ≥ 2, finite,
-  /// non-decreasing). Throws std::invalid_argument when a footpoint is not ok, has a non-finite
-  /// position or a normal that is not unit (|‖n‖ − 1| > 1e-6), when f_d(θ_k) is negative or
-  /// non-finite, ϕ(θ_k) non-finite, a profile is empty, or the params are invalid.
+  /// non-decreasing). Throws std::invalid_argument when a footpoint is not ok, has a position
+  /// that is not finite or beyond ±1e6 m (geometry::kMaxCoordinate_m) or a normal that is not
+  /// unit (|‖n‖ − 1| > 1e-6), when f_d(θ_k) is negative or non-finite, f_d / K_t,x overflows,
+  /// ϕ(θ_k) is non-finite, a profile is empty, or the params are invalid.
   InteractionTrajectory(std::vector<double> theta, const std::vector<Footpoint>& footpoints,
                         const ThetaProfile& f_d_N, const ThetaProfile& roll_rad,
                         const InteractionParams& params);

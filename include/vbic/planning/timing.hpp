@@ -20,7 +20,7 @@ struct TimingParams {
 void validate(const TimingParams& params);
 
 /// Cumulative chord length s_k of a polyline: s_0 = 0, s_k = s_k−1 + ‖p_k − p_k−1‖ (metres).
-/// Throws std::invalid_argument for a non-finite point.
+/// Throws std::invalid_argument for a non-finite point or a length that overflows.
 [[nodiscard]] std::vector<double> cumulative_chord_length(const std::vector<Eigen::Vector3d>& p);
 
 /// Time law s(t) over a sampled path, and its inverse to a fractional sample index.
@@ -31,7 +31,8 @@ void validate(const TimingParams& params);
 /// Immutable after construction; safe to share across threads.
 class PathTiming {
  public:
-  /// Throws std::invalid_argument for an invalid table or params (the message gives the index).
+  /// Throws std::invalid_argument for an invalid table or params (the message gives the index),
+  /// or a length or duration that overflows.
   PathTiming(std::vector<double> arc_length, const TimingParams& params);
 
   [[nodiscard]] double duration() const { return duration_; }
