@@ -2,6 +2,8 @@
 // done once where a mesh enters, so that they can index without checking.
 #include "vbic/io/triangle_mesh.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <Eigen/Geometry>
 
 #include <stdexcept>
@@ -33,6 +35,10 @@ void TriangleMesh::validate() const {
   }
   for (std::size_t i = 0; i < positions.size(); ++i) {
     if (!positions[i].allFinite()) fail("position " + std::to_string(i) + " is not finite");
+    // Far beyond any target, and where areas, normals and distances computed in float overflow.
+    if (positions[i].cwiseAbs().maxCoeff() > geometry::kMaxCoordinate_m) {
+      fail("position " + std::to_string(i) + " is beyond ±1e6 m (geometry::kMaxCoordinate_m)");
+    }
   }
   check_attribute(normals, positions.size(), "normals");
   check_attribute(uvs, positions.size(), "uvs");

@@ -20,8 +20,10 @@ struct TriangleMesh {
   RgbImage texture;                        ///< empty: the mesh is drawn in `diffuse_rgb`
   Eigen::Vector3f diffuse_rgb = Eigen::Vector3f::Constant(0.8f);  ///< [0, 1]
 
-  /// Throws std::invalid_argument naming the first problem: an index out of range, non-finite
-  /// positions, normals or uvs whose count differs from the positions', or a degenerate mesh.
+  /// Throws std::invalid_argument naming the first problem: an index out of range, positions that
+  /// are not finite or beyond ±1e6 m (geometry::kMaxCoordinate_m), non-finite normals or uvs or
+  /// ones whose count differs from the positions', a texture whose bytes do not match its size,
+  /// a diffuse colour outside [0, 1], or a degenerate mesh.
   void validate() const;
 };
 
