@@ -24,7 +24,13 @@ SoftConstraint soft_constraint(const ContactParameters& contact, double step_s) 
   }
   const double hk = step_s * contact.stiffness_N_per_m;
   const double denominator = hk + contact.damping_N_s_per_m;
-  return {hk / denominator, 1.0 / denominator};
+  const SoftConstraint soft{hk / denominator, 1.0 / denominator};
+  if (!(std::isfinite(soft.erp) && std::isfinite(soft.cfm))) {
+    throw std::invalid_argument("soft_constraint: ERP and CFM overflow for step_s " + std::to_string(step_s) +
+                                " and stiffness " + std::to_string(contact.stiffness_N_per_m) + " N/m (h k + c = " +
+                                std::to_string(denominator) + ")");
+  }
+  return soft;
 }
 
 }  // namespace vbic::sim

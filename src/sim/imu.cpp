@@ -3,12 +3,20 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace vbic::sim {
 
 void ImuParams::validate() const {
-  for (const double v : {gyro_noise_density, accel_noise_density, gyro_bias_std, accel_bias_std, gravity_mps2}) {
-    if (!(std::isfinite(v) && v >= 0)) throw std::invalid_argument("ImuParams: every value must be finite and >= 0");
+  const std::pair<double, const char*> fields[] = {{gyro_noise_density, "gyro_noise_density"},
+                                                   {accel_noise_density, "accel_noise_density"},
+                                                   {gyro_bias_std, "gyro_bias_std"},
+                                                   {accel_bias_std, "accel_bias_std"},
+                                                   {gravity_mps2, "gravity_mps2"}};
+  for (const auto& [v, name] : fields) {
+    if (!(std::isfinite(v) && v >= 0)) {
+      throw std::invalid_argument(std::string("ImuParams: ") + name + " must be finite and >= 0, got " + std::to_string(v));
+    }
   }
 }
 
@@ -20,7 +28,14 @@ Imu::Imu(const ImuParams& params) : params_(params), rng_(params.seed) {
 }
 
 ImuSample Imu::measure(double t_s, const BodyState& truth, double dt_s) {
-  if (!(std::isfinite(dt_s) && dt_s > 0)) throw std::invalid_argument("Imu::measure: dt_s must be > 0, got " + std::to_string(dt_s));
+  // 1/dt must be finite too: a denormal dt makes the noise's σ = N √(1/dt) infinite.
+  if (!(std::isfinite(dt_s) && dt_s > 0 && std::isfinite(1.0 / dt_s))) {
+    throw std::invalid_argument("Imu::measure: dt_s must be finite and > 0 (1/dt_s finite), got " + std::to_string(dt_s));
+  }
+  if (!std::isfinite(t_s)) throw std::invalid_argument("Imu::measure: t_s must be finite");
+  if (!truth.X_WB.matrix().allFinite() || !truth.V_B.allFinite()) {
+    throw std::invalid_argument("Imu::measure: the truth state must be finite");
+  }
   const Eigen::Matrix3d R_WB = truth.X_WB.linear();
   const Eigen::Vector3d v_W = R_WB * truth.V_B.tail<3>();
   Eigen::Vector3d a_W = Eigen::Vector3d::Zero();

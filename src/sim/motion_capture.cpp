@@ -43,6 +43,9 @@ BodyState MotionCapture::corrupt(const BodyState& truth) {
 
 void MotionCapture::observe(double t_s, const BodyState& truth) {
   if (!std::isfinite(t_s)) throw std::invalid_argument("MotionCapture::observe: time must be finite");
+  if (!truth.X_WB.matrix().allFinite() || !truth.V_B.allFinite()) {
+    throw std::invalid_argument("MotionCapture::observe: the truth state must be finite");
+  }
   const double period = 1.0 / params_.rate_hz;
   // A small tolerance so that a 1 kHz physics clock hits a 250 Hz capture tick exactly.
   if (t_s + 1e-9 < next_sample_s_) return;
@@ -54,6 +57,8 @@ void MotionCapture::observe(double t_s, const BodyState& truth) {
 }
 
 const MotionCapture::Sample* MotionCapture::find(double t_s) const {
+  // A NaN time would compare false with every stamp and read as "nothing delivered yet".
+  if (!std::isfinite(t_s)) throw std::invalid_argument("MotionCapture::latest: t_s must be finite");
   const Sample* best = nullptr;
   for (const Sample& s : pending_) {
     if (s.stamp_s + params_.latency_s <= t_s + 1e-12) best = &s;

@@ -1,5 +1,7 @@
 #include "vbic/sim/world.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <ode/ode.h>
 
 #include <Eigen/Cholesky>
@@ -14,6 +16,13 @@
 
 namespace vbic::sim {
 namespace {
+
+// The simulable range: positions within the coordinate bound, speeds and forces far beyond any
+// vehicle's and far below where ODE's arithmetic overflows (it aborts near |ω| = 1e154 rad/s).
+constexpr double kMaxPosition_m = geometry::kMaxCoordinate_m;
+constexpr double kMaxSpeed_mps = 1e4;
+constexpr double kMaxAngularSpeed_radps = 1e4;
+constexpr double kMaxForce_N = 1e6;  // and N·m, for disturbances and wind
 
 void init_ode_once() {
   static std::once_flag once;
@@ -54,7 +63,24 @@ void require_pose(const geometry::Posed& X, const char* what) {
   if (!X.matrix().allFinite() || !geometry::is_rotation(Eigen::Matrix3d(X.linear()))) {
     throw std::invalid_argument(std::string("World: ") + what + " must be a finite rigid motion");
   }
+  if (X.translation().cwiseAbs().maxCoeff() > kMaxPosition_m) {
+    throw std::invalid_argument(std::string("World: ") + what + " is beyond ±1e6 m (geometry::kMaxCoordinate_m)");
+  }
 }
+
+// A twist within the simulable range: finite, |ω| <= kMaxAngularSpeed_radps, |v| <= kMaxSpeed_mps.
+bool twist_in_range(const geometry::Twistd& V) {
+  return V.allFinite() && V.head<3>().norm() <= kMaxAngularSpeed_radps && V.tail<3>().norm() <= kMaxSpeed_mps;
+}
+
+void require_twist(const geometry::Twistd& V, const char* who, const char* what) {
+  if (!twist_in_range(V)) {
+    throw std::invalid_argument(std::string(who) + ": " + what + " must be finite, with |ω| <= 1e4 rad/s and " +
+                                "|v| <= 1e4 m/s (the simulable range)");
+  }
+}
+
+bool wrench_in_range(const geometry::Wrenchd& W) { return W.allFinite() && W.cwiseAbs().maxCoeff() <= kMaxForce_N; }
 
 struct Target {
   dBodyID body = nullptr;  // kinematic: its pose and twist are set, never integrated from forces
@@ -72,8 +98,12 @@ void WorldParams::validate() const {
   if (!(std::isfinite(gravity_mps2) && gravity_mps2 >= 0)) fail("gravity_mps2 must be finite and >= 0");
   contact.validate();
   if (!(std::isfinite(linear_drag_N_s_per_m) && linear_drag_N_s_per_m >= 0)) fail("linear_drag_N_s_per_m must be >= 0");
-  if (!wind.mean_force_W.allFinite()) fail("wind.mean_force_W must be finite");
-  if (!(std::isfinite(wind.gust_force_std_N) && wind.gust_force_std_N >= 0)) fail("wind.gust_force_std_N must be >= 0");
+  if (!wind.mean_force_W.allFinite() || wind.mean_force_W.cwiseAbs().maxCoeff() > kMaxForce_N) {
+    fail("wind.mean_force_W must be finite, at most 1e6 N per axis");
+  }
+  if (!(std::isfinite(wind.gust_force_std_N) && wind.gust_force_std_N >= 0 && wind.gust_force_std_N <= kMaxForce_N)) {
+    fail("wind.gust_force_std_N must be in [0, 1e6] N");
+  }
   if (!(std::isfinite(wind.gust_time_constant_s) && wind.gust_time_constant_s > 0)) {
     fail("wind.gust_time_constant_s must be > 0");
   }
@@ -123,6 +153,13 @@ struct World::Impl {
 World::World(const robot::MultirotorDescription& robot, const WorldParams& params) : impl_(std::make_unique<Impl>()) {
   robot.validate();
   params.validate();
+  // The drag is a force from the velocity at the start of the step: beyond d h = m it reverses
+  // the velocity within one step, and the step after grows it (a numerical blow-up, not drag).
+  if (!(params.linear_drag_N_s_per_m * params.step_s < robot.mass_kg)) {
+    throw std::invalid_argument("WorldParams: linear_drag_N_s_per_m " + std::to_string(params.linear_drag_N_s_per_m) +
+                                " times step_s " + std::to_string(params.step_s) + " must stay below the mass " +
+                                std::to_string(robot.mass_kg) + " kg (the step would reverse the velocity)");
+  }
   init_ode_once();
   Impl& s = *impl_;
   s.robot = robot;
@@ -184,7 +221,7 @@ void World::set_target_motion(int index, const geometry::Posed& X_WT, const geom
                                 std::to_string(target_count()) + ")");
   }
   require_pose(X_WT, "X_WT");
-  if (!V_T.allFinite()) throw std::invalid_argument("World::set_target_motion: V_T must be finite");
+  require_twist(V_T, "World::set_target_motion", "V_T");
   dBodyID body = impl_->targets[static_cast<std::size_t>(index)].body;
   set_body_pose(body, X_WT);
   set_body_twist(body, V_T);
@@ -200,7 +237,7 @@ int World::target_count() const { return static_cast<int>(impl_->targets.size())
 
 void World::reset_robot(const BodyState& state, const Eigen::VectorXd& thrusts_N) {
   require_pose(state.X_WB, "state.X_WB");
-  if (!state.V_B.allFinite()) throw std::invalid_argument("World::reset_robot: V_B must be finite");
+  require_twist(state.V_B, "World::reset_robot", "state.V_B");
   command_thrusts(thrusts_N);
   Impl& s = *impl_;
   s.thrusts = s.commands;
@@ -221,7 +258,9 @@ void World::command_thrusts(const Eigen::VectorXd& thrusts_N) {
 }
 
 void World::set_disturbance_W(const geometry::Wrenchd& W_W) {
-  if (!W_W.allFinite()) throw std::invalid_argument("World::set_disturbance_W: wrench must be finite");
+  if (!wrench_in_range(W_W)) {
+    throw std::invalid_argument("World::set_disturbance_W: wrench must be finite, at most 1e6 N and N·m per axis");
+  }
   impl_->disturbance_W = W_W;
 }
 
@@ -312,6 +351,17 @@ void World::Impl::make_contact() {
 void World::step() {
   init_ode_once();
   Impl& s = *impl_;
+  // ODE aborts the process (an internal assertion) once the body spins so fast that its
+  // quaternion update overflows; say where the state went instead, while it is still finite.
+  const Eigen::Vector3d p = to_eigen(dBodyGetPosition(s.body));
+  const Eigen::Vector3d v = to_eigen(dBodyGetLinearVel(s.body)), w = to_eigen(dBodyGetAngularVel(s.body));
+  if (!(p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxPosition_m && v.allFinite() && v.norm() <= kMaxSpeed_mps &&
+        w.allFinite() && w.norm() <= kMaxAngularSpeed_radps)) {
+    throw std::runtime_error("World::step: at t = " + std::to_string(time_s()) +
+                             " s the vehicle left the simulable range (|p| <= 1e6 m, |v| <= 1e4 m/s, |ω| <= 1e4 "
+                             "rad/s): |p| = " + std::to_string(p.norm()) + " m, |v| = " + std::to_string(v.norm()) +
+                             " m/s, |ω| = " + std::to_string(w.norm()) + " rad/s");
+  }
   s.apply_forces();
   s.make_contact();
   // The environment's work this step at the midpoint velocities: with ODE's semi-implicit step

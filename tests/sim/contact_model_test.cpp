@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -243,6 +245,30 @@ TEST_F(PressedTool, FrictionHoldsBelowMuNAndSlidesAboveInEveryDirection) {
       }
     }
   }
+}
+
+TEST(ContactModel, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const auto with = [](auto change) {
+    ContactParameters c;
+    change(c);
+    return c;
+  };
+  const ContactParameters good;
+  vbic::testing::expect_all_rejected({
+      {"stiffness NaN", [&] { with([&](auto& c) { c.stiffness_N_per_m = kNaN; }).validate(); }, "stiffness_N_per_m"},
+      {"stiffness inf", [&] { with([&](auto& c) { c.stiffness_N_per_m = kInf; }).validate(); }, "stiffness_N_per_m"},
+      {"stiffness 0", [&] { with([](auto& c) { c.stiffness_N_per_m = 0; }).validate(); }, "stiffness_N_per_m"},
+      {"damping -1", [&] { with([](auto& c) { c.damping_N_s_per_m = -1; }).validate(); }, "damping_N_s_per_m"},
+      {"damping inf", [&] { with([&](auto& c) { c.damping_N_s_per_m = kInf; }).validate(); }, "damping_N_s_per_m"},
+      {"friction NaN", [&] { with([&](auto& c) { c.friction_coefficient = kNaN; }).validate(); }, "friction_coefficient"},
+      {"step NaN", [&] { (void)soft_constraint(good, kNaN); }, "step_s"},
+      {"step inf", [&] { (void)soft_constraint(good, kInf); }, "step_s"},
+      {"step -1", [&] { (void)soft_constraint(good, -1.0); }, "step_s"},
+      {"h k overflows", [&] { (void)soft_constraint(with([](auto& c) { c.stiffness_N_per_m = 1e308; }), 10.0); }, "overflow"},
+      {"h k + c underflows", [&] { (void)soft_constraint(with([](auto& c) { c.stiffness_N_per_m = 1e-10; c.damping_N_s_per_m = 0; }), 1e-310); }, "overflow"},
+  });
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 
 namespace vbic::sim {
@@ -44,6 +46,37 @@ TEST(Imu, FeelsTheAccelerationOfTheBody) {
   EXPECT_NEAR(m.accel_B.x(), 2.0, 1e-9);
   EXPECT_NEAR(m.accel_B.z(), p.gravity_mps2, 1e-9);
   EXPECT_THROW((void)imu.measure(0, s, 0.0), std::invalid_argument);
+}
+
+TEST(Imu, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const auto params_with = [](auto change) {
+    return [=] {
+      ImuParams p;
+      change(p);
+      Imu imu(p);
+    };
+  };
+  Imu imu;
+  BodyState nan_state;
+  nan_state.V_B[4] = kNaN;
+  BodyState inf_state;
+  inf_state.X_WB.translation().z() = kInf;
+  vbic::testing::expect_all_rejected({
+      {"gyro noise NaN", params_with([&](auto& p) { p.gyro_noise_density = kNaN; }), "gyro_noise_density"},
+      {"accel noise inf", params_with([&](auto& p) { p.accel_noise_density = kInf; }), "accel_noise_density"},
+      {"gyro bias -1", params_with([](auto& p) { p.gyro_bias_std = -1; }), "gyro_bias_std"},
+      {"accel bias NaN", params_with([&](auto& p) { p.accel_bias_std = kNaN; }), "accel_bias_std"},
+      {"gravity -9.81", params_with([](auto& p) { p.gravity_mps2 = -9.81; }), "gravity_mps2"},
+      {"dt 0", [&] { (void)imu.measure(0.0, BodyState{}, 0.0); }, "dt_s"},
+      {"dt NaN", [&] { (void)imu.measure(0.0, BodyState{}, kNaN); }, "dt_s"},
+      {"dt inf", [&] { (void)imu.measure(0.0, BodyState{}, kInf); }, "dt_s"},
+      {"dt 1e-320 (its rate overflows)", [&] { (void)imu.measure(0.0, BodyState{}, 1e-320); }, "dt_s"},
+      {"t NaN", [&] { (void)imu.measure(kNaN, BodyState{}, 0.001); }, "t_s"},
+      {"state NaN", [&] { (void)imu.measure(0.0, nan_state, 0.001); }, "truth"},
+      {"state inf", [&] { (void)imu.measure(0.0, inf_state, 0.001); }, "truth"},
+  });
 }
 
 }  // namespace

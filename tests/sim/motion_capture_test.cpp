@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 
 namespace vbic::sim {
@@ -77,6 +79,44 @@ TEST(MotionCapture, RejectsBadParameters) {
   p = {};
   p.latency_s = -1;
   EXPECT_THROW(MotionCapture{p}, std::invalid_argument);
+}
+
+TEST(MotionCapture, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const auto params_with = [](auto change) {
+    return [=] {
+      MotionCaptureParams p;
+      change(p);
+      MotionCapture m(p);
+    };
+  };
+  MotionCapture mocap;
+  BodyState nan_state = state_at(0.0);
+  nan_state.X_WB.translation().x() = kNaN;
+  vbic::testing::expect_all_rejected({
+      {"rate 0", params_with([](auto& p) { p.rate_hz = 0; }), "rate_hz"},
+      {"rate NaN", params_with([&](auto& p) { p.rate_hz = kNaN; }), "rate_hz"},
+      {"rate inf", params_with([&](auto& p) { p.rate_hz = kInf; }), "rate_hz"},
+      {"latency -1", params_with([](auto& p) { p.latency_s = -1; }), "latency_s"},
+      {"position noise NaN", params_with([&](auto& p) { p.position_noise_m = kNaN; }), "position_noise_m"},
+      {"attitude noise inf", params_with([&](auto& p) { p.attitude_noise_rad = kInf; }), "attitude_noise_rad"},
+      {"velocity noise -1", params_with([](auto& p) { p.linear_velocity_noise_mps = -1; }), "linear_velocity_noise_mps"},
+      {"rate noise NaN", params_with([&](auto& p) { p.angular_velocity_noise_radps = kNaN; }), "angular_velocity_noise_radps"},
+      {"observe at NaN", [&] { mocap.observe(kNaN, state_at(0.0)); }, "time"},
+      {"observe at inf", [&] { mocap.observe(kInf, state_at(0.0)); }, "time"},
+      {"observe a NaN state", [&] { mocap.observe(0.0, nan_state); }, "truth"},
+      {"latest at NaN", [&] { (void)mocap.latest(kNaN); }, "t_s"},
+      {"latest_stamp at inf", [&] { (void)mocap.latest_stamp(kInf); }, "t_s"},
+  });
+  // A rate so high that every physics step is a capture tick takes one sample per call, no more.
+  MotionCaptureParams fast;
+  fast.rate_hz = 1e300;
+  fast.latency_s = 0;
+  MotionCapture m(fast);
+  for (int k = 0; k < 10; ++k) m.observe(1e-3 * k, state_at(1e-3 * k));
+  ASSERT_TRUE(m.latest_stamp(1.0).has_value());
+  EXPECT_DOUBLE_EQ(*m.latest_stamp(1.0), 9e-3);
 }
 
 }  // namespace

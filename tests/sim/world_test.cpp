@@ -4,6 +4,9 @@
 #include "vbic/geometry/so3.hpp"
 
 #include <gtest/gtest.h>
+#include "vbic/geometry/point_cloud.hpp"
+
+#include "support/expect_rejects.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -214,6 +217,84 @@ TEST(World, RejectsBadInput) {
   params = {};
   params.contact.stiffness_N_per_m = -1;
   EXPECT_THROW(World(robot, params), std::invalid_argument);
+}
+
+TEST(World, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const auto robot = hexarotor();
+  const auto params_with = [&](auto change) {
+    return [=] {
+      WorldParams p;
+      change(p);
+      World w(robot, p);
+    };
+  };
+  World world(robot);
+  world.add_target(wall_mesh(1.0, 2), wall_facing_minus_x(1.0));
+  const auto at = [](Eigen::Vector3d p) {
+    Posed X = Posed::Identity();
+    X.translation() = p;
+    return X;
+  };
+  const auto state = [&](Eigen::Vector3d p, geometry::Twistd V = geometry::Twistd::Zero()) {
+    BodyState s;
+    s.X_WB = at(p);
+    s.V_B = V;
+    return s;
+  };
+  const auto twist = [](int i, double v) {
+    geometry::Twistd V = geometry::Twistd::Zero();
+    V[i] = v;
+    return V;
+  };
+  const Eigen::VectorXd hover = hover_thrusts(robot, 9.81);
+  io::TriangleMesh far_mesh = wall_mesh(1.0, 2);
+  far_mesh.positions[0].x() = 1e30f;
+  io::TriangleMesh empty_mesh;
+  robot::MultirotorDescription invalid = robot;
+  invalid.mass_kg = kNaN;
+  vbic::testing::expect_all_rejected({
+      {"invalid robot", [&] { World w(invalid); }, "mass_kg"},
+      {"step NaN", params_with([&](auto& p) { p.step_s = kNaN; }), "step_s"},
+      {"step 1 s", params_with([](auto& p) { p.step_s = 1.0; }), "step_s"},
+      {"gravity inf", params_with([&](auto& p) { p.gravity_mps2 = kInf; }), "gravity_mps2"},
+      {"contact NaN", params_with([&](auto& p) { p.contact.damping_N_s_per_m = kNaN; }), "damping_N_s_per_m"},
+      {"drag NaN", params_with([&](auto& p) { p.linear_drag_N_s_per_m = kNaN; }), "linear_drag_N_s_per_m"},
+      {"drag so strong a step reverses the velocity", params_with([](auto& p) { p.linear_drag_N_s_per_m = 1e4; }), "linear_drag_N_s_per_m"},
+      {"wind NaN", params_with([&](auto& p) { p.wind.mean_force_W.x() = kNaN; }), "mean_force_W"},
+      {"wind 1e300", params_with([&](auto& p) { p.wind.mean_force_W.x() = kHuge; }), "mean_force_W"},
+      {"gusts inf", params_with([&](auto& p) { p.wind.gust_force_std_N = kInf; }), "gust_force_std_N"},
+      {"gusts 1e300", params_with([&](auto& p) { p.wind.gust_force_std_N = kHuge; }), "gust_force_std_N"},
+      {"gust time 0", params_with([](auto& p) { p.wind.gust_time_constant_s = 0; }), "gust_time_constant_s"},
+      {"empty mesh", [&] { (void)world.add_target(empty_mesh, Posed::Identity()); }, "mesh"},
+      {"mesh 1e30 away", [&] { (void)world.add_target(far_mesh, Posed::Identity()); }, "position 0"},
+      {"target pose NaN", [&] { (void)world.add_target(wall_mesh(1.0, 2), at({kNaN, 0, 0})); }, "X_WT"},
+      {"target pose 1e300", [&] { (void)world.add_target(wall_mesh(1.0, 2), at({kHuge, 0, 0})); }, "X_WT"},
+      {"motion of target -1", [&] { world.set_target_motion(-1, Posed::Identity()); }, "no target -1"},
+      {"motion to 1e300", [&] { world.set_target_motion(0, at({0, kHuge, 0})); }, "X_WT"},
+      {"motion twist NaN", [&] { world.set_target_motion(0, Posed::Identity(), twist(0, kNaN)); }, "V_T"},
+      {"motion twist 1e300", [&] { world.set_target_motion(0, Posed::Identity(), twist(3, kHuge)); }, "V_T"},
+      {"pose of target 5", [&] { (void)world.target_pose(5); }, "index"},
+      {"reset NaN", [&] { world.reset_robot(state({kNaN, 0, 1}), hover); }, "X_WB"},
+      {"reset 1e300 away", [&] { world.reset_robot(state({kHuge, 0, 1}), hover); }, "X_WB"},
+      {"reset twist inf", [&] { world.reset_robot(state({0, 0, 1}, twist(4, kInf)), hover); }, "V_B"},
+      {"reset spinning at 1e300 rad/s (ODE aborts)", [&] { world.reset_robot(state({0, 0, 1}, twist(0, kHuge)), hover); }, "V_B"},
+      {"reset moving at 1e300 m/s", [&] { world.reset_robot(state({0, 0, 1}, twist(3, kHuge)), hover); }, "V_B"},
+      {"reset with no thrusts", [&] { world.reset_robot(state({0, 0, 1}), Eigen::VectorXd()); }, "thrusts"},
+      {"thrusts NaN", [&] { world.command_thrusts(Eigen::VectorXd::Constant(6, kNaN)); }, "finite"},
+      {"disturbance NaN", [&] { world.set_disturbance_W(twist(2, kNaN)); }, "wrench"},
+      {"disturbance 1e300", [&] { world.set_disturbance_W(twist(5, kHuge)); }, "wrench"},
+  });
+  // A state driven out of the simulable range stops the simulation with an exception instead
+  // of ODE's abort (a torque at the bound spins the light body past 1e4 rad/s in a few steps).
+  World spun(robot);
+  spun.reset_robot(state({0, 0, 1}), hover);
+  spun.set_disturbance_W(twist(0, 1e6));
+  vbic::testing::expect_rejected<std::runtime_error>({"diverged", [&] {
+                                                         for (int k = 0; k < 100000; ++k) spun.step();
+                                                       }, "simulable range"});
 }
 
 }  // namespace

@@ -22,8 +22,9 @@ struct SoftConstraint {
   double cfm = 0;
 };
 
-/// ERP and CFM giving the spring–damper (k, c) at step h (s). Throws for h ≤ 0 or invalid
-/// parameters.
+/// ERP and CFM giving the spring–damper (k, c) at step h (s). Throws std::invalid_argument for
+/// h that is not finite and > 0, invalid parameters, or h k + c so large or small that ERP or CFM
+/// overflow.
 [[nodiscard]] SoftConstraint soft_constraint(const ContactParameters& contact, double step_s);
 
 }  // namespace vbic::sim

@@ -23,7 +23,7 @@ struct ImuParams {
   double gravity_mps2 = 9.81;
   std::uint64_t seed = 11;
 
-  /// Throws std::invalid_argument unless everything is finite and ≥ 0.
+  /// Throws std::invalid_argument naming the first field that is not finite and ≥ 0.
   void validate() const;
 };
 
@@ -37,7 +37,9 @@ class Imu {
  public:
   explicit Imu(const ImuParams& params = {});
   /// The sample at `t_s` for the true state then; the acceleration is the change of the world
-  /// velocity since the previous call over `dt_s` (none yet: zero acceleration assumed).
+  /// velocity since the previous call over `dt_s` (none yet: zero acceleration assumed). Throws
+  /// std::invalid_argument for a non-finite time or state, or dt_s not finite and > 0 (with
+  /// 1/dt_s finite).
   ImuSample measure(double t_s, const BodyState& truth, double dt_s);
   [[nodiscard]] const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
   [[nodiscard]] const Eigen::Vector3d& accel_bias() const { return accel_bias_; }

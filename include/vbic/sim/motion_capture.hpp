@@ -31,9 +31,11 @@ class MotionCapture {
   explicit MotionCapture(const MotionCaptureParams& params = {});
 
   /// Feeds the true state at simulation time `t_s` (call every physics step, t increasing);
-  /// a sample is taken whenever the capture clock ticks.
+  /// a sample is taken whenever the capture clock ticks. Throws std::invalid_argument for a
+  /// non-finite time or state.
   void observe(double t_s, const BodyState& truth);
-  /// The newest sample whose latency has elapsed by `t_s`, or nothing yet.
+  /// The newest sample whose latency has elapsed by `t_s`, or nothing yet. Throws
+  /// std::invalid_argument for a non-finite t_s (as latest_stamp does).
   [[nodiscard]] std::optional<BodyState> latest(double t_s) const;
   /// Time at which the returned sample was taken (the state's age is t − stamp).
   [[nodiscard]] std::optional<double> latest_stamp(double t_s) const;

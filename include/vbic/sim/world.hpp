@@ -46,7 +46,7 @@ struct WorldParams {
   double linear_drag_N_s_per_m = 0.0;  ///< body drag force −d v_W at the centre of mass
   WindParams wind;
 
-  /// Throws std::invalid_argument naming the first bad value.
+  /// Throws std::invalid_argument naming the first bad value (forces are bounded by 1e6 N).
   void validate() const;
 };
 
@@ -64,7 +64,12 @@ struct ContactReading {
 
 class World {
  public:
-  /// Throws std::invalid_argument for an invalid description or parameters.
+  /// Throws std::invalid_argument for an invalid description or parameters, or a drag so strong
+  /// that one step reverses the velocity (linear_drag_N_s_per_m · step_s >= mass_kg).
+  ///
+  /// The simulable range: positions within ±1e6 m (geometry::kMaxCoordinate_m), |v| <= 1e4 m/s,
+  /// |ω| <= 1e4 rad/s, forces and torques from outside at most 1e6 N (N·m) per axis. Arguments
+  /// beyond it are rejected with std::invalid_argument.
   explicit World(const robot::MultirotorDescription& robot, const WorldParams& params = {});
   ~World();
   World(World&&) noexcept;
@@ -72,24 +77,30 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Adds a target mesh (metres, its own frame T) at X_WT; returns its index. Throws for an
-  /// invalid mesh or pose.
+  /// Adds a target mesh (metres, its own frame T) at X_WT; returns its index. Throws
+  /// std::invalid_argument for an invalid mesh (io::TriangleMesh::validate) or a pose that is not
+  /// a finite rigid motion within the simulable range.
   int add_target(const io::TriangleMesh& mesh, const geometry::Posed& X_WT);
   /// Moves target `index` to X_WT with twist V_T (relative to W, in T) from now on: it keeps
-  /// moving with V_T until told otherwise. Throws for a bad index or non-finite input.
+  /// moving with V_T until told otherwise. Throws std::invalid_argument for a bad index or input
+  /// that is not finite or beyond the simulable range.
   void set_target_motion(int index, const geometry::Posed& X_WT, const geometry::Twistd& V_T = geometry::Twistd::Zero());
   [[nodiscard]] geometry::Posed target_pose(int index) const;
   [[nodiscard]] int target_count() const;
 
   /// Puts the vehicle at `state` with its motors already spinning at `thrusts_N` (clamped).
+  /// Throws std::invalid_argument for a state that is not finite or beyond the simulable range,
+  /// or thrusts as command_thrusts() does.
   void reset_robot(const BodyState& state, const Eigen::VectorXd& thrusts_N);
   /// Rotor thrust commands (N), clamped to the limits; the motors follow with their lag.
   /// Throws for a wrong size or non-finite values.
   void command_thrusts(const Eigen::VectorXd& thrusts_N);
   /// An extra wrench on the body (in W, about the centre of mass), e.g. a test disturbance.
+  /// Throws std::invalid_argument unless finite and at most 1e6 N (N·m) per axis.
   void set_disturbance_W(const geometry::Wrenchd& W_W);
 
-  /// Advances one fixed step.
+  /// Advances one fixed step. Throws std::runtime_error, leaving the world as it was, when the
+  /// vehicle has left the simulable range (the simulation diverged).
   void step();
 
   [[nodiscard]] double time_s() const;
