@@ -10,6 +10,11 @@ namespace vbic::io {
 
 void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write,
                            bool binary) {
+  if (path.empty()) throw std::invalid_argument("write_file_atomically: empty path; expected a file's path");
+  if (!path.has_filename()) {
+    throw std::invalid_argument("write_file_atomically: '" + path.string() + "' has no file name; expected a file's path");
+  }
+  if (!write) throw std::invalid_argument("write_file_atomically: no write function given for '" + path.string() + "'");
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(dir)) {
     throw std::runtime_error("cannot write '" + path.string() + "': directory '" + dir.string() + "' does not exist");

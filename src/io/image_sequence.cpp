@@ -149,6 +149,10 @@ void sort_by_time(ImageSequence& seq) {
 }  // namespace
 
 ImageSequence read_tum_rgbd_sequence(const fs::path& dir, double max_difference_s) {
+  if (!(std::isfinite(max_difference_s) && max_difference_s >= 0)) {
+    throw std::invalid_argument("read_tum_rgbd_sequence: max_difference_s must be finite and >= 0 (seconds), got " +
+                                std::to_string(max_difference_s));
+  }
   require_dir(dir, "TUM RGB-D dataset folder");
   const std::vector<Stamped> rgb = read_tum_list(dir, "rgb.txt");
   std::vector<Stamped> depth = read_tum_list(dir, "depth.txt");

@@ -62,6 +62,15 @@ geometry::PointCloud read_point_cloud(const std::filesystem::path& path) {
 }
 
 void write_point_cloud_ply(const std::filesystem::path& path, const geometry::PointCloud& cloud) {
+  // The file holds floats: a double beyond their range has no value there (its conversion is
+  // undefined), and read_point_cloud would refuse it anyway. An empty cloud is a valid file.
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const Eigen::Vector3d& p = cloud.points[i];
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > geometry::kMaxCoordinate_m) {
+      throw std::invalid_argument("write_point_cloud_ply: '" + path.string() + "': point " + std::to_string(i) +
+                                  " is not finite or beyond ±1e6 m (geometry::kMaxCoordinate_m)");
+    }
+  }
   write_file_atomically(path, [&](std::ostream& out) {
     out << "ply\nformat binary_little_endian 1.0\ncomment written by vbic\nelement vertex " << cloud.size()
         << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -36,6 +38,22 @@ TEST(AtomicFile, ReplacesTheFileOnlyWhenTheWriteCompletes) {
   write_file_atomically(target, [](std::ostream& out) { out << "new"; });
   EXPECT_EQ(slurp(target), "new");
   EXPECT_THROW(write_file_atomically(dir / "no_such_dir" / "x.csv", [](std::ostream&) {}), std::runtime_error);
+  fs::remove_all(dir);
+}
+
+TEST(AtomicFile, RejectsEmptyNonFiniteAndHugeInputs) {
+  const fs::path dir = fs::temp_directory_path() / "vbic_atomic_file_rejects";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto write_x = [](std::ostream& out) { out << "x"; };
+  vbic::testing::expect_all_rejected({
+      {"empty path", [&] { write_file_atomically("", write_x); }, "path"},
+      {"a folder's path", [&] { write_file_atomically(dir / "", write_x); }, "file name"},
+      {"no writer", [&] { write_file_atomically(dir / "a.txt", {}); }, "write"},
+  });
+  vbic::testing::expect_rejected<std::runtime_error>(
+      {"missing folder", [&] { write_file_atomically(dir / "nope" / "a.txt", write_x); }, "does not exist"});
+  EXPECT_TRUE(fs::is_empty(dir));  // nothing was left behind
   fs::remove_all(dir);
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <fstream>
@@ -52,6 +54,49 @@ TEST(FrameFolder, WritesTumPosesAndTheCameraFile) {
   EXPECT_EQ(frame_file_name(42), "000042.png");
   EXPECT_THROW(write_tum_poses(dir / "bad.txt", {0.0}, {}), std::invalid_argument);
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.txt"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(FrameFolder, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vbic_frame_folder_rejects";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto camera_with = [](auto change) {
+    FrameFolderCamera c{geometry::PinholeIntrinsics::from_horizontal_fov(64, 48, 1.0), 0.05, 1000.0, "stereo"};
+    change(c);
+    return c;
+  };
+  const geometry::Posed I = geometry::Posed::Identity();
+  geometry::Posed nan_pose = I, scaled = I, far = I;
+  nan_pose.translation().x() = kNaN;
+  scaled.linear() *= 2.0;
+  far.translation().y() = kHuge;
+  const auto yaml = dir / "camera.yaml";
+  const auto poses = dir / "poses.txt";
+  vbic::testing::expect_all_rejected({
+      {"frame -1", [] { (void)frame_file_name(-1); }, "frame"},
+      {"intrinsics fx NaN", [&] { write_camera_yaml(yaml, camera_with([&](auto& c) { c.intrinsics.fx = kNaN; })); }, "fx"},
+      {"baseline NaN", [&] { write_camera_yaml(yaml, camera_with([&](auto& c) { c.baseline_m = kNaN; })); }, "baseline_m"},
+      {"baseline -1", [&] { write_camera_yaml(yaml, camera_with([](auto& c) { c.baseline_m = -1; })); }, "baseline_m"},
+      {"depth scale 0", [&] { write_camera_yaml(yaml, camera_with([](auto& c) { c.depth_scale = 0; })); }, "depth_scale"},
+      {"depth scale inf", [&] { write_camera_yaml(yaml, camera_with([&](auto& c) { c.depth_scale = kInf; })); }, "depth_scale"},
+      {"mode bogus", [&] { write_camera_yaml(yaml, camera_with([](auto& c) { c.mode = "bogus"; })); }, "mode"},
+      {"mode with a line break", [&] { write_camera_yaml(yaml, camera_with([](auto& c) { c.mode = "mono\nfx: 1"; })); }, "mode"},
+      {"sizes differ", [&] { write_tum_poses(poses, {0.0, 1.0}, {I}); }, "2 times for 1 poses"},
+      {"time NaN", [&] { write_tum_poses(poses, {kNaN}, {I}); }, "time 0"},
+      {"time inf", [&] { write_tum_poses(poses, {0.0, kInf}, {I, I}); }, "time 1"},
+      {"pose NaN", [&] { write_tum_poses(poses, {0.0, 1.0}, {I, nan_pose}); }, "pose 1"},
+      {"pose not a rotation", [&] { write_tum_poses(poses, {0.0}, {scaled}); }, "pose 0"},
+  });
+  EXPECT_FALSE(std::filesystem::exists(yaml));
+  EXPECT_FALSE(std::filesystem::exists(poses));
+  // Huge but finite values are written as they are, and no poses is a file with its header.
+  EXPECT_NO_THROW(write_tum_poses(poses, {kHuge}, {far}));
+  EXPECT_NO_THROW(write_tum_poses(poses, {}, {}));
+  EXPECT_EQ(frame_file_name(2147483647), "2147483647.png");
   std::filesystem::remove_all(dir);
 }
 

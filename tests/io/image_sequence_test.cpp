@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -230,6 +232,29 @@ TEST_F(ImageSequenceTest, CalibrationValuesOutOfRangeOrRepeatedAreRefused) {
   m = message(size + "fx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\n---\nfx: 600\n");
   EXPECT_NE(m.find("a second YAML document"), std::string::npos) << m;
   EXPECT_EQ(message(size + "fx: 525\nfy: 525\ncx: 0\ncy: 480\n"), "");
+}
+
+TEST_F(ImageSequenceTest, RejectsEmptyNonFiniteAndHugeInputs) {
+  text("rgb.txt", "1.00 rgb/1.png\n");
+  text("depth.txt", "1.00 depth/1.png\n");
+  rgb("rgb/1.png");
+  depth("depth/1.png");
+  vbic::testing::expect_all_rejected({
+      {"empty format name", [] { (void)parse_sequence_format(""); }, "tum-rgbd"},
+      {"tolerance NaN", [&] { (void)read_tum_rgbd_sequence(dir_, vbic::testing::kNaN); }, "max_difference_s"},
+      {"tolerance inf", [&] { (void)read_tum_rgbd_sequence(dir_, vbic::testing::kInf); }, "max_difference_s"},
+      {"tolerance -1", [&] { (void)read_tum_rgbd_sequence(dir_, -1.0); }, "max_difference_s"},
+      {"unknown format", [&] { (void)read_image_sequence(dir_, static_cast<SequenceFormat>(7)); }, "format"},
+  });
+  // Missing or empty folders are file errors: std::runtime_error naming them.
+  vbic::testing::expect_all_rejected<std::runtime_error>({
+      {"empty path", [] { (void)read_vbic_sequence(""); }, ""},
+      {"missing folder", [&] { (void)read_euroc_sequence(dir_ / "nope"); }, "nope"},
+      {"missing calibration", [&] { (void)read_camera_calibration(dir_ / "nope.yaml"); }, "nope.yaml"},
+  });
+  EXPECT_STREQ(to_string(static_cast<SequenceFormat>(7)), "?");
+  EXPECT_EQ(default_depth_scale(static_cast<SequenceFormat>(7)), 0.0);
+  EXPECT_EQ(read_tum_rgbd_sequence(dir_, 1e300).frames.size(), 1u);  // a huge tolerance pairs everything
 }
 
 }  // namespace

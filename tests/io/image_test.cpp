@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -135,6 +137,31 @@ TEST_F(ImageIo, EmptyFilesAndHugeHeadersSayWhatIsWrong) {
               std::string::npos)
         << got;
   }
+}
+
+TEST_F(ImageIo, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const fs::path png = dir_ / "a.png";
+  const DepthImage depth{2, 2, std::vector<float>(4, 1.0f)};
+  vbic::testing::expect_all_rejected({
+      {"empty rgb", [&] { write_rgb_png(png, RgbImage{}); }, "width, height > 0"},
+      {"negative width", [&] { write_rgb_png(png, RgbImage{-2, 2, std::vector<std::uint8_t>(12)}); }, "width, height > 0"},
+      {"too few bytes", [&] { write_rgb_png(png, RgbImage{2, 2, std::vector<std::uint8_t>(11)}); }, "expected 12"},
+      {"2^31-1 squared pixels claimed", [&] { write_rgb_png(png, RgbImage{2147483647, 2147483647, {}}); }, "expected"},
+      {"empty depth", [&] { write_depth_png(png, DepthImage{}); }, "width, height > 0"},
+      {"depth size mismatch", [&] { write_depth_png(png, DepthImage{3, 2, std::vector<float>(4)}); }, "expected 6"},
+      {"units NaN", [&] { write_depth_png(png, depth, kNaN); }, "units_per_metre"},
+      {"units inf", [&] { write_depth_png(png, depth, kInf); }, "units_per_metre"},
+      {"units 0", [&] { write_depth_png(png, depth, 0.0); }, "units_per_metre"},
+      {"units -1000", [&] { write_depth_png(png, depth, -1000.0); }, "units_per_metre"},
+      {"read units NaN", [&] { (void)read_depth_png(png, kNaN); }, "units_per_metre"},
+  });
+  EXPECT_EQ(files_in_dir(), 0u);
+  // Depths that are NaN, infinite, negative or beyond 16 bits are written as "no depth".
+  const DepthImage odd{4, 1, {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), -1.0f, 1e30f}};
+  write_depth_png(png, odd);
+  for (const float z : read_depth_png(png).depth_m) EXPECT_EQ(z, 0.0f);
 }
 
 }  // namespace

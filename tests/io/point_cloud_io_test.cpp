@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
@@ -236,6 +238,27 @@ TEST_F(PointCloudIo, CoordinatesBeyondTheBoundAreRefused) {
   expect_error(write_text("a.pcd", "FIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n1e308 0 0\n"), expected);
   expect_error(write_text("b.xyz", "0 0 -1000000.5\n"), "point 0 (0, 0, -1e+06) is beyond the coordinate bound");
   EXPECT_EQ(read_point_cloud(write_text("c.xyz", "0 0 -1000000\n")).size(), 1u);
+}
+
+TEST_F(PointCloudIo, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const fs::path ply = dir_ / "out.ply";
+  const auto cloud_with = [](Eigen::Vector3d p) { return geometry::PointCloud{{{0, 0, 0}, {1, 2, 3}, p}}; };
+  vbic::testing::expect_all_rejected({
+      {"NaN point", [&] { write_point_cloud_ply(ply, cloud_with({kNaN, 0, 0})); }, "point 2"},
+      {"inf point", [&] { write_point_cloud_ply(ply, cloud_with({0, kInf, 0})); }, "point 2"},
+      {"1e300 point (beyond float)", [&] { write_point_cloud_ply(ply, cloud_with({0, 0, kHuge})); }, "point 2"},
+  });
+  EXPECT_FALSE(fs::exists(ply));
+  vbic::testing::expect_all_rejected<std::runtime_error>({
+      {"empty path", [] { (void)read_point_cloud(""); }, ""},
+      {"missing file", [&] { (void)read_point_cloud(dir_ / "nope.ply"); }, "nope.ply"},
+  });
+  // An empty cloud is a valid (if useless) file; reading it back says it has no points.
+  write_point_cloud_ply(ply, geometry::PointCloud{});
+  vbic::testing::expect_rejected<std::runtime_error>({"no points", [&] { (void)read_point_cloud(ply); }, "no points"});
 }
 
 }  // namespace

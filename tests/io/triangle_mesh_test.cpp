@@ -3,10 +3,13 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <random>
@@ -243,6 +246,47 @@ TEST_F(MeshIo, PlyHeadersAreCheckedBeforeAssimp) {
   EXPECT_EQ(load_mesh(write_text("crlf.ply", header + "end_header\r\n0 0 0\r\n1 0 0\r\n0 1 0\r\n3 0 1 2\r\n")).triangles.size(), 1u);
   // A complete header still loads through assimp.
   EXPECT_EQ(load_mesh(write_text("ok.ply", header + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")).triangles.size(), 1u);
+}
+
+TEST(TriangleMeshValidate, RejectsEmptyNonFiniteAndHugeInputs) {
+  const auto tri = [] {
+    TriangleMesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    m.triangles = {{0, 1, 2}};
+    return m;
+  };
+  const auto with = [&](auto change) {
+    return [=] {
+      TriangleMesh m = tri();
+      change(m);
+      m.validate();
+    };
+  };
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  vbic::testing::expect_all_rejected({
+      {"empty", [] { TriangleMesh{}.validate(); }, "degenerate"},
+      {"no triangles", with([](auto& m) { m.triangles.clear(); }), "degenerate"},
+      {"position NaN", with([&](auto& m) { m.positions[1].x() = nan; }), "position 1"},
+      {"position inf", with([&](auto& m) { m.positions[2].z() = -inf; }), "position 2"},
+      {"position 1e30", with([](auto& m) { m.positions[0].y() = 1e30f; }), "position 0"},
+      {"position FLT_MAX", with([](auto& m) { m.positions[0].y() = std::numeric_limits<float>::max(); }), "position 0"},
+      {"index -1", with([](auto& m) { m.triangles[0][1] = -1; }), "vertex index -1"},
+      {"index 2^31-1", with([](auto& m) { m.triangles[0][2] = 2147483647; }), "vertex index 2147483647"},
+      {"repeated vertex", with([](auto& m) { m.triangles[0][2] = 0; }), "repeats"},
+      {"zero area", with([](auto& m) { m.positions[2] = {2, 0, 0}; }), "zero area"},
+      {"normals count", with([](auto& m) { m.normals = {{0, 0, 1}}; }), "normals"},
+      {"normal NaN", with([&](auto& m) { m.normals.assign(3, {0, 0, nan}); }), "normals 0"},
+      {"uv inf", with([&](auto& m) { m.uvs.assign(3, {inf, 0}); }), "uvs 0"},
+      {"texture bytes", with([](auto& m) { m.texture = RgbImage{4, 4, std::vector<std::uint8_t>(3)}; }), "texture"},
+      {"diffuse NaN", with([&](auto& m) { m.diffuse_rgb.x() = nan; }), "diffuse_rgb"},
+      {"diffuse 2", with([](auto& m) { m.diffuse_rgb.y() = 2; }), "diffuse_rgb"},
+      {"save an invalid mesh", [] { save_mesh_obj(std::filesystem::temp_directory_path() / "vbic_never.obj", TriangleMesh{}); }, "degenerate"},
+  });
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::temp_directory_path() / "vbic_never.obj"));
+  vbic::testing::expect_all_rejected<std::runtime_error>({
+      {"load an empty path", [] { (void)load_mesh(""); }, ""},
+      {"load a missing file", [] { (void)load_mesh("/nonexistent/vbic.obj"); }, "vbic.obj"},
+  });
 }
 
 }  // namespace

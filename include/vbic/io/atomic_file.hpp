@@ -10,7 +10,8 @@ namespace vbic::io {
 
 /// Calls `write` with a stream on a temporary file beside `path`, then renames it over `path`.
 /// If `write` throws or the stream fails, the temporary is removed, `path` is untouched, and
-/// std::runtime_error (or the original exception) propagates.
+/// std::runtime_error (or the original exception) propagates. Throws std::invalid_argument, writing
+/// nothing, for an empty path, a path without a file name or an empty `write`.
 void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write,
                            bool binary = false);
 

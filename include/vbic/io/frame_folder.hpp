@@ -20,14 +20,17 @@ struct FrameFolderCamera {
   std::string mode = "mono";    ///< mono | stereo | rgbd
 };
 
-/// NNNNNN.png for frame k.
+/// NNNNNN.png for frame k (more digits beyond 999999). Throws std::invalid_argument for k < 0.
 [[nodiscard]] std::string frame_file_name(int k);
 
 /// camera.yaml: mode, width, height, fx, fy, cx, cy, baseline, depth_scale. Written atomically.
+/// Throws std::invalid_argument for invalid intrinsics, a baseline that is not finite and >= 0, a
+/// depth_scale that is not finite and > 0, or a mode other than mono, stereo, rgbd.
 void write_camera_yaml(const std::filesystem::path& path, const FrameFolderCamera& camera);
 
 /// A TUM trajectory file of poses (X_WC), one line per time stamp, with a header comment.
-/// Throws std::invalid_argument when the sizes differ. Written atomically.
+/// Throws std::invalid_argument when the sizes differ, a time is not finite or a pose is not a
+/// finite rigid motion (naming its index). Written atomically.
 void write_tum_poses(const std::filesystem::path& path, const std::vector<double>& t_s,
                      const std::vector<geometry::Posed>& X_WC);
 

@@ -48,6 +48,7 @@ struct ImageSequence {
 /// TUM RGB-D: each rgb.txt entry is associated with the nearest unused depth.txt entry within
 /// `max_difference_s` as TUM's associate.py does (all candidate pairs, closest first, each image
 /// used once), then sorted by the colour timestamp; the frame takes the colour timestamp.
+/// Throws std::invalid_argument for a max_difference_s that is not finite and >= 0.
 [[nodiscard]] ImageSequence read_tum_rgbd_sequence(const std::filesystem::path& dir, double max_difference_s = 0.02);
 
 /// EuRoC: cam0 (left) and cam1 (right) entries with equal timestamps (ns) form a frame. The
@@ -58,7 +59,7 @@ struct ImageSequence {
 /// k in 6 digits; stereo when DIR/right/ exists, else RGB-D from DIR/depth/.
 [[nodiscard]] ImageSequence read_vbic_sequence(const std::filesystem::path& dir);
 
-/// Dispatches on `format`.
+/// Dispatches on `format`; std::invalid_argument for a value outside the enumeration.
 [[nodiscard]] ImageSequence read_image_sequence(const std::filesystem::path& dir, SequenceFormat format);
 
 /// A pinhole calibration of rectified images (pixels, OpenCV convention: pixel centres at

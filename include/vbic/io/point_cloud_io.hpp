@@ -18,7 +18,9 @@ namespace vbic::io {
 [[nodiscard]] geometry::PointCloud read_point_cloud(const std::filesystem::path& path);
 
 /// Writes a binary little-endian PLY with float x, y, z. The file appears complete or not at
-/// all: it is written beside the target and renamed over it. Throws std::runtime_error.
+/// all: it is written beside the target and renamed over it. Throws std::invalid_argument, before
+/// writing, for a point that is not finite or beyond ±geometry::kMaxCoordinate_m (naming it), and
+/// std::runtime_error when the file cannot be written.
 void write_point_cloud_ply(const std::filesystem::path& path, const geometry::PointCloud& cloud);
 
 }  // namespace vbic::io
