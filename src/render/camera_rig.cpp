@@ -1,5 +1,7 @@
 #include "vbic/render/camera_rig.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -13,14 +15,16 @@ namespace {
 
 bool finite_non_negative(double x) { return std::isfinite(x) && x >= 0.0; }
 
+// Each sub-frame is a whole render: a few hundred already take seconds per frame.
+constexpr int kMaxSubFrames = 256;
+
 }  // namespace
 
 void CameraRigParams::validate() const {
-  intrinsics.validate();
-  if (!(std::isfinite(clip.near_m) && std::isfinite(clip.far_m) && clip.near_m > 0.0 && clip.far_m > clip.near_m)) {
-    fail("clip needs 0 < near < far, got " + std::to_string(clip.near_m) + ", " + std::to_string(clip.far_m));
+  validate_view(intrinsics, clip, "CameraRigParams");
+  if (!(std::isfinite(baseline_m) && baseline_m > 0.0 && baseline_m <= geometry::kMaxCoordinate_m)) {
+    fail("baseline_m must be in (0, 1e6] m, got " + std::to_string(baseline_m));
   }
-  if (!(std::isfinite(baseline_m) && baseline_m > 0.0)) fail("baseline_m must be > 0, got " + std::to_string(baseline_m));
   const DepthNoiseParams& d = depth_noise;
   if (!finite_non_negative(d.sigma_constant_m) || !finite_non_negative(d.sigma_quadratic_per_m)) {
     fail("depth noise sigmas must be finite and >= 0");
@@ -29,8 +33,16 @@ void CameraRigParams::validate() const {
     fail("depth noise needs 0 <= min_range_m < max_range_m, got " + std::to_string(d.min_range_m) + ", " +
          std::to_string(d.max_range_m));
   }
+  if (d.max_range_m > geometry::kMaxCoordinate_m) fail("depth noise max_range_m must be at most 1e6 m, got " + std::to_string(d.max_range_m));
+  // Noisy depths are stored as float: their σ must leave room for a many-σ draw.
+  if (!(d.sigma_at(d.max_range_m) <= geometry::kMaxCoordinate_m)) {
+    fail("depth noise σ at max_range_m is " + std::to_string(d.sigma_at(d.max_range_m)) + " m; expected at most 1e6 m");
+  }
   if (!finite_non_negative(image_noise.sigma)) fail("image_noise.sigma must be >= 0");
-  if (motion_blur.sub_frames < 1) fail("motion_blur.sub_frames must be >= 1, got " + std::to_string(motion_blur.sub_frames));
+  if (motion_blur.sub_frames < 1 || motion_blur.sub_frames > kMaxSubFrames) {
+    fail("motion_blur.sub_frames must be in [1, " + std::to_string(kMaxSubFrames) + "] (renders per frame), got " +
+         std::to_string(motion_blur.sub_frames));
+  }
   if (!finite_non_negative(motion_blur.exposure_s) || !motion_blur.V_C.allFinite()) {
     fail("motion_blur needs a finite exposure_s >= 0 and a finite twist");
   }

@@ -1,6 +1,8 @@
 // Argument checks shared by every backend: the hooks only ever see valid input.
 #include "vbic/render/renderer.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -20,8 +22,9 @@ void check_colour(const Eigen::Vector3f& rgb, const char* what) {
 }
 
 void check_light(const DirectionalLight& light) {
-  if (!(light.direction_W.allFinite() && light.direction_W.norm() > 0.0)) {
-    fail("light direction_W must be finite and non-zero");
+  // A norm that overflows (1e300) would normalise the direction to zero: an unlit scene.
+  if (!(light.direction_W.allFinite() && light.direction_W.norm() > 0.0 && std::isfinite(light.direction_W.norm()))) {
+    fail("light direction_W must be finite and non-zero, with a finite norm");
   }
   check_colour(light.diffuse_rgb, "light diffuse_rgb");
   check_colour(light.ambient_rgb, "light ambient_rgb");
@@ -33,6 +36,10 @@ void check_pose(const geometry::Posed& X, const char* what) {
   if (!X.matrix().allFinite() || orthogonality_error > 1e-6 || R.determinant() < 0.0) {
     fail(std::string(what) + " must be a finite rigid transform (rotation error " +
          std::to_string(orthogonality_error) + ")");
+  }
+  // The GL pipeline holds the modelview in float: far beyond the coordinate bound it is garbage.
+  if (X.translation().cwiseAbs().maxCoeff() > geometry::kMaxCoordinate_m) {
+    fail(std::string(what) + " is beyond ±1e6 m (geometry::kMaxCoordinate_m)");
   }
 }
 
@@ -54,6 +61,7 @@ void check_mesh(const io::TriangleMesh& mesh) {
   }
   for (const Eigen::Vector3f& p : mesh.positions) {
     if (!p.allFinite()) fail("mesh has a non-finite position");
+    if (p.cwiseAbs().maxCoeff() > geometry::kMaxCoordinate_m) fail("mesh has a position beyond ±1e6 m");
   }
   const io::RgbImage& tex = mesh.texture;
   if (!tex.empty() && (tex.width < 0 || tex.height < 0 ||
@@ -65,6 +73,23 @@ void check_mesh(const io::TriangleMesh& mesh) {
 }
 
 }  // namespace
+
+void validate_view(const geometry::PinholeIntrinsics& intrinsics, const ClipRange& clip, const char* who) {
+  intrinsics.validate();
+  const std::string prefix = std::string(who) + ": ";
+  if (intrinsics.width > kMaxRenderSide_px || intrinsics.height > kMaxRenderSide_px ||
+      static_cast<long long>(intrinsics.width) * intrinsics.height > kMaxRenderPixels) {
+    throw std::invalid_argument(prefix + "an image of " + std::to_string(intrinsics.width) + " x " +
+                                std::to_string(intrinsics.height) + " pixels; expected at most " +
+                                std::to_string(kMaxRenderSide_px) + " a side and " + std::to_string(kMaxRenderPixels) +
+                                " pixels in all");
+  }
+  if (!(std::isfinite(clip.near_m) && std::isfinite(clip.far_m) && clip.near_m >= 1e-6 && clip.far_m > clip.near_m &&
+        clip.far_m <= geometry::kMaxCoordinate_m)) {
+    throw std::invalid_argument(prefix + "clip range needs 1e-6 m <= near < far <= 1e6 m, got near " +
+                                std::to_string(clip.near_m) + " m, far " + std::to_string(clip.far_m) + " m");
+  }
+}
 
 void RendererParams::validate() const {
   if (!(max_anisotropy >= 1.0f && std::isfinite(max_anisotropy))) {
@@ -104,12 +129,8 @@ void Renderer::set_light(const DirectionalLight& light) {
 
 RenderedView Renderer::render(const geometry::PinholeIntrinsics& intrinsics, const geometry::Posed& X_WC,
                               const ClipRange& clip, RenderOutputs outputs) {
-  intrinsics.validate();
+  validate_view(intrinsics, clip);
   check_pose(X_WC, "X_WC");
-  if (!(std::isfinite(clip.near_m) && std::isfinite(clip.far_m) && clip.near_m > 0.0 && clip.far_m > clip.near_m)) {
-    fail("clip range needs 0 < near < far, got near " + std::to_string(clip.near_m) + " m, far " +
-         std::to_string(clip.far_m) + " m");
-  }
   return do_render(intrinsics, X_WC, clip, outputs);
 }
 

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -195,6 +197,42 @@ TEST(CameraRig, RejectsInvalidParams) {
   params = rig_params();
   params.motion_blur.sub_frames = 0;
   EXPECT_THROW(CameraRig(*renderer, params), std::invalid_argument);
+}
+
+TEST(CameraRig, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  auto renderer = make_osmesa_renderer();
+  const auto rig_with = [&](auto change) {
+    return [&, change] {
+      CameraRigParams p = rig_params();
+      change(p);
+      CameraRig rig(*renderer, p);
+    };
+  };
+  CameraRig rig(*renderer, rig_params());
+  const auto at = [](Eigen::Vector3d p) { return geometry::make_pose(Eigen::Matrix3d::Identity(), p); };
+  vbic::testing::expect_all_rejected({
+      {"intrinsics fy NaN", rig_with([&](auto& p) { p.intrinsics.fy = kNaN; }), "fy"},
+      {"intrinsics too large", rig_with([](auto& p) { p.intrinsics.width = 20000; }), "16384"},
+      {"clip NaN", rig_with([&](auto& p) { p.clip.far_m = kNaN; }), "clip"},
+      {"clip far 1e300", rig_with([&](auto& p) { p.clip.far_m = kHuge; }), "clip"},
+      {"baseline NaN", rig_with([&](auto& p) { p.baseline_m = kNaN; }), "baseline_m"},
+      {"baseline 1e300", rig_with([&](auto& p) { p.baseline_m = kHuge; }), "baseline_m"},
+      {"depth sigma inf", rig_with([&](auto& p) { p.depth_noise.sigma_constant_m = kInf; }), "depth noise"},
+      {"depth sigma 1e300 (its float cast overflows)", rig_with([&](auto& p) { p.depth_noise.sigma_quadratic_per_m = kHuge; }), "depth noise"},
+      {"range NaN", rig_with([&](auto& p) { p.depth_noise.min_range_m = kNaN; }), "min_range_m"},
+      {"range 1e300", rig_with([&](auto& p) { p.depth_noise.max_range_m = kHuge; }), "max_range_m"},
+      {"image noise -1", rig_with([](auto& p) { p.image_noise.sigma = -1; }), "image_noise.sigma"},
+      {"image noise NaN", rig_with([&](auto& p) { p.image_noise.sigma = kNaN; }), "image_noise.sigma"},
+      {"sub-frames 0", rig_with([](auto& p) { p.motion_blur.sub_frames = 0; }), "sub_frames"},
+      {"sub-frames 2^31-1 (renders for ever)", rig_with([](auto& p) { p.motion_blur.sub_frames = 2147483647; }), "sub_frames"},
+      {"exposure NaN", rig_with([&](auto& p) { p.motion_blur.exposure_s = kNaN; }), "exposure_s"},
+      {"blur twist inf", rig_with([&](auto& p) { p.motion_blur.V_C[2] = kInf; }), "twist"},
+      {"render at NaN", [&] { (void)rig.render_stereo(at({kNaN, 0, 0})); }, "X_WC"},
+      {"render at 1e300", [&] { (void)rig.render_rgbd(at({0, kHuge, 0})); }, "X_WC"},
+  });
 }
 
 }  // namespace

@@ -7,7 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
@@ -111,6 +114,18 @@ TEST(EglRenderer, RejectsInvalidParamsBeforeTouchingEgl) {
   RendererParams params;
   params.max_anisotropy = 0.0f;
   EXPECT_THROW((void)make_egl_renderer(params), std::invalid_argument);
+}
+
+TEST(EglRenderer, RejectsEmptyNonFiniteAndHugeInputs) {
+  const auto params_with = [](auto change) {
+    RendererParams p;
+    change(p);
+    return p;
+  };
+  vbic::testing::expect_all_rejected({
+      {"anisotropy NaN", [&] { (void)make_egl_renderer(params_with([](auto& p) { p.max_anisotropy = NAN; })); }, "max_anisotropy"},
+      {"light direction 1e300", [&] { (void)make_egl_renderer(params_with([](auto& p) { p.light.direction_W = {0, 0, 1e300}; })); }, "direction_W"},
+  });
 }
 
 }  // namespace

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
+#include <cmath>
 #include <stdexcept>
 #include <thread>
 
@@ -145,6 +148,18 @@ TEST(OsMesaRenderer, MeshWithoutNormalsOrTextureIsDrawnInItsColour) {
   EXPECT_NEAR(c[0], 255, 1);
   EXPECT_NEAR(c[1], 128, 1);
   EXPECT_NEAR(c[2], 0, 1);
+}
+
+TEST(OsMesaRenderer, RejectsEmptyNonFiniteAndHugeInputs) {
+  const auto params_with = [](auto change) {
+    RendererParams p;
+    change(p);
+    return p;
+  };
+  vbic::testing::expect_all_rejected({
+      {"anisotropy inf", [&] { (void)make_osmesa_renderer(params_with([](auto& p) { p.max_anisotropy = INFINITY; })); }, "max_anisotropy"},
+      {"light NaN", [&] { (void)make_osmesa_renderer(params_with([](auto& p) { p.light.ambient_rgb.x() = NAN; })); }, "ambient_rgb"},
+  });
 }
 
 }  // namespace

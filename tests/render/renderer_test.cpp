@@ -1,15 +1,20 @@
 // Geometry of the rendered images against the pinhole model, through every backend.
 #include "vbic/render/renderer.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include "render/render_test_scenes.hpp"
 #include "vbic/render/renderer_backend.hpp"
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 
 namespace vbic::render {
@@ -390,6 +395,77 @@ INSTANTIATE_TEST_SUITE_P(Backends, RendererOnEachBackend, ::testing::ValuesIn(kR
                          [](const ::testing::TestParamInfo<RendererBackend>& backend) {
                            return std::string(to_string(backend.param));
                          });
+
+// Validation happens in Renderer, once for every backend: each bad argument throws
+// std::invalid_argument naming it before the backend sees it, and nothing is added or drawn.
+TEST_P(RendererOnEachBackend, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  auto renderer = make();
+  const MeshId quad = renderer->add_mesh(testing::make_quad(1.0), facing_camera({2, 0, 0}));
+  const geometry::PinholeIntrinsics K = geometry::PinholeIntrinsics::from_horizontal_fov(64, 48, 1.0);
+  const Posed X_WC = camera_at({0, 0, 0}, {1, 0, 0});
+  const auto at = [](Eigen::Vector3d p) { return geometry::make_pose(Eigen::Matrix3d::Identity(), p); };
+  const auto mesh_with = [](auto change) {
+    io::TriangleMesh m = testing::make_quad(1.0);
+    change(m);
+    return m;
+  };
+  const auto K_with = [&](auto change) {
+    geometry::PinholeIntrinsics k = K;
+    change(k);
+    return k;
+  };
+  const auto params_with = [](auto change) {
+    RendererParams p;
+    change(p);
+    return p;
+  };
+  const float nanf = std::numeric_limits<float>::quiet_NaN();
+  vbic::testing::expect_all_rejected({
+      {"empty mesh", [&] { (void)renderer->add_mesh(io::TriangleMesh{}); }, "no vertices"},
+      {"NaN position", [&] { (void)renderer->add_mesh(mesh_with([&](auto& m) { m.positions[2].x() = nanf; })); }, "non-finite"},
+      {"position 1e30", [&] { (void)renderer->add_mesh(mesh_with([](auto& m) { m.positions[1].y() = 1e30f; })); }, "1e6"},
+      {"index 4", [&] { (void)renderer->add_mesh(mesh_with([](auto& m) { m.triangles[1][2] = 4; })); }, "triangle 1"},
+      {"mesh pose NaN", [&] { (void)renderer->add_mesh(testing::make_quad(1.0), at({kNaN, 0, 0})); }, "X_WT"},
+      {"mesh pose 1e300", [&] { (void)renderer->add_mesh(testing::make_quad(1.0), at({kHuge, 0, 0})); }, "X_WT"},
+      {"set_pose of id 7", [&] { renderer->set_pose(MeshId{7}, Posed::Identity()); }, "unknown mesh id 7"},
+      {"set_pose inf", [&] { renderer->set_pose(quad, at({0, kInf, 0})); }, "X_WT"},
+      {"set_pose 1e300", [&] { renderer->set_pose(quad, at({0, 0, kHuge})); }, "X_WT"},
+      {"set_visible of id -1", [&] { renderer->set_visible(MeshId{-1}, true); }, "unknown mesh id -1"},
+      {"background NaN", [&] { renderer->set_background({nanf, 0, 0}); }, "background"},
+      {"background 2", [&] { renderer->set_background({0, 2, 0}); }, "background"},
+      {"light direction zero", [&] { renderer->set_light(DirectionalLight{Eigen::Vector3d::Zero()}); }, "direction_W"},
+      {"light direction NaN", [&] { renderer->set_light(DirectionalLight{{kNaN, 0, -1}}); }, "direction_W"},
+      {"light direction 1e300", [&] { renderer->set_light(DirectionalLight{{0, 0, -kHuge}}); }, "direction_W"},
+      {"light colour -1", [&] { renderer->set_light(DirectionalLight{{0, 0, -1}, {-1, 0, 0}}); }, "diffuse_rgb"},
+      {"intrinsics width 0", [&] { (void)renderer->render(K_with([](auto& k) { k.width = 0; }), X_WC); }, "width"},
+      {"intrinsics fx NaN", [&] { (void)renderer->render(K_with([&](auto& k) { k.fx = kNaN; }), X_WC); }, "fx"},
+      {"image 10000 x 10000 (> 2^26 pixels)", [&] {
+         (void)renderer->render(K_with([](auto& k) { k.width = 10000; k.height = 10000; }), X_WC);
+       }, "pixels"},
+      {"image 2^31-1 wide", [&] { (void)renderer->render(K_with([](auto& k) { k.width = 2147483647; k.height = 1; }), X_WC); }, "16384"},
+      {"camera NaN", [&] { (void)renderer->render(K, at({kNaN, 0, 0})); }, "X_WC"},
+      {"camera 1e300", [&] { (void)renderer->render(K, at({kHuge, 0, 0})); }, "X_WC"},
+      {"clip NaN", [&] { (void)renderer->render(K, X_WC, {kNaN, 10.0}); }, "clip"},
+      {"clip near 0", [&] { (void)renderer->render(K, X_WC, {0.0, 10.0}); }, "clip"},
+      {"clip far inf", [&] { (void)renderer->render(K, X_WC, {0.05, kInf}); }, "clip"},
+      {"clip far 1e300", [&] { (void)renderer->render(K, X_WC, {0.05, kHuge}); }, "clip"},
+      {"clip near 1e-300", [&] { (void)renderer->render(K, X_WC, {1e-300, 10.0}); }, "clip"},
+      {"clip near > far", [&] { (void)renderer->render(K, X_WC, {2.0, 1.0}); }, "clip"},
+      {"params anisotropy NaN", [&] { (void)make(params_with([&](auto& p) { p.max_anisotropy = nanf; })); }, "max_anisotropy"},
+      {"params anisotropy 0", [&] { (void)make(params_with([](auto& p) { p.max_anisotropy = 0.0f; })); }, "max_anisotropy"},
+      {"params background inf", [&] {
+         (void)make(params_with([](auto& p) { p.background_rgb.z() = std::numeric_limits<float>::infinity(); }));
+       }, "background_rgb"},
+      {"params light 1e300", [&] { (void)make(params_with([&](auto& p) { p.light.direction_W = {kHuge, 0, 0}; })); }, "direction_W"},
+  });
+  EXPECT_EQ(renderer->mesh_count(), 1);
+  // The bounds themselves are fine.
+  EXPECT_NO_THROW((void)renderer->render(K, X_WC, {1e-6, 1e6}));
+  EXPECT_NO_THROW(renderer->set_pose(quad, at({geometry::kMaxCoordinate_m, 0, 0})));
+}
 
 }  // namespace
 }  // namespace vbic::render

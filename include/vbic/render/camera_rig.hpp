@@ -45,7 +45,7 @@ struct ImageNoiseParams {
 /// is the camera's twist (ω; v) expressed in C, rad/s and m/s (geometry/se3.hpp). Depth is
 /// rendered at X_WC, unblurred. sub_frames = 1 (default) is off.
 struct MotionBlurParams {
-  int sub_frames = 1;
+  int sub_frames = 1;  ///< 1–256 renders per frame
   double exposure_s = 0.01;
   geometry::Twistd V_C = geometry::Twistd::Zero();
 };
@@ -60,7 +60,9 @@ struct CameraRigParams {
   MotionBlurParams motion_blur;
   std::uint64_t seed = 1;
 
-  /// Throws std::invalid_argument naming the first bad field.
+  /// Throws std::invalid_argument naming the first bad field: the view (validate_view), a
+  /// baseline outside (0, 1e6] m, depth noise with a range beyond 1e6 m or a σ there beyond
+  /// 1e6 m, negative or non-finite noise, sub_frames outside [1, 256], a non-finite blur.
   void validate() const;
 };
 
@@ -83,6 +85,7 @@ class CameraRig {
   /// Throws std::invalid_argument for invalid params.
   CameraRig(Renderer& renderer, const CameraRigParams& params);
 
+  /// Throw std::invalid_argument for a pose the renderer rejects (Renderer::render).
   [[nodiscard]] StereoFrame render_stereo(const geometry::Posed& X_WC);
   [[nodiscard]] RgbdFrame render_rgbd(const geometry::Posed& X_WC);
 

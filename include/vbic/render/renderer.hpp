@@ -87,6 +87,18 @@ struct ClipRange {
   double far_m = 50.0;
 };
 
+/// The largest image a render may have: at most 16384 pixels a side and 2^26 (8192 × 8192) in
+/// all (about 1.3 GB of buffers on the way), so that a typo cannot exhaust the memory.
+inline constexpr int kMaxRenderSide_px = 16384;
+inline constexpr long long kMaxRenderPixels = 1LL << 26;
+
+/// The checks of a view, shared by Renderer::render and CameraRigParams::validate: valid
+/// intrinsics (PinholeIntrinsics::validate) of at most kMaxRenderSide_px a side and
+/// kMaxRenderPixels in all, and a clip range with 1e-6 m <= near < far <= 1e6 m (the bounds
+/// keep the projection, which the GL pipeline holds in float, finite and non-degenerate).
+/// Throws std::invalid_argument naming the field, prefixed by `who`.
+void validate_view(const geometry::PinholeIntrinsics& intrinsics, const ClipRange& clip, const char* who = "Renderer");
+
 /// What render() reads back; the right image of a stereo pair needs no depth.
 enum class RenderOutputs { colour_and_depth, colour_only };
 
@@ -107,18 +119,22 @@ class Renderer {
   /// Adds a mesh (copied into the backend: vertex buffers and a mipmapped texture are made
   /// once, here) at pose X_WT of its frame T in the world. Missing normals are computed
   /// (area-weighted, smooth); a mesh with a texture and uvs is drawn with the texture (uv v up,
-  /// as OBJ), otherwise in its diffuse_rgb. Throws std::invalid_argument for an invalid mesh.
+  /// as OBJ), otherwise in its diffuse_rgb. Throws std::invalid_argument for an invalid mesh
+  /// (no vertices or triangles, an index out of range, a position that is not finite or beyond
+  /// ±1e6 m, attributes of the wrong count, a texture of the wrong size, a colour outside [0, 1])
+  /// or a pose that is not a finite rigid motion within ±1e6 m.
   MeshId add_mesh(const io::TriangleMesh& mesh, const geometry::Posed& X_WT = geometry::Posed::Identity());
 
   /// Moves mesh `id` to X_WT. Throws std::invalid_argument for an unknown id or a pose whose
-  /// rotation is not orthonormal.
+  /// rotation is not orthonormal or whose position is not finite or beyond ±1e6 m
+  /// (geometry::kMaxCoordinate_m).
   void set_pose(MeshId id, const geometry::Posed& X_WT);
   void set_visible(MeshId id, bool visible);
   void set_background(const Eigen::Vector3f& rgb);
   void set_light(const DirectionalLight& light);
 
-  /// Renders the scene seen by camera C at X_WC. Throws std::invalid_argument for invalid
-  /// intrinsics, a bad pose or clip range (needs 0 < near < far, finite).
+  /// Renders the scene seen by camera C at X_WC. Throws std::invalid_argument for what
+  /// validate_view() rejects or a bad pose (as set_pose).
   [[nodiscard]] RenderedView render(const geometry::PinholeIntrinsics& intrinsics, const geometry::Posed& X_WC,
                                     const ClipRange& clip = {},
                                     RenderOutputs outputs = RenderOutputs::colour_and_depth);
