@@ -56,7 +56,9 @@ void TriangleMesh::validate() const {
     area_m2 += 0.5 * (positions[f[1]] - positions[f[0]]).cross(positions[f[2]] - positions[f[0]]).cast<double>().norm();
   }
   if (!(area_m2 > 0)) fail("degenerate: all triangles have zero area");
-  if (!texture.empty() && texture.rgb.size() != static_cast<std::size_t>(texture.width) * texture.height * 3) {
+  // Sizes are checked positive first: (size_t)(−2) · (−2) · 3 wraps round to 12.
+  if (!texture.empty() && (texture.width < 0 || texture.height < 0 ||
+                           texture.rgb.size() != static_cast<std::size_t>(texture.width) * texture.height * 3)) {
     fail("texture: " + std::to_string(texture.rgb.size()) + " bytes for " + std::to_string(texture.width) + " x " +
          std::to_string(texture.height) + " RGB pixels");
   }

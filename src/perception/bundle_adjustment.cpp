@@ -113,6 +113,17 @@ geometry::Posed from_block(const PoseBlock& b) {
 }
 
 void check(const BaProblem& p) {
+  p.calib.intrinsics.validate();
+  for (std::size_t i = 0; i < p.cameras.size(); ++i) {
+    if (!p.cameras[i].X_WC.matrix().allFinite()) {
+      throw std::invalid_argument("solve_bundle_adjustment: camera " + std::to_string(i) + " has a non-finite pose");
+    }
+  }
+  for (std::size_t i = 0; i < p.points.size(); ++i) {
+    if (!p.points[i].p_W.allFinite()) {
+      throw std::invalid_argument("solve_bundle_adjustment: point " + std::to_string(i) + " is not finite");
+    }
+  }
   bool any_fixed_camera = false, any_free_point = false;
   for (const auto& c : p.cameras) any_fixed_camera |= c.fixed;
   for (const auto& x : p.points) any_free_point |= !x.fixed;
@@ -128,9 +139,13 @@ void check(const BaProblem& p) {
                                   std::to_string(o.point) + ", have " + std::to_string(nc) + " / " +
                                   std::to_string(np));
     }
-    if (!(o.sigma_px > 0.0)) {
+    if (!(o.sigma_px > 0.0 && std::isfinite(o.sigma_px))) {
       throw std::invalid_argument("solve_bundle_adjustment: observation " + std::to_string(i) +
-                                  " has sigma_px " + std::to_string(o.sigma_px) + ", need > 0");
+                                  " has sigma_px " + std::to_string(o.sigma_px) + ", need finite and > 0");
+    }
+    if (!o.uv.allFinite() || !std::isfinite(o.u_right)) {
+      throw std::invalid_argument("solve_bundle_adjustment: observation " + std::to_string(i) +
+                                  " has a non-finite uv or u_right");
     }
   }
 }
@@ -150,7 +165,17 @@ double observation_chi2(const StereoCalibration& calib, const geometry::Posed& X
   return e / (obs.sigma_px * obs.sigma_px);
 }
 
+void BaOptions::validate() const {
+  const auto fail = [](const std::string& what) { throw std::invalid_argument("BaOptions: " + what); };
+  if (max_iterations < 0) fail("max_iterations must be >= 0, got " + std::to_string(max_iterations));
+  if (!(std::isfinite(huber_stereo) && huber_stereo > 0)) fail("huber_stereo must be finite and > 0, got " + std::to_string(huber_stereo));
+  if (!(std::isfinite(huber_mono) && huber_mono > 0)) fail("huber_mono must be finite and > 0, got " + std::to_string(huber_mono));
+  if (max_dense_schur_cameras < 0) fail("max_dense_schur_cameras must be >= 0, got " + std::to_string(max_dense_schur_cameras));
+  if (num_threads < 1 || num_threads > 256) fail("num_threads must be in [1, 256], got " + std::to_string(num_threads));
+}
+
 BaResult solve_bundle_adjustment(BaProblem& problem, const BaOptions& options) {
+  options.validate();
   check(problem);
   std::vector<PoseBlock> poses(problem.cameras.size());
   for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = to_block(problem.cameras[i].X_WC);

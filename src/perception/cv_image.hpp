@@ -16,7 +16,9 @@
 namespace vbic::perception::detail {
 
 inline void check_rgb(const io::RgbImage& image, const char* what) {
-  if (image.empty() || image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3) {
+  // Sizes are checked positive first: (size_t)(−2) · (−2) · 3 wraps round to 12.
+  if (image.width <= 0 || image.height <= 0 ||
+      image.rgb.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3) {
     throw std::invalid_argument(std::string(what) + ": empty or inconsistent RGB image (" +
                                 std::to_string(image.width) + " x " + std::to_string(image.height) + ", " +
                                 std::to_string(image.rgb.size()) + " bytes)");

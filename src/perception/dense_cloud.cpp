@@ -43,10 +43,22 @@ void DenseCloudParams::validate() const {
 DisparityRange DenseCloudParams::disparity_range(const StereoCalibration& calib) const {
   calib.validate();
   validate();
+  // SGBM stores disparity · 16 in 16 bits, so the range must end below 2048 px; checked in
+  // double first, since a tiny min_depth_m makes bf / min_depth_m too large for an int.
+  constexpr double kMaxDisparity_px = 2048;
+  const double lowest = std::floor(calib.bf() / max_depth_m), highest = std::ceil(calib.bf() / min_depth_m);
+  const double count = num_disparities > 0 ? num_disparities : 16 * std::ceil((highest - lowest + 1) / 16);
+  if (!(lowest + count <= kMaxDisparity_px)) {
+    throw std::invalid_argument("DenseCloudParams: disparities up to " + std::to_string(lowest + count) +
+                                " px (from f b = " + std::to_string(calib.bf()) + " px m, min_depth_m " +
+                                std::to_string(min_depth_m) + ", max_depth_m " + std::to_string(max_depth_m) +
+                                ", num_disparities " + std::to_string(num_disparities) +
+                                "); expected fewer than 2048 (SGBM's 16-bit disparities)");
+  }
   DisparityRange range;
-  range.min_px = static_cast<int>(std::floor(calib.bf() / max_depth_m));
+  range.min_px = static_cast<int>(lowest);
   // +1: the block must still find the cost minimum's neighbour to fit its sub-pixel parabola.
-  const int needed = static_cast<int>(std::ceil(calib.bf() / min_depth_m)) - range.min_px + 1;
+  const int needed = static_cast<int>(highest) - range.min_px + 1;
   range.count = num_disparities > 0 ? num_disparities : 16 * ((needed + 15) / 16);
   return range;
 }

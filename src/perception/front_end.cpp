@@ -18,13 +18,16 @@ void FrontEndParams::validate() const {
   const auto fail = [](const std::string& what, double got) {
     throw std::invalid_argument("FrontEndParams: " + what + ", got " + std::to_string(got));
   };
-  if (!(min_depth_m > 0.0)) fail("min_depth_m must be > 0", min_depth_m);
-  if (!(max_depth_m == 0.0 || max_depth_m > min_depth_m)) fail("max_depth_m must be 0 or > min_depth_m", max_depth_m);
+  if (!(min_depth_m > 0.0 && std::isfinite(min_depth_m))) fail("min_depth_m must be finite and > 0", min_depth_m);
+  if (!(max_depth_m == 0.0 || (max_depth_m > min_depth_m && std::isfinite(max_depth_m)))) {
+    fail("max_depth_m must be 0 or finite and > min_depth_m", max_depth_m);
+  }
   if (max_descriptor_distance < 0 || max_descriptor_distance > 256) {
     fail("max_descriptor_distance must be in [0, 256]", max_descriptor_distance);
   }
-  if (patch_half_size_px < 1) fail("patch_half_size_px must be >= 1", patch_half_size_px);
-  if (sad_search_px < 1) fail("sad_search_px must be >= 1", sad_search_px);
+  // Pixel indices are v ± w and u ± (L + w) in int: huge ones overflow (undefined behaviour).
+  if (patch_half_size_px < 1 || patch_half_size_px > 64) fail("patch_half_size_px must be in [1, 64]", patch_half_size_px);
+  if (sad_search_px < 1 || sad_search_px > 64) fail("sad_search_px must be in [1, 64]", sad_search_px);
 }
 
 namespace {

@@ -4,9 +4,11 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 #include <stdexcept>
+#include <string>
 
 namespace vbic::perception {
 
@@ -23,9 +25,19 @@ void write_pose_line(std::ostream& out, double t, const geometry::Posed& X_MC) {
   out << line;
 }
 
+// A line the TUM tools (and our readers) can read back: finite numbers, a rotation.
+void check_pose(const char* who, const char* what, std::size_t k, double t, const geometry::Posed& X) {
+  if (!std::isfinite(t) || !X.matrix().allFinite()) {
+    throw std::invalid_argument(std::string(who) + ": " + what + " " + std::to_string(k) + " is not finite");
+  }
+}
+
 }  // namespace
 
 void write_tum_trajectory(const std::filesystem::path& path, const std::vector<TrajectoryPose>& trajectory) {
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    if (trajectory[k].status == TrackingStatus::ok) check_pose("write_tum_trajectory", "pose", k, trajectory[k].timestamp_s, trajectory[k].X_MC);
+  }
   io::write_file_atomically(path, [&](std::ostream& out) {
     out << "# timestamp tx ty tz qx qy qz qw (camera in the map frame = first camera; vbic)\n";
     for (const TrajectoryPose& pose : trajectory) {
@@ -35,6 +47,7 @@ void write_tum_trajectory(const std::filesystem::path& path, const std::vector<T
 }
 
 void write_tum_keyframes(const std::filesystem::path& path, const std::vector<KeyframePose>& keyframes) {
+  for (std::size_t k = 0; k < keyframes.size(); ++k) check_pose("write_tum_keyframes", "keyframe", k, keyframes[k].timestamp_s, keyframes[k].X_MC);
   io::write_file_atomically(path, [&](std::ostream& out) {
     out << "# timestamp tx ty tz qx qy qz qw (keyframes, in the map frame; vbic)\n";
     for (const KeyframePose& kf : keyframes) write_pose_line(out, kf.timestamp_s, kf.X_MC);
@@ -44,6 +57,11 @@ void write_tum_keyframes(const std::filesystem::path& path, const std::vector<Ke
 void write_map_ply(const std::filesystem::path& path, const std::vector<MappedPoint>& points, std::string_view frame) {
   if (frame.find_first_of("\r\n") != std::string_view::npos) {
     throw std::invalid_argument("write_map_ply: the frame's name must be one line (it is a PLY comment)");
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].p_M.allFinite() || !points[i].view_direction_M.allFinite()) {
+      throw std::invalid_argument("write_map_ply: point " + std::to_string(i) + " is not finite");
+    }
   }
   io::write_file_atomically(path, [&](std::ostream& out) {
     out << "ply\nformat ascii 1.0\ncomment vbic feature map, " << frame << ", metres\n"

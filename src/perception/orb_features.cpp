@@ -28,7 +28,8 @@ void OrbParams::validate() const {
   const auto fail = [](const std::string& what, double got) {
     throw std::invalid_argument("OrbParams: " + what + ", got " + std::to_string(got));
   };
-  if (num_features < 1) fail("num_features must be >= 1", num_features);
+  // OpenCV is asked for num_features · oversampling candidates, an int: keep the product small.
+  if (num_features < 1 || num_features > 1'000'000) fail("num_features must be in [1, 1000000]", num_features);
   if (num_levels < 1 || num_levels > 16) fail("num_levels must be in [1, 16]", num_levels);
   if (!(scale_factor > 1.0 && scale_factor <= 2.0)) fail("scale_factor must be in (1, 2]", scale_factor);
   if (fast_threshold < 1 || fast_threshold > 255) fail("fast_threshold must be in [1, 255]", fast_threshold);
@@ -36,11 +37,12 @@ void OrbParams::validate() const {
     fail("fast_threshold_min must be in [1, fast_threshold]", fast_threshold_min);
   }
   if (cell_size_px < 4) fail("cell_size_px must be >= 4", cell_size_px);
-  if (oversampling < 1) fail("oversampling must be >= 1", oversampling);
+  if (oversampling < 1 || oversampling > 100) fail("oversampling must be in [1, 100]", oversampling);
   if (edge_threshold_px < 3) fail("edge_threshold_px must be >= 3", edge_threshold_px);
 }
 
 std::vector<double> level_scales(const OrbParams& params) {
+  params.validate();
   std::vector<double> s(static_cast<std::size_t>(params.num_levels));
   for (int i = 0; i < params.num_levels; ++i) s[static_cast<std::size_t>(i)] = std::pow(params.scale_factor, i);
   return s;

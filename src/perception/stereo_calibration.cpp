@@ -26,7 +26,9 @@ void StereoCalibration::validate() const {
 }
 
 std::string check_depth_units(const io::DepthImage& depth) {
-  if (depth.empty() || depth.depth_m.size() != static_cast<std::size_t>(depth.width) * depth.height) {
+  // Sizes are checked positive first: (size_t)(−2) · (−2) wraps round to 4.
+  if (depth.width <= 0 || depth.height <= 0 ||
+      depth.depth_m.size() != static_cast<std::size_t>(depth.width) * static_cast<std::size_t>(depth.height)) {
     return "depth image is empty or inconsistent";
   }
   std::vector<float> valid;

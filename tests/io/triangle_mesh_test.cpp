@@ -278,6 +278,7 @@ TEST(TriangleMeshValidate, RejectsEmptyNonFiniteAndHugeInputs) {
       {"normal NaN", with([&](auto& m) { m.normals.assign(3, {0, 0, nan}); }), "normals 0"},
       {"uv inf", with([&](auto& m) { m.uvs.assign(3, {inf, 0}); }), "uvs 0"},
       {"texture bytes", with([](auto& m) { m.texture = RgbImage{4, 4, std::vector<std::uint8_t>(3)}; }), "texture"},
+      {"texture -2 x -2 (the byte count wraps to 12)", with([](auto& m) { m.texture = RgbImage{-2, -2, std::vector<std::uint8_t>(12)}; }), "texture"},
       {"diffuse NaN", with([&](auto& m) { m.diffuse_rgb.x() = nan; }), "diffuse_rgb"},
       {"diffuse 2", with([](auto& m) { m.diffuse_rgb.y() = 2; }), "diffuse_rgb"},
       {"save an invalid mesh", [] { save_mesh_obj(std::filesystem::temp_directory_path() / "vbic_never.obj", TriangleMesh{}); }, "degenerate"},

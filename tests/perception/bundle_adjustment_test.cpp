@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -135,6 +137,50 @@ TEST(BundleAdjustment, PointBehindCameraHasInfiniteChi2) {
   const StereoCalibration c = calibration();
   BaObservation o;
   EXPECT_TRUE(std::isinf(observation_chi2(c, geometry::Posed::Identity(), Eigen::Vector3d(0, 0, -1), o)));
+}
+
+TEST(BundleAdjustment, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  std::mt19937_64 rng(7);
+  const BaProblem good = make_problem(rng);
+  const auto solve_with = [&](auto change, BaOptions options = {}) {
+    return [=] {
+      BaProblem p = good;
+      change(p);
+      (void)solve_bundle_adjustment(p, options);
+    };
+  };
+  const auto same = [](BaProblem&) {};
+  const auto options_with = [](auto change) {
+    BaOptions o;
+    change(o);
+    return o;
+  };
+  vbic::testing::expect_all_rejected({
+      {"camera NaN", solve_with([&](auto& p) { p.cameras[2].X_WC.translation().x() = kNaN; }), "camera 2"},
+      {"camera inf rotation", solve_with([&](auto& p) { p.cameras[3].X_WC.linear()(0, 0) = kInf; }), "camera 3"},
+      {"point NaN", solve_with([&](auto& p) { p.points[40].p_W.z() = kNaN; }), "point 40"},
+      {"uv NaN", solve_with([&](auto& p) { p.observations[9].uv.x() = kNaN; }), "observation 9"},
+      {"u_right inf", solve_with([&](auto& p) { p.observations[10].u_right = kInf; }), "observation 10"},
+      {"sigma NaN", solve_with([&](auto& p) { p.observations[11].sigma_px = kNaN; }), "observation 11"},
+      {"sigma inf", solve_with([&](auto& p) { p.observations[12].sigma_px = kInf; }), "observation 12"},
+      {"sigma 0", solve_with([](auto& p) { p.observations[13].sigma_px = 0; }), "observation 13"},
+      {"camera index -1", solve_with([](auto& p) { p.observations[0].camera = -1; }), "observation 0"},
+      {"point index 2^31-1", solve_with([](auto& p) { p.observations[1].point = 2147483647; }), "observation 1"},
+      {"no fixed camera", solve_with([](auto& p) { p.cameras[0].fixed = false; }), "gauge"},
+      {"intrinsics fx 0", solve_with([](auto& p) { p.calib.intrinsics.fx = 0; }), "fx"},
+      {"iterations -1", solve_with(same, options_with([](auto& o) { o.max_iterations = -1; })), "max_iterations"},
+      {"huber NaN", solve_with(same, options_with([&](auto& o) { o.huber_stereo = kNaN; })), "huber_stereo"},
+      {"huber 0", solve_with(same, options_with([](auto& o) { o.huber_mono = 0; })), "huber_mono"},
+      {"dense schur -1", solve_with(same, options_with([](auto& o) { o.max_dense_schur_cameras = -1; })), "max_dense_schur_cameras"},
+      {"threads 0", solve_with(same, options_with([](auto& o) { o.num_threads = 0; })), "num_threads"},
+      {"threads 2^31-1", solve_with(same, options_with([](auto& o) { o.num_threads = 2147483647; })), "num_threads"},
+  });
+  // An empty problem has nothing to optimise; a disabled observation's data is not used but checked.
+  BaProblem empty;
+  empty.calib = good.calib;
+  EXPECT_EQ(solve_bundle_adjustment(empty).status, BaStatus::converged);
 }
 
 }  // namespace

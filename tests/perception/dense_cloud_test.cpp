@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <chrono>
 #include <cstdio>
 #include <set>
@@ -329,6 +331,57 @@ TEST(DenseCloud, RejectsBadInput) {
   EXPECT_THROW((void)depth_points_C(depth_small, calib), std::invalid_argument);
   io::DepthImage depth_broken{64, 48, std::vector<float>(5, 1.0f)};
   EXPECT_THROW((void)depth_points_C(depth_broken, calib), std::invalid_argument);
+}
+
+TEST(DenseCloud, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const StereoCalibration calib{geometry::PinholeIntrinsics::from_horizontal_fov(64, 48, 1.2), 0.05};
+  const auto params_with = [](auto change) {
+    DenseCloudParams p;
+    change(p);
+    return p;
+  };
+  const io::RgbImage image{64, 48, std::vector<std::uint8_t>(64 * 48 * 3, 100)};
+  const io::DepthImage depth{64, 48, std::vector<float>(64 * 48, 1.0f)};
+  DenseCloudBuilder builder;
+  geometry::Posed sheared = geometry::Posed::Identity(), nan_pose = sheared;
+  sheared.linear()(0, 1) = 0.3;
+  nan_pose.translation().x() = kNaN;
+  vbic::testing::expect_all_rejected({
+      {"disparities 17", [&] { (void)params_with([](auto& p) { p.num_disparities = 17; }).disparity_range(calib); }, "num_disparities"},
+      {"disparities 2^31-16", [&] { (void)params_with([](auto& p) { p.num_disparities = 2147483632; }).disparity_range(calib); }, "2048"},
+      {"min depth 1e-300 (its disparity overflows an int)", [&] {
+         (void)params_with([](auto& p) { p.min_depth_m = 1e-300; }).disparity_range(calib);
+       }, "2048"},
+      {"max depth 1e-3 (disparities from 16000 px)", [&] {
+         (void)params_with([](auto& p) { p.min_depth_m = 1e-4; p.max_depth_m = 1e-3; }).disparity_range(calib);
+       }, "2048"},
+      {"min depth NaN", [&] { (void)params_with([&](auto& p) { p.min_depth_m = kNaN; }).disparity_range(calib); }, "min_depth_m"},
+      {"max depth inf", [&] { (void)params_with([&](auto& p) { p.max_depth_m = kInf; }).disparity_range(calib); }, "max_depth_m"},
+      {"voxel 0", [&] { DenseCloudBuilder b(params_with([](auto& p) { p.voxel_m = 0; })); }, "voxel_m"},
+      {"correlation NaN", [&] { DenseCloudBuilder b(params_with([&](auto& p) { p.min_correlation = kNaN; })); }, "min_correlation"},
+      {"block 12", [&] { DenseCloudBuilder b(params_with([](auto& p) { p.block_size = 12; })); }, "block_size"},
+      {"stride 0", [&] { DenseCloudBuilder b(params_with([](auto& p) { p.stride_px = 0; })); }, "stride_px"},
+      {"views 0", [&] { DenseCloudBuilder b(params_with([](auto& p) { p.min_views = 0; })); }, "min_views"},
+      {"stereo: empty left", [&] { (void)stereo_points_C(io::RgbImage{}, image, calib); }, "left"},
+      {"stereo: negative size", [&] { (void)stereo_points_C(io::RgbImage{-2, -2, std::vector<std::uint8_t>(12)}, image, calib); }, "left"},
+      {"stereo: sizes differ", [&] { (void)stereo_points_C(image, io::RgbImage{32, 24, std::vector<std::uint8_t>(32 * 24 * 3)}, calib); }, "right"},
+      {"stereo: bad baseline", [&] { (void)stereo_points_C(image, image, StereoCalibration{calib.intrinsics, kNaN}); }, "baseline_m"},
+      {"depth: empty", [&] { (void)depth_points_C(io::DepthImage{}, calib); }, "empty"},
+      {"depth: inconsistent", [&] { (void)depth_points_C(io::DepthImage{64, 48, std::vector<float>(5)}, calib); }, "inconsistent"},
+      {"depth: all NaN", [&] { (void)depth_points_C(io::DepthImage{64, 48, std::vector<float>(64 * 48, std::nanf(""))}, calib); }, "valid"},
+      {"add: sheared pose", [&] { builder.add({{0, 0, 1}}, sheared); }, "X_MC"},
+      {"add: NaN pose", [&] { builder.add({{0, 0, 1}}, nan_pose); }, "X_MC"},
+      {"add: NaN point", [&] { builder.add({{0, 0, 1}, {kNaN, 0, 1}}, geometry::Posed::Identity()); }, "point 1"},
+      {"add: 1e300 point", [&] { builder.add({{0, 0, kHuge}}, geometry::Posed::Identity()); }, "point 0"},
+  });
+  EXPECT_EQ(builder.views(), 0);  // nothing was added
+  EXPECT_TRUE(builder.build().empty());
+  builder.add({}, geometry::Posed::Identity());  // a view with no points is fine
+  EXPECT_EQ(builder.views(), 1);
+  EXPECT_TRUE(depth_points_C(depth, calib).size() > 0);
 }
 
 }  // namespace

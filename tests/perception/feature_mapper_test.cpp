@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <chrono>
 #include <random>
 #include <cstdio>
@@ -268,6 +270,47 @@ TEST(FeatureMapper, RejectsBadParams) {
   FeatureMapper mapper(world.calib);
   EXPECT_EQ(mapper.track(Frame{}).status, TrackingStatus::not_initialized);
   EXPECT_FALSE(mapper.finish().ok);
+}
+
+// The mapper's boundary only: its parameters, and frames made by hand (the front ends make
+// valid ones). The keyframe and mapping logic is exercised by the scans above.
+TEST(FeatureMapper, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const StereoCalibration calib{geometry::PinholeIntrinsics::from_horizontal_fov(64, 48, 1.2), 0.05};
+  const auto params_with = [&](auto change) {
+    return [=] {
+      MapperParams p;
+      change(p);
+      FeatureMapper m(calib, p);
+    };
+  };
+  FeatureMapper mapper(calib);
+  Frame bad_octave;
+  bad_octave.level_scale = {1.0};
+  bad_octave.features.resize(1);
+  bad_octave.features[0].octave = 3;
+  Frame nan_time;
+  nan_time.timestamp_s = kNaN;
+  vbic::testing::expect_all_rejected({
+      {"calibration baseline NaN", [&] { FeatureMapper m(StereoCalibration{calib.intrinsics, kNaN}); }, "baseline_m"},
+      {"search radius inf (cast to a grid cell)", params_with([&](auto& p) { p.search_radius_px = kInf; p.lost_search_radius_px = kInf; }), "search_radius_px"},
+      {"search radius 1e300", params_with([&](auto& p) { p.lost_search_radius_px = kHuge; }), "lost_search_radius_px"},
+      {"search radius NaN", params_with([&](auto& p) { p.search_radius_px = kNaN; }), "search_radius_px"},
+      {"ratio NaN", params_with([&](auto& p) { p.ratio = kNaN; }), "ratio"},
+      {"translation jump inf", params_with([&](auto& p) { p.max_translation_per_frame_m = kInf; }), "max_translation_per_frame_m"},
+      {"rotation jump inf", params_with([&](auto& p) { p.max_rotation_per_frame_deg = kInf; }), "max_rotation_per_frame_deg"},
+      {"PnP threshold inf", params_with([&](auto& p) { p.pnp_reprojection_px = kInf; }), "pnp_reprojection_px"},
+      {"local window 0", params_with([](auto& p) { p.local_window = 0; }), "local_window"},
+      {"BA threads 0", params_with([](auto& p) { p.ba.num_threads = 0; }), "num_threads"},
+      {"BA huber NaN", params_with([&](auto& p) { p.ba.huber_mono = kNaN; }), "huber_mono"},
+      {"track: octave beyond level_scale", [&] { (void)mapper.track(bad_octave); }, "octave 3"},
+      {"track: timestamp NaN", [&] { (void)mapper.track(nan_time); }, "timestamp_s"},
+  });
+  // Nothing was tracked: the rejected frames left no record.
+  EXPECT_TRUE(mapper.trajectory().empty());
+  EXPECT_EQ(mapper.track(Frame{}).status, TrackingStatus::not_initialized);  // an empty frame is a frame
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -83,6 +85,38 @@ TEST(FrontEnd, WrongUnitsAndSizesGiveClearErrors) {
   EXPECT_THROW((void)make_stereo_frame(image, small, calib), std::invalid_argument);
   EXPECT_THROW((void)make_rgbd_frame(small, depth_m, calib), std::invalid_argument);
   EXPECT_NO_THROW((void)make_rgbd_frame(image, depth_m, calib));  // featureless but valid
+}
+
+TEST(FrontEnd, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const StereoCalibration calib{geometry::PinholeIntrinsics::from_horizontal_fov(64, 48, 1.2), 0.05};
+  const io::RgbImage image{64, 48, std::vector<std::uint8_t>(64 * 48 * 3, 100)};
+  const io::DepthImage depth{64, 48, std::vector<float>(64 * 48, 1.5f)};
+  const auto params_with = [](auto change) {
+    FrontEndParams p;
+    change(p);
+    return p;
+  };
+  const auto stereo = [&](const FrontEndParams& p) { return [&, p] { (void)make_stereo_frame(image, image, calib, p); }; };
+  vbic::testing::expect_all_rejected({
+      {"min depth NaN", stereo(params_with([&](auto& p) { p.min_depth_m = kNaN; })), "min_depth_m"},
+      {"min depth inf", stereo(params_with([&](auto& p) { p.min_depth_m = kInf; })), "min_depth_m"},
+      {"max depth inf", stereo(params_with([&](auto& p) { p.max_depth_m = kInf; })), "max_depth_m"},
+      {"max depth below min", stereo(params_with([](auto& p) { p.max_depth_m = 0.05; })), "max_depth_m"},
+      {"descriptor distance 300", stereo(params_with([](auto& p) { p.max_descriptor_distance = 300; })), "max_descriptor_distance"},
+      {"patch 2^31-1 (v + w overflows)", stereo(params_with([](auto& p) { p.patch_half_size_px = 2147483647; })), "patch_half_size_px"},
+      {"search 2^31-1", stereo(params_with([](auto& p) { p.sad_search_px = 2147483647; })), "sad_search_px"},
+      {"orb features 0", stereo(params_with([](auto& p) { p.orb.num_features = 0; })), "num_features"},
+      {"empty left", [&] { (void)make_stereo_frame(io::RgbImage{}, image, calib); }, "left"},
+      {"negative size", [&] { (void)make_stereo_frame(image, io::RgbImage{-2, -2, std::vector<std::uint8_t>(12)}, calib); }, "right"},
+      {"baseline inf", [&] { (void)make_stereo_frame(image, image, StereoCalibration{calib.intrinsics, kInf}); }, "baseline_m"},
+      {"rgbd: empty depth", [&] { (void)make_rgbd_frame(image, io::DepthImage{}, calib); }, "depth"},
+      {"rgbd: depth values missing", [&] { (void)make_rgbd_frame(image, io::DepthImage{64, 48, {}}, calib); }, "depth image holds 0"},
+      {"rgbd: all inf", [&] { (void)make_rgbd_frame(image, io::DepthImage{64, 48, std::vector<float>(64 * 48, INFINITY)}, calib); }, "valid"},
+  });
+  // A huge (finite) timestamp is just a time.
+  EXPECT_EQ(make_rgbd_frame(image, depth, calib, {}, 1e300).timestamp_s, 1e300);
 }
 
 }  // namespace

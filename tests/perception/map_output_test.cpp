@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -78,6 +80,40 @@ TEST(MapOutput, PlyCommentNamesTheFrameThePointsAreIn) {
 
 TEST(MapOutput, UnwritablePathThrowsAndLeavesNothing) {
   EXPECT_THROW(write_map_ply("/nonexistent_dir_vbic/map.ply", {}), std::runtime_error);
+}
+
+TEST(MapOutput, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const auto path = temp_path("rejects.txt");
+  std::filesystem::remove(path);
+  TrajectoryPose nan_pose;
+  nan_pose.status = TrackingStatus::ok;
+  nan_pose.X_MC.translation().x() = kNaN;
+  TrajectoryPose inf_time;
+  inf_time.status = TrackingStatus::ok;
+  inf_time.timestamp_s = kInf;
+  KeyframePose nan_keyframe;
+  nan_keyframe.X_MC.linear()(1, 1) = kNaN;
+  MappedPoint nan_point;
+  nan_point.p_M.y() = kNaN;
+  MappedPoint nan_view;
+  nan_view.view_direction_M.z() = kInf;
+  vbic::testing::expect_all_rejected({
+      {"ok pose NaN", [&] { write_tum_trajectory(path, {TrajectoryPose{}, nan_pose}); }, "pose 1"},
+      {"ok pose at t = inf", [&] { write_tum_trajectory(path, {inf_time}); }, "pose 0"},
+      {"keyframe NaN", [&] { write_tum_keyframes(path, {KeyframePose{}, KeyframePose{}, nan_keyframe}); }, "keyframe 2"},
+      {"map point NaN", [&] { write_map_ply(path, {MappedPoint{}, nan_point}); }, "point 1"},
+      {"map view inf", [&] { write_map_ply(path, {nan_view}); }, "point 0"},
+      {"frame name with a newline", [&] { write_map_ply(path, {}, "M\nelement vertex 9"); }, "one line"},
+  });
+  EXPECT_FALSE(std::filesystem::exists(path));
+  // A lost frame's pose is not written, so a NaN there is no error; nor is an empty list.
+  TrajectoryPose lost = nan_pose;
+  lost.status = TrackingStatus::lost;
+  EXPECT_NO_THROW(write_tum_trajectory(path, {lost}));
+  EXPECT_NO_THROW(write_map_ply(path, {}));
+  std::filesystem::remove(path);
 }
 
 }  // namespace

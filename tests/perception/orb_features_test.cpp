@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <random>
 #include <stdexcept>
 
@@ -75,6 +77,31 @@ TEST(OrbFeatures, RejectsBadInput) {
   Descriptor ones{};
   ones.fill(0xFF);
   EXPECT_EQ(hamming_distance(Descriptor{}, ones), 256);
+}
+
+TEST(OrbFeatures, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kNaN;
+  const io::RgbImage image = random_rectangles(64, 64, 3);
+  const auto with = [](auto change) {
+    OrbParams p;
+    change(p);
+    return p;
+  };
+  const auto extract = [&](const OrbParams& p) { return [&, p] { (void)extract_orb(image, p); }; };
+  vbic::testing::expect_all_rejected({
+      {"empty", [] { (void)extract_orb(io::RgbImage{}); }, "empty"},
+      {"negative size", [] { (void)extract_orb(io::RgbImage{-2, -2, std::vector<std::uint8_t>(12)}); }, "-2 x -2"},
+      {"features 0", extract(with([](auto& p) { p.num_features = 0; })), "num_features"},
+      {"features 2^31-1 (times oversampling overflows)", extract(with([](auto& p) { p.num_features = 2147483647; })), "num_features"},
+      {"oversampling 2^31-1", extract(with([](auto& p) { p.oversampling = 2147483647; })), "oversampling"},
+      {"levels 0", extract(with([](auto& p) { p.num_levels = 0; })), "num_levels"},
+      {"scale NaN", extract(with([&](auto& p) { p.scale_factor = kNaN; })), "scale_factor"},
+      {"fast 0", extract(with([](auto& p) { p.fast_threshold = 0; })), "fast_threshold"},
+      {"cell 1", extract(with([](auto& p) { p.cell_size_px = 1; })), "cell_size_px"},
+      {"edge 0", extract(with([](auto& p) { p.edge_threshold_px = 0; })), "edge_threshold_px"},
+      {"level scales of -1 levels", [&] { (void)level_scales(with([](auto& p) { p.num_levels = -1; })); }, "num_levels"},
+  });
+  EXPECT_EQ(level_scales(OrbParams{}).size(), 8u);
 }
 
 }  // namespace

@@ -59,6 +59,10 @@ struct BaOptions {
   /// Jacobians by Ceres' automatic differentiation instead of the analytic ones (same result to
   /// rounding, slower; kept to check the analytic ones).
   bool autodiff = false;
+
+  /// Throws std::invalid_argument naming the first bad field: max_iterations < 0, a Huber width
+  /// that is not finite and > 0, max_dense_schur_cameras < 0, num_threads outside [1, 256].
+  void validate() const;
 };
 
 enum class BaStatus { converged, no_convergence, failed };
@@ -82,9 +86,10 @@ struct BaResult {
 [[nodiscard]] inline double outlier_chi2(const BaObservation& obs) { return obs.is_stereo() ? 7.815 : 5.991; }
 
 /// Optimises the free cameras and points of `problem` in place (enabled observations only) and
-/// returns the outcome; `chi2` covers every observation. Throws std::invalid_argument for an
-/// index out of range, a non-positive σ, or a problem without a gauge (no fixed camera and
-/// some free point).
+/// returns the outcome; `chi2` covers every observation. Throws std::invalid_argument, leaving
+/// the problem as it was, for invalid options, an index out of range, a σ that is not finite and
+/// > 0, a non-finite camera pose, point, pixel or u_right, the calibration's intrinsics invalid,
+/// or a problem without a gauge (no fixed camera and some free point).
 [[nodiscard]] BaResult solve_bundle_adjustment(BaProblem& problem, const BaOptions& options = {});
 
 }  // namespace vbic::perception

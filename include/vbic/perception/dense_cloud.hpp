@@ -64,7 +64,8 @@ struct DenseCloudParams {
   int min_views = 2;
 
   /// The range searched for this calibration (num_disparities or the default).
-  /// Throws std::invalid_argument for an invalid calibration or params.
+  /// Throws std::invalid_argument for an invalid calibration or params, or a range that would
+  /// reach 2048 px (SGBM holds disparity · 16 in 16 bits; a very small min_depth_m does that).
   [[nodiscard]] DisparityRange disparity_range(const StereoCalibration& calib) const;
 
   /// Throws std::invalid_argument naming the first bad field.

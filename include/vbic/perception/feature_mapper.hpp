@@ -175,7 +175,8 @@ class FeatureMapper {
   FeatureMapper(const FeatureMapper&) = delete;
   FeatureMapper& operator=(const FeatureMapper&) = delete;
 
-  /// Tracks one frame (made with the same calibration), in time order.
+  /// Tracks one frame (made with the same calibration), in time order. Throws
+  /// std::invalid_argument for a frame that validate(const Frame&) rejects.
   TrackResult track(const Frame& frame);
 
   /// Global bundle adjustment and a last culling; call once after the last frame.

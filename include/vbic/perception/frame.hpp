@@ -62,4 +62,14 @@ struct Frame {
   }
 };
 
+/// Far beyond any image, and where pixel coordinates still convert to grid cells as integers.
+inline constexpr double kMaxFeatureCoordinate_px = 1e6;
+
+/// Throws std::invalid_argument naming the first bad value of a frame made by hand: a non-finite
+/// timestamp, a level scale that is not finite and > 0, or a feature whose uv is not finite or
+/// beyond ±kMaxFeatureCoordinate_px, whose octave is negative or (with level_scale given) not one
+/// of its levels, whose depth is negative or not finite, or whose u_right is not finite. The front
+/// ends make valid frames; FeatureMapper::track checks every frame it is given.
+void validate(const Frame& frame);
+
 }  // namespace vbic::perception

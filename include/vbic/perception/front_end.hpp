@@ -24,8 +24,8 @@ struct FrontEndParams {
   /// ORB-SLAM2's 40 baselines.
   double max_depth_m = 0.0;
   int max_descriptor_distance = 75;  ///< Hamming, of 256 bits, for a left–right match
-  int patch_half_size_px = 5;
-  int sad_search_px = 5;
+  int patch_half_size_px = 5;  ///< 1–64
+  int sad_search_px = 5;       ///< 1–64
   /// Stereo: extract the left and right features in two threads (same result as one thread).
   bool parallel_stereo_extraction = true;
 
@@ -36,8 +36,9 @@ struct FrontEndParams {
   void validate() const;
 };
 
-/// Throws std::invalid_argument when the images are empty, differ in size from each other or from
-/// the intrinsics, or the calibration or params are invalid.
+/// Throws std::invalid_argument when the images are empty or inconsistent (sizes not positive,
+/// bytes not width × height × 3), differ in size from each other or from the intrinsics, or the
+/// calibration or params are invalid.
 [[nodiscard]] Frame make_stereo_frame(const io::RgbImage& left, const io::RgbImage& right,
                                       const StereoCalibration& calib, const FrontEndParams& params = {},
                                       double timestamp_s = 0.0);

@@ -19,20 +19,21 @@ namespace vbic::perception {
 
 /// ORB-SLAM2's proven settings (its EuRoC stereo configuration).
 struct OrbParams {
-  int num_features = 1200;
+  int num_features = 1200;  ///< 1 to 1'000'000
   int num_levels = 8;
   double scale_factor = 1.2;
   int fast_threshold = 20;
   int fast_threshold_min = 7;
   int cell_size_px = 32;  ///< grid cell side for bucketing, level-0 pixels
-  int oversampling = 3;   ///< how many more candidates than wanted to detect before bucketing
+  int oversampling = 3;   ///< how many more candidates than wanted to detect before bucketing (1–100)
   int edge_threshold_px = 19;
 
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };
 
-/// Scales of the pyramid levels: scale_factor^level, level 0 … num_levels − 1.
+/// Scales of the pyramid levels: scale_factor^level, level 0 … num_levels − 1. Throws
+/// std::invalid_argument for invalid params.
 [[nodiscard]] std::vector<double> level_scales(const OrbParams& params);
 
 /// Features of `image` (converted to grey), at most num_features; `u_right` and `depth_m` are left
