@@ -8,7 +8,9 @@
 #include "vbic/planning/curve_sampling.hpp"
 #include "vbic/planning/curve_spec.hpp"
 
+#include <cmath>
 #include <fstream>
+#include <optional>
 #include <numbers>
 #include <sstream>
 
@@ -29,6 +31,34 @@ namespace {
 constexpr double kMaxPosition_m = 1000.0;   // |coordinate| of any position in W
 constexpr double kMaxBoxSize_m = 100.0;
 constexpr double kMaxFlight_s = 3600.0;      // take-off and scan together, estimated before take-off
+constexpr double kMaxWindGust_N = 1.0e6;     // what the simulator takes (sim/world.hpp)
+
+// The ranges of the keys that have one, shared by the parser (which names the line) and
+// validate() (which names the key, for a ScenarioFile made in code).
+struct Range {
+  double lo, hi;
+  const char* unit;
+};
+constexpr Range kControlRate{10, 2000, "Hz"};   // what the flight loop takes
+constexpr Range kCameraRate{0.1, 100, "Hz"};    // a real camera's; each frame is rendered
+constexpr Range kStandoff{0.1, 100, "m"};
+constexpr Range kScanSpeed{0.01, 2, "m/s"};
+constexpr Range kSlideSpeed{0.001, 1, "m/s"};
+constexpr Range kMaxAccel{0.001, 10, "m/s²"};
+constexpr Range kApproachSpeed{0.001, 1, "m/s"};
+constexpr Range kTouchSpeed{0.0005, 0.1, "m/s"};
+constexpr Range kForceRise{0.05, 30, "s"};
+struct WholeRange {
+  int lo, hi;
+};
+constexpr WholeRange kAnisotropy{1, 16};
+constexpr WholeRange kImageSide{16, 8192};
+constexpr WholeRange kPasses{1, 10};
+constexpr WholeRange kSamples{2, 100000};
+constexpr double kMaxTilt_deg = 80;
+constexpr double kMaxHfov_deg = 170;
+constexpr double kMaxArc_deg = 360;
+constexpr double kMaxVisionLatency_s = 0.5;
 
 std::string shortest(double v) {
   std::ostringstream out;
@@ -40,6 +70,83 @@ std::string vector_text(const Eigen::Vector3d& v) {
   std::ostringstream out;  // (not "[" + std::string: GCC 12 warns falsely of an overlap there)
   out << '[' << v.x() << ", " << v.y() << ", " << v.z() << ']';
   return out.str();
+}
+
+// A problem with a value derived from several keys, and the key it is most about.
+struct Problem {
+  std::string key;
+  std::string message;
+};
+
+// What is derived from several keys, before anything flies: the start outside the box's
+// footprint (plan_scan's condition), and a take-off and scan that end in reasonable time.
+std::optional<Problem> flight_problem(const ScenarioFile& s) {
+  const Eigen::Vector2d to_start = (s.robot.start_position_W - s.target.box_centre_W).head<2>();
+  const double half_footprint = 0.5 * s.target.box_size.head<2>().norm();
+  if (to_start.norm() <= half_footprint) {
+    return Problem{"robot.start_position",
+                   "'start_position' " + vector_text(s.robot.start_position_W) +
+                       " is inside the bounding box's footprint; expected a start more than " + shortest(half_footprint) +
+                       " m across from the box's centre " + vector_text(s.target.box_centre_W)};
+  }
+  // The path, as plan_scan lays it out: to the arc around the box, the arc on every pass,
+  // and the climbs between passes (an estimate within a few metres).
+  const double radius = s.scan.standoff_m + half_footprint + s.camera.X_BC.translation().x();
+  const double arc = s.scan.arc_deg * std::numbers::pi / 180;
+  const double path_m = to_start.norm() + radius + std::abs(s.robot.start_position_W.z() - s.target.box_centre_W.z()) +
+                        s.scan.passes * arc * radius + s.target.box_size.z();
+  const double flight_s = path_m / s.scan.speed_mps;
+  if (flight_s > kMaxFlight_s) {
+    return Problem{"scan.speed_mps",
+                   "the take-off and scan would fly about " + shortest(std::round(path_m)) + " m at scan.speed_mps = " +
+                       shortest(s.scan.speed_mps) + " m/s, about " + shortest(std::round(flight_s)) +
+                       " s; expected at most " + shortest(kMaxFlight_s) +
+                       " s (a faster scan, a start nearer the box or a shorter arc)"};
+  }
+  return std::nullopt;
+}
+
+// The curve, its plane and what is drawn in the world, through planning's own parsers: an
+// error found only in the plan phase would come after the whole take-off, scan and mapping.
+std::optional<Problem> curve_problem(const ScenarioFile& s) {
+  const std::string spec_text = "'spec' '" + s.curve.spec + "': ";
+  std::unique_ptr<planning::Curve> curve;
+  try {
+    const planning::CurveSpec spec = planning::parse_curve_spec(s.curve.spec);
+    std::vector<Eigen::Vector2d> polyline;
+    if (spec.kind == "polyline") {
+      std::filesystem::path p(spec.path);
+      if (p.is_relative()) p = s.path.parent_path() / p;  // as the mission resolves it
+      std::ifstream in(p);
+      if (!in) return Problem{"curve.spec", spec_text + "cannot open the polyline file '" + p.string() + "'"};
+      polyline = planning::parse_polyline_csv(in, p.string());
+    }
+    curve = planning::make_curve(spec, polyline);
+  } catch (const std::invalid_argument& e) {
+    return Problem{"curve.spec", spec_text + e.what()};
+  }
+  planning::CurvePlane plane;
+  try {
+    plane = planning::make_curve_plane(s.curve.origin_W, s.curve.direction_W, s.curve.up_W);
+  } catch (const std::invalid_argument& e) {
+    return Problem{"curve.up", "'up' " + (s.curve.up_W ? vector_text(*s.curve.up_W) : std::string("(world z)")) +
+                                   " and 'direction' " + vector_text(s.curve.direction_W) + " make no curve plane (" +
+                                   e.what() + ")"};
+  }
+  std::vector<planning::CurveSample> samples;
+  try {
+    samples = planning::sample_by_count(*curve, s.curve.samples);
+  } catch (const std::invalid_argument& e) {
+    return Problem{"curve.spec", spec_text + "cannot sample it: " + e.what()};
+  }
+  for (const planning::CurveSample& sample : samples) {
+    const Eigen::Vector3d p = plane.to_world(sample.xy);
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kMaxPosition_m) {
+      return Problem{"curve.spec", spec_text + "the curve reaches " + vector_text(p) + " in the world; expected within ±" +
+                                       shortest(kMaxPosition_m) + " m (a smaller curve)"};
+    }
+  }
+  return std::nullopt;
 }
 
 class ScenarioParser : public detail::YamlReader {
@@ -56,12 +163,12 @@ class ScenarioParser : public detail::YamlReader {
     }
   }
   /// Reads `key` of `map` into `value` when present, checking lo <= value <= hi (`unit` for the message).
-  void ranged(const YAML::Node& map, const char* key, double& value, double lo, double hi, const char* unit) const {
+  void ranged(const YAML::Node& map, const char* key, double& value, const Range& range) const {
     if (const YAML::Node n = map[key]) {
       const double v = number(n, key);
-      if (!(v >= lo && v <= hi)) {
-        fail(n, std::string("'") + key + "': expected a number in [" + shortest(lo) + ", " + shortest(hi) + "] " + unit +
-                    ", got " + n.Scalar());
+      if (!(v >= range.lo && v <= range.hi)) {
+        fail(n, std::string("'") + key + "': expected a number in [" + shortest(range.lo) + ", " + shortest(range.hi) +
+                    "] " + range.unit + ", got " + n.Scalar());
       }
       value = v;
     }
@@ -86,12 +193,12 @@ class ScenarioParser : public detail::YamlReader {
   void any_number(const YAML::Node& map, const char* key, double& value) const {
     if (const YAML::Node n = map[key]) value = number(n, key);
   }
-  void whole(const YAML::Node& map, const char* key, int& value, int min, int max) const {
+  void whole(const YAML::Node& map, const char* key, int& value, const WholeRange& range) const {
     if (const YAML::Node n = map[key]) {
       const double v = number(n, key);
-      if (v != std::floor(v) || v < min || v > max) {
-        fail(n, std::string("'") + key + "': expected a whole number in [" + std::to_string(min) + ", " +
-                    std::to_string(max) + "], got " + n.Scalar());
+      if (v != std::floor(v) || v < range.lo || v > range.hi) {
+        fail(n, std::string("'") + key + "': expected a whole number in [" + std::to_string(range.lo) + ", " +
+                    std::to_string(range.hi) + "], got " + n.Scalar());
       }
       value = static_cast<int>(v);
     }
@@ -136,7 +243,7 @@ class ScenarioParser : public detail::YamlReader {
     check_map(node, "robot", {"mass_kg", "tilt_deg", "tool_length_m", "max_thrust_N", "start_position", "start_yaw_deg"});
     positive(node, "mass_kg", r.mass_kg);
     any_number(node, "tilt_deg", r.tilt_deg);
-    if (std::abs(r.tilt_deg) >= 80) fail(node["tilt_deg"], "'tilt_deg': expected |tilt| < 80");
+    if (std::abs(r.tilt_deg) >= kMaxTilt_deg) fail(node["tilt_deg"], "'tilt_deg': expected |tilt| < " + shortest(kMaxTilt_deg));
     positive(node, "tool_length_m", r.tool_length_m);
     positive(node, "max_thrust_N", r.max_thrust_N);
     if (const YAML::Node p = node["start_position"]) r.start_position_W = position(p, "start_position");
@@ -146,7 +253,7 @@ class ScenarioParser : public detail::YamlReader {
   void gains(const YAML::Node& node, ScenarioFile::Gains& g) const {
     check_map(node, "gains", {"control_rate_hz", "free_flight_N_per_m", "rotational_N_m_per_rad", "normal_N_per_m",
                               "tangential_N_per_m", "tank_initial_J", "tank_min_J", "tank_max_J"});
-    ranged(node, "control_rate_hz", g.control_rate_hz, 10, 2000, "Hz");  // what the flight loop takes
+    ranged(node, "control_rate_hz", g.control_rate_hz, kControlRate);
     positive(node, "free_flight_N_per_m", g.free_flight_N_per_m);
     positive(node, "rotational_N_m_per_rad", g.rotational_N_m_per_rad);
     positive(node, "normal_N_per_m", g.normal_N_per_m);
@@ -165,24 +272,24 @@ class ScenarioParser : public detail::YamlReader {
                                "renderer", "anisotropy"});
     choice(node, "mode", c.mode, {"stereo", "rgbd"});
     choice(node, "renderer", c.renderer, {"osmesa", "egl"});
-    whole(node, "anisotropy", c.anisotropy, 1, 16);
-    whole(node, "width", c.width, 16, 8192);
-    whole(node, "height", c.height, 16, 8192);
+    whole(node, "anisotropy", c.anisotropy, kAnisotropy);
+    whole(node, "width", c.width, kImageSide);
+    whole(node, "height", c.height, kImageSide);
     positive(node, "hfov_deg", c.hfov_deg);
-    if (c.hfov_deg >= 170) fail(node["hfov_deg"], "'hfov_deg': expected < 170");
+    if (c.hfov_deg >= kMaxHfov_deg) fail(node["hfov_deg"], "'hfov_deg': expected < " + shortest(kMaxHfov_deg));
     positive(node, "baseline_m", c.baseline_m);
-    ranged(node, "rate_hz", c.rate_hz, 0.1, 100, "Hz");  // a real camera's; each frame is rendered
+    ranged(node, "rate_hz", c.rate_hz, kCameraRate);
     if (const YAML::Node m = node["mount"]) c.X_BC = pose(m);
     positive(node, "image_noise_sigma", c.image_noise_sigma, true);
   }
 
   void scan(const YAML::Node& node, ScenarioFile::Scan& s) const {
     check_map(node, "scan", {"standoff_m", "arc_deg", "passes", "speed_mps"});
-    ranged(node, "standoff_m", s.standoff_m, 0.1, 100, "m");
+    ranged(node, "standoff_m", s.standoff_m, kStandoff);
     positive(node, "arc_deg", s.arc_deg);
-    if (s.arc_deg > 360) fail(node["arc_deg"], "'arc_deg': expected at most 360");
-    whole(node, "passes", s.passes, 1, 10);
-    ranged(node, "speed_mps", s.speed_mps, 0.01, 2, "m/s");
+    if (s.arc_deg > kMaxArc_deg) fail(node["arc_deg"], "'arc_deg': expected at most " + shortest(kMaxArc_deg));
+    whole(node, "passes", s.passes, kPasses);
+    ranged(node, "speed_mps", s.speed_mps, kScanSpeed);
   }
 
   void curve(const YAML::Node& node, ScenarioFile::Curve& c) const {
@@ -194,7 +301,7 @@ class ScenarioParser : public detail::YamlReader {
     if (const YAML::Node d = node["direction"]) c.direction_W = vector<3>(d, "direction");
     if (c.direction_W.norm() < 1e-9) fail(node["direction"], "'direction': expected a non-zero vector");
     if (const YAML::Node u = node["up"]) c.up_W = vector<3>(u, "up");
-    whole(node, "samples", c.samples, 2, 100000);
+    whole(node, "samples", c.samples, kSamples);
     any_number(node, "roll_deg", c.roll_deg);
     choice(node, "method", c.method, {"fit", "dp", "dp_full"});
     positive(node, "smoothing_m", c.smoothing_m, true);
@@ -233,11 +340,11 @@ class ScenarioParser : public detail::YamlReader {
     }
     if (const YAML::Node n = root["timing"]) {
       check_map(n, "timing", {"slide_speed_mps", "max_accel_mps2", "approach_speed_mps", "touch_speed_mps", "force_rise_s"});
-      ranged(n, "slide_speed_mps", s.timing.slide_speed_mps, 0.001, 1, "m/s");
-      ranged(n, "max_accel_mps2", s.timing.max_accel_mps2, 0.001, 10, "m/s²");
-      ranged(n, "approach_speed_mps", s.timing.approach_speed_mps, 0.001, 1, "m/s");
-      ranged(n, "touch_speed_mps", s.timing.touch_speed_mps, 0.0005, 0.1, "m/s");
-      ranged(n, "force_rise_s", s.timing.force_rise_s, 0.05, 30, "s");
+      ranged(n, "slide_speed_mps", s.timing.slide_speed_mps, kSlideSpeed);
+      ranged(n, "max_accel_mps2", s.timing.max_accel_mps2, kMaxAccel);
+      ranged(n, "approach_speed_mps", s.timing.approach_speed_mps, kApproachSpeed);
+      ranged(n, "touch_speed_mps", s.timing.touch_speed_mps, kTouchSpeed);
+      ranged(n, "force_rise_s", s.timing.force_rise_s, kForceRise);
     }
     choice(root, "state_source", s.state_source, {"mocap", "visual"});
     if (const YAML::Node n = root["noise"]) {
@@ -247,85 +354,176 @@ class ScenarioParser : public detail::YamlReader {
       positive(n, "mocap_attitude_rad", s.noise.mocap_attitude_rad, true);
       positive(n, "mocap_latency_s", s.noise.mocap_latency_s, true);
       positive(n, "wind_gust_N", s.noise.wind_gust_N, true);
+      if (s.noise.wind_gust_N > kMaxWindGust_N) {
+        fail(n["wind_gust_N"], "'wind_gust_N': expected at most " + shortest(kMaxWindGust_N) + " N");
+      }
       positive(n, "imu_accel_bias_mps2", s.noise.imu_accel_bias_mps2, true);
       positive(n, "imu_gyro_bias_radps", s.noise.imu_gyro_bias_radps, true);
       positive(n, "vision_latency_s", s.noise.vision_latency_s, true);
-      if (s.noise.vision_latency_s > 0.5) fail(n["vision_latency_s"], "'vision_latency_s': expected at most 0.5 s");
+      if (s.noise.vision_latency_s > kMaxVisionLatency_s) {
+        fail(n["vision_latency_s"], "'vision_latency_s': expected at most " + shortest(kMaxVisionLatency_s) + " s");
+      }
     }
-    check_flight(root, s);
-    check_curve(root["curve"], s);
+    // What is derived from several keys, before anything flies (flight_problem, curve_problem),
+    // reported at the key it is most about.
+    const YAML::Node robot = root["robot"], scan = root["scan"], curve = root["curve"];
+    if (const auto problem = flight_problem(s)) {
+      const YAML::Node at = problem->key == "robot.start_position"
+                                ? (robot && robot["start_position"] ? robot["start_position"] : root["target"])
+                                : (scan && scan["speed_mps"] ? scan["speed_mps"] : root);
+      fail(at, problem->message);
+    }
+    if (const auto problem = curve_problem(s)) {
+      const YAML::Node at = problem->key == "curve.spec"
+                                ? (curve["spec"] ? curve["spec"] : curve)
+                                : (curve["up"] ? curve["up"] : (curve["direction"] ? curve["direction"] : curve));
+      fail(at, problem->message);
+    }
     return s;
   }
+};
 
-  // What is derived from several keys, before anything flies: the start outside the box's
-  // footprint (plan_scan's condition), and a take-off and scan that end in reasonable time.
-  void check_flight(const YAML::Node& root, const ScenarioFile& s) const {
-    const YAML::Node robot = root["robot"], scan = root["scan"];
-    const Eigen::Vector2d to_start = (s.robot.start_position_W - s.target.box_centre_W).head<2>();
-    const double half_footprint = 0.5 * s.target.box_size.head<2>().norm();
-    if (to_start.norm() <= half_footprint) {
-      fail(robot && robot["start_position"] ? robot["start_position"] : root["target"],
-           "'start_position' " + vector_text(s.robot.start_position_W) +
-               " is inside the bounding box's footprint; expected a start more than " + shortest(half_footprint) +
-               " m across from the box's centre " + vector_text(s.target.box_centre_W));
+// The checks of the parser, on a ScenarioFile made (or changed) in code: the same ranges, named
+// by dotted key instead of by line.
+class ScenarioChecker {
+ public:
+  explicit ScenarioChecker(const ScenarioFile& s) : s_(s) {}
+
+  void run() const {
+    const ScenarioFile& s = s_;
+    if (s.target.mesh.empty()) fail("target.mesh", "expected a mesh file, got none");
+    pose("target.pose", s.target.X_WT);
+    position("target.bounding_box.centre", s.target.box_centre_W);
+    if (!(s.target.box_size.allFinite() && s.target.box_size.minCoeff() > 0 && s.target.box_size.maxCoeff() <= kMaxBoxSize_m)) {
+      fail("target.bounding_box.size", "expected three numbers in (0, " + shortest(kMaxBoxSize_m) + "] m, got " +
+                                           vector_text(s.target.box_size));
     }
-    // The path, as plan_scan lays it out: to the arc around the box, the arc on every pass,
-    // and the climbs between passes (an estimate within a few metres).
-    const double radius = s.scan.standoff_m + half_footprint + s.camera.X_BC.translation().x();
-    const double arc = s.scan.arc_deg * std::numbers::pi / 180;
-    const double path_m = to_start.norm() + radius + std::abs(s.robot.start_position_W.z() - s.target.box_centre_W.z()) +
-                          s.scan.passes * arc * radius + s.target.box_size.z();
-    const double flight_s = path_m / s.scan.speed_mps;
-    if (flight_s > kMaxFlight_s) {
-      fail(scan && scan["speed_mps"] ? scan["speed_mps"] : root,
-           "the take-off and scan would fly about " + shortest(std::round(path_m)) + " m at scan.speed_mps = " +
-               shortest(s.scan.speed_mps) + " m/s, about " + shortest(std::round(flight_s)) + " s; expected at most " +
-               shortest(kMaxFlight_s) + " s (a faster scan, a start nearer the box or a shorter arc)");
+    positive("target.stiffness_N_per_m", s.target.stiffness_N_per_m);
+    non_negative("target.damping_N_s_per_m", s.target.damping_N_s_per_m);
+    non_negative("target.friction", s.target.friction);
+
+    positive("robot.mass_kg", s.robot.mass_kg);
+    if (!(std::abs(s.robot.tilt_deg) < kMaxTilt_deg)) fail("robot.tilt_deg", "expected |tilt| < " + shortest(kMaxTilt_deg) + ", got " + shortest(s.robot.tilt_deg));
+    positive("robot.tool_length_m", s.robot.tool_length_m);
+    positive("robot.max_thrust_N", s.robot.max_thrust_N);
+    position("robot.start_position", s.robot.start_position_W);
+    finite("robot.start_yaw_deg", s.robot.start_yaw_deg);
+
+    ranged("gains.control_rate_hz", s.gains.control_rate_hz, kControlRate);
+    positive("gains.free_flight_N_per_m", s.gains.free_flight_N_per_m);
+    positive("gains.rotational_N_m_per_rad", s.gains.rotational_N_m_per_rad);
+    positive("gains.normal_N_per_m", s.gains.normal_N_per_m);
+    positive("gains.tangential_N_per_m", s.gains.tangential_N_per_m);
+    positive("gains.tank_initial_J", s.gains.tank_initial_J);
+    positive("gains.tank_min_J", s.gains.tank_min_J);
+    positive("gains.tank_max_J", s.gains.tank_max_J);
+    if (!(s.gains.tank_min_J <= s.gains.tank_initial_J && s.gains.tank_initial_J <= s.gains.tank_max_J)) {
+      fail("gains", "expected tank_min_J <= tank_initial_J <= tank_max_J, got " + std::to_string(s.gains.tank_min_J) + ", " +
+                        std::to_string(s.gains.tank_initial_J) + ", " + std::to_string(s.gains.tank_max_J));
     }
+
+    choice("camera.mode", s.camera.mode, {"stereo", "rgbd"});
+    choice("camera.renderer", s.camera.renderer, {"osmesa", "egl"});
+    whole("camera.anisotropy", s.camera.anisotropy, kAnisotropy);
+    whole("camera.width", s.camera.width, kImageSide);
+    whole("camera.height", s.camera.height, kImageSide);
+    positive("camera.hfov_deg", s.camera.hfov_deg);
+    if (!(s.camera.hfov_deg < kMaxHfov_deg)) fail("camera.hfov_deg", "expected < " + shortest(kMaxHfov_deg) + ", got " + shortest(s.camera.hfov_deg));
+    positive("camera.baseline_m", s.camera.baseline_m);
+    ranged("camera.rate_hz", s.camera.rate_hz, kCameraRate);
+    pose("camera.mount", s.camera.X_BC);
+    non_negative("camera.image_noise_sigma", s.camera.image_noise_sigma);
+
+    ranged("scan.standoff_m", s.scan.standoff_m, kStandoff);
+    positive("scan.arc_deg", s.scan.arc_deg);
+    if (!(s.scan.arc_deg <= kMaxArc_deg)) fail("scan.arc_deg", "expected at most " + shortest(kMaxArc_deg) + ", got " + shortest(s.scan.arc_deg));
+    whole("scan.passes", s.scan.passes, kPasses);
+    ranged("scan.speed_mps", s.scan.speed_mps, kScanSpeed);
+
+    position("curve.origin", s.curve.origin_W);
+    if (!(s.curve.direction_W.allFinite() && s.curve.direction_W.norm() >= 1e-9)) {
+      fail("curve.direction", "expected a finite non-zero vector, got " + vector_text(s.curve.direction_W));
+    }
+    if (s.curve.up_W && !s.curve.up_W->allFinite()) fail("curve.up", "expected three finite numbers, got " + vector_text(*s.curve.up_W));
+    whole("curve.samples", s.curve.samples, kSamples);
+    finite("curve.roll_deg", s.curve.roll_deg);
+    choice("curve.method", s.curve.method, {"fit", "dp", "dp_full"});
+    non_negative("curve.smoothing_m", s.curve.smoothing_m);
+    non_negative("curve.bridge_gaps_m", s.curve.bridge_gaps_m);
+
+    non_negative("force.start_N", s.force.start_N);
+    non_negative("force.end_N", s.force.end_N);
+
+    ranged("timing.slide_speed_mps", s.timing.slide_speed_mps, kSlideSpeed);
+    ranged("timing.max_accel_mps2", s.timing.max_accel_mps2, kMaxAccel);
+    ranged("timing.approach_speed_mps", s.timing.approach_speed_mps, kApproachSpeed);
+    ranged("timing.touch_speed_mps", s.timing.touch_speed_mps, kTouchSpeed);
+    ranged("timing.force_rise_s", s.timing.force_rise_s, kForceRise);
+
+    choice("state_source", s.state_source, {"mocap", "visual"});
+
+    non_negative("noise.mocap_position_m", s.noise.mocap_position_m);
+    non_negative("noise.mocap_attitude_rad", s.noise.mocap_attitude_rad);
+    non_negative("noise.mocap_latency_s", s.noise.mocap_latency_s);
+    non_negative("noise.wind_gust_N", s.noise.wind_gust_N);
+    if (s.noise.wind_gust_N > kMaxWindGust_N) fail("noise.wind_gust_N", "expected at most " + shortest(kMaxWindGust_N) + " N");
+    non_negative("noise.imu_accel_bias_mps2", s.noise.imu_accel_bias_mps2);
+    non_negative("noise.imu_gyro_bias_radps", s.noise.imu_gyro_bias_radps);
+    non_negative("noise.vision_latency_s", s.noise.vision_latency_s);
+    if (s.noise.vision_latency_s > kMaxVisionLatency_s) {
+      fail("noise.vision_latency_s", "expected at most " + shortest(kMaxVisionLatency_s) + " s");
+    }
+
+    if (const auto problem = flight_problem(s)) fail(problem->key, problem->message);
+    if (const auto problem = curve_problem(s)) fail(problem->key, problem->message);
   }
 
-  // The curve, its plane and what is drawn in the world, through planning's own parsers: an
-  // error found only in the plan phase would come after the whole take-off, scan and mapping.
-  void check_curve(const YAML::Node& node, const ScenarioFile& s) const {
-    const YAML::Node spec_node = node["spec"] ? node["spec"] : node;
-    const std::string spec_text = "'spec' '" + s.curve.spec + "': ";
-    std::unique_ptr<planning::Curve> curve;
-    try {
-      const planning::CurveSpec spec = planning::parse_curve_spec(s.curve.spec);
-      std::vector<Eigen::Vector2d> polyline;
-      if (spec.kind == "polyline") {
-        std::filesystem::path p(spec.path);
-        if (p.is_relative()) p = path().parent_path() / p;  // as the mission resolves it
-        std::ifstream in(p);
-        if (!in) fail(spec_node, spec_text + "cannot open the polyline file '" + p.string() + "'");
-        polyline = planning::parse_polyline_csv(in, p.string());
-      }
-      curve = planning::make_curve(spec, polyline);
-    } catch (const std::invalid_argument& e) {
-      fail(spec_node, spec_text + e.what());
-    }
-    planning::CurvePlane plane;
-    try {
-      plane = planning::make_curve_plane(s.curve.origin_W, s.curve.direction_W, s.curve.up_W);
-    } catch (const std::invalid_argument& e) {
-      const YAML::Node at = node["up"] ? node["up"] : (node["direction"] ? node["direction"] : node);
-      fail(at, "'up' " + (s.curve.up_W ? vector_text(*s.curve.up_W) : std::string("(world z)")) + " and 'direction' " +
-                   vector_text(s.curve.direction_W) + " make no curve plane (" + e.what() + ")");
-    }
-    std::vector<planning::CurveSample> samples;
-    try {
-      samples = planning::sample_by_count(*curve, s.curve.samples);
-    } catch (const std::invalid_argument& e) {
-      fail(spec_node, spec_text + "cannot sample it: " + e.what());
-    }
-    for (const planning::CurveSample& sample : samples) {
-      const Eigen::Vector3d p = plane.to_world(sample.xy);
-      if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kMaxPosition_m) {
-        fail(spec_node, spec_text + "the curve reaches " + vector_text(p) + " in the world; expected within ±" +
-                            shortest(kMaxPosition_m) + " m (a smaller curve)");
-      }
+ private:
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw std::invalid_argument("scenario '" + s_.path.string() + "': '" + key + "': " + what);
+  }
+  void finite(const std::string& key, double v) const {
+    if (!std::isfinite(v)) fail(key, "expected a finite number, got " + shortest(v));
+  }
+  void positive(const std::string& key, double v) const {
+    if (!(std::isfinite(v) && v > 0)) fail(key, "expected a finite number > 0, got " + shortest(v));
+  }
+  void non_negative(const std::string& key, double v) const {
+    if (!(std::isfinite(v) && v >= 0)) fail(key, "expected a finite number >= 0, got " + shortest(v));
+  }
+  void ranged(const std::string& key, double v, const Range& range) const {
+    if (!(v >= range.lo && v <= range.hi)) {
+      fail(key, "expected a number in [" + shortest(range.lo) + ", " + shortest(range.hi) + "] " + range.unit + ", got " +
+                    shortest(v));
     }
   }
+  void whole(const std::string& key, int v, const WholeRange& range) const {
+    if (v < range.lo || v > range.hi) {
+      fail(key, "expected a whole number in [" + std::to_string(range.lo) + ", " + std::to_string(range.hi) + "], got " +
+                    std::to_string(v));
+    }
+  }
+  void choice(const std::string& key, const std::string& value, std::initializer_list<const char*> allowed) const {
+    std::string list;
+    for (const char* a : allowed) {
+      if (value == a) return;
+      list += list.empty() ? a : std::string(", ") + a;
+    }
+    fail(key, "expected one of " + list + ", got '" + value + "'");
+  }
+  void position(const std::string& key, const Eigen::Vector3d& p) const {
+    if (!(p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxPosition_m)) {
+      fail(key, "expected coordinates within ±" + shortest(kMaxPosition_m) + " m, got " + vector_text(p));
+    }
+  }
+  void pose(const std::string& key, const geometry::Posed& X) const {
+    if (!X.matrix().allFinite() || !geometry::is_rotation(Eigen::Matrix3d(X.linear()), 1e-6)) {
+      fail(key, "expected a finite rigid motion (a rotation orthonormal to 1e-6)");
+    }
+    position(key + ".position", X.translation());
+  }
+
+  const ScenarioFile& s_;
 };
 
 }  // namespace
@@ -368,7 +566,16 @@ ScenarioFile load_scenario_file(const std::filesystem::path& path, const std::ve
     chain.back()[keys.back()] = value;
     parser.add_origin(value, "--set '" + text + "'");
   }
-  return parser.scenario(root);
+  ScenarioFile scenario = parser.scenario(root);
+  // Every value was checked where it was read; the same checks by key are a backstop.
+  try {
+    validate(scenario);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(e.what());
+  }
+  return scenario;
 }
+
+void validate(const ScenarioFile& scenario) { ScenarioChecker(scenario).run(); }
 
 }  // namespace vbic::io

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <filesystem>
 #include <fstream>
 
@@ -165,6 +167,52 @@ TEST(ScenarioFile, TheCurveIsCheckedWhenTheFileIsRead) {
   expect_error(box + "curve:\n  origin: [0.8, 0, 1.5]\n  spec: polyline:" + csv.filename().string() + "\n",
                "line 6: 'spec' 'polyline:vbic_scenario_file_curve.csv': ");
   std::filesystem::remove(csv);
+}
+
+TEST(ScenarioFile, ValidateRejectsEmptyNonFiniteAndHugeValuesByKey) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  // Every file in the tree passes; a ScenarioFile made in code gets the same checks by key.
+  for (const char* dir : {"data/scenarios", "tests/scenario/data"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().extension() != ".yaml") continue;
+      EXPECT_NO_THROW(validate(load_scenario_file(entry.path()))) << entry.path();
+    }
+  }
+  const ScenarioFile good = load_scenario_file("data/scenarios/half_cylinder.yaml");
+  const auto with = [&](auto change) {
+    return [=] {
+      ScenarioFile s = good;
+      change(s);
+      validate(s);
+    };
+  };
+  vbic::testing::expect_all_rejected({
+      {"no mesh", with([](auto& s) { s.target.mesh.clear(); }), "'target.mesh'"},
+      {"target pose NaN", with([&](auto& s) { s.target.X_WT.translation().x() = kNaN; }), "'target.pose'"},
+      {"box size 0", with([](auto& s) { s.target.box_size.z() = 0; }), "'target.bounding_box.size'"},
+      {"stiffness inf", with([&](auto& s) { s.target.stiffness_N_per_m = kInf; }), "'target.stiffness_N_per_m'"},
+      {"tilt 85", with([](auto& s) { s.robot.tilt_deg = 85; }), "'robot.tilt_deg'"},
+      {"start 1e300", with([&](auto& s) { s.robot.start_position_W.z() = kHuge; }), "'robot.start_position'"},
+      {"control 1 Hz", with([](auto& s) { s.gains.control_rate_hz = 1; }), "'gains.control_rate_hz'"},
+      {"tanks out of order", with([](auto& s) { s.gains.tank_min_J = 1000; }), "'gains'"},
+      {"camera mode bogus", with([](auto& s) { s.camera.mode = "mono"; }), "'camera.mode'"},
+      {"camera width 0", with([](auto& s) { s.camera.width = 0; }), "'camera.width'"},
+      {"camera rate NaN", with([&](auto& s) { s.camera.rate_hz = kNaN; }), "'camera.rate_hz'"},
+      {"camera mount NaN", with([&](auto& s) { s.camera.X_BC.linear()(0, 0) = kNaN; }), "'camera.mount'"},
+      {"passes 11", with([](auto& s) { s.scan.passes = 11; }), "'scan.passes'"},
+      {"direction zero", with([](auto& s) { s.curve.direction_W.setZero(); }), "'curve.direction'"},
+      {"up NaN", with([&](auto& s) { s.curve.up_W = Eigen::Vector3d(0, 0, kNaN); }), "'curve.up'"},
+      {"up along the direction", with([](auto& s) { s.curve.up_W = s.curve.direction_W; }), "'curve.up'"},
+      {"method bogus", with([](auto& s) { s.curve.method = "mls"; }), "'curve.method'"},
+      {"force -1", with([](auto& s) { s.force.end_N = -1; }), "'force.end_N'"},
+      {"touch 1 m/s", with([](auto& s) { s.timing.touch_speed_mps = 1; }), "'timing.touch_speed_mps'"},
+      {"latency 2 s", with([](auto& s) { s.noise.vision_latency_s = 2; }), "'noise.vision_latency_s'"},
+      {"start inside the box", with([](auto& s) { s.robot.start_position_W = s.target.box_centre_W; }), "'robot.start_position'"},
+      {"an hour-long scan", with([](auto& s) { s.scan.arc_deg = 360; s.scan.speed_mps = 0.01; s.robot.start_position_W.x() = -900; }), "'scan.speed_mps'"},
+      {"a curve too large for the world", with([](auto& s) { s.curve.spec = "circle:r=5000"; }), "'curve.spec'"},
+  });
 }
 
 }  // namespace

@@ -123,4 +123,11 @@ struct ScenarioFile {
 [[nodiscard]] ScenarioFile load_scenario_file(const std::filesystem::path& path,
                                               const std::vector<std::string>& overrides = {});
 
+/// The checks load_scenario_file() makes, on a ScenarioFile made or changed in code: every value
+/// finite and within the range docs/scenario.md gives, positions within ±1000 m, the choices
+/// known, the start outside the box's footprint, a take-off and scan of at most an hour, and a
+/// curve spec, plane and samples that make a curve within reach (a polyline file is read).
+/// Throws std::invalid_argument "scenario '<path>': '<dotted.key>': ..." naming the first bad key.
+void validate(const ScenarioFile& scenario);
+
 }  // namespace vbic::io
