@@ -1,6 +1,9 @@
 #include "vbic/scenario/default_gains.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace vbic::scenario {
 namespace {
@@ -22,8 +25,23 @@ Eigen::Matrix<double, 6, 6> damping_for(const robot::MultirotorDescription& robo
   return d.asDiagonal();
 }
 
-control::ImpedanceGains base(const robot::MultirotorDescription& robot) {
+void validate(const GainChoice& c) {
+  const std::pair<double, const char*> fields[] = {{c.translational_N_per_m, "translational_N_per_m"},
+                                                   {c.rotational_N_m_per_rad, "rotational_N_m_per_rad"},
+                                                   {c.damping_ratio, "damping_ratio"},
+                                                   {c.normal_N_per_m, "normal_N_per_m"},
+                                                   {c.tangential_N_per_m, "tangential_N_per_m"},
+                                                   {c.interaction_damping_ratio, "interaction_damping_ratio"}};
+  for (const auto& [v, name] : fields) {
+    if (!(std::isfinite(v) && v >= 0)) {
+      throw std::invalid_argument(std::string("GainChoice: ") + name + " must be finite and >= 0, got " + std::to_string(v));
+    }
+  }
+}
+
+control::ImpedanceGains base(const robot::MultirotorDescription& robot, const GainChoice& c) {
   robot.validate();
+  validate(c);
   control::ImpedanceGains g;
   g.mass_kg = robot.mass_kg;
   g.X_BE = robot.tool.X_BE;
@@ -33,7 +51,7 @@ control::ImpedanceGains base(const robot::MultirotorDescription& robot) {
 }  // namespace
 
 control::ImpedanceGains free_flight_gains(const robot::MultirotorDescription& robot, const GainChoice& c) {
-  control::ImpedanceGains g = base(robot);
+  control::ImpedanceGains g = base(robot, c);
   const Eigen::Vector3d k_t = Eigen::Vector3d::Constant(c.translational_N_per_m);
   const Eigen::Vector3d k_o = Eigen::Vector3d::Constant(c.rotational_N_m_per_rad);
   g.stiffness = control::SpringStiffness::diagonal(k_t, k_o);
@@ -43,7 +61,7 @@ control::ImpedanceGains free_flight_gains(const robot::MultirotorDescription& ro
 }
 
 control::ImpedanceGains interaction_gains(const robot::MultirotorDescription& robot, const GainChoice& c) {
-  control::ImpedanceGains g = base(robot);
+  control::ImpedanceGains g = base(robot, c);
   const Eigen::Vector3d k_t(c.normal_N_per_m, c.tangential_N_per_m, c.tangential_N_per_m);
   const Eigen::Vector3d k_o = Eigen::Vector3d::Constant(c.rotational_N_m_per_rad);
   g.stiffness = control::SpringStiffness::diagonal(k_t, k_o);

@@ -6,6 +6,16 @@
 #include <utility>
 
 namespace vbic::scenario {
+namespace {
+constexpr double kMaxStepsPerRun = 1e9;
+
+// The members below are built from the params (the motor model from 1 / control_rate_hz):
+// validate them first, so that a bad value is reported by its own name.
+const FlightLoopParams& validated(const FlightLoopParams& params) {
+  params.validate();
+  return params;
+}
+}  // namespace
 
 void FlightLoopParams::validate() const {
   if (!(std::isfinite(control_rate_hz) && control_rate_hz >= 10 && control_rate_hz <= 2000)) {
@@ -19,7 +29,7 @@ void FlightLoopParams::validate() const {
 
 FlightLoop::FlightLoop(sim::World& world, const FlightLoopParams& params)
     : world_(world),
-      params_(params),
+      params_(validated(params)),
       allocator_(world.robot()),
       tank_(params.tank),
       mocap_(params.mocap),
@@ -119,6 +129,11 @@ void FlightLoop::run_for(double duration_s, const std::function<void(const LoopS
     throw std::invalid_argument("FlightLoop::run_for: duration_s must be finite and >= 0");
   }
   const double h = world_.step_s();
+  // A billion steps is days of simulated time and ages of wall time; beyond, lround overflows.
+  if (!(duration_s / h <= kMaxStepsPerRun)) {
+    throw std::invalid_argument("FlightLoop::run_for: duration_s " + std::to_string(duration_s) + " is more than 1e9 physics steps of " +
+                                std::to_string(h) + " s");
+  }
   const long steps = std::lround(duration_s / h);
   for (long k = 0; k < steps; ++k) {
     const double t = world_.time_s();

@@ -289,6 +289,9 @@ MissionResult run_mission(const io::ScenarioFile& scenario, const MissionOptions
   if (scenario.state_source != "mocap" && scenario.state_source != "visual") {
     throw std::invalid_argument("run_mission: state_source must be 'mocap' or 'visual', got '" + scenario.state_source + "'");
   }
+  // A ScenarioFile made or changed in code has not been through the file's checks: a camera at
+  // 1e9 Hz or a scan at 1e-9 m/s would stall simulated time or grow the log without bound.
+  io::validate(scenario);
   detail::Mission mission(scenario, options);
   return mission.run();
 }

@@ -1,8 +1,12 @@
 #include "vbic/scenario/robot_model.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <numbers>
 
 namespace vbic::scenario {
@@ -10,6 +14,7 @@ namespace {
 
 // A closed cylinder from a to b of radius r with n sides, appended to `mesh`.
 void add_cylinder(io::TriangleMesh& mesh, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, int n = 16) {
+  if (!((b - a).norm() > 0)) return;  // nothing to draw (a rotor or tip at the hub): no NaN axis
   const Eigen::Vector3d axis = (b - a).normalized();
   const Eigen::Vector3d u = axis.unitOrthogonal();
   const Eigen::Vector3d v = axis.cross(u);
@@ -57,6 +62,16 @@ void add_sphere(io::TriangleMesh& mesh, const Eigen::Vector3d& c, double r, int 
 
 std::vector<io::TriangleMesh> make_robot_model(const robot::MultirotorDescription& robot) {
   robot.validate();
+  // The meshes hold float positions: the parts must lie well within the coordinate bound.
+  const auto reach = [](const Eigen::Vector3d& p, double r) { return p.cwiseAbs().maxCoeff() + r; };
+  for (std::size_t i = 0; i < robot.rotors.size(); ++i) {
+    if (reach(robot.rotors[i].p_BR, 0.2) > geometry::kMaxCoordinate_m) {
+      throw std::invalid_argument("make_robot_model: rotor " + std::to_string(i) + " is beyond ±1e6 m of the body");
+    }
+  }
+  if (reach(robot.tool.p_B_tip_centre(), 2.0 * robot.tool.tip_radius_m) > geometry::kMaxCoordinate_m) {
+    throw std::invalid_argument("make_robot_model: the tool's tip is beyond ±1e6 m of the body");
+  }
   io::TriangleMesh frame, rotors, tool;
   frame.diffuse_rgb = Eigen::Vector3f(0.2f, 0.2f, 0.22f);
   rotors.diffuse_rgb = Eigen::Vector3f(0.75f, 0.75f, 0.78f);

@@ -1,21 +1,55 @@
 #include "vbic/scenario/scan_path.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace vbic::scenario {
+namespace {
+constexpr int kMaxPasses = 1000;
+constexpr double kMaxViewpoints = 100000;
+
+void require_bounded(const Eigen::Vector3d& p, const char* what) {
+  if (!(p.allFinite() && p.cwiseAbs().maxCoeff() <= geometry::kMaxCoordinate_m)) {
+    throw std::invalid_argument(std::string("plan_scan: ") + what + " must be finite, within ±1e6 m");
+  }
+}
+
+void require_rigid(const geometry::Posed& X, const char* what) {
+  if (!X.matrix().allFinite() || !geometry::is_rotation(Eigen::Matrix3d(X.linear()), 1e-6)) {
+    throw std::invalid_argument(std::string("plan_scan: ") + what + " must be a finite rigid motion");
+  }
+  require_bounded(X.translation(), what);
+}
+}  // namespace
 
 void ScanParams::validate() const {
-  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!positive(standoff_m) || !positive(speed_mps) || !positive(angular_speed_radps) || !positive(waypoint_spacing_deg)) {
-    throw std::invalid_argument("ScanParams: standoff, speeds and waypoint spacing must be > 0");
+  const auto fail = [](const std::string& what) { throw std::invalid_argument("ScanParams: " + what); };
+  const std::pair<double, const char*> positives[] = {{standoff_m, "standoff_m"},
+                                                      {speed_mps, "speed_mps"},
+                                                      {angular_speed_radps, "angular_speed_radps"},
+                                                      {waypoint_spacing_deg, "waypoint_spacing_deg"}};
+  for (const auto& [v, name] : positives) {
+    if (!(std::isfinite(v) && v > 0)) fail(std::string(name) + " must be finite and > 0, got " + std::to_string(v));
   }
-  if (!(std::isfinite(arc_deg) && arc_deg > 0 && arc_deg <= 360)) throw std::invalid_argument("ScanParams: arc_deg must be in (0, 360]");
-  if (passes < 1) throw std::invalid_argument("ScanParams: passes must be >= 1");
-  if (!std::isfinite(min_height_m)) throw std::invalid_argument("ScanParams: min_height_m must be finite");
+  if (standoff_m > geometry::kMaxCoordinate_m) fail("standoff_m must be at most 1e6 m, got " + std::to_string(standoff_m));
+  if (!(std::isfinite(arc_deg) && arc_deg > 0 && arc_deg <= 360)) fail("arc_deg must be in (0, 360], got " + std::to_string(arc_deg));
+  if (passes < 1 || passes > kMaxPasses) fail("passes must be in [1, 1000], got " + std::to_string(passes));
+  // The viewpoints are counted as an int, and each becomes a ramp: a 1e-300° spacing would
+  // overflow the count (undefined) or fill the memory.
+  if (!(passes * (std::ceil(arc_deg / waypoint_spacing_deg) + 1) <= kMaxViewpoints)) {
+    fail("waypoint_spacing_deg " + std::to_string(waypoint_spacing_deg) + " over " + std::to_string(arc_deg) + " deg in " +
+         std::to_string(passes) + " passes gives more than 100000 viewpoints");
+  }
+  if (!(std::isfinite(min_height_m) && std::abs(min_height_m) <= geometry::kMaxCoordinate_m)) {
+    fail("min_height_m must be finite, within ±1e6 m, got " + std::to_string(min_height_m));
+  }
 }
 
 SetpointRamp chain_ramps(const std::vector<geometry::Posed>& X_WD, double speed_mps, double angular_speed_radps) {
@@ -45,6 +79,11 @@ ScanPlan plan_scan(const Eigen::Vector3d& c, const Eigen::Vector3d& size, const 
   if (!c.allFinite() || !size.allFinite() || size.minCoeff() <= 0) {
     throw std::invalid_argument("plan_scan: the box needs a finite centre and a size > 0 on every axis");
   }
+  require_bounded(c, "the box's centre");
+  require_bounded(size, "the box's size");
+  require_bounded(p_W_start, "p_W_start");
+  require_rigid(X_BC, "X_BC");
+  require_rigid(X_BE, "X_BE");
   const Eigen::Vector2d to_start = (p_W_start - c).head<2>();
   const double half_footprint = 0.5 * size.head<2>().norm();
   if (!p_W_start.allFinite() || to_start.norm() <= half_footprint) {

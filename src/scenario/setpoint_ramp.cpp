@@ -1,5 +1,7 @@
 #include "vbic/scenario/setpoint_ramp.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -14,7 +16,15 @@ void require_rigid(const geometry::Posed& X_WA, const geometry::Posed& X_WB, con
     if (!X->matrix().allFinite() || !geometry::is_rotation(Eigen::Matrix3d(X->linear()))) {
       throw std::invalid_argument(std::string(who) + ": poses must be finite rigid motions");
     }
+    if (X->translation().cwiseAbs().maxCoeff() > geometry::kMaxCoordinate_m) {
+      throw std::invalid_argument(std::string(who) + ": poses must be within ±1e6 m (geometry::kMaxCoordinate_m)");
+    }
   }
+}
+
+// The sources are called with the trajectory clock: a NaN there would be a NaN pose.
+void require_finite_tau(double tau, const char* who) {
+  if (!std::isfinite(tau)) throw std::invalid_argument(std::string(who) + ": the trajectory time must be finite");
 }
 
 }  // namespace
@@ -31,9 +41,14 @@ SetpointRamp make_setpoint_ramp(const geometry::Posed& X_WA, const geometry::Pos
   const geometry::Twistd xi = geometry::log_se3(geometry::Posed(geometry::inverse(X_WA) * X_WB));
   const double distance = (X_WB.translation() - X_WA.translation()).norm();
   const double duration = std::max({distance / speed_mps, xi.head<3>().norm() / angular_speed_radps, 1e-3});
+  if (!std::isfinite(duration)) {
+    throw std::invalid_argument("make_setpoint_ramp: the duration overflows (speed_mps " + std::to_string(speed_mps) +
+                                ", angular_speed_radps " + std::to_string(angular_speed_radps) + ")");
+  }
   SetpointRamp ramp;
   ramp.duration_s = duration;
   ramp.source = [X_WA, xi, duration, force_from_N, force_to_N](double tau) {
+    require_finite_tau(tau, "make_setpoint_ramp");
     const double s = std::clamp(tau / duration, 0.0, 1.0);
     SetpointSample sample;
     sample.X_WD = X_WA * geometry::exp_se3(geometry::Twistd(s * xi));
@@ -74,6 +89,11 @@ SetpointRamp make_press_ramp(const geometry::Posed& X_WA, const geometry::Posed&
   const auto particular = [h, c](double t) { return h(t, 0) - c * h(t, 1) + c * c * h(t, 2) - c * c * c * h(t, 3); };
   const double start_offset = particular(0.0);
   const double sigma_T = c > 0 ? particular(T) - start_offset * std::exp(-T / c) : 1.0;
+  // A rise far shorter than the lag (1e-300 s against 1 s) makes h's derivatives overflow.
+  if (!(std::isfinite(start_offset) && std::isfinite(sigma_T) && std::isfinite(T + 5 * c))) {
+    throw std::invalid_argument("make_press_ramp: rise_s " + std::to_string(rise_s) + " against lag_s " +
+                                std::to_string(lag_s) + " overflows the force profile");
+  }
   const auto sigma = [=](double t) {
     if (c == 0) return h(t, 0);
     if (t <= T) return particular(t) - start_offset * std::exp(-t / c);
@@ -82,6 +102,7 @@ SetpointRamp make_press_ramp(const geometry::Posed& X_WA, const geometry::Posed&
   SetpointRamp ramp;
   ramp.duration_s = T + 5 * c;
   ramp.source = [=](double tau) {
+    require_finite_tau(tau, "make_press_ramp");
     const double t = std::max(tau, 0.0);
     const double s = sigma(t);
     const double ds = c > 0 ? (h(t, 0) - s) / c : h(t, 1);

@@ -4,24 +4,42 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace vbic::scenario {
 
 void VisualInertialParams::validate() const {
-  const bool ok = std::isfinite(position_frequency_radps) && position_frequency_radps > 0 && std::isfinite(position_damping) &&
-                  position_damping > 0 && std::isfinite(attitude_gain) && attitude_gain > 0 && attitude_gain <= 1 &&
-                  std::isfinite(bias_frequency_radps) && bias_frequency_radps >= 0 &&
-                  std::isfinite(gravity_mps2) && std::isfinite(history_s) && history_s > 0;
-  if (!ok) {
-    throw std::invalid_argument("VisualInertialParams: gains must be > 0 (attitude_gain ≤ 1, bias_frequency_radps ≥ 0), all finite");
-  }
+  const auto require = [](bool ok, const char* name, double v, const char* expected) {
+    if (!ok) {
+      throw std::invalid_argument(std::string("VisualInertialParams: ") + name + " must be " + expected + ", got " +
+                                  std::to_string(v));
+    }
+  };
+  const auto finite = [](double v) { return std::isfinite(v); };
+  require(finite(position_frequency_radps) && position_frequency_radps > 0, "position_frequency_radps",
+          position_frequency_radps, "finite and > 0");
+  require(finite(position_damping) && position_damping > 0, "position_damping", position_damping, "finite and > 0");
+  require(finite(attitude_gain) && attitude_gain > 0 && attitude_gain <= 1, "attitude_gain", attitude_gain, "in (0, 1]");
+  require(finite(bias_frequency_radps) && bias_frequency_radps >= 0, "bias_frequency_radps", bias_frequency_radps,
+          "finite and >= 0");
+  require(finite(gravity_mps2), "gravity_mps2", gravity_mps2, "finite");
+  require(finite(history_s) && history_s > 0, "history_s", history_s, "finite and > 0");
 }
+
+namespace {
+bool rigid(const geometry::Posed& X) {
+  return X.matrix().allFinite() && geometry::is_rotation(Eigen::Matrix3d(X.linear()), 1e-6);
+}
+bool finite_state(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Matrix3d& R) {
+  return p.allFinite() && v.allFinite() && R.allFinite();
+}
+}  // namespace
 
 VisualInertialEstimator::VisualInertialEstimator(const sim::BodyState& initial, double t_s, const VisualInertialParams& params)
     : params_(params) {
   params_.validate();
-  if (!initial.X_WB.matrix().allFinite() || !initial.V_B.allFinite() || !std::isfinite(t_s)) {
-    throw std::invalid_argument("VisualInertialEstimator: the initial state must be finite");
+  if (!rigid(initial.X_WB) || !initial.V_B.allFinite() || !std::isfinite(t_s)) {
+    throw std::invalid_argument("VisualInertialEstimator: the initial state must be finite, X_WB a rigid motion");
   }
   now_.t = t_s;
   now_.p_W = initial.X_WB.translation();
@@ -48,18 +66,24 @@ void VisualInertialEstimator::propagate(const sim::ImuSample& imu, double dt_s) 
   const Eigen::Vector3d gyro_B = imu.gyro_B - gyro_bias_B_;
   const Eigen::Vector3d a_W =
       now_.R_WB * (imu.accel_B - accel_bias_B_ - residual_accel_bias_B_) - Eigen::Vector3d(0, 0, params_.gravity_mps2);
-  now_.p_W += dt_s * now_.v_W + 0.5 * dt_s * dt_s * a_W;
-  now_.v_W += dt_s * a_W;
-  now_.R_WB = now_.R_WB * geometry::exp_so3(Eigen::Vector3d(dt_s * gyro_B));
-  now_.omega_B = gyro_B;
-  now_.t += dt_s;
+  Entry next = now_;
+  next.p_W += dt_s * now_.v_W + 0.5 * dt_s * dt_s * a_W;
+  next.v_W += dt_s * a_W;
+  next.R_WB = now_.R_WB * geometry::exp_so3(Eigen::Vector3d(dt_s * gyro_B));
+  next.omega_B = gyro_B;
+  next.t += dt_s;
+  // Finite inputs of absurd size (DBL_MAX m/s² over 10 s) overflow the state: keep the old one.
+  if (!finite_state(next.p_W, next.v_W, next.R_WB) || !std::isfinite(next.t)) {
+    throw std::invalid_argument("VisualInertialEstimator::propagate: the state overflows with this sample and dt_s");
+  }
+  now_ = next;
   history_.push_back(now_);
   while (history_.size() > 2 && history_.front().t < now_.t - params_.history_s) history_.pop_front();
 }
 
 bool VisualInertialEstimator::correct(double t_measured_s, const geometry::Posed& X_WB_measured, double period_s) {
-  if (!X_WB_measured.matrix().allFinite() || !std::isfinite(t_measured_s) || !(std::isfinite(period_s) && period_s > 0)) {
-    throw std::invalid_argument("VisualInertialEstimator::correct: needs a finite pose, time and period > 0");
+  if (!rigid(X_WB_measured) || !std::isfinite(t_measured_s) || !(std::isfinite(period_s) && period_s > 0)) {
+    throw std::invalid_argument("VisualInertialEstimator::correct: needs a finite rigid pose, a finite time and period > 0");
   }
   if (history_.empty() || t_measured_s < history_.front().t - 1e-9 || t_measured_s > now_.t + 1e-9) return false;
   std::size_t k = 0;
@@ -75,6 +99,12 @@ bool VisualInertialEstimator::correct(double t_measured_s, const geometry::Posed
   const double k_p = std::min(1.0, (two_zeta_w + w_b) * period_s);
   const double k_v = (w * w + two_zeta_w * w_b) * period_s;
   const double k_b = w * w * w_b * period_s;
+  // Finite inputs of absurd size (a period of 1e300 s) overflow the correction: keep the state.
+  if (!finite_state(now_.p_W + k_p * dp, now_.v_W + k_v * dp, now_.R_WB) ||
+      !(residual_accel_bias_B_ - k_b * (then.R_WB.transpose() * dp)).allFinite()) {
+    throw std::invalid_argument("VisualInertialEstimator::correct: the correction overflows (period_s " +
+                                std::to_string(period_s) + ")");
+  }
   // The estimate lags the measurement by dp: it needs more acceleration along dp, so less bias.
   residual_accel_bias_B_ -= k_b * (then.R_WB.transpose() * dp);
   const Eigen::Matrix3d turn = geometry::exp_so3(Eigen::Vector3d(params_.attitude_gain * dtheta));

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -244,6 +246,40 @@ TEST(DefaultGains, TheFreeBodyWithItsToolIsAtLeastAsDampedAsChosen) {
                   fitted_damping_ratio(r), peak_overshoot(r) / kStep, single_mode);
     }
   }
+}
+
+TEST(DefaultGains, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const robot::MultirotorDescription robot = robot::make_tilted_hexarotor();
+  const auto free_with = [&](auto change) {
+    return [=] {
+      GainChoice c;
+      change(c);
+      (void)free_flight_gains(robot, c);
+    };
+  };
+  const auto contact_with = [&](auto change) {
+    return [=] {
+      GainChoice c;
+      change(c);
+      (void)interaction_gains(robot, c);
+    };
+  };
+  robot::MultirotorDescription invalid = robot;
+  invalid.mass_kg = -1;
+  control::ImpedanceGains bad_gains = free_flight_gains(robot);
+  bad_gains.mass_kg = kNaN;
+  vbic::testing::expect_all_rejected({
+      {"invalid robot", [&] { (void)free_flight_gains(invalid); }, "mass_kg"},
+      {"translational NaN", free_with([&](auto& c) { c.translational_N_per_m = kNaN; }), "translational_N_per_m"},
+      {"rotational inf", free_with([&](auto& c) { c.rotational_N_m_per_rad = kInf; }), "rotational_N_m_per_rad"},
+      {"damping ratio -1", free_with([](auto& c) { c.damping_ratio = -1; }), "damping_ratio"},
+      {"normal NaN", contact_with([&](auto& c) { c.normal_N_per_m = kNaN; }), "normal_N_per_m"},
+      {"tangential -5", contact_with([](auto& c) { c.tangential_N_per_m = -5; }), "tangential_N_per_m"},
+      {"interaction damping inf", contact_with([&](auto& c) { c.interaction_damping_ratio = kInf; }), "interaction_damping_ratio"},
+      {"normal stiffness of invalid gains", [&] { (void)normal_stiffness_N_per_m(bad_gains); }, "mass_kg"},
+  });
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
@@ -233,6 +235,52 @@ TEST(FlightLoop, RejectsGainsOfAnotherRobot) {
   rig.params.gains = free_flight_gains(rig.robot);
   rig.params.control_rate_hz = 0;
   EXPECT_THROW(FlightLoop(rig.world, rig.params), std::invalid_argument);
+}
+
+TEST(FlightLoop, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  Rig rig;
+  const auto loop_with = [&](auto change) {
+    return [&, change] {
+      FlightLoopParams p = rig.params;
+      change(p);
+      FlightLoop loop(rig.world, p);
+    };
+  };
+  FlightLoop loop(rig.world, rig.params);
+  Posed nan_pose = Posed::Identity(), far = Posed::Identity(), sheared = Posed::Identity();
+  nan_pose.translation().x() = kNaN;
+  far.translation().x() = kHuge;
+  sheared.linear()(0, 1) = 0.2;
+  control::ImpedanceGains other_mass = rig.params.gains;
+  other_mass.mass_kg *= 2;
+  vbic::testing::expect_all_rejected({
+      {"rate NaN", loop_with([&](auto& p) { p.control_rate_hz = kNaN; }), "control_rate_hz"},
+      {"rate 5 Hz", loop_with([](auto& p) { p.control_rate_hz = 5; }), "control_rate_hz"},
+      {"rate 1e9 Hz", loop_with([](auto& p) { p.control_rate_hz = 1e9; }), "control_rate_hz"},
+      {"gains NaN", loop_with([&](auto& p) { p.gains.damping(0, 0) = kNaN; }), "damping"},
+      {"tank inf", loop_with([&](auto& p) { p.tank.max_J = kInf; }), "max_J"},
+      {"mocap rate 0", loop_with([](auto& p) { p.mocap.rate_hz = 0; }), "rate_hz"},
+      {"gains of another robot", loop_with([&](auto& p) { p.gains = other_mass; }), "mass_kg"},
+      {"empty source", [&] { loop.set_setpoint({}); }, "empty source"},
+      {"start NaN", [&] { loop.set_setpoint([](double) { return SetpointSample{}; }, kNaN); }, "start_s"},
+      {"hold NaN", [&] { loop.hold(nan_pose); }, "X_WD"},
+      {"hold sheared", [&] { loop.hold(sheared); }, "X_WD"},
+      {"set_gains of another mass", [&] { (void)loop.set_gains(other_mass); }, "mass"},
+      {"empty state source", [&] { loop.set_state_source({}, {}); }, "both functions"},
+      {"run NaN", [&] { loop.run_for(kNaN); }, "duration_s"},
+      {"run -1", [&] { loop.run_for(-1.0); }, "duration_s"},
+      {"run inf", [&] { loop.run_for(kInf); }, "duration_s"},
+      {"run 1e300 s (lround overflows)", [&] { loop.run_for(kHuge); }, "1e9"},
+      {"run 1e7 s (1e10 steps)", [&] { loop.run_for(1e7); }, "1e9"},
+  });
+  // A setpoint at infinity is refused by the controller at the first tick, not flown at.
+  loop.hold(rig.tool_at(rig.world.body_state().X_WB));
+  loop.set_setpoint([far](double) { return SetpointSample{far, geometry::Twistd::Zero(), 0.0}; });
+  vbic::testing::expect_rejected({"a setpoint 1e300 away", [&] { loop.run_for(0.05); }, "X_WD"});
+  EXPECT_NO_THROW(loop.run_for(0.0));
 }
 
 }  // namespace

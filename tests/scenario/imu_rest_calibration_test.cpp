@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -44,6 +46,28 @@ TEST(ImuRestCalibration, RejectsBadInput) {
   sim::ImuSample bad;
   bad.accel_B.x() = NAN;
   EXPECT_THROW(calibration.add(bad), std::invalid_argument);
+}
+
+TEST(ImuRestCalibration, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  ImuRestCalibration calibration(Eigen::Matrix3d::Identity());
+  sim::ImuSample nan_sample;
+  nan_sample.gyro_B.x() = kNaN;
+  sim::ImuSample inf_sample;
+  inf_sample.accel_B.z() = kInf;
+  vbic::testing::expect_all_rejected({
+      {"R NaN", [] { ImuRestCalibration c(Eigen::Matrix3d::Constant(kNaN)); }, "R_WB"},
+      {"R scaled", [] { ImuRestCalibration c(Eigen::Matrix3d::Identity() * 2.0); }, "R_WB"},
+      {"R zero", [] { ImuRestCalibration c(Eigen::Matrix3d::Zero()); }, "R_WB"},
+      {"gravity NaN", [] { ImuRestCalibration c(Eigen::Matrix3d::Identity(), kNaN); }, "gravity_mps2"},
+      {"gravity 0", [] { ImuRestCalibration c(Eigen::Matrix3d::Identity(), 0.0); }, "gravity_mps2"},
+      {"gravity inf", [] { ImuRestCalibration c(Eigen::Matrix3d::Identity(), kInf); }, "gravity_mps2"},
+      {"sample NaN", [&] { calibration.add(nan_sample); }, "finite"},
+      {"sample inf", [&] { calibration.add(inf_sample); }, "finite"},
+  });
+  EXPECT_EQ(calibration.samples(), 0);
+  vbic::testing::expect_rejected<std::logic_error>({"biases before any sample", [&] { (void)calibration.biases(); }, "no samples"});
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -89,6 +91,21 @@ TEST(InteractionSetpoint, ThePlansOffsetPressesWithTheDesiredForceAtTheControlle
     EXPECT_NEAR(f_W.dot(-d.n_W), f_d, 1e-9 * f_d) << "τ " << tau;  // into the surface
     EXPECT_LT((f_W + f_d * d.n_W).norm(), 1e-9 * f_d) << "no tangential force";
   }
+}
+
+TEST(InteractionSetpoint, RejectsEmptyNonFiniteAndHugeInputs) {
+  const CylinderPath path = cylinder_path(6);
+  const planning::InteractionTrajectory traj = trajectory(path, 60.0, 5.0);
+  const SetpointSource source = interaction_setpoint_source(traj);
+  vbic::testing::expect_all_rejected({
+      {"tau NaN", [&] { (void)source(vbic::testing::kNaN); }, "finite t"},
+      {"tau inf", [&] { (void)source(vbic::testing::kInf); }, "finite t"},
+  });
+  // Far (finite) times clamp to the ends of the trajectory, at rest.
+  const SetpointSample end = source(vbic::testing::kHuge);
+  EXPECT_TRUE(end.X_WD.matrix().allFinite());
+  EXPECT_EQ(end.V_D, geometry::Twistd::Zero());
+  EXPECT_TRUE(source(-vbic::testing::kHuge).X_WD.isApprox(traj.X_WD(0.0)));
 }
 
 }  // namespace

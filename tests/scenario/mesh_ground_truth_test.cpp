@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <bit>
@@ -144,6 +146,37 @@ TEST(MeshGroundTruth, ASingleTriangleAndBadInput) {
   EXPECT_THROW((void)truth.closest(points, 1), std::invalid_argument);
   EXPECT_THROW((void)truth.closest(std::span(points).first(1), 0), std::invalid_argument);
   EXPECT_THROW((void)truth.closest_brute_force(points[1]), std::invalid_argument);
+}
+
+TEST(MeshGroundTruth, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  io::TriangleMesh tri;
+  tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  tri.triangles = {{0, 1, 2}};
+  io::TriangleMesh far = tri;
+  far.positions[2].z() = 1e30f;
+  geometry::Posed nan_pose = geometry::Posed::Identity(), sheared = nan_pose, distant = nan_pose;
+  nan_pose.translation().y() = kNaN;
+  sheared.linear()(1, 0) = 0.3;
+  distant.translation().x() = 2e6;  // the mesh's corners would land beyond ±1e6 m
+  const MeshGroundTruth truth(tri, geometry::Posed::Identity());
+  const std::vector<Eigen::Vector3d> points{{0.2, 0.2, 1}, {0, kHuge, 0}};
+  vbic::testing::expect_all_rejected({
+      {"empty mesh", [] { MeshGroundTruth t(io::TriangleMesh{}, geometry::Posed::Identity()); }, "degenerate"},
+      {"mesh 1e30 away", [&] { MeshGroundTruth t(far, geometry::Posed::Identity()); }, "position 2"},
+      {"pose NaN", [&] { MeshGroundTruth t(tri, nan_pose); }, "X_WT"},
+      {"pose sheared", [&] { MeshGroundTruth t(tri, sheared); }, "X_WT"},
+      {"pose 2e6 m away", [&] { MeshGroundTruth t(tri, distant); }, "1e6"},
+      {"closest NaN", [&] { (void)truth.closest(Eigen::Vector3d(kNaN, 0, 0)); }, "finite"},
+      {"closest inf", [&] { (void)truth.closest(Eigen::Vector3d(0, 0, kInf)); }, "finite"},
+      {"closest 1e300", [&] { (void)truth.closest(Eigen::Vector3d(kHuge, 0, 0)); }, "1e+150"},
+      {"batch with 1e300", [&] { (void)truth.closest(points); }, "point 1"},
+      {"threads 0", [&] { (void)truth.closest(points, 0); }, "threads"},
+      {"brute force NaN", [&] { (void)truth.closest_brute_force(Eigen::Vector3d(kNaN, 0, 0)); }, "finite"},
+  });
+  EXPECT_TRUE(truth.closest(std::vector<Eigen::Vector3d>{}).empty());
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -193,6 +195,45 @@ TEST(Mission, AHoleInTheFirstProjectionIsLookedAtAgain) {
   EXPECT_LT(r.metrics.force_rmse_N, 0.3);
   EXPECT_NE(slurp(options.out_dir / "map.ply").find("comment vbic feature map, world frame W"), std::string::npos);
   std::filesystem::remove_all(options.out_dir);
+}
+
+// Not "Mission.": these fail before take-off, in milliseconds, and run with the quick tests.
+TEST(RunMission, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kNaN;
+  const io::ScenarioFile good = io::load_scenario_file(kQuick);
+  const std::filesystem::path out = scratch("rejects");
+  std::filesystem::remove_all(out);
+  const auto run_with = [&](auto change, MissionOptions options = {}) {
+    return [=] {
+      io::ScenarioFile s = good;
+      change(s);
+      MissionOptions o = options;
+      if (o.out_dir.empty()) o.out_dir = out;
+      (void)run_mission(s, o);
+    };
+  };
+  const auto same = [](io::ScenarioFile&) {};
+  MissionOptions negative_dump;
+  negative_dump.out_dir = out;
+  negative_dump.dump_every = -1;
+  vbic::testing::expect_all_rejected({
+      {"no out_dir", [&] { (void)run_mission(good, MissionOptions{}); }, "out_dir"},
+      {"dump_every -1", run_with(same, negative_dump), "dump_every"},
+      {"state source bogus", run_with([](auto& s) { s.state_source = "gps"; }), "state_source"},
+      {"camera at 1e9 Hz (simulated time would stall)", run_with([](auto& s) { s.camera.rate_hz = 1e9; }), "camera.rate_hz"},
+      {"scan at 1e-9 m/s (the log would grow without bound)", run_with([](auto& s) { s.scan.speed_mps = 1e-9; }), "scan.speed_mps"},
+      {"start NaN", run_with([&](auto& s) { s.robot.start_position_W.x() = kNaN; }), "robot.start_position"},
+      {"box 1e300 away", run_with([&](auto& s) { s.target.box_centre_W.y() = kHuge; }), "target.bounding_box.centre"},
+      {"curve origin 1e300", run_with([&](auto& s) { s.curve.origin_W.z() = kHuge; }), "curve.origin"},
+      {"curve samples 2^31-1", run_with([](auto& s) { s.curve.samples = 2147483647; }), "curve.samples"},
+      {"curve spec bogus", run_with([](auto& s) { s.curve.spec = "circle:r=bogus"; }), "curve.spec"},
+      {"image 100000 px wide", run_with([](auto& s) { s.camera.width = 100000; }), "camera.width"},
+      {"slide at 1e-300 m/s", run_with([](auto& s) { s.timing.slide_speed_mps = 1e-300; }), "timing.slide_speed_mps"},
+      {"mass NaN", run_with([&](auto& s) { s.robot.mass_kg = kNaN; }), "robot.mass_kg"},
+      {"gusts of 1e300 N", run_with([&](auto& s) { s.noise.wind_gust_N = kHuge; }), "noise.wind_gust_N"},
+  });
+  EXPECT_FALSE(std::filesystem::exists(out));  // nothing was created or written
 }
 
 }  // namespace

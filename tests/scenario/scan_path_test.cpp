@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -63,6 +65,48 @@ TEST(ScanPath, RejectsAStartInsideTheBoxAndBadParameters) {
   EXPECT_THROW((void)plan_scan(Eigen::Vector3d(2, 0, 1), Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(0, 0, 0), I, I, bad),
                std::invalid_argument);
   EXPECT_THROW((void)chain_ramps({I}, 0.1, 0.1), std::invalid_argument);
+}
+
+TEST(ScanPath, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const Eigen::Vector3d c(2, 0, 1), size(0.6, 0.6, 0.6), start(0, 0, 0.3);
+  const geometry::Posed X_BC = camera_mount(), X_BE = geometry::Posed::Identity();
+  const auto plan_with = [&](auto change) {
+    return [=] {
+      ScanParams p;
+      change(p);
+      (void)plan_scan(c, size, start, X_BC, X_BE, p);
+    };
+  };
+  const auto plan = [&](Eigen::Vector3d centre, Eigen::Vector3d box, Eigen::Vector3d from, geometry::Posed mount) {
+    return [=] { (void)plan_scan(centre, box, from, mount, X_BE, ScanParams{}); };
+  };
+  geometry::Posed nan_mount = X_BC;
+  nan_mount.translation().x() = kNaN;
+  vbic::testing::expect_all_rejected({
+      {"standoff NaN", plan_with([&](auto& p) { p.standoff_m = kNaN; }), "standoff_m"},
+      {"standoff 1e300", plan_with([&](auto& p) { p.standoff_m = kHuge; }), "standoff_m"},
+      {"speed 0", plan_with([](auto& p) { p.speed_mps = 0; }), "speed_mps"},
+      {"angular speed inf", plan_with([&](auto& p) { p.angular_speed_radps = kInf; }), "angular_speed_radps"},
+      {"spacing -1", plan_with([](auto& p) { p.waypoint_spacing_deg = -1; }), "waypoint_spacing_deg"},
+      {"spacing 1e-300 (the count overflows an int)", plan_with([](auto& p) { p.waypoint_spacing_deg = 1e-300; }), "viewpoints"},
+      {"arc 400", plan_with([](auto& p) { p.arc_deg = 400; }), "arc_deg"},
+      {"passes 0", plan_with([](auto& p) { p.passes = 0; }), "passes"},
+      {"passes 2^31-1", plan_with([](auto& p) { p.passes = 2147483647; }), "passes"},
+      {"min height NaN", plan_with([&](auto& p) { p.min_height_m = kNaN; }), "min_height_m"},
+      {"box NaN", plan({kNaN, 0, 1}, size, start, X_BC), "box"},
+      {"box size 0", plan(c, {0.6, 0, 0.6}, start, X_BC), "box"},
+      {"box 1e300 away", plan({kHuge, 0, 1}, size, start, X_BC), "box's centre"},
+      {"box 1e300 wide", plan(c, {kHuge, 0.6, 0.6}, start, X_BC), "box's size"},
+      {"start inside", plan(c, size, c, X_BC), "outside the box's footprint"},
+      {"start NaN", plan(c, size, {kNaN, 0, 0}, X_BC), "start"},
+      {"start 1e300", plan(c, size, {-kHuge, 0, 0}, X_BC), "p_W_start"},
+      {"mount NaN", plan(c, size, start, nan_mount), "X_BC"},
+      {"chain of one", [] { (void)chain_ramps({geometry::Posed::Identity()}, 0.1, 0.1); }, "at least 2"},
+      {"chain speed NaN", [] { (void)chain_ramps({geometry::Posed::Identity(), geometry::Posed::Identity()}, kNaN, 0.1); }, "speeds"},
+  });
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -99,6 +101,42 @@ TEST(PressRamp, ItsTwistIsTheDerivativeOfItsPose) {
   EXPECT_THROW((void)make_press_ramp(A, B, 1.0, 0.3, 0, NAN), std::invalid_argument);
   EXPECT_THROW((void)make_press_ramp(A, B, 1.0, 0.3, 6, 5), std::invalid_argument);
   EXPECT_THROW((void)make_press_ramp(A, B, 1.0, 0.3, 0, 0), std::invalid_argument);
+}
+
+TEST(SetpointRamp, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const geometry::Posed A = geometry::Posed::Identity();
+  geometry::Posed B = A, nan_pose = A, far = A, sheared = A;
+  B.translation() = Eigen::Vector3d(0.5, 0, 0);
+  nan_pose.translation().z() = kNaN;
+  far.translation().x() = kHuge;
+  sheared.linear()(0, 2) = 0.1;
+  const SetpointRamp ramp = make_setpoint_ramp(A, B, 0.1);
+  const SetpointRamp press = make_press_ramp(A, B, 1.0, 0.2, 1.0, 5.0);
+  vbic::testing::expect_all_rejected({
+      {"pose NaN", [&] { (void)make_setpoint_ramp(nan_pose, B, 0.1); }, "finite rigid"},
+      {"pose sheared", [&] { (void)make_setpoint_ramp(A, sheared, 0.1); }, "finite rigid"},
+      {"pose 1e300 away", [&] { (void)make_setpoint_ramp(A, far, 0.1); }, "1e6"},
+      {"speed 0", [&] { (void)make_setpoint_ramp(A, B, 0.0); }, "speeds"},
+      {"speed NaN", [&] { (void)make_setpoint_ramp(A, B, kNaN); }, "speeds"},
+      {"angular speed inf", [&] { (void)make_setpoint_ramp(A, B, 0.1, kInf); }, "speeds"},
+      {"speed 1e-320 (the duration overflows)", [&] { (void)make_setpoint_ramp(A, B, 1e-320); }, "duration"},
+      {"force NaN", [&] { (void)make_setpoint_ramp(A, B, 0.1, 0.5, kNaN); }, "forces"},
+      {"ramp source at NaN", [&] { (void)ramp.source(kNaN); }, "trajectory time"},
+      {"press pose 1e300", [&] { (void)make_press_ramp(A, far, 1.0, 0.2, 1.0, 5.0); }, "1e6"},
+      {"press rise 0", [&] { (void)make_press_ramp(A, B, 0.0, 0.2, 1.0, 5.0); }, "rise_s"},
+      {"press rise NaN", [&] { (void)make_press_ramp(A, B, kNaN, 0.2, 1.0, 5.0); }, "rise_s"},
+      {"press rise 1e-300 against a 1 s lag (overflows)", [&] { (void)make_press_ramp(A, B, 1e-300, 1.0, 1.0, 5.0); }, "overflows"},
+      {"press lag -1", [&] { (void)make_press_ramp(A, B, 1.0, -1.0, 1.0, 5.0); }, "lag_s"},
+      {"press lag inf", [&] { (void)make_press_ramp(A, B, 1.0, kInf, 1.0, 5.0); }, "lag_s"},
+      {"press forces reversed", [&] { (void)make_press_ramp(A, B, 1.0, 0.2, 5.0, 1.0); }, "force_from_N"},
+      {"press force 0", [&] { (void)make_press_ramp(A, B, 1.0, 0.2, 0.0, 0.0); }, "force_to_N"},
+      {"press source at inf", [&] { (void)press.source(kInf); }, "trajectory time"},
+  });
+  EXPECT_TRUE(ramp.source(kHuge).X_WD.isApprox(B));  // far times hold the end
+  EXPECT_TRUE(press.source(kHuge).X_WD.matrix().allFinite());
 }
 
 }  // namespace

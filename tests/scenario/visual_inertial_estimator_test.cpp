@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <limits>
 
 namespace vbic::scenario {
 namespace {
@@ -151,6 +154,57 @@ TEST(VisualInertialEstimator, RejectsBadInput) {
   EXPECT_THROW(VisualInertialEstimator(sim::BodyState{}, 0.0, p), std::invalid_argument);
   VisualInertialEstimator e(sim::BodyState{}, 0.0);
   EXPECT_THROW(e.propagate(sim::ImuSample{}, 0.0), std::invalid_argument);
+}
+
+TEST(VisualInertialEstimator, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const sim::BodyState start = on_circle(1.0, 0.5, 0.0);
+  const auto params_with = [&](auto change) {
+    return [=] {
+      VisualInertialParams p;
+      change(p);
+      VisualInertialEstimator e(start, 0.0, p);
+    };
+  };
+  VisualInertialEstimator estimator(start, 0.0);
+  const sim::BodyState before = estimator.estimate();
+  sim::BodyState nan_state = start, sheared = start;
+  nan_state.V_B[1] = kNaN;
+  sheared.X_WB.linear()(0, 1) += 0.2;
+  sim::ImuSample nan_sample, huge_sample;
+  nan_sample.gyro_B.x() = kNaN;
+  huge_sample.accel_B.x() = std::numeric_limits<double>::max();
+  geometry::Posed nan_pose = start.X_WB;
+  nan_pose.translation().y() = kNaN;
+  vbic::testing::expect_all_rejected({
+      {"frequency 0", params_with([](auto& p) { p.position_frequency_radps = 0; }), "position_frequency_radps"},
+      {"damping NaN", params_with([&](auto& p) { p.position_damping = kNaN; }), "position_damping"},
+      {"attitude gain 2", params_with([](auto& p) { p.attitude_gain = 2; }), "attitude_gain"},
+      {"bias frequency -1", params_with([](auto& p) { p.bias_frequency_radps = -1; }), "bias_frequency_radps"},
+      {"gravity inf", params_with([&](auto& p) { p.gravity_mps2 = kInf; }), "gravity_mps2"},
+      {"history 0", params_with([](auto& p) { p.history_s = 0; }), "history_s"},
+      {"initial NaN", [&] { VisualInertialEstimator e(nan_state, 0.0); }, "initial state"},
+      {"initial sheared", [&] { VisualInertialEstimator e(sheared, 0.0); }, "initial state"},
+      {"initial time inf", [&] { VisualInertialEstimator e(start, kInf); }, "initial state"},
+      {"biases NaN", [&] { estimator.set_imu_biases(Eigen::Vector3d::Constant(kNaN), Eigen::Vector3d::Zero()); }, "biases"},
+      {"propagate NaN", [&] { estimator.propagate(nan_sample, 0.001); }, "finite sample"},
+      {"propagate dt 0", [&] { estimator.propagate(sim::ImuSample{}, 0.0); }, "dt"},
+      {"propagate dt inf", [&] { estimator.propagate(sim::ImuSample{}, kInf); }, "dt"},
+      {"propagate DBL_MAX m/s² for 10 s (overflows)", [&] { estimator.propagate(huge_sample, 10.0); }, "overflows"},
+      {"correct NaN pose", [&] { (void)estimator.correct(0.0, nan_pose, 0.1); }, "finite rigid pose"},
+      {"correct sheared pose", [&] { (void)estimator.correct(0.0, sheared.X_WB, 0.1); }, "finite rigid pose"},
+      {"correct at NaN", [&] { (void)estimator.correct(kNaN, start.X_WB, 0.1); }, "finite time"},
+      {"correct period 0", [&] { (void)estimator.correct(0.0, start.X_WB, 0.0); }, "period"},
+      {"correct period DBL_MAX (overflows)", [&] {
+         geometry::Posed moved = start.X_WB;
+         moved.translation().x() += 1.0;
+         (void)estimator.correct(0.0, moved, std::numeric_limits<double>::max());
+       }, "overflows"},
+  });
+  // Every rejected call left the estimate as it was.
+  EXPECT_TRUE(estimator.estimate().X_WB.isApprox(before.X_WB));
+  EXPECT_EQ(estimator.time_s(), 0.0);
 }
 
 }  // namespace

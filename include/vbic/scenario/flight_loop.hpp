@@ -48,6 +48,8 @@ struct FlightLoopParams {
   sim::MotionCaptureParams mocap;
   bool compensate_motor_lag = true;  ///< invert the rotors' first-order lag (motor_lag_compensator.hpp)
 
+  /// Throws std::invalid_argument naming the first bad value: control_rate_hz outside
+  /// [10, 2000] Hz (or not finite), invalid gains, tank or motion-capture params.
   void validate() const;
 };
 
@@ -85,22 +87,27 @@ class FlightLoop {
   /// for invalid parameters, or gains whose mass or tool differ from the world's robot.
   FlightLoop(sim::World& world, const FlightLoopParams& params);
 
-  /// Follow `source` from trajectory time `start_s` on.
+  /// Follow `source` from trajectory time `start_s` on. Throws std::invalid_argument for an empty
+  /// source or a non-finite start.
   void set_setpoint(SetpointSource source, double start_s = 0.0);
-  /// Hold D at X_WD.
+  /// Hold D at X_WD. Throws std::invalid_argument unless it is a finite rigid motion.
   void hold(const geometry::Posed& X_WD);
   /// Switches the gains; the change in spring energy at the current elongation is paid by the
   /// tank (or returned to it). Returns false, keeping the old gains, when the tank cannot pay.
+  /// Throws std::invalid_argument for invalid gains or gains of another mass or tool.
   bool set_gains(const control::ImpedanceGains& gains);
 
   /// Replaces motion capture as the controller's state source: `on_physics_step(t, truth)` is
   /// called before every physics step (to feed a simulated sensor such as an IMU: the truth
   /// goes to the sensor model, never to the controller) and `state(t)` gives the estimate at a
-  /// control tick (nothing: the motors keep their last command).
+  /// control tick (nothing: the motors keep their last command). Throws std::invalid_argument when
+  /// either function is empty.
   void set_state_source(std::function<void(double t_s, const sim::BodyState& truth)> on_physics_step,
                         std::function<std::optional<sim::BodyState>(double t_s)> state);
 
-  /// Runs for `duration_s` of simulated time, calling `on_tick` after every control tick.
+  /// Runs for `duration_s` of simulated time, calling `on_tick` after every control tick. Throws
+  /// std::invalid_argument for a duration that is not finite and >= 0 or is more than 1e9
+  /// physics steps, and what the world, the controller or the source throw.
   void run_for(double duration_s, const std::function<void(const LoopSample&)>& on_tick = {});
 
   [[nodiscard]] double trajectory_time_s() const { return trajectory_time_; }

@@ -19,7 +19,8 @@ struct ImuBiases {
 
 class ImuRestCalibration {
  public:
-  /// `R_WB`: the attitude at rest (a rotation); `gravity_mps2` > 0. Throws std::invalid_argument.
+  /// `R_WB`: the attitude at rest (a rotation); `gravity_mps2` finite and > 0. Throws
+  /// std::invalid_argument otherwise.
   ImuRestCalibration(const Eigen::Matrix3d& R_WB, double gravity_mps2 = 9.81);
 
   /// One sample taken at rest (finite, or std::invalid_argument).

@@ -9,10 +9,12 @@
 
 namespace vbic::scenario {
 
-/// The setpoint at trajectory time τ, with f_d logged. Pure.
+/// The setpoint at trajectory time τ, with f_d logged. Pure, and it validates nothing: it runs
+/// every control tick on InteractionTrajectory::at()'s own (valid) output.
 [[nodiscard]] SetpointSample interaction_setpoint(const planning::DesiredState& desired);
 
-/// A source that reads `trajectory` (not owned: it must outlive the source).
+/// A source that reads `trajectory` (not owned: it must outlive the source). The source throws
+/// std::invalid_argument for a non-finite τ, as InteractionTrajectory::at() does.
 [[nodiscard]] SetpointSource interaction_setpoint_source(const planning::InteractionTrajectory& trajectory);
 
 }  // namespace vbic::scenario

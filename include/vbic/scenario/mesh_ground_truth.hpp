@@ -25,12 +25,14 @@ struct ClosestPoint {
 
 class MeshGroundTruth {
  public:
-  /// The mesh placed at X_WT. Throws std::invalid_argument for an invalid mesh or pose.
+  /// The mesh placed at X_WT. Throws std::invalid_argument for an invalid mesh or pose, or a
+  /// mesh placed beyond ±1e6 m (geometry::TriangleBvh's bound).
   MeshGroundTruth(const io::TriangleMesh& mesh, const geometry::Posed& X_WT);
-  /// Throws std::invalid_argument for a non-finite point.
+  /// Throws std::invalid_argument for a point that is not finite or beyond ±1e150 m (where
+  /// squared distances overflow; geometry::TriangleBvh).
   [[nodiscard]] ClosestPoint closest(const Eigen::Vector3d& p_W) const;
   /// `closest` of every point, in order, on up to `threads` threads (1 to 64); the same answers
-  /// for any count. Throws std::invalid_argument for a bad count or a non-finite point.
+  /// for any count. Throws std::invalid_argument for a bad count or a point as closest() does.
   [[nodiscard]] std::vector<ClosestPoint> closest(std::span<const Eigen::Vector3d> p_W, int threads = 1) const;
   /// The loop over every triangle (pruned by bounding spheres) that `closest` replaced, kept as
   /// its reference in tests and benchmarks. Throws std::invalid_argument for a non-finite point.

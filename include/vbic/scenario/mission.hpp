@@ -76,9 +76,11 @@ struct MissionResult {
 };
 
 /// Runs the scenario and writes its outputs into options.out_dir (docs/scenario.md lists
-/// them). Throws std::invalid_argument / std::runtime_error for a scenario that cannot be set
-/// up (bad mesh, bad parameters, unwritable folder); a mission that fails in flight returns
-/// its status instead.
+/// them). Throws std::invalid_argument, before anything is simulated or written, for an empty
+/// out_dir, dump_every < 0 or a scenario io::validate() rejects (as a ScenarioFile made in code
+/// may be), and std::invalid_argument / std::runtime_error for a scenario that cannot be set up
+/// otherwise (bad mesh, unwritable folder); a mission that fails in flight returns its status
+/// instead.
 [[nodiscard]] MissionResult run_mission(const io::ScenarioFile& scenario, const MissionOptions& options);
 
 }  // namespace vbic::scenario

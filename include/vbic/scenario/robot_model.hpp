@@ -12,6 +12,7 @@
 namespace vbic::scenario {
 
 /// One mesh per colour: frame and arms (dark grey), rotor discs (light grey), tool (orange).
+/// Throws std::invalid_argument for an invalid description or parts beyond ±1e6 m of the body.
 [[nodiscard]] std::vector<io::TriangleMesh> make_robot_model(const robot::MultirotorDescription& robot);
 
 }  // namespace vbic::scenario

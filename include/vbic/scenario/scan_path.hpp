@@ -23,6 +23,9 @@ struct ScanParams {
   double min_height_m = 0.4;  ///< no viewpoint lower than this above the ground
   double waypoint_spacing_deg = 5.0;
 
+  /// Throws std::invalid_argument naming the first bad field: a standoff, speed or spacing that
+  /// is not finite and > 0 (standoff at most 1e6 m), arc_deg outside (0, 360], passes outside
+  /// [1, 1000], more than 100000 viewpoints in all, a min_height_m not finite within ±1e6 m.
   void validate() const;
 };
 
@@ -34,12 +37,14 @@ struct ScanPlan {
 
 /// The scan for a box (centre, full size) seen from `p_W_start`'s side, for a vehicle whose
 /// camera is mounted at X_BC and tool at X_BE. Throws std::invalid_argument for a degenerate
-/// box, invalid parameters, or a start inside the box's footprint.
+/// box, invalid parameters, a start inside the box's footprint, positions not finite within
+/// ±1e6 m, or mounts that are not finite rigid motions.
 [[nodiscard]] ScanPlan plan_scan(const Eigen::Vector3d& box_centre_W, const Eigen::Vector3d& box_size,
                                  const Eigen::Vector3d& p_W_start, const geometry::Posed& X_BC,
                                  const geometry::Posed& X_BE, const ScanParams& params);
 
 /// Chains ramps through `X_WD` poses (≥ 2) at the given speeds; the source holds the last.
+/// Throws std::invalid_argument for fewer than 2 poses or what make_setpoint_ramp rejects.
 [[nodiscard]] SetpointRamp chain_ramps(const std::vector<geometry::Posed>& X_WD, double speed_mps,
                                        double angular_speed_radps);
 

@@ -11,7 +11,9 @@ namespace vbic::scenario {
 /// The ramp from X_WA to X_WB whose translation moves at `speed_mps` and rotation at no more
 /// than `angular_speed_radps`; the desired force rises linearly from `force_from_N` to
 /// `force_to_N` along it. Returns the source and its duration (s). Throws std::invalid_argument
-/// for non-rigid poses or speeds that are not > 0.
+/// for poses that are not finite rigid motions within ±1e6 m, speeds that are not finite and > 0,
+/// non-finite forces, or a duration that overflows. The source throws std::invalid_argument for
+/// a non-finite τ.
 struct SetpointRamp {
   SetpointSource source;
   double duration_s = 0;
@@ -32,8 +34,9 @@ struct SetpointRamp {
 /// overshoots by K_d δ' where it stops; with lag_s = K_d / K the pressing force is F itself,
 /// monotone, with no overshoot. σ → 1 exponentially after rise_s; `duration_s` is
 /// rise_s + 5 lag_s (σ within e⁻⁵ of 1), and the source is defined for every τ.
-/// Throws std::invalid_argument for non-rigid poses, rise_s not > 0, lag_s < 0, or forces not
-/// 0 <= force_from_N <= force_to_N with force_to_N > 0.
+/// Throws std::invalid_argument for poses as make_setpoint_ramp, rise_s not finite and > 0, lag_s
+/// not finite and >= 0, a rise so short against the lag that the profile overflows, or forces not
+/// 0 <= force_from_N <= force_to_N with force_to_N > 0 (finite). The source rejects a non-finite τ.
 [[nodiscard]] SetpointRamp make_press_ramp(const geometry::Posed& X_WA, const geometry::Posed& X_WB, double rise_s,
                                            double lag_s, double force_from_N, double force_to_N);
 

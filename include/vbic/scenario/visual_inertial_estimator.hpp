@@ -33,20 +33,25 @@ struct VisualInertialParams {
   double gravity_mps2 = 9.81;
   double history_s = 1.0;                 ///< the longest latency a pose may arrive with
 
+  /// Throws std::invalid_argument naming the first field that is not finite or out of its range.
   void validate() const;
 };
 
 class VisualInertialEstimator {
  public:
-  /// Starts at `initial` (the take-off state the robot knows). Throws for invalid params.
+  /// Starts at `initial` (the take-off state the robot knows). Throws std::invalid_argument for
+  /// invalid params, a non-finite time or state, or an X_WB that is not a rigid motion.
   VisualInertialEstimator(const sim::BodyState& initial, double t_s, const VisualInertialParams& params = {});
 
   /// Biases subtracted from every later sample (zero until set). Throws for non-finite ones.
   void set_imu_biases(const Eigen::Vector3d& gyro_B, const Eigen::Vector3d& accel_B);
-  /// Integrates one IMU sample over dt (s).
+  /// Integrates one IMU sample over dt (s). Throws std::invalid_argument, keeping the state, for a
+  /// non-finite sample, dt not finite and > 0, or a step whose state overflows.
   void propagate(const sim::ImuSample& imu, double dt_s);
   /// A pose of the body measured for time `t_measured_s` (≤ now), `period_s` after the previous
-  /// one. Older than the history: ignored (returns false).
+  /// one. Older than the history: ignored (returns false). Throws std::invalid_argument, keeping
+  /// the state, for a pose that is not a finite rigid motion, a non-finite time, a period not
+  /// finite and > 0, or a correction that overflows.
   bool correct(double t_measured_s, const geometry::Posed& X_WB_measured, double period_s);
 
   [[nodiscard]] sim::BodyState estimate() const;
