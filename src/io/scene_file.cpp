@@ -3,6 +3,10 @@
 
 #include "yaml_reader.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
+#include <cmath>
+
 namespace vbic::io {
 namespace {
 
@@ -21,7 +25,13 @@ class SceneParser : public detail::YamlReader {
       if (!name.IsScalar()) fail(name, "'name': expected a string");
       t.name = name.Scalar();
     }
-    if (const YAML::Node p = node["pose"]) t.X_WT = pose(p);
+    if (const YAML::Node p = node["pose"]) {
+      t.X_WT = pose(p);
+      // What the renderer and the simulator take (geometry::kMaxCoordinate_m), said at its line.
+      if (t.X_WT.translation().cwiseAbs().maxCoeff() > geometry::kMaxCoordinate_m) {
+        fail(p["position"] ? p["position"] : p, "'position': expected coordinates within ±1e6 m");
+      }
+    }
     return t;
   }
 
@@ -44,7 +54,9 @@ class SceneParser : public detail::YamlReader {
       if (light["diffuse"]) s.light.diffuse = fraction(light["diffuse"], "diffuse");
       if (const YAML::Node d = light["direction"]) {
         const Eigen::Vector3d direction = vector<3>(d, "direction");
-        if (direction.norm() < 1e-9) fail(d, "'direction': expected a non-zero vector");
+        if (direction.norm() < 1e-9 || !std::isfinite(direction.norm())) {
+          fail(d, "'direction': expected a non-zero vector of finite length");
+        }
         s.light.direction_W = direction.normalized();
       }
     }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -138,6 +140,19 @@ TEST_F(SceneFile, DuplicateKeysAndSecondDocumentsAreRefused) {
   m = error_of(target + "---\ntargets: []\n");
   EXPECT_NE(m.find("line 4: a second YAML document (after '---'); expected one document per file"), std::string::npos) << m;
   EXPECT_EQ(error_of("---\n" + target), "");
+}
+
+TEST_F(SceneFile, RejectsEmptyNonFiniteAndHugeInputs) {
+  const std::string target = "targets:\n  - mesh: ../meshes/board.obj\n";
+  EXPECT_NE(error_of(target + "    pose: {position: [1e300, 0, 0]}\n").find("line 3"), std::string::npos);
+  EXPECT_NE(error_of(target + "    pose: {position: [0, 2e6, 0]}\n").find("within ±1e6 m"), std::string::npos);
+  EXPECT_NE(error_of(target + "    pose: {position: [.nan, 0, 0]}\n").find("finite"), std::string::npos);
+  EXPECT_NE(error_of(target + "light: {direction: [0, 0, 1e300]}\n").find("finite length"), std::string::npos);
+  EXPECT_NE(error_of(target + "light: {direction: [0, 0, 0]}\n").find("non-zero"), std::string::npos);
+  EXPECT_NE(error_of(target + "light: {ambient: .inf}\n").find("ambient"), std::string::npos);
+  EXPECT_TRUE(load_scene_file(write_scene("targets: []\n")).targets.empty());  // a background-only scene is a scene
+  EXPECT_NE(error_of("").find("targets"), std::string::npos) << error_of("");
+  vbic::testing::expect_rejected<std::runtime_error>({"empty path", [] { (void)load_scene_file(""); }, ""});
 }
 
 }  // namespace

@@ -38,7 +38,8 @@ struct SceneDescription {
 /// Parses a scene file. Mesh paths are resolved against the file's folder (absolute paths kept)
 /// and must exist; the meshes themselves are not loaded. Throws std::runtime_error naming the
 /// file and the line (and the key) for a syntax error, an unknown key, a value of the wrong type
-/// or size, a non-unit quaternion (|‖q‖ − 1| > 1e-3; close ones are normalised), both
+/// or size, a position beyond ±1e6 m, a light direction of zero or overflowing length, a
+/// non-unit quaternion (|‖q‖ − 1| > 1e-3; close ones are normalised), both
 /// `orientation_wxyz` and `rpy_deg` in one pose, a missing `mesh`, or a mesh file that does not exist.
 [[nodiscard]] SceneDescription load_scene_file(const std::filesystem::path& path);
 
