@@ -41,7 +41,9 @@ expect_error "bad vector" "--origin" --cloud "$work/c.ply" --origin 0,0 --direct
 expect_error "nan vector" "finite" --cloud "$work/c.ply" --origin 0,nan,0 --direction 0,0,-1 --curve circle:r=0.1
 expect_error "zero direction" "direction" --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,0 --curve circle:r=0.1
 expect_error "missing polyline" "nope.csv" --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve polyline:$work/nope.csv
-expect_error "overflowing curve" "not finite" --cloud "$work/c.ply" --origin 1.7976931348623157e308,0,0 --direction 0,0,-1 --curve circle:r=1e300
+# An origin or curve far beyond any scene is refused by the library's coordinate bound (1e6 m).
+expect_error "overflowing curve" "finite origin within" --cloud "$work/c.ply" --origin 1.7976931348623157e308,0,0 --direction 0,0,-1 --curve circle:r=1
+expect_error "huge curve" "at most 1e6" --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve circle:r=1e300
 expect_error "unknown method" "method" --cloud "$work/c.ply" "${good[@]}" --method magic
 # Clouds that once crashed the projector (SIGSEGV) or were misread as one vertex.
 printf '0 0 0\n' > "$work/one.xyz"
