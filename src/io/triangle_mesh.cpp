@@ -2,6 +2,8 @@
 // done once where a mesh enters, so that they can index without checking.
 #include "vbic/io/triangle_mesh.hpp"
 
+#include "vbic/geometry/point_cloud.hpp"
+
 #include <Eigen/Geometry>
 
 #include <stdexcept>
@@ -33,6 +35,10 @@ void TriangleMesh::validate() const {
   }
   for (std::size_t i = 0; i < positions.size(); ++i) {
     if (!positions[i].allFinite()) fail("position " + std::to_string(i) + " is not finite");
+    // Far beyond any target, and where areas, normals and distances computed in float overflow.
+    if (positions[i].cwiseAbs().maxCoeff() > geometry::kMaxCoordinate_m) {
+      fail("position " + std::to_string(i) + " is beyond ±1e6 m (geometry::kMaxCoordinate_m)");
+    }
   }
   check_attribute(normals, positions.size(), "normals");
   check_attribute(uvs, positions.size(), "uvs");
@@ -50,7 +56,9 @@ void TriangleMesh::validate() const {
     area_m2 += 0.5 * (positions[f[1]] - positions[f[0]]).cross(positions[f[2]] - positions[f[0]]).cast<double>().norm();
   }
   if (!(area_m2 > 0)) fail("degenerate: all triangles have zero area");
-  if (!texture.empty() && texture.rgb.size() != static_cast<std::size_t>(texture.width) * texture.height * 3) {
+  // Sizes are checked positive first: (size_t)(−2) · (−2) · 3 wraps round to 12.
+  if (!texture.empty() && (texture.width < 0 || texture.height < 0 ||
+                           texture.rgb.size() != static_cast<std::size_t>(texture.width) * texture.height * 3)) {
     fail("texture: " + std::to_string(texture.rgb.size()) + " bytes for " + std::to_string(texture.width) + " x " +
          std::to_string(texture.height) + " RGB pixels");
   }

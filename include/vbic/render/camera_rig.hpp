@@ -45,7 +45,7 @@ struct ImageNoiseParams {
 /// is the camera's twist (ω; v) expressed in C, rad/s and m/s (geometry/se3.hpp). Depth is
 /// rendered at X_WC, unblurred. sub_frames = 1 (default) is off.
 struct MotionBlurParams {
-  int sub_frames = 1;
+  int sub_frames = 1;  ///< 1–256 renders per frame
   double exposure_s = 0.01;
   geometry::Twistd V_C = geometry::Twistd::Zero();
 };
@@ -60,7 +60,9 @@ struct CameraRigParams {
   MotionBlurParams motion_blur;
   std::uint64_t seed = 1;
 
-  /// Throws std::invalid_argument naming the first bad field.
+  /// Throws std::invalid_argument naming the first bad field: the view (validate_view), a
+  /// baseline outside (0, 1e6] m, depth noise with a range beyond 1e6 m or a σ there beyond
+  /// 1e6 m, negative or non-finite noise, sub_frames outside [1, 256], a non-finite blur.
   void validate() const;
 };
 
@@ -85,7 +87,8 @@ class CameraRig {
   CameraRig(Renderer& renderer, const CameraRigParams& params);
 
   /// The pair for a left camera at X_WC; the left depth is read back only when asked for (the
-  /// colour is the same either way).
+  /// colour is the same either way). Throws std::invalid_argument for a pose the renderer
+  /// rejects (Renderer::render).
   [[nodiscard]] StereoFrame render_stereo(const geometry::Posed& X_WC, bool with_left_depth = true);
   [[nodiscard]] RgbdFrame render_rgbd(const geometry::Posed& X_WC);
 
