@@ -21,6 +21,7 @@ void MapperParams::validate() const {
   if (max_descriptor_distance < 0 || max_descriptor_distance > 256) fail("max_descriptor_distance must be in [0, 256]", max_descriptor_distance);
   if (!(ratio > 0.0 && ratio <= 1.0)) fail("ratio must be in (0, 1]", ratio);
   if (!(keyframe_track_ratio > 0.0 && keyframe_track_ratio <= 1.0)) fail("keyframe_track_ratio must be in (0, 1]", keyframe_track_ratio);
+  if (!(keyframe_weak_ratio >= 0.0 && keyframe_weak_ratio <= keyframe_track_ratio)) fail("keyframe_weak_ratio must be in [0, keyframe_track_ratio]", keyframe_weak_ratio);
   if (max_frames_between_keyframes < 1) fail("max_frames_between_keyframes must be >= 1", max_frames_between_keyframes);
   if (local_window < 1) fail("local_window must be >= 1", local_window);
   if (!(redundant_ratio > 0.0 && redundant_ratio <= 1.0)) fail("redundant_ratio must be in (0, 1]", redundant_ratio);
@@ -166,7 +167,7 @@ TrackResult FeatureMapper::track(const Frame& frame) {
   result.X_MC = X_WC;
   record.status = TrackingStatus::ok;
   record.relocalised = relocalised;
-  const bool keyframe = s.need_keyframe(frame, point_of_feature, inliers);
+  const bool keyframe = s.need_keyframe(frame, point_of_feature);
   result.tracking_ms = ms_since(t_start);
   if (keyframe) {
     const auto t_mapping = std::chrono::steady_clock::now();

@@ -40,20 +40,39 @@ void FeatureMapper::State::initialize(const Frame& frame, int frame_index) {
   insert_keyframe(frame, frame_index, geometry::Posed::Identity(), std::vector<int>(frame.features.size(), -1));
 }
 
-bool FeatureMapper::State::need_keyframe(const Frame& frame, const std::vector<int>& point_of_feature,
-                                         int inliers) const {
+bool FeatureMapper::State::need_keyframe(const Frame& frame, const std::vector<int>& point_of_feature) const {
+  // After ORB-SLAM2's Tracking::NeedNewKeyFrame (stereo / RGB-D), with a reference count that
+  // means the same for both sensors: of the reference keyframe's points, those tracking has
+  // found again in some later frame (`found` > 1), and of those, how many this frame tracks. The
+  // old count, every point of the keyframe against every inlier, asked an RGB-D frame to track
+  // 75 % of ~1200 points made from its depth, while ORB re-detects only 60–80 % of a view's
+  // corners in the next frame (a different 1200 each time; stereo points, corners found in both
+  // images, repeat better): a keyframe every 1–3 frames, 103–135 of 160 on a fast scan.
+  const int r = static_cast<int>(keyframes.size()) - 1;
   const KeyframeData& ref = keyframes.back();
   int ref_points = 0;
-  for (const int p : ref.point_of_feature) ref_points += (p >= 0 && !points[static_cast<std::size_t>(p)].bad) ? 1 : 0;
-  int tracked_close = 0, untracked_close = 0;
-  for (std::size_t f = 0; f < frame.features.size(); ++f) {
-    if (!frame.features[f].has_stereo()) continue;
-    (point_of_feature[f] >= 0 ? tracked_close : untracked_close) += 1;
+  for (const int p : ref.point_of_feature) {
+    if (p >= 0 && !points[static_cast<std::size_t>(p)].bad && points[static_cast<std::size_t>(p)].found > 1) ++ref_points;
   }
-  // ORB-SLAM2's stereo rule: few close points tracked while many new ones could be made.
+  int ref_tracked = 0, tracked_close = 0, untracked_close = 0;
+  for (std::size_t f = 0; f < frame.features.size(); ++f) {
+    const int q = point_of_feature[f];
+    if (q >= 0) {
+      const auto& obs = points[static_cast<std::size_t>(q)].observations;
+      ref_tracked += std::any_of(obs.begin(), obs.end(), [r](const std::pair<int, int>& o) { return o.first == r; }) ? 1 : 0;
+    }
+    if (frame.features[f].has_stereo()) (q >= 0 ? tracked_close : untracked_close) += 1;
+  }
+  // Few close points tracked while many new ones could be made (ORB-SLAM2's rule for stereo).
   const bool need_close = tracked_close < 100 && untracked_close > 70;
-  return inliers < params.keyframe_track_ratio * ref_points || need_close ||
-         frames_since_keyframe >= params.max_frames_between_keyframes;
+  // The view has changed enough: a share of the reference's points is no longer tracked.
+  const bool changed = ref_tracked < params.keyframe_track_ratio * ref_points || need_close;
+  // Tracking is weak: insert now, even while the local BA runs (it is then waited for).
+  const bool weak = ref_tracked < params.keyframe_weak_ratio * ref_points || need_close;
+  // Local mapping is idle when no background BA is pending (decided at fixed frames: deterministic).
+  const bool idle = !pending_job;
+  const bool due = frames_since_keyframe >= params.max_frames_between_keyframes;
+  return changed && (idle || weak || due);
 }
 
 void FeatureMapper::State::insert_keyframe(const Frame& frame, int frame_index, const geometry::Posed& X_WC,

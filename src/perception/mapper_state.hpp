@@ -165,7 +165,9 @@ struct FeatureMapper::State {
 
   // local_mapping.cpp
   void initialize(const Frame& frame, int frame_index);
-  [[nodiscard]] bool need_keyframe(const Frame& frame, const std::vector<int>& point_of_feature, int inliers) const;
+  // The keyframe decision (MapperParams::keyframe_track_ratio): deterministic, as it depends on
+  // frame indices only (a pending background BA), never on thread timing.
+  [[nodiscard]] bool need_keyframe(const Frame& frame, const std::vector<int>& point_of_feature) const;
   void insert_keyframe(const Frame& frame, int frame_index, const geometry::Posed& X_WC,
                        const std::vector<int>& point_of_feature);
   // BA over `free_keyframes` (and, if empty, all but the first); returns the last solve's status.

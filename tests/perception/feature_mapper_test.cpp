@@ -213,19 +213,26 @@ TEST(FeatureMapper, SyntheticTrackThenLostThenRecovered) {
   EXPECT_EQ(trajectory[6].status, TrackingStatus::lost);
 }
 
-// A camera creeping along in front of the same points: a keyframe every 10 frames, each seeing
-// everything the others see. ORB-SLAM2's rule culls them as redundant; the frames that referred
-// to a culled keyframe keep their poses.
+// A camera flying the same 1.6 m line in front of the points three times: keyframes where the
+// view has changed on every pass, those of the second and third passes seeing what the first
+// pass's keyframes see. ORB-SLAM2's rule culls them as redundant; the frames that referred to a
+// culled keyframe keep their poses. (A camera creeping in front of the same points adds no
+// keyframes at all: `StationaryCameraAddsNoKeyframes`.)
 TEST(FeatureMapper, CullsRedundantKeyframes) {
   const SyntheticWorld world(5);
+  std::vector<geometry::Posed> truth;
+  for (int pass = 0; pass < 3; ++pass) {
+    for (int i = 0; i < 80; ++i) {
+      const double s = i < 40 ? i / 40.0 : (80 - i) / 40.0;  // out and back
+      truth.push_back(geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(1.6 * s - 0.8, 0.0005 * pass, 0)));
+    }
+  }
   const auto run = [&](bool culling, MapperSummary& summary, double& max_error_m) {
     MapperParams params;
     params.keyframe_culling = culling;
     FeatureMapper mapper(world.calib, params);
-    std::vector<geometry::Posed> truth;
-    for (int i = 0; i < 80; ++i) {
-      truth.push_back(geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.001 * i, 0.0005 * i, 0)));
-      const TrackResult r = mapper.track(world.frame(truth.back(), 0.1 * i));
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      const TrackResult r = mapper.track(world.frame(truth[i], 0.1 * static_cast<double>(i)));
       EXPECT_EQ(r.status, TrackingStatus::ok) << r.message;
     }
     summary = mapper.finish();
@@ -233,13 +240,16 @@ TEST(FeatureMapper, CullsRedundantKeyframes) {
     max_error_m = 0.0;
     const std::vector<TrajectoryPose> trajectory = mapper.trajectory();
     EXPECT_EQ(trajectory.size(), truth.size());
+    const geometry::Posed X_WM = truth.front();
     for (std::size_t i = 0; i < trajectory.size(); ++i) {
       EXPECT_EQ(trajectory[i].status, TrackingStatus::ok);
-      max_error_m = std::max(max_error_m, (trajectory[i].X_MC.translation() - truth[i].translation()).norm());
+      const Eigen::Vector3d p_true = (X_WM.inverse() * truth[i]).translation();
+      max_error_m = std::max(max_error_m, (trajectory[i].X_MC.translation() - p_true).norm());
     }
     EXPECT_EQ(static_cast<int>(mapper.keyframes().size()), summary.keyframes);
     for (const KeyframePose& kf : mapper.keyframes()) {
-      EXPECT_LT((kf.X_MC.translation() - truth[static_cast<std::size_t>(kf.frame_index)].translation()).norm(), 1e-4);
+      const Eigen::Vector3d p_true = (X_WM.inverse() * truth[static_cast<std::size_t>(kf.frame_index)]).translation();
+      EXPECT_LT((kf.X_MC.translation() - p_true).norm(), 1e-4);
     }
   };
   MapperSummary with, without;
@@ -249,12 +259,26 @@ TEST(FeatureMapper, CullsRedundantKeyframes) {
   std::printf("[ info     ] with culling %d keyframes kept, %d culled (max error %.2g m); without %d\n", with.keyframes,
               with.keyframes_culled, error_with, without.keyframes);
   EXPECT_EQ(without.keyframes_culled, 0);
-  EXPECT_EQ(without.keyframes, 8);  // frames 0, 10, 20, ..., 70
+  EXPECT_GT(without.keyframes, 6);
   EXPECT_GT(with.keyframes_culled, 0);
-  EXPECT_EQ(with.keyframes + with.keyframes_culled, without.keyframes);
+  EXPECT_LT(with.keyframes, without.keyframes);
   EXPECT_LT(error_with, 1e-4);
   EXPECT_LT(error_without, 1e-4);
-  EXPECT_EQ(with.points, without.points);  // every point is still seen by the kept keyframes
+}
+
+// A camera that does not move (or creeps in front of the same points) adds no keyframe after
+// the first: the view has not changed, however many frames pass.
+TEST(FeatureMapper, StationaryCameraAddsNoKeyframes) {
+  const SyntheticWorld world(5);
+  FeatureMapper mapper(world.calib);
+  int keyframes = 0;
+  for (int i = 0; i < 80; ++i) {
+    const geometry::Posed X_WC = geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.001 * i, 0.0005 * i, 0));
+    const TrackResult r = mapper.track(world.frame(X_WC, 0.1 * i));
+    ASSERT_EQ(r.status, TrackingStatus::ok) << r.message;
+    keyframes += r.keyframe ? 1 : 0;
+  }
+  EXPECT_EQ(keyframes, 1);
 }
 
 TEST(FeatureMapper, RejectsBadParams) {

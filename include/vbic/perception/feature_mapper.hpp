@@ -12,8 +12,9 @@
 ///     frame then gets no pose and the map is not touched; a frame that fails is first retried
 ///     around the last good pose with a wider window, then relocalised by place recognition
 ///     over the keyframes and PnP (MapperParams::relocalisation),
-///  5. decides on a keyframe (too few tracked points relative to the reference keyframe, too
-///     many new close points, or too long since the last one); a keyframe adds new points from
+///  5. decides on a keyframe (the view has changed: too few of the reference keyframe's
+///     established points tracked, or too few close points; and local mapping idle, tracking
+///     weak, or too long since the last one: MapperParams::keyframe_track_ratio); a keyframe adds new points from
 ///     its stereo depth, runs a local bundle adjustment of the last `local_window` keyframes
 ///     (others that see their points held fixed, the first keyframe always fixed: the gauge)
 ///     culls points that are rarely re-observed, and (optionally) redundant keyframes; a new
@@ -45,7 +46,17 @@ struct MapperParams {
   double lost_search_radius_px = 40.0;
   int max_descriptor_distance = 100;  ///< Hamming
   double ratio = 0.9;               ///< best / second best descriptor distance
-  double keyframe_track_ratio = 0.75;  ///< new keyframe below this share of the reference's points
+  /// Keyframe decision, after ORB-SLAM2's for stereo / RGB-D (docs/mapping.md, "Keyframes"). The
+  /// reference keyframe is the newest; its points that tracking has found again in a later frame
+  /// are its established ones. A frame becomes a keyframe when the view has changed enough — it
+  /// tracks fewer than `keyframe_track_ratio` of those, or fewer than 100 close points (with
+  /// depth) while more than 70 untracked ones could become points — and local mapping is idle
+  /// (no background BA pending, i.e. `local_ba_delay_frames` after the last keyframe), or tracking
+  /// is weak (fewer than `keyframe_weak_ratio` of them, or the close-point rule: inserted now,
+  /// waiting for the BA), or `max_frames_between_keyframes` frames have passed. A camera that
+  /// does not move adds none.
+  double keyframe_track_ratio = 0.65;
+  double keyframe_weak_ratio = 0.5;
   int max_frames_between_keyframes = 10;
   int local_window = 8;             ///< keyframes optimised by local BA
   /// ORB-SLAM2's keyframe culling, after each local BA over its window (never keyframe 0 or
