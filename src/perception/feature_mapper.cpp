@@ -90,6 +90,7 @@ TrackResult FeatureMapper::track(const Frame& frame) {
       return result;
     }
     s.initialize(frame, frame_index);
+    s.last_inliers = stereo;
     record.status = TrackingStatus::ok;
     record.reference_keyframe = 0;
     s.records.push_back(record);
@@ -117,6 +118,19 @@ TrackResult FeatureMapper::track(const Frame& frame) {
   result.matches = matches;
   geometry::Posed X_WC = X_predicted;
   int inliers = s.optimize_pose(frame, X_WC, point_of_feature);
+  if (was_ok && inliers >= p.min_inliers && 2 * inliers < s.last_inliers) {
+    // Far fewer inliers than the last frame: the motion model was off (a stop or a turn), so
+    // most of the map fell outside the windows. Search again around the pose those few gave
+    // (ORB-SLAM2 tracks the local map at the refined pose every frame).
+    std::vector<int> again = s.search_by_projection(frame, X_WC, p.search_radius_px, nullptr, false);
+    geometry::Posed X_again = X_WC;
+    const int inliers_again = s.optimize_pose(frame, X_again, again);
+    if (inliers_again > inliers) {
+      X_WC = X_again;
+      point_of_feature = std::move(again);
+      inliers = inliers_again;
+    }
+  }
   result.inliers = inliers;
 
   geometry::Posed step = X_last.inverse() * X_WC;
@@ -153,12 +167,14 @@ TrackResult FeatureMapper::track(const Frame& frame) {
     record.status = TrackingStatus::lost;
     s.records.push_back(record);
     s.have_velocity = false;
+    s.last_inliers = 0;
     result.tracking_ms = ms_since(t_start);
     return result;
   }
   for (const int q : point_of_feature) {
     if (q >= 0) ++s.points[static_cast<std::size_t>(q)].found;
   }
+  s.last_inliers = inliers;
   s.velocity = step;
   s.have_velocity = was_ok && !relocalised;  // no motion model across a loss
   ++s.frames_since_keyframe;

@@ -107,6 +107,7 @@ struct FeatureMapper::State {
   geometry::Posed velocity = geometry::Posed::Identity();  // X_{C(k−1) C(k)}
   bool have_velocity = false;
   int frames_since_keyframe = 0;
+  int last_inliers = 0;  // of the last tracked frame (0 after a loss)
 
   // Background local BA (params.local_ba_delay_frames > 0): the job, the frame it must be
   // applied at, and the worker (declared after the job: destroyed first, it waits for the worker).

@@ -8,6 +8,8 @@
 ///  1. predicts the pose with a constant-velocity model (the last pose when lost),
 ///  2. matches map points projected into the frame to its features (window search, Hamming),
 ///  3. refines the pose by motion-only bundle adjustment (Huber; outliers dropped over 3 rounds),
+///     and when that leaves far fewer inliers than the last frame had (the motion model was
+///     off), searches the map again at the refined pose and refines once more,
 ///  4. reports `lost` when fewer than `min_inliers` survive or the pose jumps implausibly: the
 ///     frame then gets no pose and the map is not touched; a frame that fails is first retried
 ///     around the last good pose with a wider window, then relocalised by place recognition
