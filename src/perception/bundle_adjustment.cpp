@@ -6,12 +6,15 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace vbic::perception {
 
@@ -50,7 +53,19 @@ class ReprojectionCost final : public ceres::SizedCostFunction<N, 7, 3> {
  public:
   explicit ReprojectionCost(const ReprojectionResidual& r) : r_(r) {}
 
+  // A disabled observation (an outlier of the first pass) contributes a zero residual with zero
+  // Jacobians: exactly nothing to any sum, as if it were not in the problem.
+  void disable() { enabled_ = false; }
+
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    if (!enabled_) {
+      std::fill_n(residuals, N, 0.0);
+      if (jacobians != nullptr) {
+        if (jacobians[0] != nullptr) std::fill_n(jacobians[0], N * 7, 0.0);
+        if (jacobians[1] != nullptr) std::fill_n(jacobians[1], N * 3, 0.0);
+      }
+      return true;
+    }
     const double* x = parameters[0];
     const Eigen::Map<const Eigen::Quaterniond> q(x);
     const Eigen::Map<const Eigen::Vector3d> t(x + 4);
@@ -91,6 +106,7 @@ class ReprojectionCost final : public ceres::SizedCostFunction<N, 7, 3> {
 
  private:
   ReprojectionResidual r_;
+  bool enabled_ = true;
 };
 
 using PoseBlock = std::array<double, 7>;
@@ -150,118 +166,203 @@ double observation_chi2(const StereoCalibration& calib, const geometry::Posed& X
   return e / (obs.sigma_px * obs.sigma_px);
 }
 
-BaResult solve_bundle_adjustment(BaProblem& problem, const BaOptions& options) {
-  check(problem);
-  std::vector<PoseBlock> poses(problem.cameras.size());
-  for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = to_block(problem.cameras[i].X_WC);
-  std::vector<Eigen::Vector3d> points(problem.points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) points[i] = problem.points[i].p_W;
+namespace {
 
-  ceres::Problem::Options problem_options;
-  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem ceres_problem(problem_options);
-  ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>> pose_manifold;
-  std::vector<char> camera_used(poses.size(), 0), point_used(points.size(), 0);
-  for (const BaObservation& o : problem.observations) {
-    if (!o.enabled) continue;
-    const ReprojectionResidual residual{problem.calib.intrinsics, problem.calib.bf(), o.uv, o.u_right, 1.0 / o.sigma_px};
-    ceres::CostFunction* cost = nullptr;
-    if (options.autodiff) {
-      auto* functor = new ReprojectionResidual(residual);
-      if (o.is_stereo()) {
-        cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 3, 7, 3>(functor);
+// One Ceres problem over a BaProblem's enabled observations, solved once or twice: the second
+// solve (after outliers are disabled) reuses the problem instead of building it again, which
+// with ~20 000 observations in a local BA cost as much as that solve's one or two iterations.
+// The pose and point blocks are set from `problem` before each solve and written back after it,
+// so the result is what a fresh problem over the enabled observations would give, bit for bit.
+class CeresBundleAdjustment {
+ public:
+  CeresBundleAdjustment(BaProblem& problem, const BaOptions& options)
+      : problem_(problem), options_(options), poses_(problem.cameras.size()), points_(problem.points.size()),
+        huber_stereo_(options.huber_stereo), huber_mono_(options.huber_mono) {
+    check(problem);
+    // The cost and loss functions are owned here, in chunked arrays (a deque never moves its
+    // elements: the problem holds pointers to them) and two shared Huber kernels, not allocated
+    // one by one and deleted by the problem.
+    ceres::Problem::Options problem_options;
+    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres_problem_ = std::make_unique<ceres::Problem>(problem_options);
+    set_blocks();
+    std::vector<char> camera_in(poses_.size(), 0), point_in(points_.size(), 0);
+    cost_of_observation_.assign(problem.observations.size(), {-1, false});
+    for (std::size_t i = 0; i < problem.observations.size(); ++i) {
+      const BaObservation& o = problem.observations[i];
+      if (!o.enabled) continue;
+      const ReprojectionResidual residual{problem.calib.intrinsics, problem.calib.bf(), o.uv, o.u_right, 1.0 / o.sigma_px};
+      ceres::CostFunction* cost = nullptr;
+      if (options.autodiff) {
+        auto* functor = new ReprojectionResidual(residual);
+        if (o.is_stereo()) {
+          autodiff_costs_.emplace_back(new ceres::AutoDiffCostFunction<ReprojectionResidual, 3, 7, 3>(functor));
+        } else {
+          autodiff_costs_.emplace_back(new ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 7, 3>(functor));
+        }
+        cost = autodiff_costs_.back().get();
+      } else if (o.is_stereo()) {
+        cost_of_observation_[i] = {static_cast<int>(stereo_costs_.size()), true};
+        cost = &stereo_costs_.emplace_back(residual);
       } else {
-        cost = new ceres::AutoDiffCostFunction<ReprojectionResidual, 2, 7, 3>(functor);
+        cost_of_observation_[i] = {static_cast<int>(mono_costs_.size()), false};
+        cost = &mono_costs_.emplace_back(residual);
       }
-    } else if (o.is_stereo()) {
-      cost = new ReprojectionCost<3>(residual);
-    } else {
-      cost = new ReprojectionCost<2>(residual);
+      ceres::LossFunction* loss = o.is_stereo() ? &huber_stereo_ : &huber_mono_;
+      ceres_problem_->AddResidualBlock(cost, loss, poses_[static_cast<std::size_t>(o.camera)].data(),
+                                       points_[static_cast<std::size_t>(o.point)].data());
+      camera_in[static_cast<std::size_t>(o.camera)] = 1;
+      point_in[static_cast<std::size_t>(o.point)] = 1;
     }
-    ceres::LossFunction* loss = new ceres::HuberLoss(o.is_stereo() ? options.huber_stereo : options.huber_mono);
-    double* pose = poses[static_cast<std::size_t>(o.camera)].data();
-    double* point = points[static_cast<std::size_t>(o.point)].data();
-    ceres_problem.AddResidualBlock(cost, loss, pose, point);
-    camera_used[static_cast<std::size_t>(o.camera)] = 1;
-    point_used[static_cast<std::size_t>(o.point)] = 1;
+    ordering_ = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (std::size_t i = 0; i < poses_.size(); ++i) {
+      if (!camera_in[i]) continue;
+      ceres_problem_->SetManifold(poses_[i].data(), &pose_manifold_);
+      if (problem.cameras[i].fixed) ceres_problem_->SetParameterBlockConstant(poses_[i].data());
+      ordering_->AddElementToGroup(poses_[i].data(), 1);
+    }
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (!point_in[i]) continue;
+      if (problem.points[i].fixed) ceres_problem_->SetParameterBlockConstant(points_[i].data());
+      ordering_->AddElementToGroup(points_[i].data(), 0);
+    }
   }
 
-  BaResult result;
-  int free_cameras = 0, free_points = 0;
-  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    if (!camera_used[i]) continue;
-    ceres_problem.SetManifold(poses[i].data(), &pose_manifold);
-    if (problem.cameras[i].fixed) {
-      ceres_problem.SetParameterBlockConstant(poses[i].data());
+  // False when the problem cannot take the observation out in place (AutoDiff costs): then
+  // build a new one.
+  [[nodiscard]] bool can_disable() const { return !options_.autodiff; }
+
+  // Takes observation i out of the next solve (and flags it disabled in the problem).
+  void disable(std::size_t i) {
+    problem_.observations[i].enabled = false;
+    const auto [index, stereo] = cost_of_observation_[i];
+    if (index < 0) return;
+    if (stereo) {
+      stereo_costs_[static_cast<std::size_t>(index)].disable();
     } else {
-      ++free_cameras;
+      mono_costs_[static_cast<std::size_t>(index)].disable();
     }
-    ordering->AddElementToGroup(poses[i].data(), 1);
-  }
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!point_used[i]) continue;
-    if (problem.points[i].fixed) {
-      ceres_problem.SetParameterBlockConstant(points[i].data());
-    } else {
-      ++free_points;
-    }
-    ordering->AddElementToGroup(points[i].data(), 0);
   }
 
-  if (ceres_problem.NumResidualBlocks() > 0 && free_cameras + free_points > 0) {
-    ceres::Solver::Options so;
-    so.max_num_iterations = options.max_iterations;
-    so.num_threads = options.num_threads;
-    so.logging_type = ceres::SILENT;
-    so.minimizer_progress_to_stdout = false;
-    if (free_points == 0 || free_cameras == 0) {
-      so.linear_solver_type = ceres::DENSE_QR;
-      if (free_points > 0) so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    } else if (free_cameras <= options.max_dense_schur_cameras ||
-               !(ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
-                 ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE))) {
-      so.linear_solver_type = ceres::DENSE_SCHUR;
-      so.linear_solver_ordering = ordering;
+  BaResult solve(int max_iterations) {
+    set_blocks();
+    // What the enabled observations use (a block all of whose observations are disabled keeps
+    // its value: no step, and it is not written back).
+    std::vector<char> camera_used(poses_.size(), 0), point_used(points_.size(), 0);
+    int residual_blocks = 0;
+    for (const BaObservation& o : problem_.observations) {
+      if (!o.enabled) continue;
+      camera_used[static_cast<std::size_t>(o.camera)] = 1;
+      point_used[static_cast<std::size_t>(o.point)] = 1;
+      ++residual_blocks;
+    }
+    int free_cameras = 0, free_points = 0;
+    for (std::size_t i = 0; i < poses_.size(); ++i) free_cameras += camera_used[i] && !problem_.cameras[i].fixed ? 1 : 0;
+    for (std::size_t i = 0; i < points_.size(); ++i) free_points += point_used[i] && !problem_.points[i].fixed ? 1 : 0;
+
+    BaResult result;
+    if (residual_blocks > 0 && free_cameras + free_points > 0) {
+      ceres::Solver::Options so;
+      so.max_num_iterations = max_iterations;
+      so.num_threads = options_.num_threads;
+      so.logging_type = ceres::SILENT;
+      so.minimizer_progress_to_stdout = false;
+      if (free_points == 0 || free_cameras == 0) {
+        so.linear_solver_type = ceres::DENSE_QR;
+        if (free_points > 0) so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      } else if (free_cameras <= options_.max_dense_schur_cameras ||
+                 !(ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
+                   ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE))) {
+        so.linear_solver_type = ceres::DENSE_SCHUR;
+        so.linear_solver_ordering = ordering_;
+      } else {
+        so.linear_solver_type = ceres::SPARSE_SCHUR;
+        so.linear_solver_ordering = ordering_;
+      }
+      std::string why;
+      if (!so.IsValid(&why)) {
+        result.message = "invalid solver options: " + why;
+        return result;
+      }
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, ceres_problem_.get(), &summary);
+      result.iterations = static_cast<int>(summary.iterations.size());
+      result.initial_cost = summary.initial_cost;
+      result.final_cost = summary.final_cost;
+      result.message = summary.message;
+      if (!summary.IsSolutionUsable()) {
+        result.status = BaStatus::failed;
+        result.chi2.assign(problem_.observations.size(), std::numeric_limits<double>::infinity());
+        return result;  // leave the problem as it was
+      }
+      result.status = summary.termination_type == ceres::CONVERGENCE ? BaStatus::converged : BaStatus::no_convergence;
     } else {
-      so.linear_solver_type = ceres::SPARSE_SCHUR;
-      so.linear_solver_ordering = ordering;
+      result.status = BaStatus::converged;
+      result.message = "nothing to optimise";
     }
-    std::string why;
-    if (!so.IsValid(&why)) {
-      result.message = "invalid solver options: " + why;
-      return result;
+
+    for (std::size_t i = 0; i < poses_.size(); ++i) {
+      if (!problem_.cameras[i].fixed && camera_used[i]) problem_.cameras[i].X_WC = from_block(poses_[i]);
     }
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &ceres_problem, &summary);
-    result.iterations = static_cast<int>(summary.iterations.size());
-    result.initial_cost = summary.initial_cost;
-    result.final_cost = summary.final_cost;
-    result.message = summary.message;
-    if (!summary.IsSolutionUsable()) {
-      result.status = BaStatus::failed;
-      result.chi2.assign(problem.observations.size(), std::numeric_limits<double>::infinity());
-      return result;  // leave the problem as it was
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (!problem_.points[i].fixed && point_used[i]) problem_.points[i].p_W = points_[i];
     }
-    result.status = summary.termination_type == ceres::CONVERGENCE ? BaStatus::converged : BaStatus::no_convergence;
-  } else {
-    result.status = BaStatus::converged;
-    result.message = "nothing to optimise";
+    result.chi2.resize(problem_.observations.size());
+    for (std::size_t i = 0; i < problem_.observations.size(); ++i) {
+      const BaObservation& o = problem_.observations[i];
+      result.chi2[i] = observation_chi2(problem_.calib, problem_.cameras[static_cast<std::size_t>(o.camera)].X_WC,
+                                        problem_.points[static_cast<std::size_t>(o.point)].p_W, o);
+    }
+    return result;
   }
 
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    if (!problem.cameras[i].fixed && camera_used[i]) problem.cameras[i].X_WC = from_block(poses[i]);
+ private:
+  void set_blocks() {
+    for (std::size_t i = 0; i < poses_.size(); ++i) poses_[i] = to_block(problem_.cameras[i].X_WC);
+    for (std::size_t i = 0; i < points_.size(); ++i) points_[i] = problem_.points[i].p_W;
   }
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!problem.points[i].fixed && point_used[i]) problem.points[i].p_W = points[i];
-  }
-  result.chi2.resize(problem.observations.size());
+
+  BaProblem& problem_;
+  BaOptions options_;
+  std::vector<PoseBlock> poses_;
+  std::vector<Eigen::Vector3d> points_;
+  std::deque<ReprojectionCost<3>> stereo_costs_;
+  std::deque<ReprojectionCost<2>> mono_costs_;
+  std::vector<std::unique_ptr<ceres::CostFunction>> autodiff_costs_;
+  std::vector<std::pair<int, bool>> cost_of_observation_;  // (index, stereo) in the arrays; −1: none
+  ceres::HuberLoss huber_stereo_, huber_mono_;
+  ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>> pose_manifold_;
+  std::shared_ptr<ceres::ParameterBlockOrdering> ordering_;
+  std::unique_ptr<ceres::Problem> ceres_problem_;  // last: destroyed before what it points to
+};
+
+}  // namespace
+
+BaResult solve_bundle_adjustment(BaProblem& problem, const BaOptions& options) {
+  CeresBundleAdjustment ba(problem, options);
+  return ba.solve(options.max_iterations);
+}
+
+BaResult solve_bundle_adjustment_two_pass(BaProblem& problem, const BaOptions& options) {
+  const int first = std::max(1, options.max_iterations / 2);
+  const int second = std::max(1, options.max_iterations - first);
+  auto ba = std::make_unique<CeresBundleAdjustment>(problem, options);
+  BaResult result = ba->solve(first);
+  if (result.status == BaStatus::failed) return result;
+  const bool in_place = ba->can_disable();
   for (std::size_t i = 0; i < problem.observations.size(); ++i) {
-    const BaObservation& o = problem.observations[i];
-    result.chi2[i] = observation_chi2(problem.calib, problem.cameras[static_cast<std::size_t>(o.camera)].X_WC,
-                                      problem.points[static_cast<std::size_t>(o.point)].p_W, o);
+    if (problem.observations[i].enabled && !(result.chi2[i] <= outlier_chi2(problem.observations[i]))) {
+      if (in_place) {
+        ba->disable(i);
+      } else {
+        problem.observations[i].enabled = false;
+      }
+    }
   }
-  return result;
+  if (!in_place) ba = std::make_unique<CeresBundleAdjustment>(problem, options);
+  return ba->solve(second);
 }
 
 }  // namespace vbic::perception

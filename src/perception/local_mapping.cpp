@@ -177,15 +177,8 @@ void BaJob::run() {
   const auto start = std::chrono::steady_clock::now();
   // Two passes as ORB-SLAM2: a first solve with the Huber kernel, then outliers out and again.
   BaOptions o = options;
-  o.max_iterations = std::max(1, iterations / 2);
-  result = solve_bundle_adjustment(problem, o);
-  if (result.status != BaStatus::failed) {
-    for (std::size_t i = 0; i < problem.observations.size(); ++i) {
-      problem.observations[i].enabled = result.chi2[i] <= outlier_chi2(problem.observations[i]);
-    }
-    o.max_iterations = std::max(1, iterations - iterations / 2);
-    result = solve_bundle_adjustment(problem, o);
-  }
+  o.max_iterations = iterations;
+  result = solve_bundle_adjustment_two_pass(problem, o);
   seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

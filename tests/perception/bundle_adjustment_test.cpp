@@ -71,6 +71,49 @@ TEST(BundleAdjustment, AnalyticJacobiansMatchAutoDiff) {
   }
 }
 
+// The two passes in one call (the second reusing the first's problem, outliers switched off in
+// place) give what two calls give, bit for bit: with gross outliers, so that the second pass
+// runs without some observations (AutoDiff costs, which cannot be switched off, get a new problem).
+TEST(BundleAdjustment, TwoPassesInOneProblemMatchTwoSolves) {
+  std::mt19937_64 rng(5);
+  BaProblem start = make_problem(rng);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (auto& o : start.observations) {
+    o.uv += Eigen::Vector2d(0.5 * n(rng), 0.5 * n(rng));
+    if (o.is_stereo()) o.u_right += 0.5 * n(rng);
+  }
+  for (std::size_t k = 0; k < start.observations.size(); k += 37) start.observations[k].uv.x() += 25.0;
+  for (auto& o : start.observations) {
+    if (o.point == 3) o.uv.y() += o.camera % 2 == 0 ? 30.0 : -30.0;  // every observation of point 3
+  }
+  for (std::size_t i = 1; i < start.cameras.size(); ++i) start.cameras[i].X_WC.translation() += Eigen::Vector3d(0.01, -0.005, 0.008);
+  for (bool autodiff : {false, true}) {
+    BaOptions options;
+    options.max_iterations = 10;
+    options.autodiff = autodiff;
+    BaProblem once = start, twice = start;
+    const BaResult r_once = solve_bundle_adjustment_two_pass(once, options);
+    options.max_iterations = 5;
+    const BaResult first = solve_bundle_adjustment(twice, options);
+    int disabled = 0;
+    for (std::size_t i = 0; i < twice.observations.size(); ++i) {
+      twice.observations[i].enabled = first.chi2[i] <= outlier_chi2(twice.observations[i]);
+      disabled += twice.observations[i].enabled ? 0 : 1;
+    }
+    const BaResult r_twice = solve_bundle_adjustment(twice, options);
+    EXPECT_GT(disabled, 20);
+    ASSERT_NE(r_once.status, BaStatus::failed);
+    EXPECT_EQ(r_once.final_cost, r_twice.final_cost);
+    EXPECT_EQ(r_once.iterations, r_twice.iterations);
+    for (std::size_t i = 0; i < start.cameras.size(); ++i) EXPECT_TRUE(once.cameras[i].X_WC.matrix() == twice.cameras[i].X_WC.matrix());
+    for (std::size_t j = 0; j < start.points.size(); ++j) EXPECT_TRUE(once.points[j].p_W == twice.points[j].p_W);
+    for (std::size_t i = 0; i < start.observations.size(); ++i) {
+      EXPECT_EQ(once.observations[i].enabled, twice.observations[i].enabled);
+      EXPECT_EQ(r_once.chi2[i], r_twice.chi2[i]);
+    }
+  }
+}
+
 TEST(BundleAdjustment, RecoversPerturbedCamerasAndPoints) {
   std::mt19937_64 rng(7);
   const BaProblem truth = make_problem(rng);

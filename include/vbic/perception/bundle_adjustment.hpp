@@ -87,4 +87,11 @@ struct BaResult {
 /// some free point).
 [[nodiscard]] BaResult solve_bundle_adjustment(BaProblem& problem, const BaOptions& options = {});
 
+/// ORB-SLAM2's two passes: solve_bundle_adjustment with max(1, max_iterations / 2) iterations,
+/// then every enabled observation whose χ² exceeds outlier_chi2() is disabled (its `enabled`
+/// cleared) and the rest solved again with the remaining iterations (at least 1). Returns the
+/// second pass's result (the first's if it failed). The same as two calls, bit for bit, but the
+/// second pass reuses the first's Ceres problem.
+[[nodiscard]] BaResult solve_bundle_adjustment_two_pass(BaProblem& problem, const BaOptions& options = {});
+
 }  // namespace vbic::perception
