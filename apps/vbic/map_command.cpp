@@ -17,6 +17,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <future>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -165,10 +167,18 @@ int run_map(const MapOptions& o) {
   // Loop detection at keyframes (place recognition included), relocalisation of failed frames.
   double loop_ms = 0.0, max_loop_ms = 0.0, reloc_ms = 0.0, max_reloc_ms = 0.0;
   int keyframes_seen = 0, reloc_tries = 0;
+  // The next frame's images are read (PNG decoding) in another thread while this one is mapped;
+  // `read` below is the time spent waiting for them.
+  const auto prefetch = [&](int i) {
+    return std::async(std::launch::async, load, std::cref(seq.frames[static_cast<std::size_t>(i)]), seq.stereo,
+                      depth_scale);
+  };
+  std::future<FrameImages> next = prefetch(0);
   for (int i = 0; i < n; ++i) {
     const io::SequenceFrame& f = seq.frames[static_cast<std::size_t>(i)];
     const auto t0 = std::chrono::steady_clock::now();
-    FrameImages im = load(f, seq.stereo, depth_scale);
+    FrameImages im = next.get();
+    if (i + 1 < n) next = prefetch(i + 1);
     if (i == 0) check_first_frame(im, f, calib, seq.stereo, depth_scale);
     const auto t1 = std::chrono::steady_clock::now();
     perception::Frame frame;
@@ -226,7 +236,7 @@ int run_map(const MapOptions& o) {
   }
   if (!o.quiet) {
     std::fprintf(stderr,
-                 "vbic map: per frame: read %.1f, front end %.1f, tracking %.1f, keyframe insertion %.1f, "
+                 "vbic map: per frame: read (wait) %.1f, front end %.1f, tracking %.1f, keyframe insertion %.1f, "
                  "local BA wait %.1f ms; local BA in the background %.1f ms/frame\n",
                  load_ms / n, front_ms / n, tracking_ms / n, mapping_ms / n, wait_ms / n, local_ba_ms / n);
     std::fprintf(stderr,
