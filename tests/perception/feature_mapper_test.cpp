@@ -26,6 +26,7 @@ struct ScanCase {
   int frames = 40;
   double distance_m = 1.0;
   double sweep_deg = 50.0;
+  double image_noise = 0.0;  ///< Gaussian grey-level σ of the renders
 };
 
 testing::ScanMetrics run_scan(const ScanCase& c, MapperSummary* summary_out = nullptr,
@@ -33,6 +34,7 @@ testing::ScanMetrics run_scan(const ScanCase& c, MapperSummary* summary_out = nu
   testing::SceneData scene = testing::load_scene(c.scene);
   render::CameraRigParams rig_params;
   rig_params.baseline_m = 0.05;
+  rig_params.image_noise.sigma = c.image_noise;
   render::CameraRig rig(*scene.renderer, rig_params);
   StereoCalibration calib{rig_params.intrinsics, rig_params.baseline_m};
   if (c.sensor == Sensor::rgbd) calib.baseline_m = 0.08;  // virtual: fx b ≈ 37 px, as ORB-SLAM2's TUM setting
@@ -116,6 +118,22 @@ TEST(FeatureMapper, DomeStereoScan) {
 TEST(FeatureMapper, BladeRgbdScan) {
   // Blade section, span vertical, chord along world y, 11 cm thick around x = 1.55.
   const testing::ScanMetrics m = run_scan({"blade", {1.5, 0.15, 1.5}, {-1.0, 0.0, 0.0}, Sensor::rgbd});
+  expect_issue_floors(m);
+}
+
+// The keyframe policy's property: a keyframe when the view has changed, not per frame. A fast,
+// noisy RGB-D arc (2° a frame at 0.7 m, grey-level noise σ 4), where the rule of before (every
+// inlier against every point of the reference keyframe, and an RGB-D keyframe makes a point of
+// nearly every feature) inserted a keyframe on every other frame (`vbic map` on the same arc from
+// render_scan: 22 of 40; 11 now). At most one keyframe in three frames, and the issue's floors.
+TEST(FeatureMapper, FastNoisyRgbdScanAddsKeyframesOnlyWhenTheViewChanges) {
+  ScanCase c{"freeform", {1.6, 0.0, 1.5}, {-1.0, 0.0, 0.0}, Sensor::rgbd};
+  c.distance_m = 0.7;
+  c.sweep_deg = 80.0;
+  c.image_noise = 4.0;
+  const testing::ScanMetrics m = run_scan(c);
+  EXPECT_LE(3 * m.keyframes, m.frames);
+  EXPECT_GE(m.keyframes, 4);
   expect_issue_floors(m);
 }
 
