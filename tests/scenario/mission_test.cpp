@@ -172,12 +172,15 @@ TEST(Mission, ACurveBesideTheTargetStopsAtPlanning) {
   std::filesystem::remove_all(options.out_dir);
 }
 
-// The bundled freeform panel scanned in one pass instead of two: both clouds keep a hole where
-// its lemniscate crosses itself (measured: footpoint 116 of 150 a miss). The mission must look
-// at the hole again from closer, project once more and fly the whole curve. Measured when
-// added: 1 hole, 10 frames, 79 812 dense points added; final footpoints 1.44 mm, force RMS 0.139 N.
+// The bundled freeform panel scanned in one pass of 35° instead of two of 60°: both clouds keep a
+// hole at the curve's side (measured: footpoint 50 of 150 an edge). The mission must look at
+// the hole again from closer, project once more and fly the whole curve. Measured: 1 hole, 10
+// frames, 77 796 dense points added; final footpoints 1.22 mm, force RMS 0.121 N. (Until the
+// keyframe policy of 2026-12-19 one pass of 60° left a hole where the lemniscate crosses itself;
+// with keyframes where the view has changed, that scan's clouds have none.)
 TEST(Mission, AHoleInTheFirstProjectionIsLookedAtAgain) {
-  const io::ScenarioFile sc = io::load_scenario_file("data/scenarios/freeform.yaml", {"scan.passes=1"});
+  const io::ScenarioFile sc =
+      io::load_scenario_file("data/scenarios/freeform.yaml", {"scan.passes=1", "scan.arc_deg=35"});
   MissionOptions options;
   options.out_dir = scratch("rescan");
   const MissionResult r = run_mission(sc, options);
