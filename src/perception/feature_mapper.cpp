@@ -24,6 +24,7 @@ void MapperParams::validate() const {
   if (max_descriptor_distance < 0 || max_descriptor_distance > 256) fail("max_descriptor_distance must be in [0, 256]", max_descriptor_distance);
   if (!(ratio > 0.0 && ratio <= 1.0)) fail("ratio must be in (0, 1]", ratio);
   if (!(keyframe_track_ratio > 0.0 && keyframe_track_ratio <= 1.0)) fail("keyframe_track_ratio must be in (0, 1]", keyframe_track_ratio);
+  if (!(keyframe_weak_ratio >= 0.0 && keyframe_weak_ratio <= keyframe_track_ratio)) fail("keyframe_weak_ratio must be in [0, keyframe_track_ratio]", keyframe_weak_ratio);
   if (max_frames_between_keyframes < 1) fail("max_frames_between_keyframes must be >= 1", max_frames_between_keyframes);
   if (local_window < 1) fail("local_window must be >= 1", local_window);
   if (!(redundant_ratio > 0.0 && redundant_ratio <= 1.0)) fail("redundant_ratio must be in (0, 1]", redundant_ratio);
@@ -100,6 +101,7 @@ TrackResult FeatureMapper::track(const Frame& frame) {
       return result;
     }
     s.initialize(frame, frame_index);
+    s.last_inliers = stereo;
     record.status = TrackingStatus::ok;
     record.reference_keyframe = 0;
     s.records.push_back(record);
@@ -127,6 +129,19 @@ TrackResult FeatureMapper::track(const Frame& frame) {
   result.matches = matches;
   geometry::Posed X_WC = X_predicted;
   int inliers = s.optimize_pose(frame, X_WC, point_of_feature);
+  if (was_ok && inliers >= p.min_inliers && 2 * inliers < s.last_inliers) {
+    // Far fewer inliers than the last frame: the motion model was off (a stop or a turn), so
+    // most of the map fell outside the windows. Search again around the pose those few gave
+    // (ORB-SLAM2 tracks the local map at the refined pose every frame).
+    std::vector<int> again = s.search_by_projection(frame, X_WC, p.search_radius_px, nullptr, false);
+    geometry::Posed X_again = X_WC;
+    const int inliers_again = s.optimize_pose(frame, X_again, again);
+    if (inliers_again > inliers) {
+      X_WC = X_again;
+      point_of_feature = std::move(again);
+      inliers = inliers_again;
+    }
+  }
   result.inliers = inliers;
 
   geometry::Posed step = X_last.inverse() * X_WC;
@@ -163,12 +178,14 @@ TrackResult FeatureMapper::track(const Frame& frame) {
     record.status = TrackingStatus::lost;
     s.records.push_back(record);
     s.have_velocity = false;
+    s.last_inliers = 0;
     result.tracking_ms = ms_since(t_start);
     return result;
   }
   for (const int q : point_of_feature) {
     if (q >= 0) ++s.points[static_cast<std::size_t>(q)].found;
   }
+  s.last_inliers = inliers;
   s.velocity = step;
   s.have_velocity = was_ok && !relocalised;  // no motion model across a loss
   ++s.frames_since_keyframe;
@@ -177,7 +194,7 @@ TrackResult FeatureMapper::track(const Frame& frame) {
   result.X_MC = X_WC;
   record.status = TrackingStatus::ok;
   record.relocalised = relocalised;
-  const bool keyframe = s.need_keyframe(frame, point_of_feature, inliers);
+  const bool keyframe = s.need_keyframe(frame, point_of_feature);
   result.tracking_ms = ms_since(t_start);
   if (keyframe) {
     const auto t_mapping = std::chrono::steady_clock::now();

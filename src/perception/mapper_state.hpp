@@ -107,6 +107,7 @@ struct FeatureMapper::State {
   geometry::Posed velocity = geometry::Posed::Identity();  // X_{C(k−1) C(k)}
   bool have_velocity = false;
   int frames_since_keyframe = 0;
+  int last_inliers = 0;  // of the last tracked frame (0 after a loss)
 
   // Background local BA (params.local_ba_delay_frames > 0): the job, the frame it must be
   // applied at, and the worker (declared after the job: destroyed first, it waits for the worker).
@@ -165,7 +166,9 @@ struct FeatureMapper::State {
 
   // local_mapping.cpp
   void initialize(const Frame& frame, int frame_index);
-  [[nodiscard]] bool need_keyframe(const Frame& frame, const std::vector<int>& point_of_feature, int inliers) const;
+  // The keyframe decision (MapperParams::keyframe_track_ratio): deterministic, as it depends on
+  // frame indices only (a pending background BA), never on thread timing.
+  [[nodiscard]] bool need_keyframe(const Frame& frame, const std::vector<int>& point_of_feature) const;
   void insert_keyframe(const Frame& frame, int frame_index, const geometry::Posed& X_WC,
                        const std::vector<int>& point_of_feature);
   // BA over `free_keyframes` (and, if empty, all but the first); returns the last solve's status.

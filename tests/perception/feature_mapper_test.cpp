@@ -28,6 +28,7 @@ struct ScanCase {
   int frames = 40;
   double distance_m = 1.0;
   double sweep_deg = 50.0;
+  double image_noise = 0.0;  ///< Gaussian grey-level σ of the renders
 };
 
 testing::ScanMetrics run_scan(const ScanCase& c, MapperSummary* summary_out = nullptr,
@@ -35,6 +36,7 @@ testing::ScanMetrics run_scan(const ScanCase& c, MapperSummary* summary_out = nu
   testing::SceneData scene = testing::load_scene(c.scene);
   render::CameraRigParams rig_params;
   rig_params.baseline_m = 0.05;
+  rig_params.image_noise.sigma = c.image_noise;
   render::CameraRig rig(*scene.renderer, rig_params);
   StereoCalibration calib{rig_params.intrinsics, rig_params.baseline_m};
   if (c.sensor == Sensor::rgbd) calib.baseline_m = 0.08;  // virtual: fx b ≈ 37 px, as ORB-SLAM2's TUM setting
@@ -118,6 +120,22 @@ TEST(FeatureMapper, DomeStereoScan) {
 TEST(FeatureMapper, BladeRgbdScan) {
   // Blade section, span vertical, chord along world y, 11 cm thick around x = 1.55.
   const testing::ScanMetrics m = run_scan({"blade", {1.5, 0.15, 1.5}, {-1.0, 0.0, 0.0}, Sensor::rgbd});
+  expect_issue_floors(m);
+}
+
+// The keyframe policy's property: a keyframe when the view has changed, not per frame. A fast,
+// noisy RGB-D arc (2° a frame at 0.7 m, grey-level noise σ 4), where the rule of before (every
+// inlier against every point of the reference keyframe, and an RGB-D keyframe makes a point of
+// nearly every feature) inserted a keyframe on every other frame (`vbic map` on the same arc from
+// render_scan: 22 of 40; 11 now). At most one keyframe in three frames, and the issue's floors.
+TEST(FeatureMapper, FastNoisyRgbdScanAddsKeyframesOnlyWhenTheViewChanges) {
+  ScanCase c{"freeform", {1.6, 0.0, 1.5}, {-1.0, 0.0, 0.0}, Sensor::rgbd};
+  c.distance_m = 0.7;
+  c.sweep_deg = 80.0;
+  c.image_noise = 4.0;
+  const testing::ScanMetrics m = run_scan(c);
+  EXPECT_LE(3 * m.keyframes, m.frames);
+  EXPECT_GE(m.keyframes, 4);
   expect_issue_floors(m);
 }
 
@@ -215,19 +233,26 @@ TEST(FeatureMapper, SyntheticTrackThenLostThenRecovered) {
   EXPECT_EQ(trajectory[6].status, TrackingStatus::lost);
 }
 
-// A camera creeping along in front of the same points: a keyframe every 10 frames, each seeing
-// everything the others see. ORB-SLAM2's rule culls them as redundant; the frames that referred
-// to a culled keyframe keep their poses.
+// A camera flying the same 1.6 m line in front of the points three times: keyframes where the
+// view has changed on every pass, those of the second and third passes seeing what the first
+// pass's keyframes see. ORB-SLAM2's rule culls them as redundant; the frames that referred to a
+// culled keyframe keep their poses. (A camera creeping in front of the same points adds no
+// keyframes at all: `StationaryCameraAddsNoKeyframes`.)
 TEST(FeatureMapper, CullsRedundantKeyframes) {
   const SyntheticWorld world(5);
+  std::vector<geometry::Posed> truth;
+  for (int pass = 0; pass < 3; ++pass) {
+    for (int i = 0; i < 80; ++i) {
+      const double s = i < 40 ? i / 40.0 : (80 - i) / 40.0;  // out and back
+      truth.push_back(geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(1.6 * s - 0.8, 0.0005 * pass, 0)));
+    }
+  }
   const auto run = [&](bool culling, MapperSummary& summary, double& max_error_m) {
     MapperParams params;
     params.keyframe_culling = culling;
     FeatureMapper mapper(world.calib, params);
-    std::vector<geometry::Posed> truth;
-    for (int i = 0; i < 80; ++i) {
-      truth.push_back(geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.001 * i, 0.0005 * i, 0)));
-      const TrackResult r = mapper.track(world.frame(truth.back(), 0.1 * i));
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      const TrackResult r = mapper.track(world.frame(truth[i], 0.1 * static_cast<double>(i)));
       EXPECT_EQ(r.status, TrackingStatus::ok) << r.message;
     }
     summary = mapper.finish();
@@ -235,13 +260,16 @@ TEST(FeatureMapper, CullsRedundantKeyframes) {
     max_error_m = 0.0;
     const std::vector<TrajectoryPose> trajectory = mapper.trajectory();
     EXPECT_EQ(trajectory.size(), truth.size());
+    const geometry::Posed X_WM = truth.front();
     for (std::size_t i = 0; i < trajectory.size(); ++i) {
       EXPECT_EQ(trajectory[i].status, TrackingStatus::ok);
-      max_error_m = std::max(max_error_m, (trajectory[i].X_MC.translation() - truth[i].translation()).norm());
+      const Eigen::Vector3d p_true = (X_WM.inverse() * truth[i]).translation();
+      max_error_m = std::max(max_error_m, (trajectory[i].X_MC.translation() - p_true).norm());
     }
     EXPECT_EQ(static_cast<int>(mapper.keyframes().size()), summary.keyframes);
     for (const KeyframePose& kf : mapper.keyframes()) {
-      EXPECT_LT((kf.X_MC.translation() - truth[static_cast<std::size_t>(kf.frame_index)].translation()).norm(), 1e-4);
+      const Eigen::Vector3d p_true = (X_WM.inverse() * truth[static_cast<std::size_t>(kf.frame_index)]).translation();
+      EXPECT_LT((kf.X_MC.translation() - p_true).norm(), 1e-4);
     }
   };
   MapperSummary with, without;
@@ -251,12 +279,26 @@ TEST(FeatureMapper, CullsRedundantKeyframes) {
   std::printf("[ info     ] with culling %d keyframes kept, %d culled (max error %.2g m); without %d\n", with.keyframes,
               with.keyframes_culled, error_with, without.keyframes);
   EXPECT_EQ(without.keyframes_culled, 0);
-  EXPECT_EQ(without.keyframes, 8);  // frames 0, 10, 20, ..., 70
+  EXPECT_GT(without.keyframes, 6);
   EXPECT_GT(with.keyframes_culled, 0);
-  EXPECT_EQ(with.keyframes + with.keyframes_culled, without.keyframes);
+  EXPECT_LT(with.keyframes, without.keyframes);
   EXPECT_LT(error_with, 1e-4);
   EXPECT_LT(error_without, 1e-4);
-  EXPECT_EQ(with.points, without.points);  // every point is still seen by the kept keyframes
+}
+
+// A camera that does not move (or creeps in front of the same points) adds no keyframe after
+// the first: the view has not changed, however many frames pass.
+TEST(FeatureMapper, StationaryCameraAddsNoKeyframes) {
+  const SyntheticWorld world(5);
+  FeatureMapper mapper(world.calib);
+  int keyframes = 0;
+  for (int i = 0; i < 80; ++i) {
+    const geometry::Posed X_WC = geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.001 * i, 0.0005 * i, 0));
+    const TrackResult r = mapper.track(world.frame(X_WC, 0.1 * i));
+    ASSERT_EQ(r.status, TrackingStatus::ok) << r.message;
+    keyframes += r.keyframe ? 1 : 0;
+  }
+  EXPECT_EQ(keyframes, 1);
 }
 
 TEST(FeatureMapper, RejectsBadParams) {
