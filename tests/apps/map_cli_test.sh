@@ -48,7 +48,10 @@ check "dense.ply written" "[ -s $work/map/dense.ply ]"
 check "map points about 1 m ahead of the first camera" \
   "awk '/end_header/ { h = 1; next } h { n++; z += \$3 } END { exit !(n > 0 && z / n > 0.8 && z / n < 1.2) }' $work/map/map.ply"
 "$vbic" map --dataset "$seq" --format vbic --calib "$seq/camera.yaml" --out "$work/map5" --max-frames 5 --quiet 2>"$work/err5"
-check "--max-frames 5 --quiet: 5 poses, silent" "[ \$(grep -Evc '^#' $work/map5/trajectory.txt) -eq 5 ] && [ ! -s $work/err5 ]"
+# Five frames make two keyframes (the view changes by a keyframe's worth in about four), so no
+# point is seen by three: the empty-map warning is all --quiet lets through.
+check "--max-frames 5 --quiet: 5 poses, silent but for the empty-map warning" \
+  "[ \$(grep -Evc '^#' $work/map5/trajectory.txt) -eq 5 ] && [ -z \"\$(grep -v 'warning: map.ply is empty' $work/err5)\" ]"
 
 # Bad inputs: exit 2, a message naming the problem, no output folder.
 bad() {  # bad NAME PATTERN ARGS...
