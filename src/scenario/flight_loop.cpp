@@ -7,23 +7,11 @@
 
 namespace vbic::scenario {
 namespace {
+
 constexpr double kMaxStepsPerRun = 1e9;
-}  // namespace
 
-void FlightLoopParams::validate() const {
-  if (!(std::isfinite(control_rate_hz) && control_rate_hz >= 10 && control_rate_hz <= 2000)) {
-    throw std::invalid_argument("FlightLoopParams: control_rate_hz must be in [10, 2000], got " +
-                                std::to_string(control_rate_hz));
-  }
-  gains.validate();
-  tank.validate();
-  mocap.validate();
-}
-
-namespace {
-
+// The controller's share of the loop's params.
 control::InteractionControllerParams controller_params(const FlightLoopParams& params) {
-  params.validate();
   control::InteractionControllerParams out;
   out.control_rate_hz = params.control_rate_hz;
   out.gains = params.gains;
@@ -32,12 +20,22 @@ control::InteractionControllerParams controller_params(const FlightLoopParams& p
   return out;
 }
 
+const FlightLoopParams& validated(const FlightLoopParams& params) {
+  params.validate();
+  return params;
+}
+
 }  // namespace
+
+void FlightLoopParams::validate() const {
+  controller_params(*this).validate();  // the rate, the gains, the tank
+  mocap.validate();
+}
 
 FlightLoop::FlightLoop(sim::World& world, const FlightLoopParams& params)
     : world_(world),
       params_(params),
-      controller_(world.robot(), controller_params(params), world.rotor_thrusts_N()),
+      controller_(world.robot(), controller_params(validated(params)), world.rotor_thrusts_N()),
       mocap_(params.mocap) {
   hold(world.body_state().X_WB * world.robot().tool.X_BE);
   next_tick_s_ = world.time_s();
