@@ -41,16 +41,22 @@ BaProblem make_problem(std::mt19937_64& rng) {
   return p;
 }
 
+// Half a pixel of noise on every observation, so that the residuals do not vanish.
+void add_pixel_noise(BaProblem& problem, std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (auto& o : problem.observations) {
+    o.uv += Eigen::Vector2d(0.5 * n(rng), 0.5 * n(rng));
+    if (o.is_stereo()) o.u_right += 0.5 * n(rng);
+  }
+}
+
 // The analytic Jacobians against Ceres' automatic differentiation of the same residual: the
 // same steps from the same start, on noisy observations (so the residuals do not vanish).
 TEST(BundleAdjustment, AnalyticJacobiansMatchAutoDiff) {
   std::mt19937_64 rng(11);
   BaProblem start = make_problem(rng);
+  add_pixel_noise(start, rng);
   std::normal_distribution<double> n(0.0, 1.0);
-  for (auto& o : start.observations) {
-    o.uv += Eigen::Vector2d(0.5 * n(rng), 0.5 * n(rng));
-    if (o.is_stereo()) o.u_right += 0.5 * n(rng);
-  }
   for (std::size_t i = 1; i < start.cameras.size(); ++i) start.cameras[i].X_WC.translation() += Eigen::Vector3d(0.01, -0.005, 0.008);
   for (auto& x : start.points) x.p_W += Eigen::Vector3d(0.005 * n(rng), 0.005 * n(rng), 0.005 * n(rng));
   BaProblem analytic = start, autodiff = start;
@@ -79,11 +85,7 @@ TEST(BundleAdjustment, AnalyticJacobiansMatchAutoDiff) {
 TEST(BundleAdjustment, TwoPassesInOneProblemMatchTwoSolves) {
   std::mt19937_64 rng(5);
   BaProblem start = make_problem(rng);
-  std::normal_distribution<double> n(0.0, 1.0);
-  for (auto& o : start.observations) {
-    o.uv += Eigen::Vector2d(0.5 * n(rng), 0.5 * n(rng));
-    if (o.is_stereo()) o.u_right += 0.5 * n(rng);
-  }
+  add_pixel_noise(start, rng);
   for (std::size_t k = 0; k < start.observations.size(); k += 37) start.observations[k].uv.x() += 25.0;
   for (auto& o : start.observations) {
     if (o.point == 3) o.uv.y() += o.camera % 2 == 0 ? 30.0 : -30.0;  // every observation of point 3
