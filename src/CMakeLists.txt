@@ -50,7 +50,7 @@ vbic_add_module(perception SOURCES ${perception_sources} PUBLIC_DEPS vbic::geome
 # header and links none of ODE, OSMesa, EGL or assimp (tests/autonomy/runtime_dependencies_test.sh).
 file(GLOB autonomy_sources CONFIGURE_DEPENDS autonomy/*.cpp)
 vbic_add_module(autonomy SOURCES ${autonomy_sources}
-  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning)
+  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning vbic::perception)
 
 # Ties the modules into missions: the closed loop in the simulated world, phases, metrics.
 file(GLOB scenario_sources CONFIGURE_DEPENDS scenario/*.cpp)

@@ -64,13 +64,17 @@ ControlTick InteractionController::tick(const robot::BodyState& state, const geo
   return out;
 }
 
-InteractionController::GainSwitch InteractionController::switch_gains(const ImpedanceGains& gains,
-                                                                      const robot::BodyState& state,
-                                                                      const geometry::Posed& X_WD) {
+void InteractionController::check_gains(const ImpedanceGains& gains) const {
   gains.validate();
   if (std::abs(gains.mass_kg - params_.gains.mass_kg) > 1e-12 || !gains.X_BE.isApprox(params_.gains.X_BE, 1e-12)) {
     throw std::invalid_argument("InteractionController::switch_gains: mass and tool must stay the robot's");
   }
+}
+
+InteractionController::GainSwitch InteractionController::switch_gains(const ImpedanceGains& gains,
+                                                                      const robot::BodyState& state,
+                                                                      const geometry::Posed& X_WD) {
+  check_gains(gains);
   if (!state.X_WB.matrix().allFinite() || !X_WD.matrix().allFinite()) {
     throw std::invalid_argument("InteractionController::switch_gains: the state and X_WD must be finite");
   }

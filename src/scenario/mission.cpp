@@ -25,6 +25,7 @@ Mission::Mission(const io::ScenarioFile& sc, const MissionOptions& options) : sc
   world.wind.seed = sc.seed;
   world_ = std::make_unique<sim::World>(robot_, world);
   world_->add_target(mesh_, sc.target.X_WT);
+  gravity_mps2_ = world.gravity_mps2;
 
   render::RendererParams render_params;
   render_params.max_anisotropy = static_cast<float>(sc.camera.anisotropy);
@@ -69,7 +70,14 @@ Mission::Mission(const io::ScenarioFile& sc, const MissionOptions& options) : sc
   loop.mocap.attitude_noise_rad = sc.noise.mocap_attitude_rad;
   loop.mocap.latency_s = sc.noise.mocap_latency_s;
   loop.mocap.seed = sc.seed + 1;
+  loop.imu.accel_bias_std = sc.noise.imu_accel_bias_mps2;
+  loop.imu.gyro_bias_std = sc.noise.imu_gyro_bias_radps;
+  loop.imu.seed = sc.seed + 2;
   loop_ = std::make_unique<FlightLoop>(*world_, loop);
+  camera_.rig = rig_.get();
+  camera_.X_BC = sc.camera.X_BC;
+  camera_.stereo = sc.camera.mode == "stereo";
+  loop_->plant().set_camera(camera_);
   frame_period_s_ = 1.0 / sc.camera.rate_hz;
   std::filesystem::create_directories(options_.out_dir);
   if (options_.dump_every > 0) {
@@ -116,24 +124,18 @@ void Mission::fly(double duration_s, const std::function<void(const LoopSample&)
 // the estimator integrates the IMU at every physics step and takes each camera pose when it
 // arrives; the controller sees only the estimate.
 void Mission::start_visual_state_source() {
-  sim::ImuParams imu;
-  imu.accel_bias_std = sc_.noise.imu_accel_bias_mps2;
-  imu.gyro_bias_std = sc_.noise.imu_gyro_bias_radps;
-  imu.seed = sc_.seed + 2;
-  imu_.emplace(imu);
-  const double h = world_->step_s();
-  const sim::BodyState at_rest = world_->body_state();
-  ImuRestCalibration calibration(start_X_WB_.linear(), imu.gravity_mps2);
-  const long samples = std::lround(kImuCalibrationS / h);
-  for (long k = 0; k < samples; ++k) calibration.add(imu_->measure(world_->time_s() + (k - samples) * h, at_rest, h));
+  SimulatedPlant& plant = loop_->plant();
+  const double h = plant.step_s();
+  ImuRestCalibration calibration(start_X_WB_.linear(), gravity_mps2_);
+  for (const robot::ImuSample& sample : plant.imu_at_rest(kImuCalibrationS)) calibration.add(sample);
   const ImuBiases biases = calibration.biases();
   sim::BodyState start;
   start.X_WB = start_X_WB_;
-  estimator_.emplace(start, world_->time_s());
+  estimator_.emplace(start, plant.time_s());
   estimator_->set_imu_biases(biases.gyro_B, biases.accel_B);
-  loop_->set_state_source(
-      [this, h](double t, const sim::BodyState& truth) {
-        estimator_->propagate(imu_->measure(t, truth, h), h);
+  loop_->controller().set_state_source(
+      [this, h, &plant](double t) {
+        estimator_->propagate(plant.imu(), h);
         // A frame's pose is due noise.vision_latency_s after it: its tracking must be done by then.
         while (!in_flight_.empty() && in_flight_.front().time_s + sc_.noise.vision_latency_s <= t + 1e-9) {
           take_frame_result();
@@ -146,7 +148,7 @@ void Mission::start_visual_state_source() {
       [this](double) { return std::optional<sim::BodyState>(estimator_->estimate()); });
   char line[160];
   std::snprintf(line, sizeof line, "visual state source: IMU biases measured at rest (%.4f m/s2, %.5f rad/s; residual %.4f m/s2)",
-                biases.accel_B.norm(), biases.gyro_B.norm(), (biases.accel_B - imu_->accel_bias()).norm());
+                biases.accel_B.norm(), biases.gyro_B.norm(), (biases.accel_B - plant.imu_model().accel_bias()).norm());
   say(line);
 }
 
@@ -154,32 +156,20 @@ void Mission::start_visual_state_source() {
 // it while the flight goes on to the next frame; dumps frames.
 void Mission::capture_frame() {
   const int k = static_cast<int>(cameras_.size());
-  const geometry::Posed X_WC = world_->body_state().X_WB * sc_.camera.X_BC;
-  const double t = world_->time_s();
+  SimulatedPlant& plant = loop_->plant();
+  const double t = plant.time_s();
   const bool dump = options_.dump_every > 0 && k % options_.dump_every == 0;
   const std::string name = io::frame_file_name(static_cast<int>(dumped_t_.size()));  // contiguous: n-th file, n-th pose
-  perception::CameraImages images;
-  images.timestamp_s = t;
-  if (sc_.camera.mode == "stereo") {
-    // The left depth only for the dump: stereo mapping never reads it.
-    render::StereoFrame stereo = rig_->render_stereo(X_WC, dump);
-    if (dump) {
-      io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, stereo.left);
-      io::write_rgb_png(options_.out_dir / "frames" / "right" / name, stereo.right);
-      io::write_depth_png(options_.out_dir / "frames" / "depth" / name, stereo.left_depth);
-    }
-    images.colour = std::move(stereo.left);
-    images.right = std::move(stereo.right);
-  } else {
-    render::RgbdFrame rgbd = rig_->render_rgbd(X_WC);
-    if (dump) {
-      io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, rgbd.colour);
-      io::write_depth_png(options_.out_dir / "frames" / "depth" / name, rgbd.depth);
-    }
-    images.colour = std::move(rgbd.colour);
-    images.depth = std::move(rgbd.depth);
+  if (camera_.stereo && camera_.stereo_left_depth != dump) {
+    camera_.stereo_left_depth = dump;  // the left depth only for the dump: stereo mapping never reads it
+    plant.set_camera(camera_);
   }
+  perception::CameraImages images = plant.capture();
+  const geometry::Posed& X_WC = plant.last_capture_X_WC();
   if (dump) {
+    io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, images.colour);
+    if (camera_.stereo) io::write_rgb_png(options_.out_dir / "frames" / "right" / name, images.right);
+    io::write_depth_png(options_.out_dir / "frames" / "depth" / name, camera_.stereo ? plant.last_capture_left_depth() : images.depth);
     dumped_t_.push_back(t);
     dumped_X_WC_.push_back(X_WC);
   }

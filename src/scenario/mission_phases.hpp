@@ -166,11 +166,12 @@ class Mission {
   perception::StereoCalibration calibration_;
   std::unique_ptr<perception::MappingSession> mapping_;
   std::unique_ptr<FlightLoop> loop_;
+  SimulatedCamera camera_;    // what the plant renders at each capture
+  double gravity_mps2_ = 9.81;  // as the robot knows it (the rest calibration)
   std::unique_ptr<MeshGroundTruth> truth_;
   control::ImpedanceGains free_gains_, contact_gains_;
-  // The visual state source (empty with motion capture): IMU, estimator, and the camera poses
+  // The visual state source (empty with motion capture): the estimator, and the camera poses
   // on their way to it (they arrive noise.vision_latency_s after their frame).
-  std::optional<sim::Imu> imu_;
   std::optional<VisualInertialEstimator> estimator_;
   struct PendingPose {
     double arrives_s, measured_s;

@@ -57,6 +57,9 @@ class InteractionController {
   /// keeping the old gains, when the tank cannot pay. Throws std::invalid_argument for invalid
   /// gains or a mass or tool that is not the robot's.
   GainSwitch switch_gains(const ImpedanceGains& gains, const robot::BodyState& state, const geometry::Posed& X_WD);
+  /// Throws std::invalid_argument for gains switch_gains() would refuse to take at all: invalid,
+  /// or of another mass or tool.
+  void check_gains(const ImpedanceGains& gains) const;
 
   [[nodiscard]] const ImpedanceGains& gains() const { return params_.gains; }
   [[nodiscard]] const EnergyTank& tank() const { return tank_; }

@@ -1,9 +1,10 @@
 #pragma once
 /// \file
-/// The closed loop of the paper's Sec. II-D inside the simulated world: a motion-capture-like
-/// state feeds the impedance controller at its own rate (200 Hz default; the paper's loop ran
-/// at 150 Hz, Sec. IV-A), whose wrench is allocated to rotor thrusts, held for the physics
-/// steps (1 kHz) until the next tick.
+/// The closed loop of the paper's Sec. II-D inside the simulated world: the robot's side
+/// (autonomy::FlightController: state → impedance → tank → allocation → rotor commands, at its
+/// own rate, 200 Hz default) on the simulator as its plant (SimulatedPlant: motion capture, IMU,
+/// force sensor, the world's 1 kHz physics steps), with the truth of every tick beside what the
+/// robot knew (LoopSample), for tests, logs and metrics.
 ///
 /// Energy tank and its ports (docs/control.md). The tank is filled by the damping injection
 /// and pays for every port that can inject energy:
@@ -16,9 +17,12 @@
 /// Everything else (spring, damper, gravity compensation) is passive by construction. Each tick
 /// logs an energy audit from the simulator's side (LoopSample::energy_balance_J).
 
+#include "vbic/autonomy/flight_controller.hpp"
 #include "vbic/control/interaction_controller.hpp"
 #include "vbic/geometry/se3.hpp"
 #include "vbic/planning/setpoint.hpp"
+#include "vbic/scenario/simulated_plant.hpp"
+#include "vbic/sim/imu.hpp"
 #include "vbic/sim/motion_capture.hpp"
 #include "vbic/sim/world.hpp"
 
@@ -38,10 +42,11 @@ struct FlightLoopParams {
   control::ImpedanceGains gains;     ///< validated; mass and X_BE must be the robot's
   control::EnergyTankParams tank;
   sim::MotionCaptureParams mocap;
+  sim::ImuParams imu;                ///< the IMU the plant carries (read by a visual state source)
   bool compensate_motor_lag = true;  ///< invert the rotors' first-order lag (motor_lag_compensator.hpp)
 
   /// Throws std::invalid_argument naming the first bad value: control_rate_hz outside
-  /// [10, 2000] Hz (or not finite), invalid gains, tank or motion-capture params.
+  /// [10, 2000] Hz (or not finite), invalid gains, tank, motion-capture or IMU params.
   void validate() const;
 };
 
@@ -85,7 +90,8 @@ class FlightLoop {
   /// Hold D at X_WD. Throws std::invalid_argument unless it is a finite rigid motion.
   void hold(const geometry::Posed& X_WD);
   /// Switches the gains; the change in spring energy at the current elongation is paid by the
-  /// tank (or returned to it). Returns false, keeping the old gains, when the tank cannot pay.
+  /// tank (or returned to it). Returns false, keeping the old gains, when the tank cannot pay or
+  /// no state has arrived yet.
   /// Throws std::invalid_argument for invalid gains or gains of another mass or tool.
   bool set_gains(const control::ImpedanceGains& gains);
 
@@ -102,23 +108,20 @@ class FlightLoop {
   /// physics steps, and what the world, the controller or the source throw.
   void run_for(double duration_s, const std::function<void(const LoopSample&)>& on_tick = {});
 
-  [[nodiscard]] double trajectory_time_s() const { return trajectory_time_; }
+  [[nodiscard]] double trajectory_time_s() const { return controller_.trajectory_time_s(); }
   [[nodiscard]] const control::EnergyTank& tank() const { return controller_.tank(); }
   [[nodiscard]] const control::ImpedanceGains& gains() const { return controller_.gains(); }
   [[nodiscard]] const LoopSample& last() const { return last_; }
+  [[nodiscard]] SimulatedPlant& plant() { return plant_; }
+  /// The robot's side, e.g. for a state source that reads the plant's sensors itself.
+  [[nodiscard]] autonomy::FlightController& controller() { return controller_; }
 
  private:
-  bool control_tick();  ///< false before the first state arrives
+  // The truth of the tick the controller has just recorded, beside it.
+  void record_tick(const autonomy::ControlRecord& record);
 
-  sim::World& world_;
-  FlightLoopParams params_;
-  control::InteractionController controller_;  // what a robot runs; the loop around it is the simulator's
-  sim::MotionCapture mocap_;
-  SetpointSource source_;
-  std::function<void(double, const sim::BodyState&)> on_physics_step_;
-  std::function<std::optional<sim::BodyState>(double)> state_;
-  double trajectory_time_ = 0;
-  double next_tick_s_ = 0;
+  SimulatedPlant plant_;
+  autonomy::FlightController controller_;  // what a robot runs; the plant and the truth are the simulator's
   double environment_at_start_J_ = 0;
   LoopSample last_;
 };
