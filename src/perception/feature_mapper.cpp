@@ -127,24 +127,24 @@ TrackResult FeatureMapper::track(const Frame& frame) {
     for (const int q : point_of_feature) matches += q >= 0 ? 1 : 0;
   }
   result.matches = matches;
-  geometry::Posed X_WC = X_predicted;
-  int inliers = s.optimize_pose(frame, X_WC, point_of_feature);
+  geometry::Posed X_MC = X_predicted;
+  int inliers = s.optimize_pose(frame, X_MC, point_of_feature);
   if (was_ok && inliers >= p.min_inliers && 2 * inliers < s.last_inliers) {
     // Far fewer inliers than the last frame: the motion model was off (a stop or a turn), so
     // most of the map fell outside the windows. Search again around the pose those few gave
     // (ORB-SLAM2 tracks the local map at the refined pose every frame).
-    std::vector<int> again = s.search_by_projection(frame, X_WC, p.search_radius_px, nullptr, false);
-    geometry::Posed X_again = X_WC;
+    std::vector<int> again = s.search_by_projection(frame, X_MC, p.search_radius_px, nullptr, false);
+    geometry::Posed X_again = X_MC;
     const int inliers_again = s.optimize_pose(frame, X_again, again);
     if (inliers_again > inliers) {
-      X_WC = X_again;
+      X_MC = X_again;
       point_of_feature = std::move(again);
       inliers = inliers_again;
     }
   }
   result.inliers = inliers;
 
-  geometry::Posed step = X_last.inverse() * X_WC;
+  geometry::Posed step = X_last.inverse() * X_MC;
   const double step_m = step.translation().norm();
   const double step_deg = Eigen::AngleAxisd(step.linear()).angle() * 180.0 / std::numbers::pi;
   const bool failed =
@@ -154,16 +154,16 @@ TrackResult FeatureMapper::track(const Frame& frame) {
     // Place recognition over the keyframes and PnP: the camera may be anywhere in the map now,
     // so no jump check, but stricter inlier checks (relocalise()).
     const auto t_reloc = std::chrono::steady_clock::now();
-    geometry::Posed X_reloc = X_WC;
+    geometry::Posed X_reloc = X_MC;
     std::vector<int> reloc_points;
     int reloc_inliers = 0;
     relocalised = s.relocalise(frame, X_reloc, reloc_points, reloc_inliers);
     if (relocalised) {
-      X_WC = X_reloc;
+      X_MC = X_reloc;
       point_of_feature = std::move(reloc_points);
       inliers = reloc_inliers;
       result.inliers = inliers;
-      step = X_last.inverse() * X_WC;
+      step = X_last.inverse() * X_MC;
       ++s.relocalisations;
     }
     result.relocalisation_ms = ms_since(t_reloc);
@@ -191,7 +191,7 @@ TrackResult FeatureMapper::track(const Frame& frame) {
   ++s.frames_since_keyframe;
   result.status = TrackingStatus::ok;
   result.relocalised = relocalised;
-  result.X_MC = X_WC;
+  result.X_MC = X_MC;
   record.status = TrackingStatus::ok;
   record.relocalised = relocalised;
   const bool keyframe = s.need_keyframe(frame, point_of_feature);
@@ -206,23 +206,23 @@ TrackResult FeatureMapper::track(const Frame& frame) {
       for (int& q : point_of_feature) {
         if (q >= 0 && s.points[static_cast<std::size_t>(q)].bad) q = -1;
       }
-      geometry::Posed X_refined = X_WC;
+      geometry::Posed X_refined = X_MC;
       std::vector<int> refined_points = point_of_feature;
       if (s.optimize_pose(frame, X_refined, refined_points) >= p.min_inliers) {
-        X_WC = X_refined;
+        X_MC = X_refined;
         point_of_feature = std::move(refined_points);
-        result.X_MC = X_WC;
+        result.X_MC = X_MC;
       }
     }
-    s.insert_keyframe(frame, frame_index, X_WC, point_of_feature);
+    s.insert_keyframe(frame, frame_index, X_MC, point_of_feature);
     result.keyframe = true;
     result.loop_closed = s.last_keyframe_closed_loop;
     result.loop_ms = s.last_loop_ms;
-    result.X_MC = s.keyframes.back().X_WC;  // after local BA when it runs in track()
+    result.X_MC = s.keyframes.back().X_MC;  // after local BA when it runs in track()
     result.mapping_ms = ms_since(t_mapping);
   }
   record.reference_keyframe = static_cast<int>(s.keyframes.size()) - 1;
-  record.X_KC = s.keyframes.back().X_WC.inverse() * X_WC;
+  record.X_KC = s.keyframes.back().X_MC.inverse() * X_MC;
   if (result.keyframe) record.X_KC = geometry::Posed::Identity();
   s.records.push_back(record);
   result.message = relocalised ? "relocalised with " + std::to_string(inliers) + " inliers"
@@ -280,7 +280,7 @@ std::vector<KeyframePose> FeatureMapper::keyframes() const {
   std::vector<KeyframePose> out;
   for (const KeyframeData& kf : state_->keyframes) {
     if (kf.bad) continue;
-    out.push_back({state_->records[static_cast<std::size_t>(kf.frame_index)].timestamp_s, kf.frame_index, kf.X_WC});
+    out.push_back({state_->records[static_cast<std::size_t>(kf.frame_index)].timestamp_s, kf.frame_index, kf.X_MC});
   }
   return out;
 }
@@ -290,7 +290,7 @@ std::vector<MappedPoint> FeatureMapper::map_points(int min_observations) const {
   std::vector<MappedPoint> out;
   for (const MapPointData& mp : state_->points) {
     if (mp.bad || static_cast<int>(mp.observations.size()) < min_obs) continue;
-    out.push_back({mp.p_W, static_cast<int>(mp.observations.size()), mp.view_direction_W});
+    out.push_back({mp.p_M, static_cast<int>(mp.observations.size()), mp.view_direction_M});
   }
   return out;
 }

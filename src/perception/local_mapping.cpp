@@ -22,9 +22,9 @@ void FeatureMapper::State::update_view_direction(int point) {
   MapPointData& mp = points[static_cast<std::size_t>(point)];
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const auto& [kf, f] : mp.observations) {
-    sum += (mp.p_W - keyframes[static_cast<std::size_t>(kf)].X_WC.translation()).normalized();
+    sum += (mp.p_M - keyframes[static_cast<std::size_t>(kf)].X_MC.translation()).normalized();
   }
-  if (sum.norm() > 0.0) mp.view_direction_W = sum.normalized();
+  if (sum.norm() > 0.0) mp.view_direction_M = sum.normalized();
 }
 
 void FeatureMapper::State::mark_bad(int point) {
@@ -75,10 +75,10 @@ bool FeatureMapper::State::need_keyframe(const Frame& frame, const std::vector<i
   return changed && (idle || weak || due);
 }
 
-void FeatureMapper::State::insert_keyframe(const Frame& frame, int frame_index, const geometry::Posed& X_WC,
+void FeatureMapper::State::insert_keyframe(const Frame& frame, int frame_index, const geometry::Posed& X_MC,
                                            const std::vector<int>& point_of_feature) {
   const int k = static_cast<int>(keyframes.size());
-  keyframes.push_back({frame_index, X_WC, frame, point_of_feature});
+  keyframes.push_back({frame_index, X_MC, frame, point_of_feature});
   KeyframeData& kf = keyframes.back();
   for (int f = 0; f < static_cast<int>(frame.features.size()); ++f) {
     const Feature& feature = frame.features[static_cast<std::size_t>(f)];
@@ -90,10 +90,10 @@ void FeatureMapper::State::insert_keyframe(const Frame& frame, int frame_index, 
       update_view_direction(p);
     } else if (feature.has_stereo()) {
       MapPointData mp;
-      mp.p_W = X_WC * calib.intrinsics.unproject(feature.uv.x(), feature.uv.y(), feature.depth_m);
+      mp.p_M = X_MC * calib.intrinsics.unproject(feature.uv.x(), feature.uv.y(), feature.depth_m);
       mp.descriptor = feature.descriptor;
       mp.observations.emplace_back(k, f);
-      mp.view_direction_W = (mp.p_W - X_WC.translation()).normalized();
+      mp.view_direction_M = (mp.p_M - X_MC.translation()).normalized();
       mp.first_keyframe = k;
       p = static_cast<int>(points.size());
       points.push_back(mp);
@@ -142,7 +142,7 @@ bool FeatureMapper::State::make_ba_job(const std::vector<int>& free, int iterati
   for (const int p : point_set) {
     const int point_index = static_cast<int>(problem.points.size());
     job.point_of_index.push_back(p);
-    problem.points.push_back({points[static_cast<std::size_t>(p)].p_W, false});
+    problem.points.push_back({points[static_cast<std::size_t>(p)].p_M, false});
     const MapPointData& mp = points[static_cast<std::size_t>(p)];
     for (std::size_t o = 0; o < mp.observations.size(); ++o) {
       const auto [k, f] = mp.observations[o];
@@ -151,7 +151,7 @@ bool FeatureMapper::State::make_ba_job(const std::vector<int>& free, int iterati
         it = camera_of_keyframe.emplace(k, static_cast<int>(problem.cameras.size())).first;
         job.keyframe_of_camera.push_back(k);
         // Keyframe 0 defines the map frame: always fixed (the gauge).
-        problem.cameras.push_back({keyframes[static_cast<std::size_t>(k)].X_WC, k == 0 || !free_set.count(k)});
+        problem.cameras.push_back({keyframes[static_cast<std::size_t>(k)].X_MC, k == 0 || !free_set.count(k)});
       }
       const KeyframeData& kf = keyframes[static_cast<std::size_t>(k)];
       const Feature& feature = kf.frame.features[static_cast<std::size_t>(f)];
@@ -187,10 +187,10 @@ BaStatus FeatureMapper::State::apply_ba_job(const BaJob& job) {
   const BaResult& result = job.result;
   if (result.status == BaStatus::failed) return result.status;
   for (std::size_t c = 0; c < problem.cameras.size(); ++c) {
-    if (!problem.cameras[c].fixed) keyframes[static_cast<std::size_t>(job.keyframe_of_camera[c])].X_WC = problem.cameras[c].X_WC;
+    if (!problem.cameras[c].fixed) keyframes[static_cast<std::size_t>(job.keyframe_of_camera[c])].X_MC = problem.cameras[c].X_WC;
   }
   for (std::size_t i = 0; i < problem.points.size(); ++i) {
-    points[static_cast<std::size_t>(job.point_of_index[i])].p_W = problem.points[i].p_W;
+    points[static_cast<std::size_t>(job.point_of_index[i])].p_M = problem.points[i].p_W;
   }
   // Remove outlier observations (from the back, so observation indices stay valid).
   for (std::size_t i = problem.observations.size(); i-- > 0;) {
@@ -243,7 +243,7 @@ geometry::Posed FeatureMapper::State::keyframe_pose(int k) const {
     X_KC = kf.X_PK * X_KC;
     k = kf.parent;
   }
-  return keyframes[static_cast<std::size_t>(k)].X_WC * X_KC;
+  return keyframes[static_cast<std::size_t>(k)].X_MC * X_KC;
 }
 
 void FeatureMapper::State::remove_keyframe(int k) {
@@ -251,7 +251,7 @@ void FeatureMapper::State::remove_keyframe(int k) {
   int parent = k - 1;
   while (keyframes[static_cast<std::size_t>(parent)].bad) --parent;  // keyframe 0 is never culled
   kf.parent = parent;
-  kf.X_PK = keyframes[static_cast<std::size_t>(parent)].X_WC.inverse() * kf.X_WC;
+  kf.X_PK = keyframes[static_cast<std::size_t>(parent)].X_MC.inverse() * kf.X_MC;
   kf.bad = true;
   for (int f = 0; f < static_cast<int>(kf.point_of_feature.size()); ++f) {
     const int p = kf.point_of_feature[static_cast<std::size_t>(f)];

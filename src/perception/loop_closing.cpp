@@ -19,7 +19,7 @@ namespace vbic::perception {
 
 namespace {
 
-// Pose block of X_WC: Eigen quaternion (x, y, z, w), translation.
+// Pose block of X_MC: Eigen quaternion (x, y, z, w), translation.
 using PoseBlock = std::array<double, 7>;
 
 PoseBlock to_block(const geometry::Posed& X) {
@@ -125,21 +125,21 @@ void FeatureMapper::State::detect_and_close_loop(int k) {
       }
     }
     const Frame& frame = kf.frame;
-    geometry::Posed X_WK_loop = kf.X_WC;
+    geometry::Posed X_MK_loop = kf.X_MC;
     int inliers = 0;
     if (tracked) {
-      std::vector<int> pof = search_by_projection(frame, X_WK_loop, params.lost_search_radius_px, &mask, false);
-      inliers = optimize_pose(frame, X_WK_loop, pof);
+      std::vector<int> pof = search_by_projection(frame, X_MK_loop, params.lost_search_radius_px, &mask, false);
+      inliers = optimize_pose(frame, X_MK_loop, pof);
     } else {
       std::vector<int> pof;
-      inliers = pose_from_keyframe(frame, kf.feature_words, c, &mask, false, X_WK_loop, pof);
+      inliers = pose_from_keyframe(frame, kf.feature_words, c, &mask, false, X_MK_loop, pof);
     }
     if (inliers < params.loop_min_inliers) continue;
     // When tracking re-found the old place itself, its frames already observe the old points:
     // the loop is tied in the data. Fusing the remaining duplicates on top was measured to make
     // the final map worse there (pipe orbit: ATE 1.2 -> 2.1 mm, the middle of the loop 2 -> 4 mm),
     // so only the poses are corrected; after a real gap (place recognition) they are fused.
-    correct_loop(c, k, X_WK_loop, !tracked);
+    correct_loop(c, k, X_MK_loop, !tracked);
     ++loop_closures;
     last_loop_keyframe = k;
     last_keyframe_closed_loop = true;
@@ -148,12 +148,12 @@ void FeatureMapper::State::detect_and_close_loop(int k) {
   last_loop_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-void FeatureMapper::State::correct_loop(int old_kf, int k, const geometry::Posed& X_WK_loop, bool fuse) {
+void FeatureMapper::State::correct_loop(int old_kf, int k, const geometry::Posed& X_MK_loop, bool fuse) {
   const int n = static_cast<int>(keyframes.size());
   std::vector<geometry::Posed> X_old(static_cast<std::size_t>(n));
   std::vector<PoseBlock> blocks(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    X_old[static_cast<std::size_t>(i)] = keyframes[static_cast<std::size_t>(i)].X_WC;
+    X_old[static_cast<std::size_t>(i)] = keyframes[static_cast<std::size_t>(i)].X_MC;
     blocks[static_cast<std::size_t>(i)] = to_block(X_old[static_cast<std::size_t>(i)]);
   }
   ceres::Problem::Options problem_options;
@@ -179,7 +179,7 @@ void FeatureMapper::State::correct_loop(int old_kf, int k, const geometry::Posed
       add_edge(j, i, X_old[static_cast<std::size_t>(j)].inverse() * X_old[static_cast<std::size_t>(i)]);
     }
   }
-  add_edge(old_kf, k, X_old[static_cast<std::size_t>(old_kf)].inverse() * X_WK_loop);
+  add_edge(old_kf, k, X_old[static_cast<std::size_t>(old_kf)].inverse() * X_MK_loop);
   for (int i = 0; i < n; ++i) {
     if (keyframes[static_cast<std::size_t>(i)].bad || !problem.HasParameterBlock(blocks[static_cast<std::size_t>(i)].data())) continue;
     problem.SetManifold(blocks[static_cast<std::size_t>(i)].data(), &manifold);
@@ -203,14 +203,14 @@ void FeatureMapper::State::correct_loop(int old_kf, int k, const geometry::Posed
   if (!summary.IsSolutionUsable()) return;
   for (int i = 0; i < n; ++i) {
     KeyframeData& kf = keyframes[static_cast<std::size_t>(i)];
-    if (!kf.bad) kf.X_WC = from_block(blocks[static_cast<std::size_t>(i)]);
+    if (!kf.bad) kf.X_MC = from_block(blocks[static_cast<std::size_t>(i)]);
   }
   // Points follow the keyframe of their first observation.
   for (int p = 0; p < static_cast<int>(points.size()); ++p) {
     MapPointData& mp = points[static_cast<std::size_t>(p)];
     if (mp.bad || mp.observations.empty()) continue;
     const auto r = static_cast<std::size_t>(mp.observations.front().first);
-    mp.p_W = keyframes[r].X_WC * (X_old[r].inverse() * mp.p_W);
+    mp.p_M = keyframes[r].X_MC * (X_old[r].inverse() * mp.p_M);
     update_view_direction(p);
   }
   if (!fuse) return;
@@ -238,7 +238,7 @@ constexpr double kFuseDistanceM = 0.005;  // ~3σ of stereo depth at 0.5–1 m (
 int FeatureMapper::State::fuse_points(int keyframe, const std::vector<int>& candidates) {
   KeyframeData& kf = keyframes[static_cast<std::size_t>(keyframe)];
   const geometry::PinholeIntrinsics& K = calib.intrinsics;
-  const geometry::Posed X_CW = kf.X_WC.inverse();
+  const geometry::Posed X_CM = kf.X_MC.inverse();
   const FeatureGrid grid(kf.frame, K.width, K.height);
   std::vector<int> nearby;
   int fused = 0;
@@ -248,11 +248,11 @@ int FeatureMapper::State::fuse_points(int keyframe, const std::vector<int>& cand
     bool already = false;
     for (const auto& [k2, f2] : mq.observations) already |= k2 == keyframe;
     if (already) continue;
-    const Eigen::Vector3d p_C = X_CW * mq.p_W;
+    const Eigen::Vector3d p_C = X_CM * mq.p_M;
     if (p_C.z() < 0.05) continue;
     const Eigen::Vector2d px = K.project(p_C);
     if (!K.contains(px.x(), px.y())) continue;
-    if ((mq.p_W - kf.X_WC.translation()).normalized().dot(mq.view_direction_W) < 0.5) continue;
+    if ((mq.p_M - kf.X_MC.translation()).normalized().dot(mq.view_direction_M) < 0.5) continue;
     const double u_right = px.x() - calib.bf() / p_C.z();
     grid.query(px.x(), px.y(), 4.0, nearby);
     BestTwoMatches m;
@@ -270,7 +270,7 @@ int FeatureMapper::State::fuse_points(int keyframe, const std::vector<int>& cand
     const int p = kf.point_of_feature[static_cast<std::size_t>(best_f)];
     if (p == q) continue;
     if (p >= 0 && !points[static_cast<std::size_t>(p)].bad) {
-      if ((points[static_cast<std::size_t>(p)].p_W - mq.p_W).norm() > kFuseDistanceM) continue;
+      if ((points[static_cast<std::size_t>(p)].p_M - mq.p_M).norm() > kFuseDistanceM) continue;
       merge_point(q, p);
     } else {
       kf.point_of_feature[static_cast<std::size_t>(best_f)] = q;

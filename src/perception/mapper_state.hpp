@@ -36,10 +36,10 @@ struct BestTwoMatches {
 };
 
 struct MapPointData {
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_M = Eigen::Vector3d::Zero();
   Descriptor descriptor{};                      // of its latest keyframe observation: closest in viewpoint
   std::vector<std::pair<int, int>> observations;  // (keyframe, feature)
-  Eigen::Vector3d view_direction_W = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d view_direction_M = Eigen::Vector3d::UnitZ();
   int first_keyframe = 0;
   int visible = 1;  // frames that had it in their frustum
   int found = 1;    // frames where it was an inlier
@@ -48,11 +48,11 @@ struct MapPointData {
 
 struct KeyframeData {
   int frame_index = 0;
-  geometry::Posed X_WC = geometry::Posed::Identity();
+  geometry::Posed X_MC = geometry::Posed::Identity();
   Frame frame;
   std::vector<int> point_of_feature;  // map point index or −1
   // Culled as redundant: no observations any more, features dropped; its pose follows the
-  // parent keyframe's (X_WC = X_W,parent · X_parent,K), for the frames that refer to it.
+  // parent keyframe's (X_MC = X_M,parent · X_parent,K), for the frames that refer to it.
   bool bad = false;
   int parent = -1;
   geometry::Posed X_PK = geometry::Posed::Identity();
@@ -121,11 +121,11 @@ struct FeatureMapper::State {
   [[nodiscard]] geometry::Posed last_good_pose() const;
   // Per feature of `frame`, the map point matched to it (or −1); counts `visible` unless
   // `count_visible` is false. With `point_mask`, only the points it flags are projected.
-  [[nodiscard]] std::vector<int> search_by_projection(const Frame& frame, const geometry::Posed& X_WC,
+  [[nodiscard]] std::vector<int> search_by_projection(const Frame& frame, const geometry::Posed& X_MC,
                                                       double radius, const std::vector<char>* point_mask = nullptr,
                                                       bool count_visible = true);
   // Motion-only BA; unmatches outliers in `point_of_feature`; returns the inlier count.
-  int optimize_pose(const Frame& frame, geometry::Posed& X_WC, std::vector<int>& point_of_feature) const;
+  int optimize_pose(const Frame& frame, geometry::Posed& X_MC, std::vector<int>& point_of_feature) const;
 
   // relocalisation.cpp: place recognition and the pose of a frame from a keyframe's points.
   detail::Vocabulary vocabulary;
@@ -142,12 +142,12 @@ struct FeatureMapper::State {
                                                        int k) const;
   // The pose of `frame` from keyframe k's points: descriptor matches, PnP + RANSAC, motion-only
   // BA, search by projection of the `point_mask` points (all if null) and BA again. Returns the
-  // final inliers (0 on failure) with X_WC and point_of_feature set.
+  // final inliers (0 on failure) with X_MC and point_of_feature set.
   int pose_from_keyframe(const Frame& frame, const std::vector<int>& frame_words, int k,
-                         const std::vector<char>* point_mask, bool count_visible, geometry::Posed& X_WC,
+                         const std::vector<char>* point_mask, bool count_visible, geometry::Posed& X_MC,
                          std::vector<int>& point_of_feature);
   // Relocalisation of a lost frame against the whole map; false when no candidate passes.
-  bool relocalise(const Frame& frame, geometry::Posed& X_WC, std::vector<int>& point_of_feature, int& inliers);
+  bool relocalise(const Frame& frame, geometry::Posed& X_MC, std::vector<int>& point_of_feature, int& inliers);
 
   // loop_closing.cpp
   int loop_closures = 0;
@@ -160,7 +160,7 @@ struct FeatureMapper::State {
   void detect_and_close_loop(int k);
   int last_loop_keyframe = -1;
   // Pose graph correction of a loop from keyframe old_kf to k, and (if `fuse`) point fusion.
-  void correct_loop(int old_kf, int k, const geometry::Posed& X_WK_loop, bool fuse);
+  void correct_loop(int old_kf, int k, const geometry::Posed& X_MK_loop, bool fuse);
   int fuse_points(int keyframe, const std::vector<int>& candidates);
   void merge_point(int keep, int drop);
 
@@ -169,7 +169,7 @@ struct FeatureMapper::State {
   // The keyframe decision (MapperParams::keyframe_track_ratio): deterministic, as it depends on
   // frame indices only (a pending background BA), never on thread timing.
   [[nodiscard]] bool need_keyframe(const Frame& frame, const std::vector<int>& point_of_feature) const;
-  void insert_keyframe(const Frame& frame, int frame_index, const geometry::Posed& X_WC,
+  void insert_keyframe(const Frame& frame, int frame_index, const geometry::Posed& X_MC,
                        const std::vector<int>& point_of_feature);
   // BA over `free_keyframes` (and, if empty, all but the first); returns the last solve's status.
   BaStatus bundle_adjust(const std::vector<int>& free_keyframes, int iterations);
@@ -185,7 +185,7 @@ struct FeatureMapper::State {
   // ORB-SLAM2's keyframe culling over the local window (never keyframe 0 or the newest).
   void cull_keyframes();
   void remove_keyframe(int k);
-  // X_WC of keyframe k, through its parents when it was culled.
+  // X_MC of keyframe k, through its parents when it was culled.
   [[nodiscard]] geometry::Posed keyframe_pose(int k) const;
   int keyframes_culled = 0;
   void mark_bad(int point);

@@ -83,7 +83,7 @@ std::vector<int> FeatureMapper::State::match_keyframe_points(const Frame& frame,
 
 int FeatureMapper::State::pose_from_keyframe(const Frame& frame, const std::vector<int>& frame_words, int k,
                                              const std::vector<char>* point_mask, bool count_visible,
-                                             geometry::Posed& X_WC, std::vector<int>& point_of_feature) {
+                                             geometry::Posed& X_MC, std::vector<int>& point_of_feature) {
   std::vector<int> matched = match_keyframe_points(frame, frame_words, k);
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
@@ -91,9 +91,9 @@ int FeatureMapper::State::pose_from_keyframe(const Frame& frame, const std::vect
   for (int f = 0; f < static_cast<int>(matched.size()); ++f) {
     const int p = matched[static_cast<std::size_t>(f)];
     if (p < 0) continue;
-    const Eigen::Vector3d& p_W = points[static_cast<std::size_t>(p)].p_W;
+    const Eigen::Vector3d& p_M = points[static_cast<std::size_t>(p)].p_M;
     const Eigen::Vector2d& uv = frame.features[static_cast<std::size_t>(f)].uv;
-    object.emplace_back(p_W.x(), p_W.y(), p_W.z());
+    object.emplace_back(p_M.x(), p_M.y(), p_M.z());
     image.emplace_back(uv.x(), uv.y());
     feature_of.push_back(f);
   }
@@ -109,15 +109,15 @@ int FeatureMapper::State::pose_from_keyframe(const Frame& frame, const std::vect
   if (!solved || static_cast<int>(ransac_inliers.size()) < params.min_inliers) return 0;
   cv::Mat R_cv;
   cv::Rodrigues(rvec, R_cv);
-  Eigen::Matrix3d R_CW;
-  Eigen::Vector3d t_CW;
-  cv::cv2eigen(R_cv, R_CW);
-  cv::cv2eigen(tvec, t_CW);
-  if (!R_CW.allFinite() || !t_CW.allFinite()) return 0;
-  geometry::Posed X_CW = geometry::Posed::Identity();
-  X_CW.linear() = Eigen::Quaterniond(R_CW).normalized().toRotationMatrix();
-  X_CW.translation() = t_CW;
-  geometry::Posed X = X_CW.inverse();
+  Eigen::Matrix3d R_CM;
+  Eigen::Vector3d t_CM;
+  cv::cv2eigen(R_cv, R_CM);
+  cv::cv2eigen(tvec, t_CM);
+  if (!R_CM.allFinite() || !t_CM.allFinite()) return 0;
+  geometry::Posed X_CM = geometry::Posed::Identity();
+  X_CM.linear() = Eigen::Quaterniond(R_CM).normalized().toRotationMatrix();
+  X_CM.translation() = t_CM;
+  geometry::Posed X = X_CM.inverse();
   std::vector<int> pof(frame.features.size(), -1);
   for (const int i : ransac_inliers) {
     const int f = feature_of[static_cast<std::size_t>(i)];
@@ -135,12 +135,12 @@ int FeatureMapper::State::pose_from_keyframe(const Frame& frame, const std::vect
   const geometry::Posed change = X_pnp.inverse() * X;
   const bool consistent = change.translation().norm() < 0.05 && Eigen::AngleAxisd(change.linear()).angle() < 0.1;
   if (inliers < params.relocalisation_min_inliers || 2 * inliers < matches || !consistent) return 0;
-  X_WC = X;
+  X_MC = X;
   point_of_feature = std::move(pof);
   return inliers;
 }
 
-bool FeatureMapper::State::relocalise(const Frame& frame, geometry::Posed& X_WC, std::vector<int>& point_of_feature,
+bool FeatureMapper::State::relocalise(const Frame& frame, geometry::Posed& X_MC, std::vector<int>& point_of_feature,
                                       int& inliers) {
   if (static_cast<int>(frame.features.size()) < params.relocalisation_min_inliers) return false;
   std::vector<int> words;
@@ -151,7 +151,7 @@ bool FeatureMapper::State::relocalise(const Frame& frame, geometry::Posed& X_WC,
     std::vector<int> pof;
     const int n = pose_from_keyframe(frame, words, k, nullptr, true, X, pof);
     if (n > 0) {
-      X_WC = X;
+      X_MC = X;
       point_of_feature = std::move(pof);
       inliers = n;
       return true;

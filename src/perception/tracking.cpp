@@ -46,12 +46,12 @@ geometry::Posed FeatureMapper::State::last_good_pose() const {
   return geometry::Posed::Identity();
 }
 
-std::vector<int> FeatureMapper::State::search_by_projection(const Frame& frame, const geometry::Posed& X_WC,
+std::vector<int> FeatureMapper::State::search_by_projection(const Frame& frame, const geometry::Posed& X_MC,
                                                             double radius, const std::vector<char>* point_mask,
                                                             bool count_visible) {
   const geometry::PinholeIntrinsics& K = calib.intrinsics;
-  const geometry::Posed X_CW = X_WC.inverse();
-  const Eigen::Vector3d p_WC = X_WC.translation();
+  const geometry::Posed X_CM = X_MC.inverse();
+  const Eigen::Vector3d p_MC = X_MC.translation();
   const FeatureGrid grid(frame, K.width, K.height);
   std::vector<int> point_of_feature(frame.features.size(), -1);
   std::vector<int> distance_of_feature(frame.features.size(), std::numeric_limits<int>::max());
@@ -59,12 +59,12 @@ std::vector<int> FeatureMapper::State::search_by_projection(const Frame& frame, 
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
     MapPointData& mp = points[static_cast<std::size_t>(i)];
     if (mp.bad || (point_mask && !(*point_mask)[static_cast<std::size_t>(i)])) continue;
-    const Eigen::Vector3d p_C = X_CW * mp.p_W;
+    const Eigen::Vector3d p_C = X_CM * mp.p_M;
     if (p_C.z() < 0.05) continue;
     const Eigen::Vector2d px = K.project(p_C);
     if (!K.contains(px.x(), px.y())) continue;
     // Seen from more than 60° off its mean viewing direction, its descriptor no longer matches.
-    if ((mp.p_W - p_WC).normalized().dot(mp.view_direction_W) < 0.5) continue;
+    if ((mp.p_M - p_MC).normalized().dot(mp.view_direction_M) < 0.5) continue;
     if (count_visible) ++mp.visible;
     const double u_right = px.x() - calib.bf() / p_C.z();
     grid.query(px.x(), px.y(), radius, candidates);
@@ -88,14 +88,14 @@ namespace {
 
 // One observation of motion-only BA: a fixed map point and the feature it was matched to.
 struct PoseObservation {
-  Eigen::Vector3d p_W;
+  Eigen::Vector3d p_M;
   Eigen::Vector2d uv;
   double u_right = -1.0;  // < 0: mono
   double inv_sigma = 1.0;
   bool enabled = true;
 };
 
-// Motion-only bundle adjustment of X_CW: the cost of solve_bundle_adjustment with one free camera
+// Motion-only bundle adjustment of X_CM: the cost of solve_bundle_adjustment with one free camera
 // (residuals (u_L, v[, u_R]) / σ, Huber on each observation's squared norm, ρ(s) = s for
 // s ≤ δ², 2δ√s − δ² beyond) minimised by Levenberg–Marquardt on the 6 pose parameters with
 // analytic Jacobians. A pose update is p_C ← exp(ω) p_C + v; no Ceres problem to build for a
@@ -105,17 +105,17 @@ class PoseOptimizer {
   PoseOptimizer(const StereoCalibration& calib, const BaOptions& ba) : K_(calib.intrinsics), bf_(calib.bf()), ba_(ba) {}
 
   // Squared residual in σ units (χ², no kernel); +∞ behind the camera.
-  [[nodiscard]] double chi2(const geometry::Posed& X_CW, const PoseObservation& o) const {
+  [[nodiscard]] double chi2(const geometry::Posed& X_CM, const PoseObservation& o) const {
     double r[3];
     int n = 0;
-    return residual(X_CW, o, r, n, nullptr) ? r[0] * r[0] + r[1] * r[1] + (n == 3 ? r[2] * r[2] : 0.0)
+    return residual(X_CM, o, r, n, nullptr) ? r[0] * r[0] + r[1] * r[1] + (n == 3 ? r[2] * r[2] : 0.0)
                                             : std::numeric_limits<double>::infinity();
   }
 
-  // Optimises X_CW over the enabled observations, at most `iterations` LM steps.
-  void optimize(geometry::Posed& X_CW, const std::vector<PoseObservation>& obs, int iterations) const {
+  // Optimises X_CM over the enabled observations, at most `iterations` LM steps.
+  void optimize(geometry::Posed& X_CM, const std::vector<PoseObservation>& obs, int iterations) const {
     double lambda = 1e-4;
-    double cost = total_cost(X_CW, obs);
+    double cost = total_cost(X_CM, obs);
     if (!std::isfinite(cost)) return;
     for (int it = 0; it < iterations; ++it) {
       Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
@@ -125,7 +125,7 @@ class PoseOptimizer {
         double r[3];
         int n = 0;
         Eigen::Matrix<double, 3, 6> J;
-        if (!residual(X_CW, o, r, n, &J)) continue;
+        if (!residual(X_CM, o, r, n, &J)) continue;
         const double s = r[0] * r[0] + r[1] * r[1] + (n == 3 ? r[2] * r[2] : 0.0);
         const double delta = n == 3 ? ba_.huber_stereo : ba_.huber_mono;
         const double w = s <= delta * delta ? 1.0 : delta / std::sqrt(s);  // ρ'(s): IRLS weight
@@ -143,12 +143,12 @@ class PoseOptimizer {
           lambda *= 10.0;
           continue;
         }
-        const geometry::Posed candidate = apply(X_CW, step);
+        const geometry::Posed candidate = apply(X_CM, step);
         const double c = total_cost(candidate, obs);
         if (c < cost) {
           improved = true;
           const double gain = cost - c;
-          X_CW = candidate;
+          X_CM = candidate;
           cost = c;
           lambda = std::max(1e-9, lambda / 10.0);
           if (gain <= 1e-10 * cost || step.norm() < 1e-10) return;  // converged
@@ -162,9 +162,9 @@ class PoseOptimizer {
 
  private:
   // Residuals (2 or 3, in σ units) and, if J is given, their Jacobian for the update (ω, v).
-  bool residual(const geometry::Posed& X_CW, const PoseObservation& o, double* r, int& n,
+  bool residual(const geometry::Posed& X_CM, const PoseObservation& o, double* r, int& n,
                 Eigen::Matrix<double, 3, 6>* J) const {
-    const Eigen::Vector3d p = X_CW * o.p_W;
+    const Eigen::Vector3d p = X_CM * o.p_M;
     if (!(p.z() > 1e-6)) return false;
     const double iz = 1.0 / p.z();
     const double u = K_.fx * p.x() * iz + K_.cx, v = K_.fy * p.y() * iz + K_.cy;
@@ -188,13 +188,13 @@ class PoseOptimizer {
     return true;
   }
 
-  [[nodiscard]] double total_cost(const geometry::Posed& X_CW, const std::vector<PoseObservation>& obs) const {
+  [[nodiscard]] double total_cost(const geometry::Posed& X_CM, const std::vector<PoseObservation>& obs) const {
     double cost = 0.0;
     for (const PoseObservation& o : obs) {
       if (!o.enabled) continue;
       double r[3];
       int n = 0;
-      if (!residual(X_CW, o, r, n, nullptr)) return std::numeric_limits<double>::infinity();
+      if (!residual(X_CM, o, r, n, nullptr)) return std::numeric_limits<double>::infinity();
       const double s = r[0] * r[0] + r[1] * r[1] + (n == 3 ? r[2] * r[2] : 0.0);
       const double delta = n == 3 ? ba_.huber_stereo : ba_.huber_mono;
       cost += s <= delta * delta ? s : 2.0 * delta * std::sqrt(s) - delta * delta;
@@ -202,20 +202,20 @@ class PoseOptimizer {
     return cost;
   }
 
-  static geometry::Posed apply(const geometry::Posed& X_CW, const Eigen::Matrix<double, 6, 1>& step) {
+  static geometry::Posed apply(const geometry::Posed& X_CM, const Eigen::Matrix<double, 6, 1>& step) {
     const Eigen::Vector3d w = step.head<3>();
     const double angle = w.norm();
     const Eigen::Matrix3d R = angle > 0.0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix()
                                           : Eigen::Matrix3d::Identity();
     geometry::Posed out = geometry::Posed::Identity();
-    out.linear() = orthonormal(R * X_CW.linear());
-    out.translation() = R * X_CW.translation() + step.tail<3>();
+    out.linear() = orthonormal(R * X_CM.linear());
+    out.translation() = R * X_CM.translation() + step.tail<3>();
     return out;
   }
 
  public:
   // Re-orthonormalised through a unit quaternion. Poses are chained every frame (the motion
-  // model's X_last · velocity, the velocity from X_last⁻¹ X_WC, Isometry inverses that assume an
+  // model's X_last · velocity, the velocity from X_last⁻¹ X_MC, Isometry inverses that assume an
   // exact rotation), and without this a rounding-level error doubled every frame: 1e-16 at the
   // start, 1e-2 forty frames on, with a visibly wrong pose.
   static Eigen::Matrix3d orthonormal(const Eigen::Matrix3d& R) {
@@ -230,7 +230,7 @@ class PoseOptimizer {
 
 }  // namespace
 
-int FeatureMapper::State::optimize_pose(const Frame& frame, geometry::Posed& X_WC,
+int FeatureMapper::State::optimize_pose(const Frame& frame, geometry::Posed& X_MC,
                                         std::vector<int>& point_of_feature) const {
   std::vector<PoseObservation> obs;
   std::vector<int> feature_of_obs;
@@ -239,7 +239,7 @@ int FeatureMapper::State::optimize_pose(const Frame& frame, geometry::Posed& X_W
     if (p < 0) continue;
     const Feature& feature = frame.features[static_cast<std::size_t>(f)];
     PoseObservation o;
-    o.p_W = points[static_cast<std::size_t>(p)].p_W;
+    o.p_M = points[static_cast<std::size_t>(p)].p_M;
     o.uv = feature.uv;
     o.u_right = feature.has_stereo() ? feature.u_right : -1.0;
     o.inv_sigma = 1.0 / (frame.level_scale.empty() ? 1.0 : frame.level_scale[static_cast<std::size_t>(feature.octave)]);
@@ -250,11 +250,11 @@ int FeatureMapper::State::optimize_pose(const Frame& frame, geometry::Posed& X_W
   // ORB-SLAM2's scheme: optimise, reclassify every observation by χ² (outliers may come back
   // once the pose is better), optimise again without the outliers.
   const PoseOptimizer optimizer(calib, params.ba);
-  geometry::Posed X_CW = X_WC.inverse();
-  X_CW.linear() = PoseOptimizer::orthonormal(X_CW.linear());
+  geometry::Posed X_CM = X_MC.inverse();
+  X_CM.linear() = PoseOptimizer::orthonormal(X_CM.linear());
   for (int round = 0; round < 3; ++round) {
-    optimizer.optimize(X_CW, obs, 10);
-    for (PoseObservation& o : obs) o.enabled = optimizer.chi2(X_CW, o) <= (o.u_right >= 0.0 ? 7.815 : 5.991);
+    optimizer.optimize(X_CM, obs, 10);
+    for (PoseObservation& o : obs) o.enabled = optimizer.chi2(X_CM, o) <= (o.u_right >= 0.0 ? 7.815 : 5.991);
   }
   int inliers = 0;
   for (std::size_t k = 0; k < obs.size(); ++k) {
@@ -264,7 +264,7 @@ int FeatureMapper::State::optimize_pose(const Frame& frame, geometry::Posed& X_W
       point_of_feature[static_cast<std::size_t>(feature_of_obs[k])] = -1;
     }
   }
-  X_WC = X_CW.inverse();
+  X_MC = X_CM.inverse();
   return inliers;
 }
 

@@ -10,6 +10,7 @@
 /// point flagged `fixed` is held constant (the gauge: at least one camera must be fixed, or all
 /// points). The linear solver is DENSE_QR without free points, DENSE_SCHUR up to
 /// `max_dense_schur_cameras` free cameras, and SPARSE_SCHUR above when a sparse library is built in.
+/// W is whatever frame the problem is posed in (the map frame M when FeatureMapper calls it).
 /// Ceres is used only in the .cpp; this header is Eigen only.
 
 #include "vbic/geometry/se3.hpp"
