@@ -1,271 +1,109 @@
-// Tracking steps of FeatureMapper: search by projection and motion-only bundle adjustment.
-#include "mapper_state.hpp"
+#include "pose_search.hpp"
+#include "tracker.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
-#include <algorithm>
-#include <cmath>
-#include <limits>
+#include <chrono>
+#include <numbers>
+#include <string>
+#include <utility>
 
-namespace vbic::perception {
-
-FeatureGrid::FeatureGrid(const Frame& frame, int width, int height)
-    : cols_((width + kCell - 1) / kCell), rows_((height + kCell - 1) / kCell), frame_(&frame) {
-  cells_.resize(static_cast<std::size_t>(cols_ * rows_));
-  for (int i = 0; i < static_cast<int>(frame.features.size()); ++i) {
-    const Eigen::Vector2d& uv = frame.features[static_cast<std::size_t>(i)].uv;
-    const int cx = std::clamp(static_cast<int>(std::floor(uv.x() / kCell)), 0, cols_ - 1);
-    const int cy = std::clamp(static_cast<int>(std::floor(uv.y() / kCell)), 0, rows_ - 1);
-    cells_[static_cast<std::size_t>(cy * cols_ + cx)].push_back(i);
-  }
-}
-
-void FeatureGrid::query(double u, double v, double radius, std::vector<int>& out) const {
-  out.clear();
-  const int x0 = std::max(0, static_cast<int>(std::floor((u - radius) / kCell)));
-  const int x1 = std::min(cols_ - 1, static_cast<int>(std::floor((u + radius) / kCell)));
-  const int y0 = std::max(0, static_cast<int>(std::floor((v - radius) / kCell)));
-  const int y1 = std::min(rows_ - 1, static_cast<int>(std::floor((v + radius) / kCell)));
-  for (int y = y0; y <= y1; ++y) {
-    for (int x = x0; x <= x1; ++x) {
-      for (const int i : cells_[static_cast<std::size_t>(y * cols_ + x)]) {
-        const Eigen::Vector2d& uv = frame_->features[static_cast<std::size_t>(i)].uv;
-        if (std::abs(uv.x() - u) <= radius && std::abs(uv.y() - v) <= radius) out.push_back(i);
-      }
-    }
-  }
-}
-
-geometry::Posed FeatureMapper::State::last_good_pose() const {
-  for (auto it = records.rbegin(); it != records.rend(); ++it) {
-    if (it->status == TrackingStatus::ok) {
-      return keyframe_pose(it->reference_keyframe) * it->X_KC;
-    }
-  }
-  return geometry::Posed::Identity();
-}
-
-std::vector<int> FeatureMapper::State::search_by_projection(const Frame& frame, const geometry::Posed& X_MC,
-                                                            double radius, const std::vector<char>* point_mask,
-                                                            bool count_visible) {
-  const geometry::PinholeIntrinsics& K = calib.intrinsics;
-  const geometry::Posed X_CM = X_MC.inverse();
-  const Eigen::Vector3d p_MC = X_MC.translation();
-  const FeatureGrid grid(frame, K.width, K.height);
-  std::vector<int> point_of_feature(frame.features.size(), -1);
-  std::vector<int> distance_of_feature(frame.features.size(), std::numeric_limits<int>::max());
-  std::vector<int> candidates;
-  for (int i = 0; i < static_cast<int>(points.size()); ++i) {
-    MapPointData& mp = points[static_cast<std::size_t>(i)];
-    if (mp.bad || (point_mask && !(*point_mask)[static_cast<std::size_t>(i)])) continue;
-    const Eigen::Vector3d p_C = X_CM * mp.p_M;
-    if (p_C.z() < 0.05) continue;
-    const Eigen::Vector2d px = K.project(p_C);
-    if (!K.contains(px.x(), px.y())) continue;
-    // Seen from more than 60° off its mean viewing direction, its descriptor no longer matches.
-    if ((mp.p_M - p_MC).normalized().dot(mp.view_direction_M) < 0.5) continue;
-    if (count_visible) ++mp.visible;
-    const double u_right = px.x() - calib.bf() / p_C.z();
-    grid.query(px.x(), px.y(), radius, candidates);
-    BestTwoMatches m;
-    for (const int f : candidates) {
-      const Feature& feature = frame.features[static_cast<std::size_t>(f)];
-      if (feature.has_stereo() && std::abs(feature.u_right - u_right) > radius) continue;
-      m.offer(hamming_distance(feature.descriptor, mp.descriptor), f);
-    }
-    if (!m.accepted(params.max_descriptor_distance, params.ratio)) continue;
-    // One point per feature: the closer descriptor wins.
-    if (m.best < distance_of_feature[static_cast<std::size_t>(m.best_index)]) {
-      distance_of_feature[static_cast<std::size_t>(m.best_index)] = m.best;
-      point_of_feature[static_cast<std::size_t>(m.best_index)] = i;
-    }
-  }
-  return point_of_feature;
-}
+namespace vbic::perception::detail {
 
 namespace {
 
-// One observation of motion-only BA: a fixed map point and the feature it was matched to.
-struct PoseObservation {
-  Eigen::Vector3d p_M;
-  Eigen::Vector2d uv;
-  double u_right = -1.0;  // < 0: mono
-  double inv_sigma = 1.0;
-  bool enabled = true;
-};
-
-// Motion-only bundle adjustment of X_CM: the cost of solve_bundle_adjustment with one free camera
-// (residuals (u_L, v[, u_R]) / σ, Huber on each observation's squared norm, ρ(s) = s for
-// s ≤ δ², 2δ√s − δ² beyond) minimised by Levenberg–Marquardt on the 6 pose parameters with
-// analytic Jacobians. A pose update is p_C ← exp(ω) p_C + v; no Ceres problem to build for a
-// problem this small, which is most of the tracking's time otherwise.
-class PoseOptimizer {
- public:
-  PoseOptimizer(const StereoCalibration& calib, const BaOptions& ba) : K_(calib.intrinsics), bf_(calib.bf()), ba_(ba) {}
-
-  // Squared residual in σ units (χ², no kernel); +∞ behind the camera.
-  [[nodiscard]] double chi2(const geometry::Posed& X_CM, const PoseObservation& o) const {
-    double r[3];
-    int n = 0;
-    return residual(X_CM, o, r, n, nullptr) ? r[0] * r[0] + r[1] * r[1] + (n == 3 ? r[2] * r[2] : 0.0)
-                                            : std::numeric_limits<double>::infinity();
-  }
-
-  // Optimises X_CM over the enabled observations, at most `iterations` LM steps.
-  void optimize(geometry::Posed& X_CM, const std::vector<PoseObservation>& obs, int iterations) const {
-    double lambda = 1e-4;
-    double cost = total_cost(X_CM, obs);
-    if (!std::isfinite(cost)) return;
-    for (int it = 0; it < iterations; ++it) {
-      Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
-      Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
-      for (const PoseObservation& o : obs) {
-        if (!o.enabled) continue;
-        double r[3];
-        int n = 0;
-        Eigen::Matrix<double, 3, 6> J;
-        if (!residual(X_CM, o, r, n, &J)) continue;
-        const double s = r[0] * r[0] + r[1] * r[1] + (n == 3 ? r[2] * r[2] : 0.0);
-        const double delta = n == 3 ? ba_.huber_stereo : ba_.huber_mono;
-        const double w = s <= delta * delta ? 1.0 : delta / std::sqrt(s);  // ρ'(s): IRLS weight
-        for (int k = 0; k < n; ++k) {
-          H.noalias() += w * J.row(k).transpose() * J.row(k);
-          g.noalias() += w * J.row(k).transpose() * r[k];
-        }
-      }
-      bool improved = false;
-      for (int attempt = 0; attempt < 10 && !improved; ++attempt) {
-        Eigen::Matrix<double, 6, 6> A = H;
-        A.diagonal() += lambda * H.diagonal().cwiseMax(1e-9);
-        const Eigen::Matrix<double, 6, 1> step = -A.ldlt().solve(g);
-        if (!step.allFinite()) {
-          lambda *= 10.0;
-          continue;
-        }
-        const geometry::Posed candidate = apply(X_CM, step);
-        const double c = total_cost(candidate, obs);
-        if (c < cost) {
-          improved = true;
-          const double gain = cost - c;
-          X_CM = candidate;
-          cost = c;
-          lambda = std::max(1e-9, lambda / 10.0);
-          if (gain <= 1e-10 * cost || step.norm() < 1e-10) return;  // converged
-        } else {
-          lambda *= 10.0;
-        }
-      }
-      if (!improved) return;  // no step lowers the cost: at a minimum
-    }
-  }
-
- private:
-  // Residuals (2 or 3, in σ units) and, if J is given, their Jacobian for the update (ω, v).
-  bool residual(const geometry::Posed& X_CM, const PoseObservation& o, double* r, int& n,
-                Eigen::Matrix<double, 3, 6>* J) const {
-    const Eigen::Vector3d p = X_CM * o.p_M;
-    if (!(p.z() > 1e-6)) return false;
-    const double iz = 1.0 / p.z();
-    const double u = K_.fx * p.x() * iz + K_.cx, v = K_.fy * p.y() * iz + K_.cy;
-    n = o.u_right >= 0.0 ? 3 : 2;
-    r[0] = (u - o.uv.x()) * o.inv_sigma;
-    r[1] = (v - o.uv.y()) * o.inv_sigma;
-    if (n == 3) r[2] = (u - bf_ * iz - o.u_right) * o.inv_sigma;
-    if (J) {
-      // d(u, v, u_R)/dp_C, then dp_C/d(ω, v) = [−[p_C]×, I].
-      Eigen::Matrix3d dproj;
-      dproj << K_.fx * iz, 0.0, -K_.fx * p.x() * iz * iz,  //
-          0.0, K_.fy * iz, -K_.fy * p.y() * iz * iz,       //
-          K_.fx * iz, 0.0, (-K_.fx * p.x() + bf_) * iz * iz;
-      Eigen::Matrix<double, 3, 6> dp;
-      dp.leftCols<3>() << 0.0, p.z(), -p.y(),  //
-          -p.z(), 0.0, p.x(),                  //
-          p.y(), -p.x(), 0.0;
-      dp.rightCols<3>().setIdentity();
-      *J = o.inv_sigma * dproj * dp;
-    }
-    return true;
-  }
-
-  [[nodiscard]] double total_cost(const geometry::Posed& X_CM, const std::vector<PoseObservation>& obs) const {
-    double cost = 0.0;
-    for (const PoseObservation& o : obs) {
-      if (!o.enabled) continue;
-      double r[3];
-      int n = 0;
-      if (!residual(X_CM, o, r, n, nullptr)) return std::numeric_limits<double>::infinity();
-      const double s = r[0] * r[0] + r[1] * r[1] + (n == 3 ? r[2] * r[2] : 0.0);
-      const double delta = n == 3 ? ba_.huber_stereo : ba_.huber_mono;
-      cost += s <= delta * delta ? s : 2.0 * delta * std::sqrt(s) - delta * delta;
-    }
-    return cost;
-  }
-
-  static geometry::Posed apply(const geometry::Posed& X_CM, const Eigen::Matrix<double, 6, 1>& step) {
-    const Eigen::Vector3d w = step.head<3>();
-    const double angle = w.norm();
-    const Eigen::Matrix3d R = angle > 0.0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix()
-                                          : Eigen::Matrix3d::Identity();
-    geometry::Posed out = geometry::Posed::Identity();
-    out.linear() = orthonormal(R * X_CM.linear());
-    out.translation() = R * X_CM.translation() + step.tail<3>();
-    return out;
-  }
-
- public:
-  // Re-orthonormalised through a unit quaternion. Poses are chained every frame (the motion
-  // model's X_last · velocity, the velocity from X_last⁻¹ X_MC, Isometry inverses that assume an
-  // exact rotation), and without this a rounding-level error doubled every frame: 1e-16 at the
-  // start, 1e-2 forty frames on, with a visibly wrong pose.
-  static Eigen::Matrix3d orthonormal(const Eigen::Matrix3d& R) {
-    return Eigen::Quaterniond(R).normalized().toRotationMatrix();
-  }
-
- private:
-  geometry::PinholeIntrinsics K_;
-  double bf_;
-  BaOptions ba_;
-};
+int matched_count(const std::vector<int>& point_of_feature) {
+  int matches = 0;
+  for (const int q : point_of_feature) matches += q >= 0 ? 1 : 0;
+  return matches;
+}
 
 }  // namespace
 
-int FeatureMapper::State::optimize_pose(const Frame& frame, geometry::Posed& X_MC,
-                                        std::vector<int>& point_of_feature) const {
-  std::vector<PoseObservation> obs;
-  std::vector<int> feature_of_obs;
-  for (int f = 0; f < static_cast<int>(point_of_feature.size()); ++f) {
-    const int p = point_of_feature[static_cast<std::size_t>(f)];
-    if (p < 0) continue;
-    const Feature& feature = frame.features[static_cast<std::size_t>(f)];
-    PoseObservation o;
-    o.p_M = points[static_cast<std::size_t>(p)].p_M;
-    o.uv = feature.uv;
-    o.u_right = feature.has_stereo() ? feature.u_right : -1.0;
-    o.inv_sigma = 1.0 / (frame.level_scale.empty() ? 1.0 : frame.level_scale[static_cast<std::size_t>(feature.octave)]);
-    obs.push_back(o);
-    feature_of_obs.push_back(f);
+TrackedPose Tracker::track(Map& map, const Relocaliser& relocaliser, const Frame& frame) {
+  const MapperParams& p = params_;
+  const auto search = [&](const geometry::Posed& X_MC, double radius, bool count_visible) {
+    std::vector<int> in_view;
+    std::vector<int> found = search_by_projection(map, calib_, p, frame, X_MC, radius, nullptr,
+                                                  count_visible ? &in_view : nullptr);
+    map.count_visible(in_view);
+    return found;
+  };
+  TrackedPose out;
+  const bool was_ok = !map.records().empty() && map.records().back().status == TrackingStatus::ok;
+  const geometry::Posed X_last = map.last_good_pose();
+  const geometry::Posed X_predicted = (was_ok && have_velocity_) ? X_last * velocity_ : X_last;
+  const double radius = was_ok ? p.search_radius_px : p.lost_search_radius_px;
+  std::vector<int> point_of_feature = search(X_predicted, radius, true);
+  int matches = matched_count(point_of_feature);
+  if (matches < 2 * p.min_inliers && radius < p.lost_search_radius_px) {
+    // The motion model may be off (a sudden stop or turn): search again around the last pose.
+    point_of_feature = search(X_last, p.lost_search_radius_px, true);
+    matches = matched_count(point_of_feature);
   }
-  if (static_cast<int>(obs.size()) < params.min_inliers) return 0;
-  // ORB-SLAM2's scheme: optimise, reclassify every observation by χ² (outliers may come back
-  // once the pose is better), optimise again without the outliers.
-  const PoseOptimizer optimizer(calib, params.ba);
-  geometry::Posed X_CM = X_MC.inverse();
-  X_CM.linear() = PoseOptimizer::orthonormal(X_CM.linear());
-  for (int round = 0; round < 3; ++round) {
-    optimizer.optimize(X_CM, obs, 10);
-    for (PoseObservation& o : obs) o.enabled = optimizer.chi2(X_CM, o) <= (o.u_right >= 0.0 ? 7.815 : 5.991);
-  }
-  int inliers = 0;
-  for (std::size_t k = 0; k < obs.size(); ++k) {
-    if (obs[k].enabled) {
-      ++inliers;
-    } else {
-      point_of_feature[static_cast<std::size_t>(feature_of_obs[k])] = -1;
+  out.matches = matches;
+  geometry::Posed X_MC = X_predicted;
+  int inliers = optimize_pose(map, calib_, p, frame, X_MC, point_of_feature);
+  if (was_ok && inliers >= p.min_inliers && 2 * inliers < last_inliers_) {
+    // Far fewer inliers than the last frame: the motion model was off (a stop or a turn), so
+    // most of the map fell outside the windows. Search again around the pose those few gave
+    // (ORB-SLAM2 tracks the local map at the refined pose every frame).
+    std::vector<int> again = search(X_MC, p.search_radius_px, false);
+    geometry::Posed X_again = X_MC;
+    const int inliers_again = optimize_pose(map, calib_, p, frame, X_again, again);
+    if (inliers_again > inliers) {
+      X_MC = X_again;
+      point_of_feature = std::move(again);
+      inliers = inliers_again;
     }
   }
-  X_MC = X_CM.inverse();
-  return inliers;
+  out.inliers = inliers;
+
+  geometry::Posed step = X_last.inverse() * X_MC;
+  const double step_m = step.translation().norm();
+  const double step_deg = Eigen::AngleAxisd(step.linear()).angle() * 180.0 / std::numbers::pi;
+  const bool failed =
+      inliers < p.min_inliers || step_m > p.max_translation_per_frame_m || step_deg > p.max_rotation_per_frame_deg;
+  if (failed && p.relocalisation) {
+    // Place recognition over the keyframes and PnP: the camera may be anywhere in the map now,
+    // so no jump check, but stricter inlier checks (Relocaliser::relocalise()).
+    const auto t_reloc = std::chrono::steady_clock::now();
+    geometry::Posed X_reloc = X_MC;
+    std::vector<int> reloc_points, in_view;
+    int reloc_inliers = 0;
+    out.relocalised = relocaliser.relocalise(map, frame, X_reloc, reloc_points, reloc_inliers, in_view);
+    map.count_visible(in_view);
+    if (out.relocalised) {
+      X_MC = X_reloc;
+      point_of_feature = std::move(reloc_points);
+      inliers = reloc_inliers;
+      out.inliers = inliers;
+      step = X_last.inverse() * X_MC;
+      ++frames_relocalised_;
+    }
+    out.relocalisation_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_reloc).count();
+  }
+  if (failed && !out.relocalised) {
+    out.message = inliers < p.min_inliers
+                      ? "lost: " + std::to_string(inliers) + " inliers of " + std::to_string(matches) +
+                            " matches, need " + std::to_string(p.min_inliers)
+                      : "lost: implausible jump of " + std::to_string(step_m) + " m, " + std::to_string(step_deg) +
+                            " deg since the last good pose";
+    have_velocity_ = false;
+    last_inliers_ = 0;
+    return out;
+  }
+  for (const int q : point_of_feature) {
+    if (q >= 0) map.count_found(q);
+  }
+  last_inliers_ = inliers;
+  velocity_ = step;
+  have_velocity_ = was_ok && !out.relocalised;  // no motion model across a loss
+  out.ok = true;
+  out.X_MC = X_MC;
+  out.point_of_feature = std::move(point_of_feature);
+  return out;
 }
 
-}  // namespace vbic::perception
+}  // namespace vbic::perception::detail
