@@ -43,8 +43,7 @@ struct FeatureMapper::State {
   detail::LoopCloser loop_closer;
 };
 
-FeatureMapper::FeatureMapper(const StereoCalibration& calib, const MapperParams& params)
-{
+FeatureMapper::FeatureMapper(const StereoCalibration& calib, const MapperParams& params) {
   calib.validate();
   params.validate();
   state_ = std::make_unique<State>(calib, params);
