@@ -31,7 +31,7 @@ vbic_set_warnings(bench_control)
 # rendered in-process (docs/benchmarks.md "Feature mapping").
 if(TARGET vbic::perception AND TARGET vbic::render)
   add_executable(bench_mapping bench_mapping.cpp)
-  target_link_libraries(bench_mapping PRIVATE vbic::perception vbic::render vbic::io vbic_test_support
+  target_link_libraries(bench_mapping PRIVATE vbic::perception vbic::render vbic::io vbic::io_mesh vbic_test_support
                         benchmark::benchmark)
   target_compile_definitions(bench_mapping PRIVATE VBIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   vbic_set_warnings(bench_mapping)

@@ -17,9 +17,13 @@ find_package(assimp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 file(GLOB io_sources CONFIGURE_DEPENDS io/*.cpp)
+list(REMOVE_ITEM io_sources ${CMAKE_CURRENT_SOURCE_DIR}/io/mesh_io.cpp)
 # io checks a scenario's curve through planning's own parsers when it reads the file.
 vbic_add_module(io SOURCES ${io_sources} PUBLIC_DEPS vbic::geometry
-  PRIVATE_DEPS vbic::planning assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
+  PRIVATE_DEPS vbic::planning opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
+# Mesh files (load_mesh, save_mesh_obj in io/triangle_mesh.hpp) are a library of their own, so
+# that what a robot links (autonomy, recording, io's other formats) does not pull in assimp.
+vbic_add_module(io_mesh SOURCES io/mesh_io.cpp PUBLIC_DEPS vbic::io PRIVATE_DEPS assimp::assimp)
 
 # Off-screen rendering of textured meshes behind an interface, with two backends: OSMesa, and
 # surfaceless EGL (OSMesa leaves Mesa in 25.1). The GL code loads every entry point from the
@@ -50,10 +54,17 @@ vbic_add_module(perception SOURCES ${perception_sources} PUBLIC_DEPS vbic::geome
 # header and links none of ODE, OSMesa, EGL or assimp (tests/autonomy/runtime_dependencies_test.sh).
 file(GLOB autonomy_sources CONFIGURE_DEPENDS autonomy/*.cpp)
 vbic_add_module(autonomy SOURCES ${autonomy_sources}
-  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning vbic::perception)
+  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning)
+
+# Recordings in the ASL / EuRoC layout: a plant that records what the runtime reads and commands,
+# and a recording as the plant for a replay. Above the runtime, below the simulator (links no ODE,
+# OSMesa, EGL or assimp).
+file(GLOB recording_sources CONFIGURE_DEPENDS recording/*.cpp)
+vbic_add_module(recording SOURCES ${recording_sources}
+  PUBLIC_DEPS vbic::geometry vbic::robot vbic::autonomy vbic::io PRIVATE_DEPS yaml-cpp)
 
 # Ties the modules into missions: the closed loop in the simulated world, phases, metrics.
 file(GLOB scenario_sources CONFIGURE_DEPENDS scenario/*.cpp)
 vbic_add_module(scenario SOURCES ${scenario_sources}
-  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning vbic::io vbic::sim vbic::autonomy
+  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning vbic::io vbic::sim vbic::autonomy vbic::recording vbic::io_mesh
   PRIVATE_DEPS vbic::render vbic::perception)

@@ -5,12 +5,12 @@ include(GoogleTest)
 file(GLOB support_sources CONFIGURE_DEPENDS support/*.cpp)
 add_library(vbic_test_support STATIC ${support_sources})
 target_include_directories(vbic_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vbic_test_support PUBLIC vbic::geometry vbic::io)
+target_link_libraries(vbic_test_support PUBLIC vbic::geometry vbic::io vbic::io_mesh)
 set_target_properties(vbic_test_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vbic_set_warnings(vbic_test_support)
 
 # One test program per module; a test file per public header, mirroring its path.
-foreach(module geometry planning robot control autonomy io render sim scenario perception)
+foreach(module geometry planning robot control autonomy recording io render sim scenario perception)
   file(GLOB_RECURSE module_tests CONFIGURE_DEPENDS ${module}/*_test.cpp)
   if(module_tests AND TARGET vbic::${module})
     add_executable(vbic_${module}_tests ${module_tests})
@@ -32,9 +32,13 @@ endif()
 if(TARGET vbic_autonomy_tests)
   target_link_libraries(vbic_autonomy_tests PRIVATE vbic::sim vbic::scenario)
 endif()
+# The recording tests record a flight of the simulated plant and replay it without one.
+if(TARGET vbic_recording_tests)
+  target_link_libraries(vbic_recording_tests PRIVATE vbic::sim vbic::scenario)
+endif()
 add_test(NAME autonomy.runtime_dependencies
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/autonomy/runtime_dependencies_test.sh
-                 ${PROJECT_SOURCE_DIR} $<TARGET_FILE:vbic_autonomy>)
+                 ${PROJECT_SOURCE_DIR} $<TARGET_FILE:vbic_autonomy> $<TARGET_FILE:vbic_recording>)
 
 add_subdirectory(install)
 add_subdirectory(fuzz)

@@ -14,7 +14,7 @@ endif()
 
 # Writes the bundled textured target meshes (data/targets/ is made with it, see its README).
 add_executable(make_targets make_targets.cpp target_texture.cpp)
-target_link_libraries(make_targets PRIVATE vbic::io)
+target_link_libraries(make_targets PRIVATE vbic::io vbic::io_mesh)
 vbic_set_warnings(make_targets)
 
 # Renders a scan sequence around a bundled target into a vbic frame folder (the input of
@@ -22,7 +22,7 @@ vbic_set_warnings(make_targets)
 if(TARGET vbic::render)
   find_package(CLI11 REQUIRED)
   add_executable(render_scan render_scan.cpp)
-  target_link_libraries(render_scan PRIVATE vbic::render vbic::io CLI11::CLI11)
+  target_link_libraries(render_scan PRIVATE vbic::render vbic::io vbic::io_mesh CLI11::CLI11)
   vbic_set_warnings(render_scan)
 endif()
 

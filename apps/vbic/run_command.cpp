@@ -20,6 +20,7 @@ struct RunOptions {
   std::string scenario;
   std::string out;
   int dump_every = 0;
+  std::string record;
   long long seed = -1;
   bool quiet = false;
   bool figures = true;
@@ -85,6 +86,7 @@ int run(const RunOptions& o) {
   scenario::MissionOptions options;
   options.out_dir = output.staging();
   options.dump_every = o.dump_every;
+  options.record_dir = o.record;
   if (!o.quiet) options.progress = [](const std::string& line) { std::fprintf(stderr, "vbic run: %s\n", line.c_str()); };
   scenario::MissionResult result;
   try {
@@ -114,6 +116,9 @@ std::function<int()> add_run_command(CLI::App& app) {
   cmd->add_option("--out", options->out, "Output folder (default: a new folder under runs/)");
   cmd->add_option("--dump-every", options->dump_every, "Write camera frames as PNG every N scan frames (0: none)")
       ->check(kNonNegative);
+  cmd->add_option("--record", options->record,
+                  "Record every sensor stream the robot read and every rotor command, with the truth, into this new "
+                  "folder in the ASL / EuRoC layout (mav0/cam0, imu0, ...; docs/scenario.md)");
   cmd->add_option("--seed", options->seed, "Override the scenario's seed")->check(kNonNegative);
   cmd->add_option("--set", options->overrides, "Override a scenario key: dotted.key=value (YAML value), repeatable");
   cmd->add_flag("--quiet", options->quiet, "No progress lines");

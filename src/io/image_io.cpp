@@ -167,4 +167,44 @@ DepthImage read_depth_png(const std::filesystem::path& path, double units_per_me
   return depth;
 }
 
+void write_depth_tiff(const std::filesystem::path& path, const DepthImage& depth) {
+  check_size(path, depth.width, depth.height, depth.depth_m.size(), 1, "depth_m");
+  const cv::Mat mat(depth.height, depth.width, CV_32FC1, const_cast<float*>(depth.depth_m.data()));
+  std::vector<std::uint8_t> tiff;
+  bool ok = false;
+  try {
+    ok = cv::imencode(".tiff", mat, tiff);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("depth image '" + path.string() + "': TIFF encoding failed (" + e.what() + ")");
+  }
+  if (!ok) throw std::runtime_error("depth image '" + path.string() + "': TIFF encoding failed");
+  write_file_atomically(
+      path, [&](std::ostream& out) { out.write(reinterpret_cast<const char*>(tiff.data()), static_cast<std::streamsize>(tiff.size())); },
+      /*binary=*/true);
+}
+
+DepthImage read_depth_tiff(const std::filesystem::path& path) {
+  const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
+  if (bytes.empty()) throw std::runtime_error("depth image '" + path.string() + "': empty file; expected a 32-bit float TIFF");
+  cv::Mat raw;
+  try {
+    raw = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<std::uint8_t*>(bytes.data())),
+                       cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("depth image '" + path.string() + "': cannot decode (" + e.what() + ")");
+  }
+  if (raw.empty()) throw std::runtime_error("depth image '" + path.string() + "': not a readable image");
+  if (raw.type() != CV_32FC1) {
+    throw std::runtime_error("depth image '" + path.string() + "': expected a single-channel 32-bit float image, got " +
+                             std::to_string(raw.channels()) + " channel(s) of " + std::to_string(8 * raw.elemSize1()) +
+                             " bits");
+  }
+  DepthImage depth;
+  depth.width = raw.cols;
+  depth.height = raw.rows;
+  depth.depth_m.resize(static_cast<std::size_t>(raw.cols) * raw.rows);
+  for (int v = 0; v < raw.rows; ++v) std::copy_n(raw.ptr<float>(v), raw.cols, depth.depth_m.begin() + static_cast<std::ptrdiff_t>(v) * raw.cols);
+  return depth;
+}
+
 }  // namespace vbic::io

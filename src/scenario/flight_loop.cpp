@@ -1,5 +1,7 @@
 #include "vbic/scenario/flight_loop.hpp"
 
+#include "vbic/recording/recording_plant.hpp"
+
 #include <stdexcept>
 #include <utility>
 
@@ -22,6 +24,14 @@ SimulatedPlantParams plant_params(const FlightLoopParams& params) {
   return {params.mocap, params.imu};
 }
 
+std::unique_ptr<recording::RecordingWriter> make_writer(const FlightLoopParams& params, double step_s) {
+  if (params.record_dir.empty()) return nullptr;
+  recording::RecordingSetup setup;
+  setup.step_s = step_s;
+  setup.camera = params.record_camera;
+  return std::make_unique<recording::RecordingWriter>(params.record_dir, setup);
+}
+
 }  // namespace
 
 void FlightLoopParams::validate() const {
@@ -31,8 +41,17 @@ void FlightLoopParams::validate() const {
 
 FlightLoop::FlightLoop(sim::World& world, const FlightLoopParams& params)
     : plant_(world, plant_params(params)),
-      controller_(plant_, world.robot(), controller_params(params), world.body_state().X_WB, world.rotor_thrusts_N()) {
+      writer_(make_writer(params, world.step_s())),
+      recorder_(writer_ ? std::make_unique<recording::RecordingPlant>(plant_, *writer_, world.step_s()) : nullptr),
+      front_(recorder_ ? recorder_.get() : static_cast<autonomy::Plant*>(&plant_)),
+      controller_(*front_, world.robot(), controller_params(params), world.body_state().X_WB, world.rotor_thrusts_N()) {
   environment_at_start_J_ = world.environment_work_J();
+}
+
+FlightLoop::~FlightLoop() = default;
+
+void FlightLoop::finish_recording() {
+  if (writer_) writer_->finish();
 }
 
 void FlightLoop::set_state_source(std::function<void(double, const sim::BodyState&)> on_physics_step,
@@ -77,6 +96,7 @@ void FlightLoop::record_tick(const autonomy::ControlRecord& r) {
   last_.environment_J = world.environment_work_J() - environment_at_start_J_;
   last_.allocation_scale = r.allocation_scale;
   last_.thrusts_N = r.thrusts_N;
+  if (writer_) writer_->truth(r.time_s, truth, plant_.imu_model().gyro_bias(), plant_.imu_model().accel_bias());
 }
 
 void FlightLoop::run_for(double duration_s, const std::function<void(const LoopSample&)>& on_tick) {

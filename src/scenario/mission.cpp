@@ -73,6 +73,16 @@ Mission::Mission(const io::ScenarioFile& sc, const MissionOptions& options) : sc
   loop.imu.accel_bias_std = sc.noise.imu_accel_bias_mps2;
   loop.imu.gyro_bias_std = sc.noise.imu_gyro_bias_radps;
   loop.imu.seed = sc.seed + 2;
+  if (!options.record_dir.empty()) {
+    loop.record_dir = options.record_dir;
+    recording::RecordedCamera camera;
+    camera.intrinsics = rig.intrinsics;
+    camera.stereo = sc.camera.mode == "stereo";
+    camera.baseline_m = sc.camera.baseline_m;
+    camera.X_BC = sc.camera.X_BC;
+    camera.rate_hz = sc.camera.rate_hz;
+    loop.record_camera = camera;
+  }
   loop_ = std::make_unique<FlightLoop>(*world_, loop);
   camera_.rig = rig_.get();
   camera_.X_BC = sc.camera.X_BC;
@@ -124,7 +134,7 @@ void Mission::fly(double duration_s, const std::function<void(const LoopSample&)
 // the estimator integrates the IMU at every physics step and takes each camera pose when it
 // arrives; the controller sees only the estimate.
 void Mission::start_visual_state_source() {
-  SimulatedPlant& plant = loop_->plant();
+  autonomy::Plant& plant = loop_->sensors();
   const double h = plant.step_s();
   ImuRestCalibration calibration(start_X_WB_.linear(), gravity_mps2_);
   for (const robot::ImuSample& sample : plant.imu_at_rest(kImuCalibrationS)) calibration.add(sample);
@@ -148,7 +158,7 @@ void Mission::start_visual_state_source() {
       [this](double) { return std::optional<sim::BodyState>(estimator_->estimate()); });
   char line[160];
   std::snprintf(line, sizeof line, "visual state source: IMU biases measured at rest (%.4f m/s2, %.5f rad/s; residual %.4f m/s2)",
-                biases.accel_B.norm(), biases.gyro_B.norm(), (biases.accel_B - plant.imu_model().accel_bias()).norm());
+                biases.accel_B.norm(), biases.gyro_B.norm(), (biases.accel_B - loop_->plant().imu_model().accel_bias()).norm());
   say(line);
 }
 
@@ -164,7 +174,7 @@ void Mission::capture_frame() {
     camera_.stereo_left_depth = dump;  // the left depth only for the dump: stereo mapping never reads it
     plant.set_camera(camera_);
   }
-  perception::CameraImages images = plant.capture();
+  perception::CameraImages images = loop_->sensors().capture();
   const geometry::Posed& X_WC = plant.last_capture_X_WC();
   if (dump) {
     io::write_rgb_png(options_.out_dir / "frames" / "colour" / name, images.colour);
@@ -289,6 +299,7 @@ MissionResult Mission::run() {
   std::filesystem::create_directories(options_.out_dir / "figures");
   third_person_view(X_WB_shown);
   detail::write_log_csv(options_.out_dir / "log.csv", log_);
+  loop_->finish_recording();
   detail::write_metrics_json(options_.out_dir / "metrics.json", result_, sc_);
   return result_;
 }

@@ -45,9 +45,11 @@ std::vector<robot::ImuSample> SimulatedPlant::imu_at_rest(double duration_s) {
   const double h = world_.step_s();
   const sim::BodyState at_rest = world_.body_state();
   const long samples = std::lround(duration_s / h);
+  // On the period grid (sample k of the periods before now), as every time this plant gives.
+  const long now = std::lround(world_.time_s() / h);
   std::vector<robot::ImuSample> out;
   out.reserve(static_cast<std::size_t>(samples));
-  for (long k = 0; k < samples; ++k) out.push_back(imu_.measure(world_.time_s() + (k - samples) * h, at_rest, h));
+  for (long k = 0; k < samples; ++k) out.push_back(imu_.measure(static_cast<double>(now - samples + k) * h, at_rest, h));
   return out;
 }
 

@@ -10,7 +10,7 @@
 /// period's sample and may be called once per period; the other reads may be repeated.
 
 #include "vbic/geometry/se3.hpp"
-#include "vbic/perception/mapping_session.hpp"
+#include "vbic/perception/camera_images.hpp"
 #include "vbic/robot/body_state.hpp"
 #include "vbic/robot/imu_sample.hpp"
 

@@ -50,4 +50,12 @@ void write_depth_png(const std::filesystem::path& path, const DepthImage& depth,
 /// file is not a single-channel 16-bit image.
 [[nodiscard]] DepthImage read_depth_png(const std::filesystem::path& path, double units_per_metre = 1000.0);
 
+/// Depth as a single-channel 32-bit float TIFF in metres: every value exactly as held (where
+/// a 16-bit PNG rounds to its unit), for recordings that must replay bit for bit. Written
+/// atomically; throws on failure or an inconsistent image.
+void write_depth_tiff(const std::filesystem::path& path, const DepthImage& depth);
+/// Reads what write_depth_tiff() wrote. Throws std::runtime_error naming the file when it is
+/// not a single-channel 32-bit float image.
+[[nodiscard]] DepthImage read_depth_tiff(const std::filesystem::path& path);
+
 }  // namespace vbic::io

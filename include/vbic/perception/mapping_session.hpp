@@ -20,6 +20,7 @@
 /// One caller thread; every call but add_frame() and take_result() needs every result taken.
 #include "vbic/geometry/point_cloud.hpp"
 #include "vbic/io/image.hpp"
+#include "vbic/perception/camera_images.hpp"
 #include "vbic/perception/dense_cloud.hpp"
 #include "vbic/perception/feature_mapper.hpp"
 #include "vbic/perception/front_end.hpp"
@@ -30,15 +31,6 @@
 namespace vbic::perception {
 
 enum class CameraKind { stereo, rgbd };
-
-/// The images of one frame: `colour` is the left image of a stereo pair (then `right` is set)
-/// or the colour image of an RGB-D camera (then `depth` is set, pixel-aligned with it).
-struct CameraImages {
-  io::RgbImage colour;
-  io::RgbImage right;
-  io::DepthImage depth;
-  double timestamp_s = 0.0;
-};
 
 struct MappingSessionParams {
   CameraKind camera = CameraKind::stereo;

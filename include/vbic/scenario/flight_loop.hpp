@@ -21,6 +21,7 @@
 #include "vbic/control/interaction_controller.hpp"
 #include "vbic/geometry/se3.hpp"
 #include "vbic/planning/setpoint.hpp"
+#include "vbic/recording/recording_writer.hpp"
 #include "vbic/scenario/simulated_plant.hpp"
 #include "vbic/sim/imu.hpp"
 #include "vbic/sim/motion_capture.hpp"
@@ -28,6 +29,7 @@
 
 #include <Eigen/Core>
 
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -44,6 +46,11 @@ struct FlightLoopParams {
   sim::MotionCaptureParams mocap;
   sim::ImuParams imu;                ///< the IMU the plant carries (read by a visual state source)
   bool compensate_motor_lag = true;  ///< invert the rotors' first-order lag (motor_lag_compensator.hpp)
+  /// Record every sensor read, every command and the truth of each tick into this folder in the
+  /// ASL / EuRoC layout (recording/recording_layout.hpp); empty: no recording. It must not exist
+  /// or be an empty folder; finish_recording() puts it there.
+  std::filesystem::path record_dir;
+  std::optional<recording::RecordedCamera> record_camera;  ///< the camera the recording describes
 
   /// Throws std::invalid_argument naming the first bad value: control_rate_hz outside
   /// [10, 2000] Hz (or not finite), invalid gains, tank, motion-capture or IMU params.
@@ -80,6 +87,9 @@ struct LoopSample {
 
 class FlightLoop {
  public:
+  ~FlightLoop();
+  FlightLoop(const FlightLoop&) = delete;
+  FlightLoop& operator=(const FlightLoop&) = delete;
   /// The loop drives `world` (not owned; must outlive the loop). Throws std::invalid_argument
   /// for invalid parameters, or gains whose mass or tool differ from the world's robot.
   FlightLoop(sim::World& world, const FlightLoopParams& params);
@@ -113,6 +123,11 @@ class FlightLoop {
   [[nodiscard]] const control::ImpedanceGains& gains() const { return controller_.gains(); }
   [[nodiscard]] const LoopSample& last() const { return last_; }
   [[nodiscard]] SimulatedPlant& plant() { return plant_; }
+  /// What the robot's code reads and commands: the plant, or the recording plant around it.
+  [[nodiscard]] autonomy::Plant& sensors() { return *front_; }
+  /// Puts the recording in its folder (FlightLoopParams::record_dir); nothing without one.
+  /// Throws std::runtime_error when it cannot be written.
+  void finish_recording();
   /// The robot's side, e.g. for a state source that reads the plant's sensors itself.
   [[nodiscard]] autonomy::FlightController& controller() { return controller_; }
 
@@ -121,6 +136,9 @@ class FlightLoop {
   void record_tick(const autonomy::ControlRecord& record);
 
   SimulatedPlant plant_;
+  std::unique_ptr<recording::RecordingWriter> writer_;
+  std::unique_ptr<autonomy::Plant> recorder_;
+  autonomy::Plant* front_ = nullptr;
   autonomy::FlightController controller_;  // what a robot runs; the plant and the truth are the simulator's
   double environment_at_start_J_ = 0;
   LoopSample last_;

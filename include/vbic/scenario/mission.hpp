@@ -22,6 +22,9 @@ namespace vbic::scenario {
 struct MissionOptions {
   std::filesystem::path out_dir;       ///< created if missing; every output is written atomically
   int dump_every = 0;                  ///< camera frames as PNG every N scan frames (0: none)
+  /// Record the run in the ASL / EuRoC layout into this folder (FlightLoopParams::record_dir);
+  /// empty: none.
+  std::filesystem::path record_dir;
   std::function<void(const std::string&)> progress;  ///< one line per phase and during the scan
 };
 
