@@ -90,18 +90,21 @@ io::TriangleMesh make_panel(double w, double h, int n) {
 enum Mesh { kSphere = 0, kPanel = 1 };
 
 // Renderers with one mesh, made once per process (the texture upload and mipmaps take time),
-// keyed by mesh, max anisotropy, whether closed meshes may be culled, backend and a copy number
-// (two copies of one scene render a stereo pair concurrently).
+// keyed by mesh, max anisotropy, whether closed meshes may be culled, backend, a copy number
+// (two copies of one scene render a stereo pair concurrently) and whether hidden runs of
+// triangles are skipped (RendererParams::skip_hidden_clusters; off: the path before 2026-12-20).
 render::Renderer& scene(Mesh mesh, float max_anisotropy, bool cull_closed = true,
-                        render::RendererBackend backend = render::RendererBackend::osmesa, int copy = 0) {
+                        render::RendererBackend backend = render::RendererBackend::osmesa, int copy = 0,
+                        bool skip_clusters = true) {
   // Never destroyed: the map is made before Mesa's first use, so its destructor would run after
   // Mesa's own exit handler and make a context current in a torn-down library (a crash at exit).
-  static auto& renderers = *new std::map<std::tuple<int, float, bool, int, int>, std::unique_ptr<render::Renderer>>;
-  auto& r = renderers[{mesh, max_anisotropy, cull_closed, static_cast<int>(backend), copy}];
+  static auto& renderers = *new std::map<std::tuple<int, float, bool, int, int, bool>, std::unique_ptr<render::Renderer>>;
+  auto& r = renderers[{mesh, max_anisotropy, cull_closed, static_cast<int>(backend), copy, skip_clusters}];
   if (!r) {
     render::RendererParams params;
     params.max_anisotropy = max_anisotropy;
     params.cull_closed_meshes = cull_closed;
+    params.skip_hidden_clusters = skip_clusters;
     params.background_rgb = Eigen::Vector3f(0.1f, 0.1f, 0.1f);
     r = render::make_renderer(backend, params);
     // 102 400 and 100 352 triangles; the panel (1.6 × 1.2 m at 1.1 m, tilted 30°) fills the view.
@@ -122,29 +125,33 @@ geometry::Posed camera_for(Mesh mesh) {
 }
 
 // Args: mesh (0 sphere, 1 open panel), max anisotropy, culling of closed meshes (0 off, 1 on),
-// backend (0 OSMesa, 1 surfaceless EGL).
+// backend (0 OSMesa, 1 surfaceless EGL), skipping of hidden triangle runs (0 off, 1 on).
 void BM_ColourAndDepth(benchmark::State& state) {
   const auto mesh = static_cast<Mesh>(state.range(0));
   const auto backend = state.range(3) == 0 ? render::RendererBackend::osmesa : render::RendererBackend::egl;
-  render::Renderer& r = scene(mesh, static_cast<float>(state.range(1)), state.range(2) != 0, backend);
+  render::Renderer& r = scene(mesh, static_cast<float>(state.range(1)), state.range(2) != 0, backend, 0, state.range(4) != 0);
   for (auto _ : state) benchmark::DoNotOptimize(r.render(vga(), camera_for(mesh)));
   state.SetLabel(std::string(to_string(backend)) + ", 640x480 colour + depth, " +
                  (mesh == kSphere ? "closed sphere" : "open panel") + " ~100k triangles, anisotropy " +
-                 std::to_string(state.range(1)) + (state.range(2) == 0 ? ", no culling" : ""));
+                 std::to_string(state.range(1)) + (state.range(2) == 0 ? ", no culling" : "") +
+                 (state.range(4) == 0 ? ", all runs drawn" : ""));
 }
 BENCHMARK(BM_ColourAndDepth)
-    ->Args({kSphere, 1, 1, 0})
-    ->Args({kSphere, 2, 1, 0})
-    ->Args({kSphere, 4, 1, 0})
-    ->Args({kSphere, 8, 1, 0})
-    ->Args({kSphere, 1, 0, 0})
-    ->Args({kSphere, 8, 0, 0})
-    ->Args({kPanel, 1, 1, 0})
-    ->Args({kPanel, 4, 1, 0})
-    ->Args({kPanel, 8, 1, 0})
-    ->Args({kSphere, 1, 1, 1})
-    ->Args({kSphere, 8, 1, 1})
-    ->Args({kPanel, 1, 1, 1})
+    ->Args({kSphere, 1, 1, 0, 1})
+    ->Args({kSphere, 1, 1, 0, 0})
+    ->Args({kSphere, 2, 1, 0, 1})
+    ->Args({kSphere, 4, 1, 0, 1})
+    ->Args({kSphere, 8, 1, 0, 1})
+    ->Args({kSphere, 1, 0, 0, 1})
+    ->Args({kSphere, 8, 0, 0, 1})
+    ->Args({kPanel, 1, 1, 0, 1})
+    ->Args({kPanel, 1, 1, 0, 0})
+    ->Args({kPanel, 4, 1, 0, 1})
+    ->Args({kPanel, 8, 1, 0, 1})
+    ->Args({kSphere, 1, 1, 1, 1})
+    ->Args({kSphere, 1, 1, 1, 0})
+    ->Args({kSphere, 8, 1, 1, 1})
+    ->Args({kPanel, 1, 1, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -160,13 +167,14 @@ void BM_EmptySceneClearAndReadback(benchmark::State& state) {
 }
 BENCHMARK(BM_EmptySceneClearAndReadback)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Arg: skipping of hidden triangle runs (0 off, 1 on).
 void BM_StereoPair(benchmark::State& state) {
   render::CameraRigParams params;
   params.intrinsics = vga();
-  render::CameraRig rig(scene(kSphere, kDefaultAnisotropy), params);
+  render::CameraRig rig(scene(kSphere, kDefaultAnisotropy, true, render::RendererBackend::osmesa, 0, state.range(0) != 0), params);
   for (auto _ : state) benchmark::DoNotOptimize(rig.render_stereo(camera()));
 }
-BENCHMARK(BM_StereoPair)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StereoPair)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The same stereo pair from two EGL renderers of the scene, left and right drawn at the same time
 // in two threads (OSMesa serializes its renderers; EGL contexts do not wait for each other).

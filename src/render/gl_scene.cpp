@@ -57,6 +57,7 @@ struct GlScene::Functions {
 #define VBIC_GL_DECLARE(name) decltype(&::gl##name) name = nullptr;
   VBIC_GL_1_1_FUNCTIONS(VBIC_GL_DECLARE)
 #undef VBIC_GL_DECLARE
+  PFNGLMULTIDRAWELEMENTSPROC MultiDrawElements = nullptr;
   PFNGLGENBUFFERSPROC GenBuffers = nullptr;
   PFNGLBINDBUFFERPROC BindBuffer = nullptr;
   PFNGLBUFFERDATAPROC BufferData = nullptr;
@@ -252,11 +253,13 @@ GlScene::GlScene(GlGetProc get_proc, const RendererParams& params)
       mipmaps_(params.mipmaps),
       cull_all_(params.cull_back_faces),
       cull_closed_(params.cull_closed_meshes),
+      skip_clusters_(params.skip_hidden_clusters),
       background_rgb_(params.background_rgb),
       light_(params.light) {
 #define VBIC_GL_LOAD(name) load(get_proc, "gl" #name, gl_->name);
   VBIC_GL_1_1_FUNCTIONS(VBIC_GL_LOAD)
 #undef VBIC_GL_LOAD
+  load(get_proc, "glMultiDrawElements", gl_->MultiDrawElements);
   load(get_proc, "glGenBuffers", gl_->GenBuffers);
   load(get_proc, "glBindBuffer", gl_->BindBuffer);
   load(get_proc, "glBufferData", gl_->BufferData);
@@ -450,6 +453,8 @@ void GlScene::add_mesh(const io::TriangleMesh& mesh, const geometry::Posed& X_WT
     gpu.box_max_T = gpu.box_max_T.cwiseMax(p);
   }
   gpu.X_WT = X_WT;
+  for (const Eigen::Vector3f& p : mesh.positions) gpu.extent_m = std::max(gpu.extent_m, double(p.cwiseAbs().maxCoeff()));
+  if (skip_clusters_) gpu.clusters = make_triangle_clusters(mesh);
   gl_->GenBuffers(1, &gpu.vertex_buffer);
   gl_->GenBuffers(1, &gpu.index_buffer);
   try {
@@ -567,7 +572,7 @@ void GlScene::draw(const geometry::PinholeIntrinsics& K, const geometry::Posed& 
       gl_->Disable(GL_TEXTURE_2D);
       gl_->Color3f(m.diffuse_rgb.x(), m.diffuse_rgb.y(), m.diffuse_rgb.z());
     }
-    gl_->DrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, byte_offset(0));
+    draw_visible_clusters(m, K, X_WC, clip, cull);
   }
   gl_->BindBuffer(GL_ARRAY_BUFFER, 0);
   gl_->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
@@ -575,6 +580,37 @@ void GlScene::draw(const geometry::PinholeIntrinsics& K, const geometry::Posed& 
   gl_->Disable(GL_CULL_FACE);
   gl_->LightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
   throw_on_gl_error("drawing the scene");
+}
+
+void GlScene::draw_visible_clusters(const GpuMesh& m, const geometry::PinholeIntrinsics& K, const geometry::Posed& X_WC,
+                                    const ClipRange& clip, bool back_faces_culled) {
+  if (m.clusters.empty()) {
+    gl_->DrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, byte_offset(0));
+    return;
+  }
+  const geometry::Posed X_CT = X_WC.inverse() * m.X_WT;
+  const Eigen::Vector3d eye_T = X_CT.inverse().translation();
+  const double scale_m = m.extent_m + m.X_WT.translation().norm() + X_WC.translation().norm();
+  range_counts_.clear();
+  range_offsets_.clear();
+  int open_end = -1;  // one past the last triangle of the range being extended
+  for (const TriangleCluster& c : m.clusters) {
+    const bool hidden = outside_view(c, X_CT * c.centre_T, K, clip) || (back_faces_culled && faces_away(c, eye_T, scale_m));
+    if (hidden) continue;
+    if (c.first_triangle == open_end) {
+      range_counts_.back() += 3 * c.triangle_count;
+    } else {
+      range_counts_.push_back(3 * c.triangle_count);
+      range_offsets_.push_back(byte_offset(3 * sizeof(GLuint) * static_cast<std::size_t>(c.first_triangle)));
+    }
+    open_end = c.first_triangle + c.triangle_count;
+  }
+  if (range_counts_.size() == 1) {
+    gl_->DrawElements(GL_TRIANGLES, range_counts_.front(), GL_UNSIGNED_INT, range_offsets_.front());
+  } else if (!range_counts_.empty()) {
+    gl_->MultiDrawElements(GL_TRIANGLES, range_counts_.data(), GL_UNSIGNED_INT, range_offsets_.data(),
+                           static_cast<GLsizei>(range_counts_.size()));
+  }
 }
 
 void GlScene::read_colour(int width, int height, io::RgbImage& out) {

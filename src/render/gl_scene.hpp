@@ -3,6 +3,7 @@
 // surfaceless EGL): mesh buffers and textures, drawing, readback and depth conversion.
 // Every member function requires the owning context to be current on the calling thread.
 
+#include "triangle_clusters.hpp"
 #include "vbic/render/renderer.hpp"
 
 #include <GL/gl.h>
@@ -64,6 +65,8 @@ class GlScene {
     Eigen::Vector3f box_max_T;
     geometry::Posed X_WT;
     bool visible = true;
+    std::vector<TriangleCluster> clusters;  // empty: always drawn whole
+    double extent_m = 0.0;                  // the largest |coordinate| of a vertex in T
   };
   struct Functions;  // GL ≥ 1.5 entry points, loaded once
 
@@ -73,6 +76,9 @@ class GlScene {
   void release_framebuffer();
   void upload_texture(const io::RgbImage& texture, GpuMesh& gpu);
   void throw_on_gl_error(const char* during) const;
+  // Draws the mesh's runs of triangles that the view may see, as few index ranges as possible.
+  void draw_visible_clusters(const GpuMesh& m, const geometry::PinholeIntrinsics& K, const geometry::Posed& X_WC,
+                             const ClipRange& clip, bool back_faces_culled);
   void make_anisotropic_program();
 
   std::unique_ptr<Functions> gl_;
@@ -84,6 +90,7 @@ class GlScene {
   bool mipmaps_ = true;
   bool cull_all_ = false;         // RendererParams::cull_back_faces
   bool cull_closed_ = true;       // RendererParams::cull_closed_meshes
+  bool skip_clusters_ = true;     // RendererParams::skip_hidden_clusters
   Eigen::Vector3f background_rgb_;
   DirectionalLight light_;
   std::vector<GpuMesh> meshes_;
@@ -93,6 +100,8 @@ class GlScene {
   int fb_width_ = 0;
   int fb_height_ = 0;
   std::vector<float> depth_scratch_;
+  std::vector<GLsizei> range_counts_;        // index ranges of one glMultiDrawElements
+  std::vector<const void*> range_offsets_;
 };
 
 }  // namespace vbic::render::detail

@@ -29,6 +29,33 @@ inline io::TriangleMesh make_quad(double side_m, io::RgbImage texture = {}) {
   return mesh;
 }
 
+// A UV sphere of radius r in its frame T: 2 · slices · (stacks − 1) triangles wound
+// counter-clockwise seen from outside (a closed surface), uv = (longitude, latitude), duplicated
+// vertices along the seam.
+inline io::TriangleMesh make_uv_sphere(double r, int slices, int stacks, io::RgbImage texture = {}) {
+  io::TriangleMesh mesh;
+  for (int j = 0; j <= stacks; ++j) {
+    const double theta = 3.14159265358979323846 * j / stacks;  // from the north pole
+    for (int i = 0; i <= slices; ++i) {
+      const double phi = 2.0 * 3.14159265358979323846 * i / slices;
+      const Eigen::Vector3d n(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+      mesh.positions.push_back((r * n).cast<float>());
+      mesh.normals.push_back(n.cast<float>());
+      mesh.uvs.emplace_back(static_cast<float>(i) / slices, 1.0f - static_cast<float>(j) / stacks);
+    }
+  }
+  const int row = slices + 1;
+  for (int j = 0; j < stacks; ++j) {
+    for (int i = 0; i < slices; ++i) {
+      const int a = j * row + i, b = a + 1, c = a + row, d = c + 1;
+      if (j > 0) mesh.triangles.emplace_back(a, c, b);           // none at the north pole
+      if (j < stacks - 1) mesh.triangles.emplace_back(b, c, d);  // none at the south pole
+    }
+  }
+  mesh.texture = std::move(texture);
+  return mesh;
+}
+
 // Point of the quad's texture coordinate (u, v) (v up) in T.
 inline Eigen::Vector3d quad_point(double side_m, double u, double v) { return {(u - 0.5) * side_m, (v - 0.5) * side_m, 0.0}; }
 

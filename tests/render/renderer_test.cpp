@@ -391,6 +391,77 @@ TEST_P(RendererOnEachBackend, BackFaceCullingHidesAQuadSeenFromBehindOnlyWhenAsk
   }
 }
 
+// A wavy open sheet of n × n cells, 1.2 m a side, in T's x–y plane, textured: seen from both
+// sides, its normals spread by ±35°.
+io::TriangleMesh make_wavy_sheet(int n) {
+  io::TriangleMesh sheet;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      const double s = double(i) / n, t = double(j) / n;
+      sheet.positions.emplace_back(static_cast<float>(1.2 * (s - 0.5)), static_cast<float>(1.2 * (t - 0.5)),
+                                   static_cast<float>(0.06 * std::sin(12.0 * s) * std::cos(9.0 * t)));
+      sheet.uvs.emplace_back(static_cast<float>(s), static_cast<float>(t));
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+      sheet.triangles.emplace_back(a, b, d);
+      sheet.triangles.emplace_back(a, d, c);
+    }
+  }
+  sheet.texture = testing::checker_texture(256, 16);
+  return sheet;
+}
+
+// Skipping runs of triangles a view cannot see (outside the frustum, or all facing away where
+// back faces are culled) must leave every colour byte and every depth value as drawing the whole
+// mesh gives, from any camera: outside, close enough that the near plane cuts the mesh, inside,
+// looking away, with the mesh half out of the image, and at grazing incidence.
+TEST_P(RendererOnEachBackend, SkippingHiddenClustersLeavesEveryPixelAsDrawingEverything) {
+  const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
+  const Posed X_WS = geometry::make_pose(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix(),
+                                         Eigen::Vector3d(2.0, 0.0, 1.0));
+  const Posed X_WP = facing_camera(Eigen::Vector3d(2.6, 0.9, 1.0), 0.5);
+  const std::vector<Posed> cameras = {
+      camera_at({0.0, 0.0, 1.0}, {2.0, 0.0, 1.0}),             // both in view
+      camera_at({0.9, 0.3, 1.4}, {2.0, 0.1, 0.9}, 20 * kDeg),  // close, rolled
+      camera_at({1.5, -0.3, 1.0}, {2.0, 0.6, 1.0}),            // the sphere half out of the image
+      camera_at({2.0, -0.42, 1.0}, {2.0, 0.0, 1.0}),           // the near plane cuts the sphere
+      camera_at({2.05, 0.0, 1.02}, {2.6, 0.9, 1.0}),           // inside the sphere
+      camera_at({0.0, 0.0, 1.0}, {-2.0, 0.3, 1.0}),            // looking away
+      camera_at({3.4, 1.8, 1.0}, {2.0, 0.0, 1.0}),             // the sheet from behind
+      camera_at({2.0, -0.8, 1.02}, {2.6, 0.9, 1.0}),           // grazing along the sheet
+  };
+  for (const bool cull_all : {false, true}) {
+    const auto render_all = [&](bool skip) {
+      RendererParams params;
+      params.skip_hidden_clusters = skip;
+      params.cull_back_faces = cull_all;
+      params.background_rgb = Eigen::Vector3f(0.1f, 0.2f, 0.3f);
+      auto renderer = make(params);
+      (void)renderer->add_mesh(testing::make_uv_sphere(0.4, 128, 101, testing::checker_texture(512, 16)), X_WS);
+      (void)renderer->add_mesh(make_wavy_sheet(80), X_WP);
+      std::vector<RenderedView> views;
+      for (const Posed& X_WC : cameras) views.push_back(renderer->render(K, X_WC));
+      return views;
+    };
+    const std::vector<RenderedView> skipped = render_all(true), drawn = render_all(false);
+    for (std::size_t k = 0; k < cameras.size(); ++k) {
+      int differ = 0, seen = 0;
+      for (std::size_t i = 0; i < drawn[k].colour.rgb.size(); ++i) differ += skipped[k].colour.rgb[i] != drawn[k].colour.rgb[i];
+      for (std::size_t i = 0; i < drawn[k].depth.depth_m.size(); ++i) {
+        differ += skipped[k].depth.depth_m[i] != drawn[k].depth.depth_m[i];
+        seen += drawn[k].depth.depth_m[i] > 0.0f;
+      }
+      EXPECT_EQ(differ, 0) << "camera " << k << ", cull all " << cull_all << ": colour bytes or depths differ";
+      if (k != 5) {
+        EXPECT_GT(seen, 1000) << "camera " << k << " should see the scene";
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, RendererOnEachBackend, ::testing::ValuesIn(kRendererBackends),
                          [](const ::testing::TestParamInfo<RendererBackend>& backend) {
                            return std::string(to_string(backend.param));

@@ -70,6 +70,13 @@ struct RendererParams {
   /// with the front face it meets), and a closed mesh costs about half on llvmpipe, whose cost is
   /// per triangle. Open meshes (scans, the bundled targets) are always drawn from both sides.
   bool cull_closed_meshes = true;
+  /// Skip whole runs of consecutive triangles before they reach the driver when a view cannot
+  /// see them: runs entirely outside the view frustum, and runs whose every triangle faces away
+  /// from the camera on meshes whose back faces are culled (above). On llvmpipe every triangle
+  /// sent costs vertex shading and setup even when it is then clipped or culled. The triangles
+  /// still drawn keep their order and the tests keep wide margins, so the image is bit for bit
+  /// the one drawing everything gives; false draws everything (for comparison).
+  bool skip_hidden_clusters = true;
   Eigen::Vector3f background_rgb = Eigen::Vector3f::Zero();  ///< [0, 1]
   DirectionalLight light;
 
