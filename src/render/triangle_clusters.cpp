@@ -2,13 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 
 namespace vbic::render::detail {
 namespace {
 
 // Normals of a run stay within this of its first triangle's, so that its cone is narrow enough
 // to lie wholly behind the silhouette for much of a closed mesh.
-const double kMaxNormalSpread = std::cos(25.0 * 3.14159265358979323846 / 180.0);
+const double kMaxNormalSpread = std::cos(25.0 * std::numbers::pi / 180.0);
 // Facing is trusted only when the camera is off every triangle's plane by this sine of the angle
 // (≈ 1.1°), and a triangle's height is at least this share of its distance plus the coordinate
 // scale: its projected height is then ≥ 6e-6 · f pixels, against a float error near 1e-4 px.
@@ -42,9 +44,10 @@ TriangleCluster finish(const io::TriangleMesh& mesh, int first, int count) {
   TriangleCluster cluster;
   cluster.first_triangle = first;
   cluster.triangle_count = count;
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo, normal_sum = Eigen::Vector3d::Zero();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = -lo, normal_sum = Eigen::Vector3d::Zero();
   bool degenerate = false;
-  double min_height = INFINITY;
+  double min_height = kInf;
   std::vector<Triangle> triangles;
   triangles.reserve(static_cast<std::size_t>(count));
   for (int i = first; i < first + count; ++i) {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -35,9 +36,9 @@ inline io::TriangleMesh make_quad(double side_m, io::RgbImage texture = {}) {
 inline io::TriangleMesh make_uv_sphere(double r, int slices, int stacks, io::RgbImage texture = {}) {
   io::TriangleMesh mesh;
   for (int j = 0; j <= stacks; ++j) {
-    const double theta = 3.14159265358979323846 * j / stacks;  // from the north pole
+    const double theta = std::numbers::pi * j / stacks;  // from the north pole
     for (int i = 0; i <= slices; ++i) {
-      const double phi = 2.0 * 3.14159265358979323846 * i / slices;
+      const double phi = 2.0 * std::numbers::pi * i / slices;
       const Eigen::Vector3d n(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
       mesh.positions.push_back((r * n).cast<float>());
       mesh.normals.push_back(n.cast<float>());
