@@ -137,9 +137,16 @@ int run_map(const MapOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   check_output_folder(o.out);
   const io::SequenceFormat format = io::parse_sequence_format(o.format);
-  const io::CameraCalibration file_calib = io::read_camera_calibration(o.calib);
+  if (o.calib.empty() && format != io::SequenceFormat::euroc) {
+    throw std::invalid_argument(std::string("--calib is needed for a ") + io::to_string(format) +
+                                " dataset (only a EuRoC folder carries its own calibration)");
+  }
+  // A EuRoC folder carries its calibration in its sensor.yaml files.
+  const io::CameraCalibration file_calib =
+      o.calib.empty() && format == io::SequenceFormat::euroc ? io::read_euroc_calibration(o.dataset) : io::read_camera_calibration(o.calib);
   const io::ImageSequence seq = io::read_image_sequence(o.dataset, format);
-  const perception::StereoCalibration calib = stereo_calibration(file_calib, seq.stereo, o.calib);
+  const perception::StereoCalibration calib =
+      stereo_calibration(file_calib, seq.stereo, o.calib.empty() ? (o.dataset + "/mav0/*/sensor.yaml") : o.calib);
   const double depth_scale = file_calib.depth_scale.value_or(io::default_depth_scale(format));
   const int n = o.max_frames > 0 ? std::min<int>(o.max_frames, static_cast<int>(seq.frames.size()))
                                  : static_cast<int>(seq.frames.size());
@@ -291,8 +298,8 @@ std::function<int()> add_map_command(CLI::App& app) {
       ->check(CLI::IsMember({"tum-rgbd", "euroc", "vbic"}));
   cmd->add_option("--calib", o->calib,
                   "Calibration YAML: fx, fy, cx, cy, width, height (px), baseline (m, stereo), depth_scale "
-                  "(depth PNG value per metre; default 5000 for tum-rgbd, 1000 for vbic)")
-      ->required();
+                  "(depth PNG value per metre; default 5000 for tum-rgbd, 1000 for vbic); euroc without it: "
+                  "the dataset's own mav0/cam0, cam1 (or depth0) sensor.yaml");
   cmd->add_option("--out", o->out, "Output folder: trajectory.txt, keyframes.txt (TUM), map.ply [, dense.ply]")
       ->required();
   cmd->add_flag("--dense", o->dense, "Also a dense cloud from the keyframes' images (dense.ply)");

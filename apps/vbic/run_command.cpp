@@ -81,6 +81,14 @@ int run(const RunOptions& o) {
       o.scenario.empty() ? data_dir() / "scenarios" / "half_cylinder.yaml" : std::filesystem::path(o.scenario);
   io::ScenarioFile scenario = io::load_scenario_file(scenario_path, o.overrides);
   if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
+  // A recording is never written over anything: refused before the mission writes a byte.
+  if (!o.record.empty()) {
+    std::error_code ec;
+    const std::filesystem::path record(o.record);
+    if (std::filesystem::exists(record, ec) && !(std::filesystem::is_directory(record, ec) && std::filesystem::is_empty(record, ec))) {
+      throw std::invalid_argument("--record '" + o.record + "' exists and is not an empty folder; a recording is never written over anything");
+    }
+  }
   // The mission writes beside --out and its outputs move into place only once it succeeded.
   RunOutput output(o.out.empty() ? fresh_run_dir(scenario_path) : std::filesystem::path(o.out));
   scenario::MissionOptions options;

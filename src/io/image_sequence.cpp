@@ -3,6 +3,9 @@
 // before hours of mapping rather than at its last frame.
 #include "vbic/io/image_sequence.hpp"
 
+#include <Eigen/Core>
+#include <Eigen/LU>
+
 #include "yaml_reader.hpp"
 
 #include <algorithm>
@@ -199,25 +202,29 @@ ImageSequence read_euroc_sequence(const fs::path& dir) {
   require_dir(dir, "EuRoC dataset folder");
   require_dir(dir / "mav0", "EuRoC mav0 folder");
   auto left = read_euroc_list(dir / "mav0" / "cam0");
-  auto right = read_euroc_list(dir / "mav0" / "cam1");
+  std::error_code ec;
+  const bool stereo = !fs::exists(dir / "mav0" / "depth0", ec) || fs::exists(dir / "mav0" / "cam1", ec);
+  auto right = read_euroc_list(dir / "mav0" / (stereo ? "cam1" : "depth0"));
   const auto by_time = [](const auto& a, const auto& b) { return a.first < b.first; };
   std::sort(left.begin(), left.end(), by_time);
   std::sort(right.begin(), right.end(), by_time);
   ImageSequence seq;
   seq.format = SequenceFormat::euroc;
-  seq.stereo = true;
+  seq.stereo = stereo;
   // The two cameras are hardware-synchronised: a pair has exactly equal timestamps.
   std::size_t j = 0;
   for (const auto& [ns, path] : left) {
     while (j < right.size() && right[j].first < ns) ++j;
     if (j < right.size() && right[j].first == ns) {
-      seq.frames.push_back({static_cast<double>(ns) * 1e-9, path, right[j].second, {}});
+      SequenceFrame frame{static_cast<double>(ns) * 1e-9, path, {}, {}};
+      (stereo ? frame.right : frame.depth) = right[j].second;
+      seq.frames.push_back(frame);
       ++j;
     }
   }
   if (seq.frames.empty()) {
-    throw std::runtime_error("EuRoC dataset '" + dir.string() +
-                             "': no cam0 image has a cam1 image with the same timestamp (empty sequence)");
+    throw std::runtime_error("EuRoC dataset '" + dir.string() + "': no cam0 image has a " + (stereo ? "cam1" : "depth0") +
+                             " image with the same timestamp (empty sequence)");
   }
   seq.unmatched = static_cast<int>(left.size() - seq.frames.size());
   return seq;
@@ -272,6 +279,95 @@ ImageSequence read_image_sequence(const fs::path& dir, SequenceFormat format) {
     case SequenceFormat::vbic: return read_vbic_sequence(dir);
   }
   throw std::invalid_argument("unknown dataset format");
+}
+
+namespace {
+
+// One EuRoC sensor.yaml: intrinsics, resolution and T_BS of a pinhole camera without distortion.
+struct EurocCamera {
+  CameraCalibration calib;
+  Eigen::Matrix4d T_BS = Eigen::Matrix4d::Identity();
+  std::optional<double> depth_scale;
+};
+
+EurocCamera read_euroc_camera(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw std::runtime_error("EuRoC calibration '" + path.string() + "': no such file");
+  const detail::YamlReader reader("EuRoC calibration", path);
+  const YAML::Node root = reader.load();
+  if (!root.IsMap()) reader.fail(root, "expected a map (a EuRoC sensor.yaml)");
+  const auto list = [&](const char* key, std::size_t n) {
+    const YAML::Node node = root[key];
+    if (!node) reader.fail(root, std::string("missing '") + key + "'");
+    if (!node.IsSequence() || node.size() != n) reader.fail(node, std::string("'") + key + "': expected a list of " + std::to_string(n) + " numbers");
+    std::vector<double> out;
+    for (const YAML::Node& v : node) out.push_back(reader.number(v, key));
+    return out;
+  };
+  if (root["camera_model"] && root["camera_model"].Scalar() != "pinhole") {
+    reader.fail(root["camera_model"], "camera_model '" + root["camera_model"].Scalar() + "': only pinhole images are read");
+  }
+  if (root["distortion_coefficients"]) {
+    for (const double k : list("distortion_coefficients", root["distortion_coefficients"].size())) {
+      if (k != 0) {
+        reader.fail(root["distortion_coefficients"],
+                    "distortion_coefficients are not all zero: the images must be undistorted and rectified first");
+      }
+    }
+  }
+  EurocCamera cam;
+  const std::vector<double> K = list("intrinsics", 4), size = list("resolution", 2);
+  for (const double v : size) {
+    if (v != std::floor(v) || v < 1 || v > 65536) reader.fail(root["resolution"], "'resolution': expected whole pixels in [1, 65536]");
+  }
+  cam.calib.width = static_cast<int>(size[0]);
+  cam.calib.height = static_cast<int>(size[1]);
+  cam.calib.fx = K[0], cam.calib.fy = K[1], cam.calib.cx = K[2], cam.calib.cy = K[3];
+  if (!(K[0] > 0 && K[1] > 0 && K[0] <= 1e6 && K[1] <= 1e6)) reader.fail(root["intrinsics"], "'intrinsics': focal lengths must be in (0, 1e6] px");
+  const YAML::Node T = root["T_BS"];
+  if (!T || !T.IsMap()) reader.fail(root, "missing 'T_BS' (cols, rows, data)");
+  const YAML::Node data = T["data"];
+  if (!data || !data.IsSequence() || data.size() != 16) reader.fail(T, "'T_BS': expected 'data' with 16 numbers (row-major 4 x 4)");
+  for (int k = 0; k < 16; ++k) cam.T_BS(k / 4, k % 4) = reader.number(data[static_cast<std::size_t>(k)], "T_BS");
+  if (root["depth_scale_per_metre"]) {
+    cam.depth_scale = reader.number(root["depth_scale_per_metre"], "depth_scale_per_metre");
+    if (!(*cam.depth_scale > 0)) reader.fail(root["depth_scale_per_metre"], "'depth_scale_per_metre': expected a number > 0");
+  }
+  return cam;
+}
+
+}  // namespace
+
+CameraCalibration read_euroc_calibration(const fs::path& dir) {
+  const fs::path mav0 = dir / "mav0";
+  const EurocCamera left = read_euroc_camera(mav0 / "cam0" / "sensor.yaml");
+  CameraCalibration out = left.calib;
+  std::error_code ec;
+  if (fs::exists(mav0 / "cam1", ec) || !fs::exists(mav0 / "depth0", ec)) {
+    const fs::path right_yaml = mav0 / "cam1" / "sensor.yaml";
+    const EurocCamera right = read_euroc_camera(right_yaml);
+    if (right.calib.width != left.calib.width || right.calib.height != left.calib.height || right.calib.fx != left.calib.fx ||
+        right.calib.fy != left.calib.fy || right.calib.cx != left.calib.cx || right.calib.cy != left.calib.cy) {
+      throw std::runtime_error("EuRoC calibration '" + right_yaml.string() +
+                               "': cam1's intrinsics differ from cam0's: the pair is not rectified");
+    }
+    // cam1 in cam0: a translation along x alone for a rectified pair.
+    const Eigen::Matrix4d T_01 = left.T_BS.inverse() * right.T_BS;
+    const bool rectified = (T_01.topLeftCorner<3, 3>() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
+                           std::abs(T_01(1, 3)) < 1e-6 && std::abs(T_01(2, 3)) < 1e-6 && T_01(0, 3) > 0;
+    if (!rectified) {
+      throw std::runtime_error("EuRoC calibration '" + right_yaml.string() +
+                               "': cam1 is not cam0 moved along its x axis (T_BS): the pair is not rectified");
+    }
+    out.baseline_m = T_01(0, 3);
+  } else {
+    const EurocCamera depth = read_euroc_camera(mav0 / "depth0" / "sensor.yaml");
+    if (!depth.depth_scale) {
+      throw std::runtime_error("EuRoC calibration '" + (mav0 / "depth0" / "sensor.yaml").string() + "': missing 'depth_scale_per_metre'");
+    }
+    out.depth_scale = depth.depth_scale;
+  }
+  return out;
 }
 
 CameraCalibration read_camera_calibration(const fs::path& path) {

@@ -19,6 +19,24 @@ done
 check "the map is readable by vbic project" \
   "\"$vbic\" project --cloud $work/run/map.ply --origin 0.8,0,1.5 --direction 1,0,0 --curve line:length=0.05 --samples 5 >/dev/null 2>&1"
 
+# --record: the same run, and beside it every stream the robot read, in the ASL / EuRoC layout.
+"$vbic" run "$quick" --out "$work/rec_run" --record "$work/rec" --quiet --no-figures > /dev/null 2>&1; rc=$?
+check "a recorded mission exits 0" "[ $rc -eq 0 ]"
+check "recording changes nothing in the run" "cmp -s $work/run/log.csv $work/rec_run/log.csv && cmp -s $work/run/map.ply $work/rec_run/map.ply"
+for f in mav0/cam0/data.csv mav0/cam1/data.csv mav0/cam0/sensor.yaml mav0/cam1/sensor.yaml mav0/imu0/sensor.yaml \
+         mav0/mocap0/data.csv mav0/wrench0/data.csv mav0/rotors0/data.csv mav0/state_groundtruth_estimate0/data.csv mav0/plant.yaml; do
+  check "records $f" "[ -s $work/rec/$f ]"
+done
+frames=$(grep -o '"camera_frames": [0-9]*' "$work/run/metrics.json" | grep -o '[0-9]*$')
+check "one image pair per camera frame ($frames)" "[ \$((\$(wc -l < $work/rec/mav0/cam0/data.csv) - 1)) -eq $frames ] && [ \$(ls $work/rec/mav0/cam1/data | wc -l) -eq $frames ]"
+check "a rotor command and a truth row per control tick" \
+  "[ \$(wc -l < $work/rec/mav0/rotors0/data.csv) -eq \$(wc -l < $work/run/log.csv) ] && [ \$(wc -l < $work/rec/mav0/state_groundtruth_estimate0/data.csv) -eq \$(wc -l < $work/run/log.csv) ]"
+"$vbic" map --dataset "$work/rec" --format euroc --out "$work/rec_map" --quiet > /dev/null 2>"$work/err"; rc=$?
+check "vbic map reads the recording with its own sensor.yaml calibration" "[ $rc -eq 0 ] && [ -s $work/rec_map/trajectory.txt ]"
+"$vbic" run "$quick" --out "$work/rec_run2" --record "$work/rec" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
+check "--record over an existing recording: refused, exit 2" "[ $rc -eq 2 ] && grep -q 'never written over' $work/err"
+check "--record over an existing recording: left alone, nothing run" "[ -s $work/rec/mav0/plant.yaml ] && [ ! -e $work/rec_run2 ]"
+
 # A feature-poor target: the scan cannot map it, the run stops with its status and exit 1.
 sed -e "s|../../../data/targets/half_cylinder/half_cylinder.obj|$src/data/targets/board_featureless/board_featureless.obj|" \
     -e 's|rpy_deg: \[90, 0, -90\]|rpy_deg: [0, -90, 0]|' "$quick" > "$work/featureless.yaml"

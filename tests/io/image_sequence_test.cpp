@@ -144,6 +144,62 @@ TEST_F(ImageSequenceTest, EurocPairsEqualTimestamps) {
   EXPECT_NE(error_of([&] { (void)read_euroc_sequence(dir_); }).find("mav0"), std::string::npos);
 }
 
+// EuRoC's own sensor.yaml (the spelling of the dataset's files, rectified here).
+std::string euroc_camera_yaml(const std::string& T_BS, const std::string& distortion = "[0.0, 0.0, 0.0, 0.0]",
+                              const std::string& extra = "") {
+  return "# General sensor definitions.\nsensor_type: camera\ncomment: VI-Sensor cam0 (MT9M034)\n\n"
+         "# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: [" + T_BS +
+         "]\n\n# Camera specific definitions.\nrate_hz: 20\nresolution: [752, 480]\ncamera_model: pinhole\n"
+         "intrinsics: [458.654, 457.296, 367.215, 248.375] #fu, fv, cu, cv\ndistortion_model: radial-tangential\n"
+         "distortion_coefficients: " + distortion + "\n" + extra;
+}
+
+TEST_F(ImageSequenceTest, EurocCalibrationFromItsSensorYaml) {
+  // cam0 turned and offset in B; cam1 the same turn, 11 cm along cam0's x.
+  const std::string cam0 = "0.0, -1.0, 0.0, -0.02,\n         1.0, 0.0, 0.0, -0.06,\n         0.0, 0.0, 1.0, 0.01,\n         0.0, 0.0, 0.0, 1.0";
+  const std::string cam1 = "0.0, -1.0, 0.0, -0.02,\n         1.0, 0.0, 0.0, 0.05,\n         0.0, 0.0, 1.0, 0.01,\n         0.0, 0.0, 0.0, 1.0";
+  text("mav0/cam0/sensor.yaml", euroc_camera_yaml(cam0));
+  text("mav0/cam1/sensor.yaml", euroc_camera_yaml(cam1));
+  const CameraCalibration c = read_euroc_calibration(dir_);
+  EXPECT_EQ(c.width, 752);
+  EXPECT_EQ(c.height, 480);
+  EXPECT_DOUBLE_EQ(c.fx, 458.654);
+  EXPECT_DOUBLE_EQ(c.cy, 248.375);
+  ASSERT_TRUE(c.baseline_m.has_value());
+  EXPECT_NEAR(*c.baseline_m, 0.11, 1e-12);
+  EXPECT_FALSE(c.depth_scale.has_value());
+  // EuRoC as downloaded: distorted, and cam1 not a pure x offset of cam0: refused, saying why.
+  text("mav0/cam1/sensor.yaml", euroc_camera_yaml(cam1, "[-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]"));
+  EXPECT_NE(error_of([&] { (void)read_euroc_calibration(dir_); }).find("undistorted and rectified first"), std::string::npos);
+  text("mav0/cam1/sensor.yaml", euroc_camera_yaml("1.0, 0.0, 0.0, 0.05,\n 0.0, 1.0, 0.0, 0.0,\n 0.0, 0.0, 1.0, 0.0,\n 0.0, 0.0, 0.0, 1.0"));
+  EXPECT_NE(error_of([&] { (void)read_euroc_calibration(dir_); }).find("not rectified"), std::string::npos);
+  text("mav0/cam1/sensor.yaml", "sensor_type: camera\nresolution: [752, 480]\n");
+  const std::string missing = error_of([&] { (void)read_euroc_calibration(dir_); });
+  EXPECT_NE(missing.find("cam1/sensor.yaml"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("missing 'intrinsics'"), std::string::npos) << missing;
+  // RGB-D (as vbic run --record writes it): cam0 + depth0, the depth scale from depth0's file.
+  fs::remove_all(dir_ / "mav0" / "cam1");
+  text("mav0/depth0/sensor.yaml", euroc_camera_yaml(cam0, "[0, 0, 0, 0]", "depth_scale_per_metre: 5000\n"));
+  const CameraCalibration d = read_euroc_calibration(dir_);
+  EXPECT_FALSE(d.baseline_m.has_value());
+  ASSERT_TRUE(d.depth_scale.has_value());
+  EXPECT_EQ(*d.depth_scale, 5000);
+}
+
+TEST_F(ImageSequenceTest, EurocRgbdPairsColourWithDepth0) {
+  text("mav0/cam0/data.csv", "#timestamp [ns],filename\n100,100.png\n200,200.png\n");
+  text("mav0/depth0/data.csv", "#timestamp [ns],filename\n200,200.png\n");
+  rgb("mav0/cam0/data/100.png");
+  rgb("mav0/cam0/data/200.png");
+  depth("mav0/depth0/data/200.png");
+  const ImageSequence seq = read_euroc_sequence(dir_);
+  EXPECT_FALSE(seq.stereo);
+  ASSERT_EQ(seq.frames.size(), 1u);
+  EXPECT_EQ(seq.frames[0].depth, dir_ / "mav0/depth0/data/200.png");
+  EXPECT_TRUE(seq.frames[0].right.empty());
+  EXPECT_EQ(seq.unmatched, 1);
+}
+
 TEST_F(ImageSequenceTest, VbicFrameFolderStereoAndRgbd) {
   text("poses.txt", "# timestamp tx ty tz qx qy qz qw\n0 0 0 0 0 0 0 1\n0.1 0.01 0 0 0 0 0 1\n");
   for (const char* f : {"000000.png", "000001.png"}) {

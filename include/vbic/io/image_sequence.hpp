@@ -51,8 +51,10 @@ struct ImageSequence {
 /// Throws std::invalid_argument for a max_difference_s that is not finite and >= 0.
 [[nodiscard]] ImageSequence read_tum_rgbd_sequence(const std::filesystem::path& dir, double max_difference_s = 0.02);
 
-/// EuRoC: cam0 (left) and cam1 (right) entries with equal timestamps (ns) form a frame. The
-/// images must already be rectified (EuRoC's raw ones are not): the mapper assumes a rectified pair.
+/// EuRoC: cam0 (left) and cam1 (right) entries with equal timestamps (ns) form a frame; without
+/// cam1, cam0 and depth0 (16-bit depth PNGs, as `vbic run --record` writes for an RGB-D camera)
+/// do. The images must already be rectified (EuRoC's raw ones are not): the mapper assumes a
+/// rectified pair.
 [[nodiscard]] ImageSequence read_euroc_sequence(const std::filesystem::path& dir);
 
 /// vbic frame folder: line k of poses.txt (comments aside) is frame k, files NNNNNN.png with
@@ -78,6 +80,15 @@ struct CameraCalibration {
 /// [0, width] and cy in [0, height]; depth_scale > 0; baseline >= 0, its plausibility is
 /// perception::StereoCalibration::validate's job). Throws std::runtime_error naming the key and line.
 [[nodiscard]] CameraCalibration read_camera_calibration(const std::filesystem::path& path);
+
+/// The calibration of a EuRoC folder from its own sensor.yaml files (mav0/cam0, and cam1 or
+/// depth0): `intrinsics: [fu, fv, cu, cv]`, `resolution: [w, h]`, `T_BS` (row-major 4 x 4
+/// `data:`); the baseline is the distance between cam0 and cam1, the depth scale depth0's
+/// `depth_scale_per_metre`. Only rectified pinhole images are taken: a pair that is not
+/// rectified (cam1 not a pure translation along cam0's x) or non-zero distortion coefficients
+/// are refused (they need undistortion and rectification first). Throws std::runtime_error
+/// naming the file, the key and its line.
+[[nodiscard]] CameraCalibration read_euroc_calibration(const std::filesystem::path& dir);
 
 /// The depth_scale a layout implies when the calibration gives none: 5000 for TUM RGB-D (its
 /// documented scale), 1000 for vbic folders (what `vbic render` writes by default), 0 for EuRoC
