@@ -121,7 +121,12 @@ std::optional<PhaseFailure> Mission::slide() {
       const planning::DesiredState d = traj.at(s.trajectory_time_s);
       ++ticks;
       contact += s.in_contact;
-      out_of_contact = s.in_contact ? 0 : out_of_contact + 1;
+      // The robot tells a lost contact by its force sensor (the truth's contact flag is the
+      // metrics'): no force above kTouchForceN where it presses with more than twice that.
+      // Where f_d is smaller, a light touch and no touch feel the same, so nothing is concluded.
+      const bool felt = s.W_E_contact.tail<3>().norm() > kTouchForceN;
+      if (felt) out_of_contact = 0;
+      else if (d.f_d > 2 * kTouchForceN) ++out_of_contact;
       const double error = log_.back().normal_force_N - d.f_d;
       force_sq += error * error;
       Eigen::Vector3d e = s.X_WE.translation() - d.p_WF;
