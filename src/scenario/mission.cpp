@@ -2,6 +2,7 @@
 // calls the phases in flight order. Each phase either ends in its goal state or returns the
 // status that stops the run; the ground-truth metrics are computed as the data arrive.
 #include "mission_phases.hpp"
+#include "mission_evaluator.hpp"
 
 namespace vbic::scenario {
 namespace detail {
@@ -272,24 +273,11 @@ MissionResult Mission::run() {
     failure = PhaseFailure{"tracking_lost", std::string(to_string(phase_)) + ": " + lost.message};
     report({to_string(phase_), "tracking_lost", lost.message, phase_start_s, world_->time_s()});
   }
-  // What the controller was told against the truth, at every control tick.
-  double position_sq = 0, attitude_sq = 0;
-  for (const detail::LogRow& row : log_) {
-    const geometry::Posed e = geometry::inverse(row.sample.X_WB) * row.sample.X_WB_measured;
-    position_sq += (row.sample.X_WB_measured.translation() - row.sample.X_WB.translation()).squaredNorm();
-    attitude_sq += std::pow(Eigen::AngleAxisd(e.linear()).angle() / kDeg, 2);
-  }
-  // The energy audit's worst drift from its value at the first tick.
-  if (!log_.empty()) {
-    const double E0 = log_.front().sample.energy_balance_J();
-    double drift = 0;
-    for (const detail::LogRow& row : log_) drift = std::max(drift, std::abs(row.sample.energy_balance_J() - E0));
-    result_.metrics.energy_balance_drift_J = drift;
-  }
-  if (!log_.empty()) {
-    result_.metrics.state_position_rmse_m = std::sqrt(position_sq / static_cast<double>(log_.size()));
-    result_.metrics.state_attitude_rmse_deg = std::sqrt(attitude_sq / static_cast<double>(log_.size()));
-  }
+  // What the controller was told and the energy audit, against the truth (mission_evaluator.hpp).
+  const FlightAccuracy flight = evaluate_flight(log_);
+  result_.metrics.energy_balance_drift_J = flight.energy_balance_drift_J;
+  result_.metrics.state_position_rmse_m = flight.state_position_rmse_m;
+  result_.metrics.state_attitude_rmse_deg = flight.state_attitude_rmse_deg;
   result_.metrics.camera_frames = static_cast<int>(cameras_.size());
   result_.status = failure ? failure->status : "ok";
   result_.message = failure ? failure->message : "mission complete";

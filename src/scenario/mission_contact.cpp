@@ -1,5 +1,6 @@
 // Contact: the approach to the first footpoint, the slide along the path, the retreat.
 #include "mission_phases.hpp"
+#include "mission_evaluator.hpp"
 
 #include <cstring>
 
@@ -60,7 +61,8 @@ std::optional<PhaseFailure> Mission::approach() {
     fly(tick_s);
     // The robot decides on its force sensor: the pressing force along the tool, −f_x in E,
     // averaged over kForceWindowS as a force/torque sensor's reading is filtered.
-    const double sensed_N = window_mean(log_.size() - 1, [](const LogRow& r) { return -r.sample.W_E_contact[3]; });
+    const double sensed_N =
+        window_mean(log_, touch_log_index_, log_.size() - 1, force_window_rows(), [](const LogRow& r) { return -r.sample.W_E_contact[3]; });
     const bool in_band = first.f_d <= 0 || std::abs(sensed_N - first.f_d) <= 0.05 * first.f_d;
     if (!in_band) in_band_since = NAN;
     if (in_band && std::isnan(in_band_since)) in_band_since = world_->time_s();
@@ -70,18 +72,10 @@ std::optional<PhaseFailure> Mission::approach() {
     }
   }
   MissionMetrics& m = result_.metrics;
-  // Evaluated on the true contact force (averaged as the sensor's): the last entry into the 5 %
-  // band before the slide.
-  m.force_settle_s = NAN;
-  for (std::size_t k = touch_log_index_; k < log_.size(); ++k) {
-    const bool in = std::abs(window_mean(k, [](const LogRow& r) { return r.normal_force_N; }) - first.f_d) <= 0.05 * first.f_d;
-    if (!in) m.force_settle_s = NAN;
-    if (in && std::isnan(m.force_settle_s)) m.force_settle_s = log_[k].sample.time_s - touch_s_;
-  }
-  m.first_touch_peak_N = 0;
-  for (std::size_t k = touch_log_index_; k < log_.size() && log_[k].sample.time_s <= touch_s_ + 1.0; ++k) {
-    m.first_touch_peak_N = std::max(m.first_touch_peak_N, log_[k].normal_force_N);
-  }
+  // Evaluated on the true contact force (averaged as the sensor's; mission_evaluator.hpp).
+  const TouchAccuracy touch = evaluate_touch(log_, touch_log_index_, touch_s_, first.f_d, force_window_rows());
+  m.force_settle_s = touch.force_settle_s;
+  m.first_touch_peak_N = touch.first_touch_peak_N;
   char line[200];
   std::snprintf(line, sizeof line, "touched at %.2f s, %+.1f mm from the mapped surface as believed; pressing %.2f N (f_d %.2f N) %.2f s later, peak %.2f N",
                 touch_s_ - t0, 1e3 * surface_shift_m_, normal_force(), first.f_d, world_->time_s() - touch_s_, m.first_touch_peak_N);
@@ -93,13 +87,9 @@ std::optional<PhaseFailure> Mission::approach() {
   return std::nullopt;
 }
 
-// The mean of value(row) over the rows of the last kForceWindowS up to row `last` (from the touch on).
-double Mission::window_mean(std::size_t last, double (*value)(const LogRow&)) const {
-  const std::size_t rows = std::max<std::size_t>(1, std::lround(kForceWindowS * sc_.gains.control_rate_hz));
-  const std::size_t first = last + 1 >= touch_log_index_ + rows ? last + 1 - rows : touch_log_index_;
-  double sum = 0;
-  for (std::size_t k = first; k <= last; ++k) sum += value(log_[k]);
-  return sum / static_cast<double>(last - first + 1);
+// The rows of kForceWindowS, the force/torque sensor's filter.
+std::size_t Mission::force_window_rows() const {
+  return std::max<std::size_t>(1, std::lround(kForceWindowS * sc_.gains.control_rate_hz));
 }
 
 // The touch, as the tool's force/torque sensor tells it (no ground truth): a force above kTouchForceN.
@@ -112,28 +102,19 @@ std::optional<PhaseFailure> Mission::slide() {
   const double t0 = world_->time_s();
   const planning::InteractionTrajectory& traj = *trajectory_;
   loop_->set_setpoint(interaction_setpoint_source(traj));
-  double force_sq = 0, path_sq = 0, tank_min = INFINITY;
-  int ticks = 0, contact = 0, out_of_contact = 0, stalled = 0;
+  const std::size_t first_row = log_.size();
+  int out_of_contact = 0, stalled = 0;
   std::optional<PhaseFailure> failure;
   const double limit_s = 2.0 * traj.duration() + 10.0;  // the tank may slow the setpoint
   while (loop_->trajectory_time_s() < traj.duration() && world_->time_s() - t0 < limit_s && !failure) {
     fly(0.05, [&](const LoopSample& s) {
       const planning::DesiredState d = traj.at(s.trajectory_time_s);
-      ++ticks;
-      contact += s.in_contact;
       // The robot tells a lost contact by its force sensor (the truth's contact flag is the
       // metrics'): no force above kTouchForceN where it presses with more than twice that.
       // Where f_d is smaller, a light touch and no touch feel the same, so nothing is concluded.
       const bool felt = s.W_E_contact.tail<3>().norm() > kTouchForceN;
       if (felt) out_of_contact = 0;
       else if (d.f_d > 2 * kTouchForceN) ++out_of_contact;
-      const double error = log_.back().normal_force_N - d.f_d;
-      force_sq += error * error;
-      Eigen::Vector3d e = s.X_WE.translation() - d.p_WF;
-      e -= e.dot(d.n_W) * d.n_W;
-      path_sq += e.squaredNorm();
-      tank_min = std::min(tank_min, s.tank_J);
-      if (!X_WB_mid_slide_ && s.trajectory_time_s >= 0.5 * traj.duration()) X_WB_mid_slide_ = s.X_WB;
       if (out_of_contact > 0.25 * sc_.gains.control_rate_hz && !failure) {
         failure = PhaseFailure{"contact_lost", "slide: out of contact for 0.25 s at θ-time " + std::to_string(s.trajectory_time_s)};
       }
@@ -146,15 +127,17 @@ std::optional<PhaseFailure> Mission::slide() {
       }
     });
   }
+  // Against the truth (mission_evaluator.hpp): the slide's rows, and every row since the touch.
+  const SlideAccuracy accuracy = evaluate_slide(std::span<const LogRow>(log_).subspan(first_row), traj);
   MissionMetrics& m = result_.metrics;
-  m.force_rmse_N = ticks ? std::sqrt(force_sq / ticks) : NAN;
-  m.path_rmse_m = ticks ? std::sqrt(path_sq / ticks) : NAN;
-  m.contact_fraction = ticks ? static_cast<double>(contact) / ticks : NAN;
-  m.tank_min_J = tank_min;
-  m.contact_losses = 0;
-  for (std::size_t k = touch_log_index_; k < log_.size(); ++k) m.contact_losses += !log_[k].sample.in_contact;
+  m.force_rmse_N = accuracy.force_rmse_N;
+  m.path_rmse_m = accuracy.path_rmse_m;
+  m.contact_fraction = accuracy.contact_fraction;
+  m.tank_min_J = accuracy.tank_min_J;
+  m.contact_losses = contact_losses(log_, touch_log_index_);
+  X_WB_mid_slide_ = accuracy.X_WB_mid_slide;
   if (!failure && loop_->trajectory_time_s() < traj.duration()) {
-    failure = PhaseFailure{"tank_empty", "the tank ran down to " + std::to_string(tank_min) +
+    failure = PhaseFailure{"tank_empty", "the tank ran down to " + std::to_string(accuracy.tank_min_J) +
                                              " J and slowed the slide beyond twice its duration"};
   }
   char line[160];

@@ -154,7 +154,7 @@ class Mission {
     result_.phases.push_back(std::move(phase));
   }
   [[nodiscard]] bool touched() const;
-  [[nodiscard]] double window_mean(std::size_t last, double (*value)(const LogRow&)) const;
+  [[nodiscard]] std::size_t force_window_rows() const;
 
   const io::ScenarioFile& sc_;
   MissionOptions options_;

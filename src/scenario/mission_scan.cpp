@@ -1,5 +1,6 @@
 // Take-off and scan, the feature map against the truth, and the dense cloud of the keyframes.
 #include "mission_phases.hpp"
+#include "mission_evaluator.hpp"
 
 #include "vbic/geometry/pose_mean.hpp"
 
@@ -69,26 +70,11 @@ std::optional<PhaseFailure> Mission::build_map() {
     }
     if (!X_WM_samples.empty()) X_WM_ = geometry::chordal_mean(X_WM_samples);
   }
-  // Camera trajectory against the truth, in W through the map's registration (no alignment to
-  // the truth).
-  double sum_sq = 0;
-  int n = 0;
-  std::vector<double> t_true, t_est;
-  std::vector<geometry::Posed> X_true, X_est;
-  for (std::size_t k = 0; k < cameras_.size(); ++k) {
-    t_true.push_back(cameras_[k].time_s);
-    X_true.push_back(cameras_[k].X_WC_true);
-    if (k < estimated.size() && estimated[k].status == perception::TrackingStatus::ok) {
-      const geometry::Posed X_WC = *X_WM_ * estimated[k].X_MC;
-      sum_sq += (X_WC.translation() - cameras_[k].X_WC_true.translation()).squaredNorm();
-      ++n;
-      t_est.push_back(estimated[k].timestamp_s);
-      X_est.push_back(X_WC);
-    }
-  }
-  m.ate_rmse_m = n ? std::sqrt(sum_sq / n) : NAN;
-  io::write_tum_poses(options_.out_dir / "trajectory_true.txt", t_true, X_true);
-  io::write_tum_poses(options_.out_dir / "trajectory_estimated.txt", t_est, X_est);
+  // Camera trajectory against the truth (mission_evaluator.hpp).
+  const CameraAccuracy cameras = evaluate_cameras(cameras_, estimated, *X_WM_);
+  m.ate_rmse_m = cameras.ate_rmse_m;
+  io::write_tum_poses(options_.out_dir / "trajectory_true.txt", cameras.t_true, cameras.X_WC_true);
+  io::write_tum_poses(options_.out_dir / "trajectory_estimated.txt", cameras.t_estimated, cameras.X_WC_estimated);
 
   std::vector<perception::MappedPoint> points = mapping_->map_points();
   for (perception::MappedPoint& p : points) {
