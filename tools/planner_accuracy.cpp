@@ -1,13 +1,74 @@
 // Accuracy sweep of the projection methods over the analytic surfaces: prints a Markdown
 // table (docs/benchmarks.md). Usage: planner_accuracy [points] [sigma_mm] [methods...]
+//   planner_accuracy hard [points] [methods...]: the hard shapes (issue 18), sharp curvature
+//   (ridges and cylinders of radius 3-10 cm, normal swinging ±40°) and a thin plate (faces 5 mm
+//   apart), each at σ = 0.25, 0.5, 1 and 2 mm, and an egg crate nobody tuned on.
 #include "support/projection_metrics.hpp"
+
+#include <cstring>
 
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
+namespace {
+
+using namespace vbic;
+
+void print_header() {
+  std::printf("| surface | condition | method | ok of hitting | non-ok of missing | back-side | RMS along ray (mm) | max (mm) | normal mean (deg) | normal max (deg) | us/footpoint |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+}
+
+void print_row(const testing::Surface& surface, const char* condition, planning::ProjectionMethod method,
+               const testing::ProjectionMetrics& m) {
+  std::printf("| %s | %s | %s | %d/%d | %d/%d | %d | %.3f | %.3f | %.2f | %.2f | %.1f |\n", surface.name().c_str(),
+              condition, std::string(planning::to_string(method)).c_str(), m.hitting_ok, m.hitting_rays,
+              m.missing_rays - m.missing_ok, m.missing_rays, m.back_side, m.rms_along_ray_m * 1e3,
+              m.max_along_ray_m * 1e3, m.normal_mean_deg, m.normal_max_deg, m.seconds_per_footpoint * 1e6);
+  if (std::getenv("VBIC_VERBOSE")) {
+    std::printf("|   | iterations %.1f | spacing %.2f mm, noise %.2f mm |", m.mean_iterations,
+                m.scale.median_spacing_m * 1e3, m.scale.noise_m * 1e3);
+    for (const auto& [k, v] : m.status_counts) std::printf(" %s=%d", k.c_str(), v);
+    std::printf("\n");
+  }
+  std::fflush(stdout);
+}
+
+int hard_sweep(int argc, char** argv) {
+  const std::size_t points = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 100000;
+  std::vector<planning::ProjectionMethod> methods;
+  for (int i = 3; i < argc; ++i) methods.push_back(planning::parse_projection_method(argv[i]));
+  if (methods.empty()) methods = {planning::ProjectionMethod::fit};
+  std::vector<std::unique_ptr<testing::Surface>> surfaces;
+  for (double R : {0.03, 0.05, 0.10}) surfaces.push_back(testing::make_ridges(0.4, R, 40));
+  for (double R : {0.03, 0.05, 0.10}) surfaces.push_back(testing::make_half_cylinder(R, 0.4));
+  surfaces.push_back(testing::make_thin_plate(0.8, 0.005));
+  surfaces.push_back(testing::make_egg_crate(0.4, 0.05, 40));  // untuned
+  print_header();
+  for (const auto& surface : surfaces) {
+    for (double sigma_mm : {0.25, 0.5, 1.0, 2.0}) {
+      testing::CloudOptions o;
+      o.points = points;
+      o.noise_sigma_m = sigma_mm * 1e-3;
+      o.seed = 7;
+      const geometry::PointCloud cloud = testing::sample_cloud(*surface, o);
+      char condition[32];
+      std::snprintf(condition, sizeof condition, "sigma %.2f mm", sigma_mm);
+      for (auto method : methods) {
+        planning::ProjectionParams p;
+        p.method = method;
+        print_row(*surface, condition, method, testing::measure_projection(*surface, cloud, p));
+      }
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  using namespace vbic;
+  if (argc > 1 && std::strcmp(argv[1], "hard") == 0) return hard_sweep(argc, argv);
   const std::size_t points = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 100000;
   const double sigma = (argc > 2 ? std::atof(argv[2]) : 2.0) * 1e-3;
   std::vector<planning::ProjectionMethod> methods;
@@ -17,8 +78,7 @@ int main(int argc, char** argv) {
   struct Condition { const char* name; double gradient, uniform, clustered; };
   const Condition conditions[] = {{"clean", 1, 0, 0}, {"10x density", 10, 0, 0},
                                   {"5% uniform outliers", 1, 0.05, 0}, {"5% clustered outliers", 1, 0, 0.05}};
-  std::printf("| surface | condition | method | ok of hitting | non-ok of missing | back-side | RMS along ray (mm) | max (mm) | normal mean (deg) | normal max (deg) | us/footpoint |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  print_header();
   for (const auto& surface : testing::standard_surfaces()) {
     for (const auto& c : conditions) {
       testing::CloudOptions o;
@@ -32,19 +92,7 @@ int main(int argc, char** argv) {
       for (auto method : methods) {
         planning::ProjectionParams p;
         p.method = method;
-        const auto m = testing::measure_projection(*surface, cloud, p);
-        std::printf("| %s | %s | %s | %d/%d | %d/%d | %d | %.3f | %.3f | %.2f | %.2f | %.1f |\n",
-                    surface->name().c_str(), c.name, std::string(planning::to_string(method)).c_str(),
-                    m.hitting_ok, m.hitting_rays, m.missing_rays - m.missing_ok, m.missing_rays, m.back_side,
-                    m.rms_along_ray_m * 1e3, m.max_along_ray_m * 1e3, m.normal_mean_deg, m.normal_max_deg,
-                    m.seconds_per_footpoint * 1e6);
-        if (std::getenv("VBIC_VERBOSE")) {
-          std::printf("|   | iterations %.1f | spacing %.2f mm, noise %.2f mm |", m.mean_iterations,
-                      m.scale.median_spacing_m * 1e3, m.scale.noise_m * 1e3);
-          for (const auto& [k, v] : m.status_counts) std::printf(" %s=%d", k.c_str(), v);
-          std::printf("\n");
-        }
-        std::fflush(stdout);
+        print_row(*surface, c.name, method, testing::measure_projection(*surface, cloud, p));
       }
     }
   }

@@ -211,6 +211,107 @@ class ThinPlate final : public Surface {
   double s_, gap_;
 };
 
+// A height field z = h(x, y) over a square of side `side` centred at the origin, seen from +z.
+// Sampled uniformly by area (rejection on √(1 + |∇h|²)); a ray's first crossing is bracketed
+// by steps much shorter than the field's features and refined by bisection.
+class HeightField : public Surface {
+ public:
+  HeightField(double side, double zmax, double slope_max) : s_(side), zmax_(zmax), gmax_(slope_max) {}
+  virtual double h(double x, double y) const = 0;
+  virtual Eigen::Vector2d grad(double x, double y) const = 0;
+  virtual double feature_length() const = 0;  // bracketing step scale
+  Eigen::Vector3d sample(std::mt19937_64& rng, Eigen::Vector3d& normal, double& u) const override {
+    const double half = s_ / 2, wmax = std::sqrt(1 + gmax_ * gmax_);
+    for (;;) {
+      const double x = uniform(rng, -half, half);
+      const double y = uniform(rng, -half, half);
+      const Eigen::Vector2d g = grad(x, y);
+      const Eigen::Vector3d n(-g.x(), -g.y(), 1.0);
+      if (uniform(rng, 0, wmax) > n.norm()) continue;
+      normal = n.normalized();
+      u = x / s_ + 0.5;
+      return {x, y, h(x, y)};
+    }
+  }
+  std::optional<RayHit> intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const override {
+    // f(t) = z(t) − h(x(t), y(t)) > 0 above the sheet; the box [−zmax, zmax] bounds t.
+    const auto f = [&](double t) {
+      const Eigen::Vector3d p = o + t * d;
+      return p.z() - h(p.x(), p.y());
+    };
+    const auto inside = [&](double t) {
+      const Eigen::Vector3d p = o + t * d;
+      return std::abs(p.x()) <= s_ / 2 && std::abs(p.y()) <= s_ / 2;
+    };
+    if (std::abs(d.z()) < 1e-12) return std::nullopt;
+    double t0 = std::max(0.0, std::min((zmax_ - o.z()) / d.z(), (-zmax_ - o.z()) / d.z()));
+    const double t_end = std::max((zmax_ - o.z()) / d.z(), (-zmax_ - o.z()) / d.z());
+    const double step = 0.01 * feature_length();
+    for (double t1 = t0 + step; t0 < t_end; t0 = t1, t1 += step) {
+      if (!(f(t0) > 0 && f(t1) <= 0)) continue;
+      double a = t0, b = t1;
+      for (int i = 0; i < 80; ++i) {
+        const double m = 0.5 * (a + b);
+        (f(m) > 0 ? a : b) = m;
+      }
+      const double t = 0.5 * (a + b);
+      if (!inside(t) || t <= 0) return std::nullopt;
+      const Eigen::Vector3d p = o + t * d;
+      const Eigen::Vector2d g = grad(p.x(), p.y());
+      return RayHit{t, facing(Eigen::Vector3d(-g.x(), -g.y(), 1.0).normalized(), d)};
+    }
+    return std::nullopt;
+  }
+  Eigen::Vector3d view_origin() const override { return {0, 0, 0.5}; }
+  Eigen::Vector3d view_direction() const override { return {0, 0, -1}; }
+  double safe_radius() const override { return 0.4 * s_; }
+  geometry::Bounds3 bounds() const override {
+    return {Eigen::Vector3d(-s_ / 2, -s_ / 2, -zmax_), Eigen::Vector3d(s_ / 2, s_ / 2, zmax_)};
+  }
+
+ protected:
+  double s_, zmax_, gmax_;
+};
+
+class Ridges final : public HeightField {
+ public:
+  Ridges(double side, double R, double slope_deg)
+      : HeightField(side, amplitude(R, slope_deg), std::tan(slope_deg * kPi / 180.0)), R_(R),
+        k_(1.0 / (R * std::tan(slope_deg * kPi / 180.0))), a_(amplitude(R, slope_deg)) {}
+  std::string name() const override { return "ridges_R" + std::to_string(static_cast<int>(std::lround(R_ * 1000))) + "mm"; }
+  double h(double x, double) const override { return a_ * std::cos(k_ * x); }
+  Eigen::Vector2d grad(double x, double) const override { return {-a_ * k_ * std::sin(k_ * x), 0.0}; }
+  double feature_length() const override { return R_; }
+
+ private:
+  // a k = tan φ and a k² = 1/R.
+  static double amplitude(double R, double slope_deg) {
+    const double g = std::tan(slope_deg * kPi / 180.0);
+    return g * g * R;
+  }
+  double R_, k_, a_;
+};
+
+class EggCrate final : public HeightField {
+ public:
+  EggCrate(double side, double R, double slope_deg)
+      : HeightField(side, amplitude(R, slope_deg), std::tan(slope_deg * kPi / 180.0)), R_(R),
+        k_(1.0 / (R * std::tan(slope_deg * kPi / 180.0))), a_(amplitude(R, slope_deg)) {}
+  std::string name() const override { return "egg_crate_R" + std::to_string(static_cast<int>(std::lround(R_ * 1000))) + "mm"; }
+  double h(double x, double y) const override { return a_ * std::cos(k_ * x) * std::cos(k_ * y); }
+  Eigen::Vector2d grad(double x, double y) const override {
+    return {-a_ * k_ * std::sin(k_ * x) * std::cos(k_ * y), -a_ * k_ * std::cos(k_ * x) * std::sin(k_ * y)};
+  }
+  double feature_length() const override { return R_; }
+
+ private:
+  static double amplitude(double R, double slope_deg) {
+    const double g = std::tan(slope_deg * kPi / 180.0);
+    return g * g * R;
+  }
+  double R_, k_, a_;
+};
+
 }  // namespace
 
 std::unique_ptr<Surface> make_board(double side, double tilt_deg, double hole_radius) {
@@ -228,6 +329,12 @@ std::unique_ptr<Surface> make_full_cylinder(double radius, double length) {
 std::unique_ptr<Surface> make_sphere(double radius) { return std::make_unique<Sphere>(radius); }
 std::unique_ptr<Surface> make_thin_plate(double side, double gap) { return std::make_unique<ThinPlate>(side, gap); }
 
+std::unique_ptr<Surface> make_ridges(double side, double crest_radius, double max_slope_deg) {
+  return std::make_unique<Ridges>(side, crest_radius, max_slope_deg);
+}
+std::unique_ptr<Surface> make_egg_crate(double side, double dome_radius, double max_slope_deg) {
+  return std::make_unique<EggCrate>(side, dome_radius, max_slope_deg);
+}
 std::vector<std::unique_ptr<Surface>> standard_surfaces() {
   std::vector<std::unique_ptr<Surface>> s;
   s.push_back(make_board(0.8, 0));

@@ -51,6 +51,14 @@ std::unique_ptr<Surface> make_sphere(double radius);
 /// Two parallel square faces `gap` apart (a thin plate seen from one side).
 std::unique_ptr<Surface> make_thin_plate(double side, double gap);
 
+/// Corrugated sheet z = a cos(2π x / λ) over a square of side `side`, its crests and troughs
+/// of radius of curvature `crest_radius`, its normal swinging ±`max_slope_deg` about z
+/// (a = tan φ / k, k = 1 / (R tan φ)): sharp curvature.
+std::unique_ptr<Surface> make_ridges(double side, double crest_radius, double max_slope_deg);
+/// Egg crate z = a cos(k x) cos(k y) over a square of side `side`: domes, bowls and saddles,
+/// curvature radius `dome_radius` at the domes (a k² = 1/R), normal up to `max_slope_deg`.
+std::unique_ptr<Surface> make_egg_crate(double side, double dome_radius, double max_slope_deg);
+
 /// The standard set the issue names: plane, boards tilted 30° and 60°, half-cylinder, saddle,
 /// full cylinder, sphere, thin plate (5 mm), board with a hole.
 std::vector<std::unique_ptr<Surface>> standard_surfaces();
