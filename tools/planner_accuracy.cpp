@@ -2,7 +2,7 @@
 // table (docs/benchmarks.md). Usage: planner_accuracy [points] [sigma_mm] [methods...]
 //   planner_accuracy hard [points] [methods...]: the hard shapes (issue 18), sharp curvature
 //   (ridges and cylinders of radius 3-10 cm, normal swinging ±40°) and a thin plate (faces 5 mm
-//   apart), each at σ = 0.25, 0.5, 1 and 2 mm, and an egg crate nobody tuned on.
+//   apart), each at σ = 0.25, 0.5, 1, 1.5 and 2 mm, and an egg crate nobody tuned on.
 #include "support/projection_metrics.hpp"
 
 #include <cstring>
@@ -47,7 +47,7 @@ int hard_sweep(int argc, char** argv) {
   surfaces.push_back(testing::make_egg_crate(0.4, 0.05, 40));  // untuned
   print_header();
   for (const auto& surface : surfaces) {
-    for (double sigma_mm : {0.25, 0.5, 1.0, 2.0}) {
+    for (double sigma_mm : {0.25, 0.5, 1.0, 1.5, 2.0}) {
       testing::CloudOptions o;
       o.points = points;
       o.noise_sigma_m = sigma_mm * 1e-3;

@@ -14,6 +14,8 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <cstdio>
+#include <cstdlib>
 
 namespace vbic::planning::detail {
 namespace {
@@ -124,6 +126,21 @@ Support check_support(const std::vector<Eigen::Vector2d>& xy, double radius) {
 // per footpoint stays flat however dense the cloud.
 constexpr std::size_t kMaxNeighbourhood = 800;
 
+// RayFrameIndex::ball_sample without the points behind the front sheet, if a far twin was
+// found along the ray; returns the fraction of the ball sampled.
+double ball_sample(const ProjectionContext& ctx, const Eigen::Vector3d& q, double r, std::size_t cap,
+                   std::vector<int>& nb) {
+  const double kept = ctx.index.ball_sample(q, r, cap, nb);
+  if (ctx.clip) {
+    const auto& P = ctx.index.points();
+    const FarSheetClip& c = *ctx.clip;
+    nb.erase(std::remove_if(nb.begin(), nb.end(),
+                            [&](int i) { return c.normal.dot(P[static_cast<std::size_t>(i)]) > c.offset; }),
+             nb.end());
+  }
+  return kept;
+}
+
 // The largest neighbourhood radius a quadric height field is trusted over: well inside the
 // radius of curvature the fit measured.
 double curvature_radius_limit(const SurfaceLayer& layer, double r) {
@@ -200,7 +217,7 @@ bool extends_beyond(const ProjectionContext& ctx, const SurfaceLayer& layer, con
                     const Eigen::Vector3d& p0, double r) {
   std::vector<int> nb;
   // The ball reaches past the ring so that a sheet curving away inside it is still counted.
-  (void)ctx.index.ball_sample(p0, 1.6 * r, kMaxNeighbourhood, nb);
+  (void)ball_sample(ctx, p0, 1.6 * r, kMaxNeighbourhood, nb);
   const auto& P = ctx.index.points();
   const double band = 2.5 * layer.sigma;
   int inside = 0, ring = 0;
@@ -362,7 +379,7 @@ std::optional<Footpoint> refine_clean_sheet(const ProjectionContext& ctx, const 
   constexpr int kMaxFits = 4;
   for (int fit_count = 1; fit_count <= kMaxFits; ++fit_count) {
     Eigen::Vector3d p0 = q_S + t * Eigen::Vector3d::UnitZ();
-    const double thinning = 1.0 / ctx.index.ball_sample(p0, r, sample_cap, nb);
+    const double thinning = 1.0 / ball_sample(ctx, p0, r, sample_cap, nb);
     if (fit_count == 1) {
       // The run's plane rests on the few points of a thin cylinder, which the noise can tilt
       // by tens of degrees; the ball's principal plane is a far better start, and exact
@@ -462,7 +479,7 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
   for (; it < prm.max_iterations; ++it) {
     const Eigen::Vector3d p0 = q_S + t * Eigen::Vector3d::UnitZ();
     // Counts of the subsample, scaled by this, are counts of the whole neighbourhood.
-    const double thinning = 1.0 / ctx.index.ball_sample(p0, r, kMaxNeighbourhood, nb);
+    const double thinning = 1.0 / ball_sample(ctx, p0, r, kMaxNeighbourhood, nb);
     // In cloud order: the mixture's subset and seeds are drawn by position in the list, so
     // the fit then depends on the cloud alone, not on how the index stores it.
     std::sort(nb.begin(), nb.end(), [&](int a, int b) { return ctx.index.cloud_index(a) < ctx.index.cloud_index(b); });
@@ -597,6 +614,106 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
   return out;
 }
 
+// Two sheets along the ray in one run (a thin plate's faces, closer than the cylinder radius):
+// two parallel planes with Gaussian scatter, one normal and two offsets, fitted by EM to the
+// ball of three cylinder radii around the run (the cylinder alone holds too few points to
+// tilt a plane right). Two modes further apart than twice the sum of their spreads, with next
+// to nothing between them, are two sheets whatever the noise (one sheet split in two gives a
+// ratio of 1.3, a curved one's uniform spread of heights 1.7, and fills the middle): the
+// front one is kept, as the first surface along the ray, and the half-space behind the
+// midpoint is left out of the fits. Closer modes are the mixture fit's to separate.
+std::optional<FarSheetClip> far_twin(const ProjectionContext& ctx, std::vector<int>& run, const Plane& plane,
+                                     double R) {
+  const auto& P = ctx.index.points();
+  const int min_points = ctx.params.min_points;
+  if (static_cast<int>(run.size()) < min_points) return std::nullopt;
+  std::vector<int> nb;
+  (void)ctx.index.ball_sample(plane.centroid, 3.0 * R, 600, nb);
+  const std::size_t n = nb.size();
+  if (static_cast<int>(n) < 4 * min_points) return std::nullopt;
+  const Eigen::Vector3d o = plane.centroid;
+  std::vector<Eigen::Vector3d> d(n);
+  for (std::size_t k = 0; k < n; ++k) d[k] = P[static_cast<std::size_t>(nb[k])] - o;
+  Eigen::Vector3d back = -fit_plane(P, nb).normal;  // away from the viewer
+  std::vector<double> e(n), r0(n);
+  const auto offsets = [&] {
+    for (std::size_t k = 0; k < n; ++k) e[k] = d[k].dot(back);
+  };
+  offsets();
+  std::vector<double> sorted = e;
+  std::sort(sorted.begin(), sorted.end());
+  double mu[2] = {sorted[n / 4], sorted[3 * n / 4]};
+  const double floor_s = 0.01 * ctx.scale.median_spacing_m + 1e-9;
+  double s[2] = {std::max(0.5 * (mu[1] - mu[0]), floor_s), std::max(0.5 * (mu[1] - mu[0]), floor_s)};
+  double w[2] = {0.5, 0.5};
+  for (int it = 0; it < 30; ++it) {
+    double sw[2] = {0, 0}, se[2] = {0, 0};
+    Eigen::Vector3d sd[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    for (std::size_t k = 0; k < n; ++k) {
+      double l[2];
+      for (int j = 0; j < 2; ++j) {
+        const double z = (e[k] - mu[j]) / s[j];
+        l[j] = w[j] / s[j] * std::exp(-0.5 * z * z);
+      }
+      const double tot = l[0] + l[1];
+      r0[k] = tot > 0 ? l[0] / tot : (std::abs(e[k] - mu[0]) < std::abs(e[k] - mu[1]) ? 1.0 : 0.0);
+      const double rr[2] = {r0[k], 1.0 - r0[k]};
+      for (int j = 0; j < 2; ++j) {
+        sw[j] += rr[j];
+        sd[j] += rr[j] * d[k];
+      }
+    }
+    if (sw[0] < 3 || sw[1] < 3) return std::nullopt;
+    // The shared normal: least scatter within the two modes together.
+    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    const Eigen::Vector3d c[2] = {sd[0] / sw[0], sd[1] / sw[1]};
+    for (std::size_t k = 0; k < n; ++k) {
+      const Eigen::Vector3d a = d[k] - c[0], b = d[k] - c[1];
+      S.noalias() += r0[k] * a * a.transpose() + (1.0 - r0[k]) * b * b.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(S);
+    Eigen::Vector3d nrm = eig.eigenvectors().col(0);
+    if (nrm.dot(back) < 0) nrm = -nrm;
+    back = nrm;
+    offsets();
+    double see[2] = {0, 0};
+    for (std::size_t k = 0; k < n; ++k) {
+      se[0] += r0[k] * e[k];
+      se[1] += (1.0 - r0[k]) * e[k];
+    }
+    for (int j = 0; j < 2; ++j) mu[j] = se[j] / sw[j];
+    for (std::size_t k = 0; k < n; ++k) {
+      see[0] += r0[k] * (e[k] - mu[0]) * (e[k] - mu[0]);
+      see[1] += (1.0 - r0[k]) * (e[k] - mu[1]) * (e[k] - mu[1]);
+    }
+    for (int j = 0; j < 2; ++j) {
+      s[j] = std::max(std::sqrt(see[j] / sw[j]), floor_s);
+      w[j] = sw[j] / static_cast<double>(n);
+    }
+  }
+  if (mu[0] > mu[1]) {
+    std::swap(mu[0], mu[1]);
+    std::swap(s[0], s[1]);
+    std::swap(w[0], w[1]);
+  }
+  const double sep = mu[1] - mu[0], mid = 0.5 * (mu[0] + mu[1]);
+  std::size_t between = 0;
+  for (double v : e) between += std::abs(v - mid) < 0.15 * sep;
+  if (sep <= 2.0 * (s[0] + s[1]) || w[0] < 0.15 || w[1] < 0.15 || static_cast<double>(between) > 0.08 * static_cast<double>(n)) {
+    return std::nullopt;
+  }
+  if (std::abs(back.z()) < std::cos(ctx.params.max_incidence_deg * kDeg)) return std::nullopt;
+  const FarSheetClip clip{back, back.dot(o) + mid};
+  std::vector<int> front;
+  for (int i : run) {
+    if (back.dot(P[static_cast<std::size_t>(i)]) <= clip.offset) front.push_back(i);
+  }
+  if (static_cast<int>(front.size()) < 3) return std::nullopt;
+  run = std::move(front);
+  return clip;
+}
+
 }  // namespace
 
 Footpoint project_fit(const ProjectionContext& ctx, const Eigen::Vector3d& q_S) {
@@ -659,14 +776,20 @@ Footpoint project_fit(const ProjectionContext& ctx, const Eigen::Vector3d& q_S) 
         }
       }
       Plane plane = fit_plane(P, run);
+      ProjectionContext run_ctx = ctx;
+      const std::optional<FarSheetClip> clip = far_twin(ctx, run, plane, R);
+      if (clip) {
+        plane = fit_plane(P, run);  // of the front sheet alone
+        run_ctx.clip = &*clip;
+      }
       plane.z_first = P[static_cast<std::size_t>(run.front())].z();
       plane.z_last = P[static_cast<std::size_t>(run.back())].z();
       const double density = static_cast<double>(run.size()) * std::max(std::abs(plane.normal.z()), 0.1) /
                              (std::numbers::pi * R * R);
       // The clean sheet answers only when sure; every other outcome (a second sheet, outliers,
       // a hole, an edge, grazing, not a surface at all) is the mixture fit's to decide.
-      if (std::optional<Footpoint> clean = refine_clean_sheet(ctx, q_S, plane, density)) return *clean;
-      Attempt a = refine(ctx, q_S, plane, density);
+      if (std::optional<Footpoint> clean = refine_clean_sheet(run_ctx, q_S, plane, density)) return *clean;
+      Attempt a = refine(run_ctx, q_S, plane, density);
       if (long_run && !a.footpoint.ok()) {
         fp.status = FootpointStatus::grazing;
         return fp;

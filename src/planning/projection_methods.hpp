@@ -7,10 +7,18 @@
 
 namespace vbic::planning::detail {
 
+// The half-space behind the front sheet of two found along a ray (a thin plate's far face):
+// points with normal · p > offset (ray frame) are left out of the local fits.
+struct FarSheetClip {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, pointing away from the viewer
+  double offset = 0;
+};
+
 struct ProjectionContext {
   const RayFrameIndex& index;
   const ProjectionParams& params;  // resolved: no zero defaults left
   const CloudScale& scale;
+  const FarSheetClip* clip = nullptr;  // fit: set while a run with a far twin is tried
 };
 
 [[nodiscard]] Footpoint project_fit(const ProjectionContext& ctx, const Eigen::Vector3d& q_S);
