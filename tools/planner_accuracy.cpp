@@ -6,6 +6,8 @@
 #include "support/projection_metrics.hpp"
 
 #include <cstring>
+#include <string>
+#include <utility>
 
 #include <cstdio>
 #include <cstdlib>
@@ -20,15 +22,16 @@ void print_header() {
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
 }
 
-void print_row(const testing::Surface& surface, const char* condition, planning::ProjectionMethod method,
+void print_row(const std::string& surface, const char* condition, planning::ProjectionMethod method,
                const testing::ProjectionMetrics& m) {
-  std::printf("| %s | %s | %s | %d/%d | %d/%d | %d | %.3f | %.3f | %.2f | %.2f | %.1f |\n", surface.name().c_str(),
+  std::printf("| %s | %s | %s | %d/%d | %d/%d | %d | %.3f | %.3f | %.2f | %.2f | %.1f |\n", surface.c_str(),
               condition, std::string(planning::to_string(method)).c_str(), m.hitting_ok, m.hitting_rays,
               m.missing_rays - m.missing_ok, m.missing_rays, m.back_side, m.rms_along_ray_m * 1e3,
               m.max_along_ray_m * 1e3, m.normal_mean_deg, m.normal_max_deg, m.seconds_per_footpoint * 1e6);
   if (std::getenv("VBIC_VERBOSE")) {
-    std::printf("|   | iterations %.1f | spacing %.2f mm, noise %.2f mm |", m.mean_iterations,
-                m.scale.median_spacing_m * 1e3, m.scale.noise_m * 1e3);
+    std::printf("|   | iterations %.1f | spacing %.2f mm, noise %.2f mm | normal error per axis %.2f deg RMS, reported sigma %.2f deg |",
+                m.mean_iterations, m.scale.median_spacing_m * 1e3, m.scale.noise_m * 1e3, m.normal_err_axis_rms_deg,
+                m.normal_sigma_mean_deg);
     for (const auto& [k, v] : m.status_counts) std::printf(" %s=%d", k.c_str(), v);
     std::printf("\n");
   }
@@ -40,13 +43,16 @@ int hard_sweep(int argc, char** argv) {
   std::vector<planning::ProjectionMethod> methods;
   for (int i = 3; i < argc; ++i) methods.push_back(planning::parse_projection_method(argv[i]));
   if (methods.empty()) methods = {planning::ProjectionMethod::fit};
-  std::vector<std::unique_ptr<testing::Surface>> surfaces;
-  for (double R : {0.03, 0.05, 0.10}) surfaces.push_back(testing::make_ridges(0.4, R, 40));
-  for (double R : {0.03, 0.05, 0.10}) surfaces.push_back(testing::make_half_cylinder(R, 0.4));
-  surfaces.push_back(testing::make_thin_plate(0.8, 0.005));
-  surfaces.push_back(testing::make_egg_crate(0.4, 0.05, 40));  // untuned
+  std::vector<std::pair<std::string, std::unique_ptr<testing::Surface>>> surfaces;
+  for (double R : {0.03, 0.05, 0.10}) surfaces.emplace_back("", testing::make_ridges(0.4, R, 40));
+  for (const char* R : {"30", "50", "100"}) {
+    surfaces.emplace_back(std::string("half_cylinder_R") + R + "mm", testing::make_half_cylinder(std::atof(R) * 1e-3, 0.4));
+  }
+  surfaces.emplace_back("", testing::make_thin_plate(0.8, 0.005));
+  surfaces.emplace_back("", testing::make_egg_crate(0.4, 0.05, 40));  // untuned
   print_header();
-  for (const auto& surface : surfaces) {
+  for (const auto& [label, surface] : surfaces) {
+    const std::string name = label.empty() ? surface->name() : label;
     for (double sigma_mm : {0.25, 0.5, 1.0, 1.5, 2.0}) {
       testing::CloudOptions o;
       o.points = points;
@@ -58,7 +64,7 @@ int hard_sweep(int argc, char** argv) {
       for (auto method : methods) {
         planning::ProjectionParams p;
         p.method = method;
-        print_row(*surface, condition, method, testing::measure_projection(*surface, cloud, p));
+        print_row(name, condition, method, testing::measure_projection(*surface, cloud, p));
       }
     }
   }
@@ -92,7 +98,7 @@ int main(int argc, char** argv) {
       for (auto method : methods) {
         planning::ProjectionParams p;
         p.method = method;
-        print_row(*surface, c.name, method, testing::measure_projection(*surface, cloud, p));
+        print_row(surface->name(), c.name, method, testing::measure_projection(*surface, cloud, p));
       }
     }
   }

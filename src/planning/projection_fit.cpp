@@ -319,6 +319,8 @@ void finish_footpoint(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, 
   fp.p_WF = f_R;  // ray frame; the caller maps it to the world
   fp.n_WF = m;
   fp.ray_parameter = t;
+  // The slope of a least-squares fit over a disc: σ² / Σx² = σ² / (n r² / 4) per axis.
+  fp.normal_sigma_rad = 2.0 * layer.sigma_across(r) / (r * std::sqrt(static_cast<double>(xy.size())));
 }
 
 // The points of `nb` in the local frame F centred at p0.

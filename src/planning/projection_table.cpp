@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -24,13 +25,14 @@ void write_projection_table(std::ostream& out, const std::vector<double>& theta,
                                 std::to_string(theta.size()) + ", " + std::to_string(starts_W.size()) + ", " +
                                 std::to_string(footpoints.size()));
   }
-  out << "k,theta,des_x,des_y,des_z,foot_x,foot_y,foot_z,normal_x,normal_y,normal_z,status\n";
+  out << "k,theta,des_x,des_y,des_z,foot_x,foot_y,foot_z,normal_x,normal_y,normal_z,normal_sigma_deg,status\n";
   for (std::size_t k = 0; k < theta.size(); ++k) {
     const Footpoint& f = footpoints[k];
     const Eigen::Vector3d& s = starts_W[k];
     out << k << ',' << number(theta[k]) << ',' << number(s.x()) << ',' << number(s.y()) << ',' << number(s.z()) << ','
         << number(f.p_WF.x()) << ',' << number(f.p_WF.y()) << ',' << number(f.p_WF.z()) << ',' << number(f.n_WF.x())
-        << ',' << number(f.n_WF.y()) << ',' << number(f.n_WF.z()) << ',' << to_string(f.status) << '\n';
+        << ',' << number(f.n_WF.y()) << ',' << number(f.n_WF.z()) << ','
+        << number(f.normal_sigma_rad * 180.0 / std::numbers::pi) << ',' << to_string(f.status) << '\n';
   }
 }
 

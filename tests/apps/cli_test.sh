@@ -11,7 +11,7 @@ check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; else echo "ok: $1"; fi; 
 "$vbic" project --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve circle:r=0.1 \
   --samples 50 --out "$work/p.csv" 2>"$work/err"; rc=$?
 check "a good run exits 0" "[ $rc -eq 0 ]"
-check "header is exact" "[ \"\$(head -1 $work/p.csv)\" = 'k,theta,des_x,des_y,des_z,foot_x,foot_y,foot_z,normal_x,normal_y,normal_z,status' ]"
+check "header is exact" "[ \"\$(head -1 $work/p.csv)\" = 'k,theta,des_x,des_y,des_z,foot_x,foot_y,foot_z,normal_x,normal_y,normal_z,normal_sigma_deg,status' ]"
 check "one row per sample" "[ \$(wc -l < $work/p.csv) -eq 51 ]"
 check "rows are ok" "[ \$(grep -c ',ok$' $work/p.csv) -ge 49 ]"
 check "summary on stderr" "grep -q 'ok=' $work/err"

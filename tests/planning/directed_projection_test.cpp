@@ -442,6 +442,60 @@ TEST(DirectedProjection, WorksOnSparseFeatureMapLikeClouds) {
   }
 }
 
+// Issue 18: a thin plate (faces 5 mm apart) seen from one side, at every noise level from
+// far below the gap to 2/5 of it: the front face wins on every ray, none fails to settle.
+// Another seed and grid than the sweep (tools/planner_accuracy hard).
+TEST(DirectedProjection, FrontFaceOfAThinPlateWinsAtEveryNoiseLevel) {
+  const auto surface = testing::make_thin_plate(0.8, 0.005);
+  for (const double sigma : {0.25e-3, 0.5e-3, 1e-3, 2e-3}) {
+    CloudOptions o;
+    o.noise_sigma_m = sigma;
+    o.seed = 13;
+    const auto m = testing::measure_projection(*surface, testing::sample_cloud(*surface, o), ProjectionParams{}, {15, 0, true});
+    SCOPED_TRACE(sigma);
+    EXPECT_EQ(m.hitting_ok, m.hitting_rays);
+    EXPECT_EQ(m.back_side, 0);
+    EXPECT_EQ(m.missing_ok, 0);
+    // Half the gap is where a far-face footpoint would start; the floor is far below it.
+    EXPECT_LE(m.max_along_ray_m, 2.5e-3);
+    EXPECT_LE(m.rms_along_ray_m, 0.5e-3);
+    EXPECT_LE(m.normal_mean_deg, 1.5);
+  }
+}
+
+// Issue 18: sharp curvature (crests of radius 5 cm, the normal swinging ±40°) at moderate
+// noise: the neighbourhood stays inside the curvature, so the normals stay within the floor.
+TEST(DirectedProjection, FollowsSharpCurvature) {
+  for (const double radius : {0.03, 0.05}) {
+    const auto surface = testing::make_ridges(0.4, radius, 40);
+    CloudOptions o;
+    o.noise_sigma_m = 0.5e-3;
+    o.seed = 13;
+    const auto m = testing::measure_projection(*surface, testing::sample_cloud(*surface, o), ProjectionParams{}, {15, 0, true});
+    SCOPED_TRACE(radius);
+    EXPECT_EQ(m.hitting_ok, m.hitting_rays);
+    EXPECT_LE(m.rms_along_ray_m, 0.5e-3);
+    EXPECT_LE(m.normal_mean_deg, 1.5);
+  }
+}
+
+// The normal's reported standard deviation predicts its error from noise: on a plane (no
+// curvature bias) the RMS error per tangent axis is within a factor 1.5 of the mean reported
+// value, at two noise levels four times apart.
+TEST(DirectedProjection, ReportsTheNormalsUncertainty) {
+  const auto surface = testing::make_board(0.8, 30);
+  for (const double sigma : {0.5e-3, 2e-3}) {
+    CloudOptions o;
+    o.noise_sigma_m = sigma;
+    o.seed = 17;
+    const auto m = testing::measure_projection(*surface, testing::sample_cloud(*surface, o), ProjectionParams{}, {15, 0, false});
+    SCOPED_TRACE(sigma);
+    ASSERT_GT(m.normal_sigma_mean_deg, 0);
+    EXPECT_LE(m.normal_err_axis_rms_deg, 1.5 * m.normal_sigma_mean_deg);
+    EXPECT_GE(m.normal_err_axis_rms_deg, m.normal_sigma_mean_deg / 1.5);
+  }
+}
+
 TEST(DirectedProjection, RejectsEmptyNonFiniteAndHugeInputs) {
   using vbic::testing::kHuge;
   using vbic::testing::kInf;

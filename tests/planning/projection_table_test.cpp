@@ -4,6 +4,7 @@
 
 #include "support/expect_rejects.hpp"
 
+#include <numbers>
 #include <sstream>
 
 namespace vbic::planning {
@@ -14,6 +15,7 @@ TEST(ProjectionTable, WritesOneRowPerSampleWithNanWhereThereIsNoFootpoint) {
   hit.status = FootpointStatus::ok;
   hit.p_WF = Eigen::Vector3d(1, 2, 3);
   hit.n_WF = Eigen::Vector3d(0, 0, 1);
+  hit.normal_sigma_rad = 0.5 * std::numbers::pi / 180.0;
   Footpoint miss;
   miss.status = FootpointStatus::miss;
   miss.p_WF = Eigen::Vector3d::Constant(NAN);
@@ -21,9 +23,9 @@ TEST(ProjectionTable, WritesOneRowPerSampleWithNanWhereThereIsNoFootpoint) {
   std::ostringstream out;
   write_projection_table(out, {0.0, 0.5}, {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.25, 0, 0)}, {hit, miss});
   EXPECT_EQ(out.str(),
-            "k,theta,des_x,des_y,des_z,foot_x,foot_y,foot_z,normal_x,normal_y,normal_z,status\n"
-            "0,0,0,0,0,1,2,3,0,0,1,ok\n"
-            "1,0.5,0.25,0,0,nan,nan,nan,nan,nan,nan," + std::string(to_string(FootpointStatus::miss)) + "\n");
+            "k,theta,des_x,des_y,des_z,foot_x,foot_y,foot_z,normal_x,normal_y,normal_z,normal_sigma_deg,status\n"
+            "0,0,0,0,0,1,2,3,0,0,1,0.5,ok\n"
+            "1,0.5,0.25,0,0,nan,nan,nan,nan,nan,nan,nan," + std::string(to_string(FootpointStatus::miss)) + "\n");
   EXPECT_THROW(write_projection_table(out, {0.0}, {}, {}), std::invalid_argument);
 }
 
@@ -41,7 +43,8 @@ TEST(ProjectionTable, RejectsEmptyNonFiniteAndHugeInputs) {
   // Empty lists are a table with its header only; every non-finite value is written as nan.
   std::ostringstream empty;
   write_projection_table(empty, {}, {}, {});
-  EXPECT_EQ(empty.str(), "k,theta,des_x,des_y,des_z,foot_x,foot_y,foot_z,normal_x,normal_y,normal_z,status\n");
+  EXPECT_EQ(empty.str(),
+            "k,theta,des_x,des_y,des_z,foot_x,foot_y,foot_z,normal_x,normal_y,normal_z,normal_sigma_deg,status\n");
   std::ostringstream huge;
   write_projection_table(huge, {1e300}, {Eigen::Vector3d(std::nan(""), INFINITY, 1e300)}, {hit});
   EXPECT_NE(huge.str().find("0,1e+300,nan,nan,1e+300,1,2,3,"), std::string::npos) << huge.str();

@@ -44,8 +44,8 @@ ProjectionMetrics measure_projection(const Surface& surface, const geometry::Poi
   m.scale = projector.scale();
   m.seconds_per_footpoint = std::chrono::duration<double>(t2 - t1).count() / static_cast<double>(starts.size());
 
-  double sum_sq = 0, sum_angle = 0;
-  int n_err = 0;
+  double sum_sq = 0, sum_angle = 0, sum_sigma = 0, sum_angle_sq = 0;
+  int n_err = 0, n_sigma = 0;
   for (std::size_t k = 0; k < starts.size(); ++k) {
     const auto hit = surface.intersect(starts[k], d);
     const planning::Footpoint& fp = fps[k];
@@ -68,6 +68,11 @@ ProjectionMetrics measure_projection(const Surface& surface, const geometry::Poi
     m.max_along_ray_m = std::max(m.max_along_ray_m, std::abs(err));
     const double angle = std::acos(std::clamp(fp.n_WF.dot(hit->normal), -1.0, 1.0)) * 180 / std::numbers::pi;
     sum_angle += angle;
+    sum_angle_sq += angle * angle;
+    if (std::isfinite(fp.normal_sigma_rad)) {
+      sum_sigma += fp.normal_sigma_rad * 180 / std::numbers::pi;
+      ++n_sigma;
+    }
     m.normal_max_deg = std::max(m.normal_max_deg, angle);
     ++n_err;
   }
@@ -75,6 +80,10 @@ ProjectionMetrics measure_projection(const Surface& surface, const geometry::Poi
   if (n_err > 0) {
     m.rms_along_ray_m = std::sqrt(sum_sq / n_err);
     m.normal_mean_deg = sum_angle / n_err;
+    m.normal_err_axis_rms_deg = std::sqrt(sum_angle_sq / (2.0 * n_err));  // two tangent axes
+  }
+  if (n_sigma > 0) {
+    m.normal_sigma_mean_deg = sum_sigma / n_sigma;
   }
   return m;
 }

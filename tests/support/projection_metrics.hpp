@@ -19,6 +19,8 @@ struct ProjectionMetrics {
   double rms_along_ray_m = 0;    // over ok footpoints of hitting rays
   double max_along_ray_m = 0;
   double normal_mean_deg = 0;
+  double normal_sigma_mean_deg = 0;  // mean of the reported Footpoint::normal_sigma_rad (NaN ones skipped)
+  double normal_err_axis_rms_deg = 0;  // RMS of the normal's error per tangent axis (the same quantity)
   double normal_max_deg = 0;
   double seconds_per_footpoint = 0;
   double build_seconds = 0;

@@ -1,9 +1,10 @@
 #pragma once
 /// \file
 /// The table of a projection as `vbic project` and `vbic run` write it (projected.csv):
-///   k,theta,des_x,des_y,des_z,foot_x,foot_y,foot_z,normal_x,normal_y,normal_z,status
+///   k,theta,des_x,des_y,des_z,foot_x,foot_y,foot_z,normal_x,normal_y,normal_z,normal_sigma_deg,status
 /// one row per curve sample: its parameter θ, the ray's start in W, the footpoint and its
-/// normal in W (nan when there is none) and the status. Numbers with 9 significant digits.
+/// normal in W (nan when there is none), the normal's standard deviation from the noise in
+/// degrees (Footpoint::normal_sigma_rad; nan when not known) and the status. Numbers with 9 significant digits.
 
 #include "vbic/planning/footpoint.hpp"
 
