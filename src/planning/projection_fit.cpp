@@ -623,7 +623,8 @@ Attempt refine(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const P
 // to nothing between them, are two sheets whatever the noise (one sheet split in two gives a
 // ratio of 1.3, a curved one's uniform spread of heights 1.7, and fills the middle): the
 // front one is kept, as the first surface along the ray, and the half-space behind the
-// midpoint is left out of the fits. Closer modes are the mixture fit's to separate.
+// midpoint is left out of the fits. Closer modes, or a mode that is a compact cluster (outliers
+// in front of a surface), are the mixture fit's to separate.
 std::optional<FarSheetClip> far_twin(const ProjectionContext& ctx, std::vector<int>& run, const Plane& plane,
                                      double R) {
   const auto& P = ctx.index.points();
@@ -706,6 +707,27 @@ std::optional<FarSheetClip> far_twin(const ProjectionContext& ctx, std::vector<i
     return std::nullopt;
   }
   if (std::abs(back.z()) < std::cos(ctx.params.max_incidence_deg * kDeg)) return std::nullopt;
+  // Both modes must be sheets across the ball, not a cluster of outliers in front of one:
+  // each spread in its plane at least half as widely as a uniform disc (variance r²/4 per axis).
+  const Eigen::Matrix3d Fb = frame_from_normal(back);
+  for (int j = 0; j < 2; ++j) {
+    double sw = 0;
+    Eigen::Vector2d m1 = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d m2 = Eigen::Matrix2d::Zero();
+    for (std::size_t k = 0; k < n; ++k) {
+      const bool in_front = e[k] < mid;
+      if (in_front != (j == 0)) continue;
+      const Eigen::Vector2d xy = (Fb.transpose() * d[k]).head<2>();
+      sw += 1;
+      m1 += xy;
+      m2 += xy * xy.transpose();
+    }
+    if (sw < 3) return std::nullopt;
+    m1 /= sw;
+    const Eigen::Matrix2d cov = m2 / sw - m1 * m1.transpose();
+    const double r_ball = 3.0 * R;
+    if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvalues()[0] < 0.125 * r_ball * r_ball) return std::nullopt;
+  }
   const FarSheetClip clip{back, back.dot(o) + mid};
   std::vector<int> front;
   for (int i : run) {
