@@ -3,6 +3,7 @@
 #include "cloud_readers.hpp"
 #include "image_codec.hpp"
 #include "vbic/io/atomic_file.hpp"
+#include "vbic/io/mesh_orientation.hpp"
 #include "vbic/io/triangle_mesh.hpp"
 
 #include <assimp/Importer.hpp>
@@ -16,6 +17,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 
@@ -169,6 +171,12 @@ TriangleMesh load_mesh(const std::filesystem::path& path) {
   if (merger.textured_material) mesh.texture = load_texture(path, scene, merger.texture_name);
   try {
     mesh.validate();
+    // Exported and scanned meshes often wind their faces away from their normals, or come inside
+    // out; contact and culling need them counter-clockwise seen from outside.
+    const MeshOrientation orientation = orient_consistently(mesh);
+    if (orientation.changes()) {
+      std::clog << "note: mesh '" << path.string() << "': " << orientation.summary(mesh.triangles.size()) << '\n';
+    }
   } catch (const std::invalid_argument& e) {
     fail(path, e.what());
   }

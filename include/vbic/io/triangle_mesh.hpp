@@ -29,8 +29,11 @@ struct TriangleMesh {
 
 /// Loads a mesh with assimp (OBJ with MTL and texture images, PLY, STL, glTF/GLB, ...). All
 /// sub-meshes are merged into one; the first diffuse texture found is used (relative paths are
-/// resolved against the mesh file's folder). Missing normals are computed (smooth).
-/// Throws std::runtime_error naming the file and assimp's reason when it cannot be loaded.
+/// resolved against the mesh file's folder). Missing normals are computed (smooth). The faces
+/// are then oriented consistently (io/mesh_orientation.hpp: closed parts outwards, open ones
+/// towards their vertex normals), with a note on std::clog naming the file when that changed any.
+/// Throws std::runtime_error naming the file and the reason when it cannot be loaded (assimp's)
+/// or cannot be oriented consistently (a Möbius-like part, an edge of three or more triangles).
 [[nodiscard]] TriangleMesh load_mesh(const std::filesystem::path& path);
 
 /// Writes `mesh` as Wavefront OBJ with an MTL file and, when it has a texture, a PNG next to
