@@ -1,5 +1,7 @@
 #include "gl_scene.hpp"
 
+#include "vbic/io/mesh_orientation.hpp"
+
 #include <GL/glext.h>
 
 #include <Eigen/Geometry>
@@ -429,7 +431,17 @@ void GlScene::release(const GpuMesh& m) {
   if (m.texture != 0) gl_->DeleteTextures(1, &m.texture);
 }
 
-void GlScene::add_mesh(const io::TriangleMesh& mesh, const geometry::Posed& X_WT) {
+void GlScene::add_mesh(const io::TriangleMesh& given, const geometry::Posed& X_WT) {
+  // Two-sided shading picks the side by the winding (gl_FrontFacing): a mesh wound against its
+  // normals would be lit from behind, and an inside-out closed one culled where it is seen. Such
+  // a mesh is drawn oriented (load_mesh orients files already; this is for meshes made in code).
+  io::TriangleMesh oriented;
+  const io::MeshOrientation orientation = io::analyse_orientation(given);
+  if (orientation.orientable() && orientation.changes()) {
+    oriented = given;
+    (void)io::orient_consistently(oriented);
+  }
+  const io::TriangleMesh& mesh = oriented.triangles.empty() ? given : oriented;
   const std::vector<Eigen::Vector3f> computed = mesh.normals.empty() ? vertex_normals(mesh) : std::vector<Eigen::Vector3f>{};
   const std::vector<Eigen::Vector3f>& normals = mesh.normals.empty() ? computed : mesh.normals;
   const bool textured = !mesh.texture.empty() && !mesh.uvs.empty();

@@ -1,6 +1,7 @@
 #include "vbic/sim/world.hpp"
 
 #include "vbic/geometry/point_cloud.hpp"
+#include "vbic/io/mesh_orientation.hpp"
 
 #include <ode/ode.h>
 
@@ -86,8 +87,13 @@ struct Target {
   dBodyID body = nullptr;  // kinematic: its pose and twist are set, never integrated from forces
   dGeomID geom = nullptr;
   dTriMeshDataID data = nullptr;
+  // ODE's sphere–mesh contact is one-sided: a triangle whose plane has the sphere's centre behind
+  // it gives no contact. An open surface is solid from both sides through a second mesh of the
+  // same triangles wound the other way; closed ones have an inside nothing comes from.
+  dGeomID back_geom = nullptr;
+  dTriMeshDataID back_data = nullptr;
   std::vector<double> vertices;    // ODE keeps pointers into these
-  std::vector<dTriIndex> indices;
+  std::vector<dTriIndex> indices, back_indices;
 };
 
 }  // namespace
@@ -138,6 +144,8 @@ struct World::Impl {
     for (Target& t : targets) {
       dGeomDestroy(t.geom);
       dGeomTriMeshDataDestroy(t.data);
+      if (t.back_geom) dGeomDestroy(t.back_geom);
+      if (t.back_data) dGeomTriMeshDataDestroy(t.back_data);
     }
     if (tip) dGeomDestroy(tip);
     if (contact_joints) dJointGroupDestroy(contact_joints);
@@ -210,6 +218,19 @@ int World::add_target(const io::TriangleMesh& mesh, const geometry::Posed& X_WT)
   t.body = dBodyCreate(s.world);
   dBodySetKinematic(t.body);
   dGeomSetBody(t.geom, t.body);
+  if (!io::analyse_orientation(mesh).closed()) {
+    t.back_indices.reserve(t.indices.size());
+    for (const Eigen::Vector3i& f : mesh.triangles) {
+      t.back_indices.insert(t.back_indices.end(),
+                            {static_cast<dTriIndex>(f[0]), static_cast<dTriIndex>(f[2]), static_cast<dTriIndex>(f[1])});
+    }
+    t.back_data = dGeomTriMeshDataCreate();
+    dGeomTriMeshDataBuildDouble(t.back_data, t.vertices.data(), 3 * sizeof(double),
+                                static_cast<int>(mesh.positions.size()), t.back_indices.data(),
+                                static_cast<int>(t.back_indices.size()), 3 * sizeof(dTriIndex));
+    t.back_geom = dCreateTriMesh(nullptr, t.back_data, nullptr, nullptr, nullptr);
+    dGeomSetBody(t.back_geom, t.body);
+  }
   set_body_pose(t.body, X_WT);
   s.targets.push_back(std::move(t));
   return static_cast<int>(s.targets.size()) - 1;
@@ -308,11 +329,18 @@ void World::Impl::make_contact() {
   constexpr int kMaxContacts = 16;
   dContactGeom found[kMaxContacts];
   for (std::size_t i = 0; i < targets.size(); ++i) {
-    const int n = dCollide(tip, targets[i].geom, kMaxContacts, found, sizeof(dContactGeom));
-    for (int k = 0; k < n; ++k) {
-      if (deepest_target < 0 || found[k].depth > deepest.depth) {
-        deepest = found[k];
-        deepest_target = static_cast<int>(i);
+    // The front first, so that it wins a tie: a tip in front of a surface is pushed out to the
+    // front. From behind only the back mesh finds the tip (ODE skips triangles it is behind),
+    // and in front the back mesh's contacts (triangles near a crease the centre is behind) are
+    // no deeper than the front's, since the front triangle under the tip is the nearest.
+    for (dGeomID geom : {targets[i].geom, targets[i].back_geom}) {
+      if (!geom) continue;
+      const int n = dCollide(tip, geom, kMaxContacts, found, sizeof(dContactGeom));
+      for (int k = 0; k < n; ++k) {
+        if (deepest_target < 0 || found[k].depth > deepest.depth) {
+          deepest = found[k];
+          deepest_target = static_cast<int>(i);
+        }
       }
     }
   }

@@ -356,10 +356,70 @@ TEST_P(RendererOnEachBackend, ClosedMeshesAreCulledOnlyWhereThatChangesNothing) 
   }
 }
 
+// A panel wound away from the camera, its normals towards it (as exported meshes come), or
+// without normals, is shaded as its twin wound towards it; an inside-out closed cube is drawn
+// as the cube, back faces culled or not. (Shaded by the winding alone, the first came out lit
+// from behind: darker.)
+TEST_P(RendererOnEachBackend, AMeshWoundTheOtherWayIsShadedAndCulledAsItsTwin) {
+  const geometry::PinholeIntrinsics K = testing::vga_intrinsics();
+  const auto reversed = [](io::TriangleMesh m) {
+    for (Eigen::Vector3i& t : m.triangles) std::swap(t[1], t[2]);
+    return m;
+  };
+  // Pixels that differ, and by how many grey levels at most (depth in mm).
+  const auto differences = [&](const RenderedView& a, const RenderedView& b) {
+    int differ = 0, worst = 0;
+    for (int v = 0; v < K.height; ++v) {
+      for (int u = 0; u < K.width; ++u) {
+        int d = static_cast<int>(std::lround(1e3 * std::abs(a.depth.at(u, v) - b.depth.at(u, v))));
+        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.colour.pixel(u, v)[c]) - int(b.colour.pixel(u, v)[c])));
+        differ += d > 0 ? 1 : 0;
+        worst = std::max(worst, d);
+      }
+    }
+    return std::pair(differ, worst);
+  };
+  RendererParams params;
+  params.light.direction_W = Eigen::Vector3d(1.0, 0.3, -0.5);  // lights the side the camera sees
+  const Posed X_WC = camera_at({0.0, 0.3, 1.2}, {2.0, 0.0, 1.0});
+  const auto render_one = [&](const io::TriangleMesh& mesh, const Posed& X_WT, const RendererParams& p) {
+    auto renderer = make(p);
+    (void)renderer->add_mesh(mesh, X_WT);
+    return renderer->render(K, X_WC);
+  };
+  io::TriangleMesh quad = testing::make_quad(1.5, testing::checker_texture(256, 16));
+  io::TriangleMesh bare = quad;
+  bare.normals.clear();
+  const Posed X_WQ = facing_camera(Eigen::Vector3d(2.0, 0.0, 1.0), 0.3);
+  const RenderedView original = render_one(quad, X_WQ, params);
+  // Wound away, normals towards the camera: turned back by the renderer, the same image.
+  EXPECT_EQ(differences(original, render_one(reversed(quad), X_WQ, params)).first, 0);
+  // Without normals nothing says which side is out: drawn wound away, shaded as seen; the
+  // triangles' corners come in another order, which moves a few texels by a rounding.
+  const auto [differ, worst] = differences(original, render_one(reversed(bare), X_WQ, params));
+  std::printf("[ info     ] panel wound away, no normals: %d pixels differ, by up to %d grey levels\n", differ, worst);
+  EXPECT_LE(differ, 500);  // 78 when written
+  EXPECT_LE(worst, 2);
+  double grey = 0;
+  for (int u = 300; u < 340; ++u) grey += original.colour.pixel(u, 240)[0];
+  EXPECT_GT(grey / 40, 40.0);  // lit: the light falls on the side the camera sees
+
+  const Posed X_WT = geometry::make_pose(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(),
+                                         Eigen::Vector3d(2.0, 0.0, 1.0));
+  for (const bool cull_closed : {true, false}) {
+    RendererParams p = params;
+    p.cull_closed_meshes = cull_closed;
+    EXPECT_EQ(differences(render_one(make_cube(0.8), X_WT, p), render_one(reversed(make_cube(0.8)), X_WT, p)).first, 0)
+        << "cull " << cull_closed;
+  }
+}
+
 TEST_P(RendererOnEachBackend, ClosedMeshesAreRecognisedAcrossDuplicatedSeamVertices) {
   // The cube with 4 vertices per face, as exporters write per-face normals and uvs, wound
-  // inside out: if (and only if) it is recognised as closed, its near faces are culled as back
-  // faces and the far face shows through, 0.8 m deeper.
+  // inside out. Recognised as one closed part across its seams, it is turned outwards before it
+  // is drawn, so that its near faces are not culled as back faces: the near face is seen, culled
+  // or not. (Not recognised, each triangle would be a part of its own, kept as it is, and the far
+  // face would show through culled, 0.8 m deeper.)
   const io::TriangleMesh shared = make_cube(0.8);
   io::TriangleMesh split;
   for (const Eigen::Vector3i& t : shared.triangles) {
@@ -374,7 +434,7 @@ TEST_P(RendererOnEachBackend, ClosedMeshesAreRecognisedAcrossDuplicatedSeamVerti
     params.cull_closed_meshes = cull_closed;
     auto renderer = make(params);
     (void)renderer->add_mesh(split, geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(2.0, 0.0, 1.0)));
-    EXPECT_NEAR(renderer->render(K, X_WC).depth.at(320, 240), cull_closed ? 2.4 : 1.6, 1e-4) << "cull " << cull_closed;
+    EXPECT_NEAR(renderer->render(K, X_WC).depth.at(320, 240), 1.6, 1e-4) << "cull " << cull_closed;
   }
 }
 

@@ -247,6 +247,41 @@ TEST_F(PressedTool, FrictionHoldsBelowMuNAndSlidesAboveInEveryDirection) {
   }
 }
 
+// An open panel is solid from both sides: the wall pressed from its back, or wound the other way
+// round and pressed from its front, reads the same force and depth as pressed from its front,
+// and the normal points against the tool. (ODE alone let the tip through its back.)
+TEST_F(PressedTool, AnOpenPanelIsSolidFromBothSides) {
+  const double force = 5.0;
+  auto press = [&](const io::TriangleMesh& wall, double turn_rad) {
+    World world(robot_, params_);
+    Posed X_WT = Posed::Identity();
+    X_WT.linear() = Eigen::AngleAxisd(turn_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X_WT.translation() = Eigen::Vector3d(1.0, 0.0, 1.0);
+    world.add_target(wall, X_WT);
+    BodyState start;
+    start.X_WB.translation() = Eigen::Vector3d(1.0 - robot_.tool.X_BE.translation().x(), 0.013, 1.0);
+    world.reset_robot(start, Eigen::VectorXd::Zero(6));
+    Wrenchd push = Wrenchd::Zero();
+    push[3] = force;
+    world.set_disturbance_W(push);
+    for (int k = 0; k < 3000; ++k) world.step();
+    return std::pair(world.contact(), world.body_state().X_WB.translation().x());
+  };
+  io::TriangleMesh reversed = testing::wall_facing_plus_x(2.0, 40);
+  for (Eigen::Vector3i& t : reversed.triangles) std::swap(t[1], t[2]);
+  const auto [front, x_front] = press(testing::wall_facing_plus_x(2.0, 40), std::numbers::pi);
+  const auto [back, x_back] = press(testing::wall_facing_plus_x(2.0, 40), 0.0);  // its back towards the tool
+  const auto [twin, x_twin] = press(reversed, std::numbers::pi);
+  ASSERT_TRUE(front.in_contact);
+  for (const auto& [c, x] : {std::pair(back, x_back), std::pair(twin, x_twin)}) {
+    ASSERT_TRUE(c.in_contact);
+    EXPECT_NEAR(-c.W_E[3], force, 0.02 * force);
+    EXPECT_NEAR(c.penetration_m, front.penetration_m, 1e-9);
+    EXPECT_NEAR(c.n_W.x(), -1.0, 1e-9);
+    EXPECT_NEAR(x, x_front, 1e-9);
+  }
+}
+
 TEST(ContactModel, RejectsEmptyNonFiniteAndHugeInputs) {
   using vbic::testing::kInf;
   using vbic::testing::kNaN;

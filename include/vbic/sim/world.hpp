@@ -77,7 +77,9 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Adds a target mesh (metres, its own frame T) at X_WT; returns its index. Throws
+  /// Adds a target mesh (metres, its own frame T) at X_WT; returns its index. An open mesh (one
+  /// with a boundary edge: a panel, a scan) is solid from both sides, whichever way its faces
+  /// wind; a closed one from outside, where its faces point (io/mesh_orientation.hpp). Throws
   /// std::invalid_argument for an invalid mesh (io::TriangleMesh::validate) or a pose that is not
   /// a finite rigid motion within the simulable range.
   int add_target(const io::TriangleMesh& mesh, const geometry::Posed& X_WT);
