@@ -10,7 +10,7 @@
 namespace vbic::testing {
 
 /// A grid over u ∈ [−a, a], v ∈ [−b, b] of nu × nv cells mapped onto a surface by point(u, v).
-/// Its triangles face ∂v × ∂u: the side contact comes from (ODE's mesh contacts are one-sided).
+/// Its triangles face ∂v × ∂u (an open grid: the simulator makes it solid from both sides).
 [[nodiscard]] io::TriangleMesh grid_mesh(double a, double b, int nu, int nv,
                                          const std::function<Eigen::Vector3d(double u, double v)>& point);
 
