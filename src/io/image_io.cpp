@@ -109,6 +109,23 @@ void check_units(double units_per_metre) {
   }
 }
 
+// A depth file's pixels as stored, which must be of `type` (`expected` says so in the message).
+cv::Mat decode_depth(const std::vector<std::uint8_t>& bytes, const std::filesystem::path& path, int type, const char* expected) {
+  cv::Mat raw;
+  try {
+    raw = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<std::uint8_t*>(bytes.data())),
+                       cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("depth image '" + path.string() + "': cannot decode (" + e.what() + ")");
+  }
+  if (raw.empty()) throw std::runtime_error("depth image '" + path.string() + "': not a readable image");
+  if (raw.type() != type) {
+    throw std::runtime_error("depth image '" + path.string() + "': expected " + expected + ", got " + std::to_string(raw.channels()) +
+                             " channel(s) of " + std::to_string(8 * raw.elemSize1()) + " bits");
+  }
+  return raw;
+}
+
 }  // namespace
 
 RgbImage read_rgb_image(const std::filesystem::path& path) {
@@ -143,19 +160,7 @@ DepthImage read_depth_png(const std::filesystem::path& path, double units_per_me
   check_units(units_per_metre);
   const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
   detail::check_encoded_image(bytes, "depth image '" + path.string() + "'");
-  cv::Mat raw;
-  try {
-    raw = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<std::uint8_t*>(bytes.data())),
-                       cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("depth image '" + path.string() + "': cannot decode (" + e.what() + ")");
-  }
-  if (raw.empty()) throw std::runtime_error("depth image '" + path.string() + "': not a readable image");
-  if (raw.type() != CV_16UC1) {
-    throw std::runtime_error("depth image '" + path.string() + "': expected a single-channel 16-bit image, got " +
-                             std::to_string(raw.channels()) + " channel(s) of " + std::to_string(8 * raw.elemSize1()) +
-                             " bits");
-  }
+  const cv::Mat raw = decode_depth(bytes, path, CV_16UC1, "a single-channel 16-bit image");
   DepthImage depth;
   depth.width = raw.cols;
   depth.height = raw.rows;
@@ -186,19 +191,7 @@ void write_depth_tiff(const std::filesystem::path& path, const DepthImage& depth
 DepthImage read_depth_tiff(const std::filesystem::path& path) {
   const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path);
   if (bytes.empty()) throw std::runtime_error("depth image '" + path.string() + "': empty file; expected a 32-bit float TIFF");
-  cv::Mat raw;
-  try {
-    raw = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<std::uint8_t*>(bytes.data())),
-                       cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("depth image '" + path.string() + "': cannot decode (" + e.what() + ")");
-  }
-  if (raw.empty()) throw std::runtime_error("depth image '" + path.string() + "': not a readable image");
-  if (raw.type() != CV_32FC1) {
-    throw std::runtime_error("depth image '" + path.string() + "': expected a single-channel 32-bit float image, got " +
-                             std::to_string(raw.channels()) + " channel(s) of " + std::to_string(8 * raw.elemSize1()) +
-                             " bits");
-  }
+  const cv::Mat raw = decode_depth(bytes, path, CV_32FC1, "a single-channel 32-bit float image");
   DepthImage depth;
   depth.width = raw.cols;
   depth.height = raw.rows;

@@ -13,10 +13,7 @@
 #include <unordered_map>
 
 namespace vbic::io {
-namespace {
 
-// Vertices that share a position up to 1e-6 of the mesh's size count as one: uv seams and poles
-// duplicate them, and written files round them.
 std::vector<int> weld_by_position(const TriangleMesh& mesh) {
   Eigen::Vector3f lo = mesh.positions.front(), hi = lo;
   for (const Eigen::Vector3f& p : mesh.positions) {
@@ -38,12 +35,14 @@ std::vector<int> weld_by_position(const TriangleMesh& mesh) {
   for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
     Cell c;
     for (int k = 0; k < 3; ++k) {
-      c[static_cast<std::size_t>(k)] = std::llround((static_cast<double>(mesh.positions[i][k]) - lo[k]) / cell);
+      c[static_cast<std::size_t>(k)] = std::llround((mesh.positions[i][k] - lo[k]) / cell);
     }
     weld[i] = first_in_cell.try_emplace(c, static_cast<int>(i)).first->second;
   }
   return weld;
 }
+namespace {
+
 
 // An undirected edge and the triangles along it, each with the direction it runs the edge in.
 struct EdgeUse {

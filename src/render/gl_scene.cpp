@@ -196,32 +196,10 @@ Eigen::Matrix4d projection_matrix(const geometry::PinholeIntrinsics& K, const Cl
 }
 
 bool is_closed_surface(const io::TriangleMesh& mesh) {
-  // Weld positions to a grid of 1e-6 of the mesh's size: uv seams and poles duplicate the
-  // vertices of a closed surface, not always bit for bit. Welding errs towards "open" (two copies
-  // rounded into neighbouring cells), which merely keeps culling off, or closes a crack narrower
-  // than a micrometre per metre, which no pixel sees through.
-  Eigen::Vector3f lo = mesh.positions.front(), hi = lo;
-  for (const Eigen::Vector3f& p : mesh.positions) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double cell = std::max(1e-6 * static_cast<double>((hi - lo).norm()), 1e-12);
-  using Cell = std::array<std::int64_t, 3>;
-  struct CellHash {
-    std::size_t operator()(const Cell& c) const {
-      std::uint64_t h = 1469598103934665603ull;  // FNV-1a
-      for (const std::int64_t x : c) h = (h ^ static_cast<std::uint64_t>(x)) * 1099511628211ull;
-      return static_cast<std::size_t>(h);
-    }
-  };
-  std::unordered_map<Cell, int, CellHash> first_in_cell;
-  first_in_cell.reserve(mesh.positions.size());
-  std::vector<int> weld(mesh.positions.size());
-  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-    Cell c;
-    for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)] = std::llround((mesh.positions[i][k] - lo[k]) / cell);
-    weld[i] = first_in_cell.try_emplace(c, static_cast<int>(i)).first->second;
-  }
+  // Welded (io/mesh_orientation.hpp): uv seams and poles duplicate the vertices of a closed
+  // surface. Welding errs towards "open", which merely keeps culling off, or closes a crack
+  // narrower than a micrometre per metre, which no pixel sees through.
+  const std::vector<int> weld = io::weld_by_position(mesh);
   // Directed edges a→b: each must occur once and its reverse once.
   std::unordered_map<std::uint64_t, int> directed;
   directed.reserve(3 * mesh.triangles.size());

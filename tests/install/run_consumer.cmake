@@ -10,3 +10,13 @@ run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${CONSUMER_BUILD} -G ${GENERATOR}
     -DCMAKE_PREFIX_PATH=${PREFIX} -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build ${CONSUMER_BUILD})
 run(${CONSUMER_BUILD}/consumer)
+run(${CONSUMER_BUILD}/runtime_consumer)
+# The runtime's consumer needs no simulator: nothing of ODE, OSMesa, EGL or assimp in its link line.
+execute_process(COMMAND ldd ${CONSUMER_BUILD}/runtime_consumer OUTPUT_VARIABLE linked RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "ldd failed on runtime_consumer")
+endif()
+string(REGEX MATCHALL "[^\n]*(libode|OSMesa|libEGL|libassimp|vbic_sim|vbic_render|vbic_scenario)[^\n]*" simulator "${linked}")
+if(simulator)
+  message(FATAL_ERROR "runtime_consumer links the simulator:\n${simulator}")
+endif()

@@ -34,6 +34,12 @@ struct MeshOrientation {
   [[nodiscard]] std::string summary(std::size_t triangle_count) const;
 };
 
+/// For each vertex, the first vertex at the same position up to 1e-6 of the mesh's diagonal (a
+/// grid of that cell size): uv seams and poles duplicate a surface's vertices, not always bit for
+/// bit. Welding errs towards keeping two copies apart (rounded into neighbouring cells) or joins
+/// vertices closer than a micrometre per metre. `mesh` must have a vertex.
+[[nodiscard]] std::vector<int> weld_by_position(const TriangleMesh& mesh);
+
 /// Finds how to orient `mesh` consistently: within a part every shared edge is traversed once in
 /// each direction (a breadth-first pass from each part's first triangle), then each part as a
 /// whole faces outwards: a closed part by its signed volume (> 0), an open one by its vertex
