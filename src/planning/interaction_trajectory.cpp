@@ -158,6 +158,39 @@ InteractionTrajectory::InteractionTrajectory(std::vector<double> theta,
   for (const auto& r : R) q_WD_.emplace_back(*r);
 }
 
+InteractionTrajectory::InteractionTrajectory(std::vector<double> theta, const std::vector<Footpoint>& footpoints,
+                                             const ThetaProfile& f_d_N, const std::vector<Eigen::Matrix3d>& R_WD,
+                                             const InteractionParams& params)
+    : InteractionTrajectory(std::move(theta), footpoints, f_d_N, constant_profile(0.0), params) {
+  const double k_t = params.stiffness_tangential_N_per_m;
+  if (!std::isfinite(k_t) || k_t <= 0.0) {
+    throw std::invalid_argument("InteractionTrajectory: expected stiffness_tangential_N_per_m finite and > 0 "
+                                "with given rotations, got " + num(k_t));
+  }
+  if (R_WD.size() != footpoints.size()) {
+    throw std::invalid_argument("InteractionTrajectory: expected one R_WD per footpoint (" +
+                                std::to_string(footpoints.size()) + "), got " + std::to_string(R_WD.size()));
+  }
+  const std::size_t n = footpoints.size();
+  n_WF_.resize(n);
+  o_D_.resize(n);
+  degenerate_.clear();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Matrix3d& R = R_WD[k];
+    if (!R.allFinite() || !(R.transpose() * R).isIdentity(1e-6) || std::abs(R.determinant() - 1.0) > 1e-6) {
+      throw std::invalid_argument("InteractionTrajectory: R_WD[" + std::to_string(k) + "] is not a rotation matrix");
+    }
+    n_WF_[k] = footpoints[k].n_WF.normalized();
+    const Eigen::Vector3d push_D = R.transpose() * -n_WF_[k];  // the force's direction, in D
+    if (push_D.x() <= 1e-6) {
+      throw std::invalid_argument("InteractionTrajectory: R_WD[" + std::to_string(k) +
+                                  "]'s tool axis is 90 degrees or more off the normal");
+    }
+    o_D_[k] = f_d_[k] * Eigen::Vector3d(push_D.x() / stiffness_, push_D.y() / k_t, push_D.z() / k_t);
+    q_WD_[k] = Eigen::Quaterniond(R);
+  }
+}
+
 Eigen::Matrix3d InteractionTrajectory::sample_R_WD(std::size_t k) const {
   if (k >= q_WD_.size()) {
     throw std::invalid_argument("InteractionTrajectory::sample_R_WD: expected k < " +
@@ -187,6 +220,7 @@ DesiredState InteractionTrajectory::at(double t) const {
   out.f_d = lerp(f_d_[k], f_d_[k1]);
   out.delta_off = out.f_d / stiffness_;               // (8)
   out.p_WF = lerp(p_WF_[k], p_WF_[k1]);
+  if (!o_D_.empty()) return at_given_rotations(out, k, k1, u, R_WD);
   out.n_W = -R_WD.col(0);                             // x̂_D = −n̂_p
   out.X_WD.linear() = R_WD;
   out.X_WD.translation() = out.p_WF - out.delta_off * out.n_W;  // (7)
@@ -207,6 +241,28 @@ DesiredState InteractionTrajectory::at(double t) const {
 
   out.F_D.tail<3>() = Eigen::Vector3d(out.f_d, 0.0, 0.0);
   out.F_D_W.tail<3>() = out.f_d * R_WD.col(0);
+  return out;
+}
+
+DesiredState InteractionTrajectory::at_given_rotations(DesiredState out, std::size_t k, std::size_t k1, double u,
+                                                       const Eigen::Matrix3d& R_WD) const {
+  const Eigen::Vector3d n_mix = n_WF_[k] + u * (n_WF_[k1] - n_WF_[k]);
+  out.n_W = n_mix.norm() > 1e-9 ? Eigen::Vector3d(n_mix.normalized()) : n_WF_[k];
+  const Eigen::Vector3d o_D = o_D_[k] + u * (o_D_[k1] - o_D_[k]);
+  out.delta_off = out.f_d / stiffness_;
+  out.X_WD.linear() = R_WD;
+  out.X_WD.translation() = out.p_WF + R_WD * o_D;
+  const auto& s_table = timing_.arc_length_table();
+  const double ds = s_table[k1] - s_table[k];
+  const double u_dot = ds > 0.0 ? timing_.speed_at(out.t) / ds : 0.0;
+  Eigen::Quaterniond q_rel = q_WD_[k].conjugate() * q_WD_[k1];
+  if (q_rel.w() < 0.0) q_rel.coeffs() *= -1.0;
+  const Eigen::AngleAxisd aa(q_rel);
+  const Eigen::Vector3d w_W = q_WD_[k] * (aa.angle() * aa.axis()) * u_dot;
+  out.V_WD_W.head<3>() = w_W;
+  out.V_WD_W.tail<3>() = u_dot * (p_WF_[k1] - p_WF_[k] + R_WD * (o_D_[k1] - o_D_[k])) + w_W.cross(R_WD * o_D);
+  out.F_D_W.tail<3>() = -out.f_d * out.n_W;
+  out.F_D.tail<3>() = R_WD.transpose() * out.F_D_W.tail<3>();
   return out;
 }
 

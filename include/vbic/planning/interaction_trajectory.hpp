@@ -46,6 +46,10 @@ struct InteractionParams {
   /// scenario::normal_stiffness_N_per_m(gains)): any other value presses with another force.
   /// No default, so that two defaults cannot disagree.
   double stiffness_x_N_per_m = std::numeric_limits<double>::quiet_NaN();
+  /// K_t,y = K_t,z, the tangential stiffness in contact, N/m (> 0). Read only by the
+  /// constructor that is given the sample rotations (a tool tilted off the normal), where the
+  /// offset must press along the normal through an anisotropic spring.
+  double stiffness_tangential_N_per_m = std::numeric_limits<double>::quiet_NaN();
   TimingParams timing;
 };
 
@@ -100,6 +104,18 @@ class InteractionTrajectory {
                         const ThetaProfile& f_d_N, const ThetaProfile& roll_rad,
                         const InteractionParams& params);
 
+  /// The same with the sample rotations R_WD,k given (e.g. chosen inside the wrench envelope,
+  /// autonomy/contact_attitude.hpp): the tool axis x̂_D,k may deviate from −n̂_k (by less than
+  /// 90°). Then n̂_p(t) is the footpoints' normal interpolated (not −x̂_D), and the offset is the
+  /// one through which the spring K = diag(K_t,x, K_t,y, K_t,y) in D presses f_d along −n̂:
+  /// p_WD = γ_p + R_WD o_D, o_D = f_d K⁻¹ R_WDᵀ (−n̂) (linear in arc length between samples);
+  /// with x̂_D = −n̂ this is eq. (7). F_D is f_d along −n̂. Throws as the constructor above, and
+  /// for a size mismatch, a matrix that is not a rotation, a tool axis 90° or more off the
+  /// normal, or a tangential stiffness that is not finite and > 0.
+  InteractionTrajectory(std::vector<double> theta, const std::vector<Footpoint>& footpoints,
+                        const ThetaProfile& f_d_N, const std::vector<Eigen::Matrix3d>& R_WD,
+                        const InteractionParams& params);
+
   [[nodiscard]] double duration() const { return timing_.duration(); }
   [[nodiscard]] const PathTiming& timing() const { return timing_; }
   [[nodiscard]] std::size_t size() const { return theta_.size(); }
@@ -114,12 +130,17 @@ class InteractionTrajectory {
   [[nodiscard]] const std::vector<std::size_t>& degenerate_samples() const { return degenerate_; }
 
  private:
+  [[nodiscard]] DesiredState at_given_rotations(DesiredState out, std::size_t k, std::size_t k1, double u,
+                                                const Eigen::Matrix3d& R_WD) const;
+
   std::vector<double> theta_;
   std::vector<Eigen::Vector3d> p_WF_;
   std::vector<Eigen::Quaterniond> q_WD_;
   std::vector<double> f_d_;
   double stiffness_;
   std::vector<std::size_t> degenerate_;
+  std::vector<Eigen::Vector3d> n_WF_;   ///< given rotations only: the footpoints' normals
+  std::vector<Eigen::Vector3d> o_D_;    ///< given rotations only: the offsets in D
   PathTiming timing_;
 };
 
