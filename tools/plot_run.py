@@ -5,6 +5,8 @@
   camera.png      estimated vs true camera position during the scan (Fig. 8)
   force.png       normal force vs desired force during contact and slide
   tank.png        the energy tank, the spring and the kinetic energy over the mission
+  margin.png      the plan's worst-case rotor margin along the path (envelope.csv), beside the
+                  force along the same arc length, and the allocation scale in contact
 
 Usage: plot_run.py RUN_DIR
 Each figure is written to a temporary file and renamed, so a figure is never half-written.
@@ -110,6 +112,47 @@ def camera_figure(run, out):
     save(fig, out, "camera.png")
 
 
+def margin_figure(run, out):
+    """The wrench envelope along the path: the plan's margin (chosen and nominal attitude), the
+    tool's tilt and roll, and, from log.csv, the force and the allocation scale over the slide."""
+    path = os.path.join(run, "envelope.csv")
+    if not os.path.exists(path):
+        return
+    env = list(csv.DictReader(open(path)))
+    s = np.array([float(r["arc_length_m"]) for r in env])
+    fig, (ax_m, ax_f) = plt.subplots(1, 2, figsize=(12, 4), dpi=100)
+    ax_m.plot(s, [float(r["margin_N"]) for r in env], label="planned attitude")
+    ax_m.plot(s, [float(r["nominal_margin_N"]) for r in env], "--", label="nominal (normal, user's roll)")
+    ax_m.axhline(0.25, color="tab:red", lw=0.8, ls=":", label="asked minimum")
+    ax_m.set_xlabel("arc length along the path (m)")
+    ax_m.set_ylabel("worst-case rotor margin (N)")
+    ax_a = ax_m.twinx()
+    ax_a.plot(s, [float(r["tilt_deg"]) for r in env], color="0.5", lw=0.8, label="tilt (deg)")
+    ax_a.plot(s, [float(r["normal_pitch_deg"]) for r in env], color="0.7", lw=0.8, ls="-.", label="normal's pitch (deg)")
+    ax_a.set_ylabel("deg")
+    ax_m.legend(fontsize=8, loc="lower left")
+    ax_a.legend(fontsize=8, loc="lower right")
+    ax_m.set_title("plan: wrench envelope margin")
+    log = os.path.join(run, "log.csv")
+    if os.path.exists(log):
+        rows = [r for r in csv.DictReader(open(log)) if r["phase"] == "slide"]
+        if rows:
+            t = np.array([float(r["t"]) for r in rows])
+            ax_f.plot(t, [float(r["normal_force"]) for r in rows], label="normal force (true)")
+            ax_f.plot(t, [float(r["desired_force"]) for r in rows], "--", label="f_d")
+            ax_s = ax_f.twinx()
+            ax_s.plot(t, [float(r["allocation_scale"]) for r in rows], color="tab:red", lw=0.8, label="allocation scale")
+            ax_s.set_ylim(0, 1.05)
+            ax_s.set_ylabel("allocation scale")
+            ax_f.set_xlabel("time (s)")
+            ax_f.set_ylabel("force (N)")
+            ax_f.legend(fontsize=8, loc="lower left")
+            ax_s.legend(fontsize=8, loc="lower right")
+            ax_f.set_title("slide: force and allocation")
+    fig.tight_layout()
+    save(fig, out, "margin.png")
+
+
 def log_figures(run, out):
     path = os.path.join(run, "log.csv")
     if not os.path.exists(path):
@@ -154,6 +197,7 @@ def main():
     projection_figure(run, out)
     camera_figure(run, out)
     log_figures(run, out)
+    margin_figure(run, out)
 
 
 if __name__ == "__main__":

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Every name a mission writes at the top of its folder (docs/scenario.md, "Outputs").
-constexpr std::array<const char*, 9> kRunEntries = {"metrics.json", "log.csv", "projected.csv",
+constexpr std::array<const char*, 10> kRunEntries = {"metrics.json", "log.csv", "projected.csv", "envelope.csv",
                                                    "map.ply", "dense.ply", "trajectory_true.txt",
                                                    "trajectory_estimated.txt", "frames", "figures"};
 

@@ -43,6 +43,7 @@ constexpr Range kControlRate{10, 2000, "Hz"};   // what the flight loop takes
 constexpr Range kCameraRate{0.1, 100, "Hz"};    // a real camera's; each frame is rendered
 constexpr Range kStandoff{0.1, 100, "m"};
 constexpr Range kScanSpeed{0.01, 2, "m/s"};
+constexpr Range kMaxTilt{0, 30, "deg"};          // well inside any friction cone worth sliding on
 constexpr Range kSlideSpeed{0.001, 1, "m/s"};
 constexpr Range kMaxAccel{0.001, 10, "m/s²"};
 constexpr Range kApproachSpeed{0.001, 1, "m/s"};
@@ -294,7 +295,7 @@ class ScenarioParser : public detail::YamlReader {
 
   void curve(const YAML::Node& node, ScenarioFile::Curve& c) const {
     check_map(node, "curve", {"spec", "origin", "direction", "up", "samples", "roll_deg", "method", "smoothing_m",
-                              "bridge_gaps_m"});
+                              "bridge_gaps_m", "max_tilt_deg"});
     if (const YAML::Node s = node["spec"]) c.spec = text(s, "spec");
     if (!node["origin"]) fail(node, "curve: missing 'origin'");
     c.origin_W = position(node["origin"], "origin");
@@ -302,7 +303,12 @@ class ScenarioParser : public detail::YamlReader {
     if (c.direction_W.norm() < 1e-9) fail(node["direction"], "'direction': expected a non-zero vector");
     if (const YAML::Node u = node["up"]) c.up_W = vector<3>(u, "up");
     whole(node, "samples", c.samples, kSamples);
-    any_number(node, "roll_deg", c.roll_deg);
+    if (const YAML::Node r = node["roll_deg"]; r && r.IsScalar() && r.Scalar() == "free") {
+      c.roll_free = true;
+    } else {
+      any_number(node, "roll_deg", c.roll_deg);
+    }
+    ranged(node, "max_tilt_deg", c.max_tilt_deg, kMaxTilt);
     choice(node, "method", c.method, {"fit", "dp", "dp_full"});
     positive(node, "smoothing_m", c.smoothing_m, true);
     positive(node, "bridge_gaps_m", c.bridge_gaps_m, true);
@@ -447,6 +453,7 @@ class ScenarioChecker {
     if (s.curve.up_W && !s.curve.up_W->allFinite()) fail("curve.up", "expected three finite numbers, got " + vector_text(*s.curve.up_W));
     whole("curve.samples", s.curve.samples, kSamples);
     finite("curve.roll_deg", s.curve.roll_deg);
+    ranged("curve.max_tilt_deg", s.curve.max_tilt_deg, kMaxTilt);
     choice("curve.method", s.curve.method, {"fit", "dp", "dp_full"});
     non_negative("curve.smoothing_m", s.curve.smoothing_m);
     non_negative("curve.bridge_gaps_m", s.curve.bridge_gaps_m);

@@ -24,6 +24,7 @@
 #include "vbic/planning/projection_table.hpp"
 #include "vbic/render/camera_rig.hpp"
 #include "vbic/render/renderer_backend.hpp"
+#include "vbic/autonomy/contact_attitude.hpp"
 #include "vbic/autonomy/default_gains.hpp"
 #include "vbic/autonomy/imu_rest_calibration.hpp"
 #include "vbic/autonomy/interaction_setpoint.hpp"
@@ -41,6 +42,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <fstream>
 #include <map>
@@ -99,6 +101,12 @@ constexpr double kSettledS = 0.3;
 // The force is judged on its mean over this window, as a force/torque sensor's reading is filtered.
 constexpr double kForceWindowS = 0.05;
 constexpr double kMaxSettleS = 3.0;
+// The plan's wrench envelope (autonomy/contact_attitude.hpp): a path whose worst-case rotor
+// margin falls below kMinRotorMarginN anywhere is infeasible; the nominal attitude is kept where
+// it has kComfortRotorMarginN; declared wind gusts count as kWindSigmas σ in any direction.
+constexpr double kMinRotorMarginN = 0.25;
+constexpr double kComfortRotorMarginN = 1.5;
+constexpr double kWindSigmas = 3.0;
 
 // Seconds at rest before take-off in which the IMU's biases are measured (state_source visual).
 constexpr double kImuCalibrationS = 2.0;
@@ -114,6 +122,11 @@ class Mission {
   std::optional<PhaseFailure> build_map();
   void build_dense_cloud();
   std::optional<PhaseFailure> plan();
+  [[nodiscard]] autonomy::ContactAttitudePlan plan_attitude(const std::vector<double>& theta,
+                                                            const std::vector<planning::Footpoint>& footpoints,
+                                                            const std::function<double(double)>& f_d) const;
+  void write_envelope_table(const std::vector<double>& theta, const std::vector<planning::Footpoint>& footpoints,
+                            const autonomy::ContactAttitudePlan& attitude) const;
   std::optional<PhaseFailure> rescan_holes();
   std::optional<PhaseFailure> approach();
   std::optional<PhaseFailure> slide();

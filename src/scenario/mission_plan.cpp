@@ -71,16 +71,94 @@ std::optional<PhaseFailure> Mission::plan() {
   ip.stiffness_x_N_per_m = normal_stiffness_N_per_m(contact_gains_);  // the offset the controller will press with
   ip.timing.speed_mps = sc_.timing.slide_speed_mps;
   ip.timing.max_accel_mps2 = sc_.timing.max_accel_mps2;
-  trajectory_.emplace(theta, footpoints,
-                      [=](double th) { return th1 > th0 ? f0 + (f1 - f0) * (th - th0) / (th1 - th0) : f0; },
-                      planning::constant_profile(sc_.curve.roll_deg * kDeg), ip);
-  char line[200];
+  const auto f_d = [=](double th) { return th1 > th0 ? f0 + (f1 - f0) * (th - th0) / (th1 - th0) : f0; };
+  trajectory_.emplace(theta, footpoints, f_d, planning::constant_profile(sc_.curve.roll_deg * kDeg), ip);
+  // The wrench envelope: every sample's attitude checked (and, where the nominal one is short of
+  // margin, chosen) before the vehicle leaves for the contact (autonomy/contact_attitude.hpp).
+  const autonomy::ContactAttitudePlan attitude = plan_attitude(theta, footpoints, f_d);
+  write_envelope_table(theta, footpoints, attitude);
+  if (attitude.first_infeasible) {
+    const std::size_t k = *attitude.first_infeasible;
+    char why[240];
+    std::snprintf(why, sizeof why,
+                  "sample %zu (theta %.4g) is outside the wrench envelope: rotor %d runs into its %s thrust (worst-case "
+                  "margin %.2f N, nominal attitude %.2f N, asked %.2f N)",
+                  k, theta[k], attitude.infeasible_rotor + 1, attitude.infeasible_at_upper ? "maximum" : "minimum",
+                  attitude.margin_N[k], attitude.nominal_margin_N[k], kMinRotorMarginN);
+    report({"plan", "infeasible", why, t0, t0});
+    say(std::string("plan: ") + why);
+    return PhaseFailure{"infeasible", why};
+  }
+  if (attitude.deviates) {
+    ip.stiffness_tangential_N_per_m = contact_gains_.stiffness.K_t(1, 1);
+    trajectory_.emplace(theta, footpoints, f_d, attitude.R_WD, ip);
+  }
+  char line[320];
   std::snprintf(line, sizeof line,
                 "%zu footpoints ok (%d from the dense cloud, %d bridged), RMS error %.1f mm, normals %.1f deg; slide %.1f s",
                 footpoints.size(), filled, bridged, 1e3 * m.footpoint_rmse_m, m.normal_mean_err_deg, trajectory_->duration());
+  if (attitude.deviates) {
+    const double min_margin = *std::min_element(attitude.margin_N.begin(), attitude.margin_N.end());
+    const double min_nominal = *std::min_element(attitude.nominal_margin_N.begin(), attitude.nominal_margin_N.end());
+    const double max_tilt = *std::max_element(attitude.tilt_rad.begin(), attitude.tilt_rad.end());
+    const auto [lo, hi] = std::minmax_element(attitude.roll_rad.begin(), attitude.roll_rad.end());
+    const std::size_t used = std::strlen(line);
+    std::snprintf(line + used, sizeof line - used,
+                  "; attitude chosen inside the wrench envelope: rotor margin >= %.2f N (nominal %.2f N), tilt <= %.1f deg, "
+                  "roll %+.0f..%+.0f deg",
+                  min_margin, min_nominal, max_tilt / kDeg, *lo / kDeg, *hi / kDeg);
+  }
   report({"plan", "ok", line, t0, t0});
   say(std::string("plan: ") + line);
   return std::nullopt;
+}
+
+// Per footpoint: its normal, f_d, the nominal frame and a bound of the centre of mass'
+// acceleration there (the slide's ramp plus v² times the path's curvature at the sample).
+autonomy::ContactAttitudePlan Mission::plan_attitude(const std::vector<double>& theta,
+                                                     const std::vector<planning::Footpoint>& footpoints,
+                                                     const std::function<double(double)>& f_d) const {
+  std::vector<autonomy::ContactSample> samples(footpoints.size());
+  const double v = sc_.timing.slide_speed_mps;
+  for (std::size_t k = 0; k < footpoints.size(); ++k) {
+    autonomy::ContactSample& s = samples[k];
+    s.n_W = footpoints[k].n_WF.normalized();
+    s.f_d_N = f_d(theta[k]);
+    s.R_WD_nominal = trajectory_->sample_R_WD(k);
+    double curvature = 0;
+    if (k > 0 && k + 1 < footpoints.size()) {
+      const Eigen::Vector3d a = footpoints[k - 1].p_WF, b = footpoints[k].p_WF, c = footpoints[k + 1].p_WF;
+      const double abc = (b - a).norm() * (c - b).norm() * (c - a).norm();
+      if (abc > 1e-12) curvature = 2.0 * (b - a).cross(c - a).norm() / abc;  // of the circle through the three
+    }
+    s.accel_mps2 = std::min(1e3, sc_.timing.max_accel_mps2 + v * v * curvature);
+  }
+  autonomy::ContactAttitudeParams p;
+  p.roll_free = sc_.curve.roll_free;
+  p.max_tilt_rad = sc_.curve.max_tilt_deg * kDeg;
+  p.friction = sc_.target.friction;
+  p.disturbance_N = kWindSigmas * sc_.noise.wind_gust_N;
+  p.min_margin_N = kMinRotorMarginN;
+  p.comfort_margin_N = kComfortRotorMarginN;
+  return autonomy::plan_contact_attitude(robot_, samples, p);
+}
+
+// envelope.csv: the plan's margin along the path (tools/plot_run.py draws it beside the force).
+void Mission::write_envelope_table(const std::vector<double>& theta, const std::vector<planning::Footpoint>& footpoints,
+                                   const autonomy::ContactAttitudePlan& a) const {
+  std::vector<Eigen::Vector3d> p(footpoints.size());
+  for (std::size_t k = 0; k < p.size(); ++k) p[k] = footpoints[k].p_WF;
+  const std::vector<double> s = planning::cumulative_chord_length(p);
+  io::write_file_atomically(options_.out_dir / "envelope.csv", [&](std::ostream& out) {
+    out << "k,theta,arc_length_m,normal_pitch_deg,margin_N,nominal_margin_N,worst_rotor,tilt_deg,roll_deg\n";
+    char row[200];
+    for (std::size_t k = 0; k < theta.size(); ++k) {
+      const double pitch = std::asin(std::clamp(footpoints[k].n_WF.normalized().z(), -1.0, 1.0)) / kDeg;
+      std::snprintf(row, sizeof row, "%zu,%.9g,%.6f,%.3f,%.4f,%.4f,%d,%.3f,%.3f\n", k, theta[k], s[k] - s.front(), pitch,
+                    a.margin_N[k], a.nominal_margin_N[k], a.worst_rotor[k] + 1, a.tilt_rad[k] / kDeg, a.roll_rad[k] / kDeg);
+      out << row;
+    }
+  });
 }
 
 // A closer look at each hole the curve fell into: the vehicle flies level to face it along the

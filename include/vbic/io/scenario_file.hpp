@@ -84,6 +84,8 @@ struct ScenarioFile {
     std::optional<Eigen::Vector3d> up_W;
     int samples = 100;
     double roll_deg = 0.0;      ///< ϕ_des of R_D (Sec. II-D; the equation has no number)
+    bool roll_free = false;     ///< `roll_deg: free`: the planner turns the tool about its axis inside the wrench envelope
+    double max_tilt_deg = 10.0; ///< how far the planner may tilt the tool axis off the normal, [0, 30]
     std::string method = "fit";
     double smoothing_m = 0.01;  ///< σ of the footpoints' smoothing along the path (0: none)
     double bridge_gaps_m = 0.0; ///< fill runs of failed footpoints up to this long from their neighbours (0: any failure stops)
