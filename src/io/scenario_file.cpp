@@ -305,8 +305,9 @@ class ScenarioParser : public detail::YamlReader {
     whole(node, "samples", c.samples, kSamples);
     if (const YAML::Node r = node["roll_deg"]; r && r.IsScalar() && r.Scalar() == "free") {
       c.roll_free = true;
-    } else {
+    } else if (r) {
       any_number(node, "roll_deg", c.roll_deg);
+      c.roll_free = false;  // the user fixed it
     }
     ranged(node, "max_tilt_deg", c.max_tilt_deg, kMaxTilt);
     choice(node, "method", c.method, {"fit", "dp", "dp_full"});

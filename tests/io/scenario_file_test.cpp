@@ -133,6 +133,30 @@ TEST(ScenarioFile, ValuesOutsidePhysicalRangesAreRefused) {
   EXPECT_EQ(error_of(kMinimal + "camera: {rate_hz: 30}\nscan: {speed_mps: 0.3}\ngains: {control_rate_hz: 500}\n"), "");
 }
 
+// The attitude keys of the plan's wrench envelope: `roll_deg: free` or a number, a tilt bound.
+TEST(ScenarioFile, RollMayBeLeftFreeAndTheTiltIsBounded) {
+  const std::string base =
+      "target:\n"
+      "  mesh: " + std::filesystem::absolute("data/targets/board/board.obj").string() + "\n"
+      "  bounding_box: {centre: [1.5, 0, 1.5], size: [0.2, 1, 1]}\n";
+  const auto load = [&](const std::string& curve) {
+    const auto path = scratch_file();
+    std::ofstream(path) << base << curve;
+    return load_scenario_file(path);
+  };
+  const ScenarioFile fixed = load("curve: {origin: [0.8, 0, 1.5], roll_deg: 15}\n");
+  EXPECT_FALSE(fixed.curve.roll_free);
+  EXPECT_DOUBLE_EQ(fixed.curve.roll_deg, 15.0);
+  EXPECT_DOUBLE_EQ(fixed.curve.max_tilt_deg, 10.0);
+  EXPECT_TRUE(load("curve: {origin: [0.8, 0, 1.5]}\n").curve.roll_free);  // not given: free
+  const ScenarioFile free = load("curve: {origin: [0.8, 0, 1.5], roll_deg: free, max_tilt_deg: 5}\n");
+  EXPECT_TRUE(free.curve.roll_free);
+  EXPECT_DOUBLE_EQ(free.curve.max_tilt_deg, 5.0);
+  expect_error(base + "curve: {origin: [0.8, 0, 1.5], max_tilt_deg: 45}\n",
+               "line 4: 'max_tilt_deg': expected a number in [0, 30] deg, got 45");
+  expect_error(base + "curve: {origin: [0.8, 0, 1.5], roll_deg: loose}\n", "roll_deg");
+}
+
 // yaml-cpp keeps the first of two equal keys and ignores a second document: both were taken
 // silently. Each is refused with the key and both lines.
 TEST(ScenarioFile, DuplicateKeysAndSecondDocumentsAreRefused) {

@@ -199,6 +199,78 @@ TEST(InteractionTrajectory, TwistMatchesFiniteDifferences) {
   }
 }
 
+// Given rotations: the sample frames of the roll-based trajectory reproduce it.
+TEST(InteractionTrajectory, GivenNominalRotationsReproduceTheRollTrajectory) {
+  const SphereCase c = sphere_case(30);
+  InteractionParams params = kParams;
+  params.stiffness_tangential_N_per_m = 400.0;
+  const InteractionTrajectory nominal(c.theta, c.footpoints, kForce, constant_profile(0.0), params);
+  std::vector<Eigen::Matrix3d> R;
+  for (std::size_t k = 0; k < nominal.size(); ++k) R.push_back(nominal.sample_R_WD(k));
+  const InteractionTrajectory given(c.theta, c.footpoints, kForce, R, params);
+  for (double t = 0; t <= nominal.duration(); t += nominal.duration() / 97) {
+    const DesiredState a = nominal.at(t), b = given.at(t);
+    EXPECT_LT((a.X_WD.matrix() - b.X_WD.matrix()).norm(), 1e-9) << t;
+    EXPECT_LT((a.V_WD_W - b.V_WD_W).norm(), 1e-9) << t;
+  }
+}
+
+// A tool tilted 10° off the normal: with the tip held on the surface, the spring
+// K = diag(K_x, K_t, K_t) in D still pushes exactly f_d along −n̂ (no tangential push that
+// would drag the tip off the path), and the twist is the pose's derivative.
+TEST(InteractionTrajectory, TiltedToolPressesAlongTheNormal) {
+  const SphereCase c = sphere_case(30);
+  InteractionParams params = kParams;
+  params.stiffness_x_N_per_m = 60.0;
+  params.stiffness_tangential_N_per_m = 400.0;
+  const InteractionTrajectory nominal(c.theta, c.footpoints, kForce, constant_profile(0.0), params);
+  std::vector<Eigen::Matrix3d> R;
+  for (std::size_t k = 0; k < nominal.size(); ++k) {
+    R.push_back(Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix() * nominal.sample_R_WD(k));
+  }
+  const InteractionTrajectory tilted(c.theta, c.footpoints, kForce, R, params);
+  const Eigen::Matrix3d K = Eigen::Vector3d(60.0, 400.0, 400.0).asDiagonal();
+  for (std::size_t k = 0; k < tilted.size(); ++k) {
+    const double t = time_at_arc_length(tilted.timing(), tilted.timing().arc_length_table()[k]);
+    const DesiredState d = tilted.at(t);
+    const Eigen::Matrix3d& R_WD = d.X_WD.linear();
+    EXPECT_NEAR(angle_between(R_WD, R[k]), 0.0, 1e-6) << k;
+    const Eigen::Vector3d n = c.footpoints[k].n_WF;
+    const Eigen::Vector3d spring_W = R_WD * K * R_WD.transpose() * (d.X_WD.translation() - d.p_WF);
+    EXPECT_LT((spring_W + kForce(c.theta[k]) * n).norm(), 1e-6) << k;
+    EXPECT_LT((d.n_W - n).norm(), 1e-6) << k;                         // the surface's normal, not −x̂_D
+    EXPECT_NEAR(std::acos(-R_WD.col(0).dot(n)), 10 * kDeg, 0.5 * kDeg) << k;
+  }
+  const double h = 1e-5;
+  for (double t = 0.37; t < tilted.duration() - 0.5; t += tilted.duration() / 23) {
+    if (std::floor(tilted.timing().fractional_index_at(t - h)) != std::floor(tilted.timing().fractional_index_at(t + h))) continue;
+    const Eigen::Isometry3d A = tilted.X_WD(t - h), B = tilted.X_WD(t + h);
+    const Eigen::AngleAxisd dR(B.linear() * A.linear().transpose());
+    const DesiredState s = tilted.at(t);
+    EXPECT_LT((s.V_WD_W.head<3>() - dR.angle() * dR.axis() / (2 * h)).norm(), 1e-6) << t;
+    EXPECT_LT((s.V_WD_W.tail<3>() - (B.translation() - A.translation()) / (2 * h)).norm(), 1e-6) << t;
+  }
+}
+
+TEST(InteractionTrajectory, GivenRotationsRejectsBadInputs) {
+  const SphereCase c = sphere_case(10);
+  InteractionParams params = kParams;
+  params.stiffness_tangential_N_per_m = 400.0;
+  const InteractionTrajectory nominal(c.theta, c.footpoints, kForce, constant_profile(0.0), params);
+  std::vector<Eigen::Matrix3d> R;
+  for (std::size_t k = 0; k < nominal.size(); ++k) R.push_back(nominal.sample_R_WD(k));
+  auto scaled = R, flipped = R;
+  scaled[3] *= 2.0;
+  flipped[4] = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R[4];
+  InteractionParams no_tangential = kParams;
+  vbic::testing::expect_all_rejected({
+      {"one rotation short", [&] { InteractionTrajectory t(c.theta, c.footpoints, kForce, std::vector<Eigen::Matrix3d>(R.begin(), R.end() - 1), params); }, "one R_WD per footpoint"},
+      {"not a rotation", [&] { InteractionTrajectory t(c.theta, c.footpoints, kForce, scaled, params); }, "R_WD[3]"},
+      {"tool facing away", [&] { InteractionTrajectory t(c.theta, c.footpoints, kForce, flipped, params); }, "R_WD[4]"},
+      {"no tangential stiffness", [&] { InteractionTrajectory t(c.theta, c.footpoints, kForce, R, no_tangential); }, "stiffness_tangential_N_per_m"},
+  });
+}
+
 /// Normals x̂_D = (cos α, sin α, 0) with ϕ = 0: α = 90° puts n̂_p on −ŷ_D (degenerate).
 std::vector<Footpoint> yawing_normals(const std::vector<double>& alpha_deg) {
   std::vector<Footpoint> fps;

@@ -83,8 +83,10 @@ struct ScenarioFile {
     Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();   ///< projection direction
     std::optional<Eigen::Vector3d> up_W;
     int samples = 100;
-    double roll_deg = 0.0;      ///< ϕ_des of R_D (Sec. II-D; the equation has no number)
-    bool roll_free = false;     ///< `roll_deg: free`: the planner turns the tool about its axis inside the wrench envelope
+    double roll_deg = 0.0;      ///< ϕ_des of R_D (Sec. II-D; the equation has no number); the start of a free roll
+    /// The roll is free unless `roll_deg` is given as a number: the planner starts from ϕ = roll_deg
+    /// and turns the tool about its axis only where the wrench envelope asks (autonomy/contact_attitude.hpp).
+    bool roll_free = true;
     double max_tilt_deg = 10.0; ///< how far the planner may tilt the tool axis off the normal, [0, 30]
     std::string method = "fit";
     double smoothing_m = 0.01;  ///< σ of the footpoints' smoothing along the path (0: none)

@@ -46,11 +46,11 @@ struct InteractionParams {
   /// scenario::normal_stiffness_N_per_m(gains)): any other value presses with another force.
   /// No default, so that two defaults cannot disagree.
   double stiffness_x_N_per_m = std::numeric_limits<double>::quiet_NaN();
+  TimingParams timing;
   /// K_t,y = K_t,z, the tangential stiffness in contact, N/m (> 0). Read only by the
   /// constructor that is given the sample rotations (a tool tilted off the normal), where the
   /// offset must press along the normal through an anisotropic spring.
   double stiffness_tangential_N_per_m = std::numeric_limits<double>::quiet_NaN();
-  TimingParams timing;
 };
 
 /// The desired state at one instant. Frames: W world, D desired end-effector frame,
