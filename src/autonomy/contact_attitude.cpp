@@ -69,7 +69,7 @@ ContactAttitudePlan plan_contact_attitude(const robot::MultirotorDescription& ro
   // The grid of candidates.
   std::vector<double> psis{0.0};
   if (p.roll_free) {
-    for (int d = -170; d <= 180; d += 10) {
+    for (int d = -175; d <= 180; d += 5) {
       if (d != 0) psis.push_back(d * kDeg);
     }
   }

@@ -105,7 +105,7 @@ constexpr double kMaxSettleS = 3.0;
 // margin falls below kMinRotorMarginN anywhere is infeasible; the nominal attitude is kept where
 // it has kComfortRotorMarginN; declared wind gusts count as kWindSigmas σ in any direction.
 constexpr double kMinRotorMarginN = 0.25;
-constexpr double kComfortRotorMarginN = 1.5;
+constexpr double kComfortRotorMarginN = 2.0;  // the bundled missions' least is 2.15 N (blade)
 constexpr double kWindSigmas = 3.0;
 
 // Seconds at rest before take-off in which the IMU's biases are measured (state_source visual).

@@ -147,7 +147,7 @@ TEST(ScenarioFile, RollMayBeLeftFreeAndTheTiltIsBounded) {
   const ScenarioFile fixed = load("curve: {origin: [0.8, 0, 1.5], roll_deg: 15}\n");
   EXPECT_FALSE(fixed.curve.roll_free);
   EXPECT_DOUBLE_EQ(fixed.curve.roll_deg, 15.0);
-  EXPECT_DOUBLE_EQ(fixed.curve.max_tilt_deg, 10.0);
+  EXPECT_DOUBLE_EQ(fixed.curve.max_tilt_deg, 0.0);
   EXPECT_TRUE(load("curve: {origin: [0.8, 0, 1.5]}\n").curve.roll_free);  // not given: free
   const ScenarioFile free = load("curve: {origin: [0.8, 0, 1.5], roll_deg: free, max_tilt_deg: 5}\n");
   EXPECT_TRUE(free.curve.roll_free);

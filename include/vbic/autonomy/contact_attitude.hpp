@@ -11,7 +11,7 @@
 /// frame R_nom,k (from the user's roll) turned by a tilt vector a ∈ ℝ², |a| ≤ max_tilt (an
 /// axis-angle about the nominal y and z axes, applied in W after the roll ψ about x̂_D):
 ///   R(ψ, a) = exp([R_nom (0, a_y, a_z)]×) R_nom Rx(ψ).
-/// The choice, on a grid (ψ every 10° over a turn when free, a on a 5 × 5 grid in the disc),
+/// The choice, on a grid (ψ every 5° over a turn when free, a on a 5 × 5 grid in the disc),
 /// maximises min(margin, comfort) − a small cost per degree of deviation from the nominal and
 /// per degree of change from the previous sample's choice (a continuation along θ); so the
 /// nominal is kept wherever it has `comfort_margin_N`, and no jumps. The chosen (ψ, a) are then
@@ -36,7 +36,7 @@ struct ContactAttitudeParams {
   double friction = 0.3;           ///< μ of the surface, ≥ 0: friction ≤ μ f_d in any tangent direction
   double disturbance_N = 0.0;      ///< norm bound of an unknown force at the centre of mass (e.g. 3 × wind σ), ≥ 0
   double min_margin_N = 0.25;      ///< below this worst-case rotor margin a sample is infeasible
-  double comfort_margin_N = 1.5;   ///< the nominal attitude is kept where its margin is at least this (≥ min)
+  double comfort_margin_N = 2.0;   ///< the nominal attitude is kept where its margin is at least this (≥ min)
   int smoothing_samples = 5;       ///< half-width of the moving average along the path, 0–1000
 };
 

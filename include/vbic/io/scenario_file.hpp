@@ -87,7 +87,7 @@ struct ScenarioFile {
     /// The roll is free unless `roll_deg` is given as a number: the planner starts from ϕ = roll_deg
     /// and turns the tool about its axis only where the wrench envelope asks (autonomy/contact_attitude.hpp).
     bool roll_free = true;
-    double max_tilt_deg = 10.0; ///< how far the planner may tilt the tool axis off the normal, [0, 30]
+    double max_tilt_deg = 0.0;  ///< how far the planner may tilt the tool axis off the normal, [0, 30] (0: never)
     std::string method = "fit";
     double smoothing_m = 0.01;  ///< σ of the footpoints' smoothing along the path (0: none)
     double bridge_gaps_m = 0.0; ///< fill runs of failed footpoints up to this long from their neighbours (0: any failure stops)
