@@ -7,7 +7,7 @@ vbic_set_warnings(bench_projection)
 
 # Frames per second of the off-screen renderer and the simulated cameras.
 add_executable(bench_render bench_render.cpp)
-target_link_libraries(bench_render PRIVATE vbic::render benchmark::benchmark)
+target_link_libraries(bench_render PRIVATE vbic::render vbic_test_support benchmark::benchmark)
 vbic_set_warnings(bench_render)
 
 # Baselines from PCL, side by side with the planner on the same rays: k-nearest tangent-plane

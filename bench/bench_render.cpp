@@ -7,6 +7,8 @@
 #include "vbic/render/camera_rig.hpp"
 #include "vbic/render/renderer_backend.hpp"
 
+#include "render/render_test_scenes.hpp"  // the render tests' sphere (tests/)
+
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -19,30 +21,6 @@
 namespace {
 
 using namespace vbic;
-
-// A UV sphere of radius r: 2 · slices · (stacks − 1) triangles, uv = (longitude, latitude).
-io::TriangleMesh make_sphere(double r, int slices, int stacks) {
-  io::TriangleMesh mesh;
-  for (int j = 0; j <= stacks; ++j) {
-    const double theta = std::numbers::pi * j / stacks;  // from the north pole
-    for (int i = 0; i <= slices; ++i) {
-      const double phi = 2.0 * std::numbers::pi * i / slices;
-      const Eigen::Vector3d n(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
-      mesh.positions.push_back((r * n).cast<float>());
-      mesh.normals.push_back(n.cast<float>());
-      mesh.uvs.emplace_back(static_cast<float>(i) / slices, 1.0f - static_cast<float>(j) / stacks);
-    }
-  }
-  const int row = slices + 1;
-  for (int j = 0; j < stacks; ++j) {
-    for (int i = 0; i < slices; ++i) {
-      const int a = j * row + i, b = a + 1, c = a + row, d = c + 1;
-      if (j > 0) mesh.triangles.emplace_back(a, c, b);           // none at the north pole
-      if (j < stacks - 1) mesh.triangles.emplace_back(b, c, d);  // none at the south pole
-    }
-  }
-  return mesh;
-}
 
 // Checker cells with a smooth colour gradient and fine stripes: detail at every mip level.
 io::RgbImage make_texture(int size) {
@@ -108,7 +86,7 @@ render::Renderer& scene(Mesh mesh, float max_anisotropy, bool cull_closed = true
     params.background_rgb = Eigen::Vector3f(0.1f, 0.1f, 0.1f);
     r = render::make_renderer(backend, params);
     // 102 400 and 100 352 triangles; the panel (1.6 × 1.2 m at 1.1 m, tilted 30°) fills the view.
-    io::TriangleMesh m = mesh == kSphere ? make_sphere(0.5, 256, 201) : make_panel(1.6, 1.2, 224);
+    io::TriangleMesh m = mesh == kSphere ? render::testing::make_uv_sphere(0.5, 256, 201) : make_panel(1.6, 1.2, 224);
     m.texture = make_texture(2048);
     const geometry::Posed X_WT =
         mesh == kSphere ? geometry::Posed::Identity()
