@@ -273,43 +273,42 @@ class HeightField : public Surface {
   double s_, zmax_, gmax_;
 };
 
-class Ridges final : public HeightField {
+// Cosine reliefs of crest radius R whose normal swings ±slope: a k = tan φ and a k² = 1/R.
+class CosineRelief : public HeightField {
  public:
-  Ridges(double side, double R, double slope_deg)
-      : HeightField(side, amplitude(R, slope_deg), std::tan(slope_deg * kPi / 180.0)), R_(R),
-        k_(1.0 / (R * std::tan(slope_deg * kPi / 180.0))), a_(amplitude(R, slope_deg)) {}
-  std::string name() const override { return "ridges_R" + std::to_string(static_cast<int>(std::lround(R_ * 1000))) + "mm"; }
-  double h(double x, double) const override { return a_ * std::cos(k_ * x); }
-  Eigen::Vector2d grad(double x, double) const override { return {-a_ * k_ * std::sin(k_ * x), 0.0}; }
   double feature_length() const override { return R_; }
 
+ protected:
+  CosineRelief(double side, double R, double slope_deg)
+      : HeightField(side, amplitude(R, slope_deg), std::tan(slope_deg * kPi / 180.0)), R_(R),
+        k_(1.0 / (R * std::tan(slope_deg * kPi / 180.0))), a_(amplitude(R, slope_deg)) {}
+  std::string named(const char* kind) const { return kind + std::to_string(static_cast<int>(std::lround(R_ * 1000))) + "mm"; }
+
+  double R_, k_, a_;
+
  private:
-  // a k = tan φ and a k² = 1/R.
   static double amplitude(double R, double slope_deg) {
     const double g = std::tan(slope_deg * kPi / 180.0);
     return g * g * R;
   }
-  double R_, k_, a_;
 };
 
-class EggCrate final : public HeightField {
+class Ridges final : public CosineRelief {
  public:
-  EggCrate(double side, double R, double slope_deg)
-      : HeightField(side, amplitude(R, slope_deg), std::tan(slope_deg * kPi / 180.0)), R_(R),
-        k_(1.0 / (R * std::tan(slope_deg * kPi / 180.0))), a_(amplitude(R, slope_deg)) {}
-  std::string name() const override { return "egg_crate_R" + std::to_string(static_cast<int>(std::lround(R_ * 1000))) + "mm"; }
+  Ridges(double side, double R, double slope_deg) : CosineRelief(side, R, slope_deg) {}
+  std::string name() const override { return named("ridges_R"); }
+  double h(double x, double) const override { return a_ * std::cos(k_ * x); }
+  Eigen::Vector2d grad(double x, double) const override { return {-a_ * k_ * std::sin(k_ * x), 0.0}; }
+};
+
+class EggCrate final : public CosineRelief {
+ public:
+  EggCrate(double side, double R, double slope_deg) : CosineRelief(side, R, slope_deg) {}
+  std::string name() const override { return named("egg_crate_R"); }
   double h(double x, double y) const override { return a_ * std::cos(k_ * x) * std::cos(k_ * y); }
   Eigen::Vector2d grad(double x, double y) const override {
     return {-a_ * k_ * std::sin(k_ * x) * std::cos(k_ * y), -a_ * k_ * std::cos(k_ * x) * std::sin(k_ * y)};
   }
-  double feature_length() const override { return R_; }
-
- private:
-  static double amplitude(double R, double slope_deg) {
-    const double g = std::tan(slope_deg * kPi / 180.0);
-    return g * g * R;
-  }
-  double R_, k_, a_;
 };
 
 }  // namespace
