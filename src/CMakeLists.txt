@@ -54,7 +54,7 @@ vbic_add_module(perception SOURCES ${perception_sources} PUBLIC_DEPS vbic::geome
 # header and links none of ODE, OSMesa, EGL or assimp (tests/autonomy/runtime_dependencies_test.sh).
 file(GLOB autonomy_sources CONFIGURE_DEPENDS autonomy/*.cpp)
 vbic_add_module(autonomy SOURCES ${autonomy_sources}
-  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning)
+  PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning vbic::perception)
 
 # Recordings in the ASL / EuRoC layout: a plant that records what the runtime reads and commands,
 # and a recording as the plant for a replay. Above the runtime, below the simulator (links no ODE,

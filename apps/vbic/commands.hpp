@@ -43,7 +43,13 @@ std::function<int()> add_project_command(CLI::App& app);
 /// `vbic render`: one view of a scene file (mono, stereo or RGB-D) as a frame folder.
 std::function<int()> add_render_command(CLI::App& app);
 
+/// Exit code of `vbic replay` when the replayed commands differ from the recorded ones.
+inline constexpr int kExitReplayDiffers = 1;
+
 /// `vbic run`: the whole mission of a scenario in the simulator.
 std::function<int()> add_run_command(CLI::App& app);
+
+/// `vbic replay`: a recorded mission through the runtime alone, compared with the recording.
+std::function<int()> add_replay_command(CLI::App& app);
 
 }  // namespace vbic::app

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   const auto render = vbic::app::add_render_command(app);
   const auto run = vbic::app::add_run_command(app);
   const auto map = vbic::app::add_map_command(app);
+  const auto replay = vbic::app::add_replay_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("render")) return render();
     if (app.got_subcommand("run")) return run();
     if (app.got_subcommand("map")) return map();
+    if (app.got_subcommand("replay")) return replay();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vbic: error: %s\n", e.what());
     return vbic::app::kExitBadInput;

@@ -188,6 +188,12 @@ Recording read_recording(const fs::path& dir) {
       insert_once(rec.frames, row_step(cam_csv, row, rec.step_s, false), stem, cam_csv, row);
     }
   }
+
+  // A mission's recording: its phase changes (the mission file is read by the replay).
+  const fs::path phases_csv = mav0 / "phases0" / "data.csv";
+  if (fs::is_regular_file(phases_csv, ec)) {
+    for (const CsvRow& row : read_csv(phases_csv, 2)) rec.phases.push_back({integer(phases_csv, row, 0) - kEpochNs, row.cells[1]});
+  }
   return rec;
 }
 

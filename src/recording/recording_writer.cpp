@@ -1,6 +1,8 @@
 // The recording's streams, written row by row in the EuRoC style (recording_layout.hpp).
 #include "vbic/recording/recording_writer.hpp"
 
+#include "vbic/recording/mission_file.hpp"
+
 #include "csv_rows.hpp"
 #include "vbic/io/atomic_file.hpp"
 #include "vbic/io/image.hpp"
@@ -70,7 +72,7 @@ void write_text(const fs::path& path, const std::string& text) {
 }  // namespace
 
 struct RecordingWriter::Streams {
-  std::ofstream imu, mocap, wrench, rotors, truth, cam0, cam1, depth0;
+  std::ofstream imu, mocap, wrench, rotors, truth, cam0, cam1, depth0, phases;
   int thrusts = -1;  // columns of rotors0, fixed by the first command
   std::vector<std::string> rest_calls;  // plant.yaml's imu_at_rest entries
   std::int64_t imu_rows = 0;
@@ -237,6 +239,23 @@ void RecordingWriter::truth(double time_s, const robot::BodyState& state, const 
   out << '\n';
 }
 
+void RecordingWriter::mission(const autonomy::MissionParams& params) {
+  std::ostringstream text;
+  write_mission_params(text, params);
+  write_text(partial_ / "mav0" / "mission.yaml", text.str());
+}
+
+void RecordingWriter::phase(double time_s, const std::string& phase) {
+  std::ofstream& out = streams_->phases;
+  if (!out.is_open()) {
+    std::error_code ec;
+    fs::create_directories(partial_ / "mav0" / "phases0", ec);
+    if (ec) throw std::runtime_error("recording: cannot create '" + (partial_ / "mav0" / "phases0").string() + "': " + ec.message());
+    out = open_stream(partial_ / "mav0" / "phases0" / "data.csv", "#timestamp [ns],phase");
+  }
+  out << kEpochNs + std::llround(time_s * 1e9) << ',' << phase << '\n';
+}
+
 void RecordingWriter::finish() {
   if (finished_) return;
   Streams& s = *streams_;
@@ -250,7 +269,7 @@ void RecordingWriter::finish() {
   if (s.thrusts < 0) {  // no command yet: the stream exists all the same
     s.rotors = open_stream(partial_ / "mav0" / "rotors0" / "data.csv", "#timestamp [ns],step");
   }
-  for (std::ofstream* out : {&s.imu, &s.mocap, &s.wrench, &s.rotors, &s.truth, &s.cam0, &s.cam1, &s.depth0}) {
+  for (std::ofstream* out : {&s.imu, &s.mocap, &s.wrench, &s.rotors, &s.truth, &s.cam0, &s.cam1, &s.depth0, &s.phases}) {
     if (!out->is_open()) continue;
     out->flush();
     if (!*out) throw std::runtime_error("recording: a write to '" + partial_.string() + "' failed (disk full?)");

@@ -74,7 +74,7 @@ bool FlightLoop::set_gains(const control::ImpedanceGains& gains) {
   return accepted;
 }
 
-void FlightLoop::record_tick(const autonomy::ControlRecord& r) {
+const LoopSample& FlightLoop::join_truth(const autonomy::ControlRecord& r) {
   const sim::World& world = plant_.world();
   const control::ImpedanceGains& gains = controller_.gains();
   const sim::BodyState truth = world.body_state();
@@ -97,11 +97,12 @@ void FlightLoop::record_tick(const autonomy::ControlRecord& r) {
   last_.allocation_scale = r.allocation_scale;
   last_.thrusts_N = r.thrusts_N;
   if (writer_) writer_->truth(r.time_s, truth, plant_.imu_model().gyro_bias(), plant_.imu_model().accel_bias());
+  return last_;
 }
 
 void FlightLoop::run_for(double duration_s, const std::function<void(const LoopSample&)>& on_tick) {
   controller_.run_for(duration_s, [&](const autonomy::ControlRecord& record) {
-    record_tick(record);
+    join_truth(record);
     if (on_tick) on_tick(last_);
   });
 }

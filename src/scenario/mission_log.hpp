@@ -1,6 +1,7 @@
 #pragma once
 // What a mission records while it flies, and the writers of its output files (private).
 
+#include "vbic/autonomy/mission_phase.hpp"
 #include "vbic/perception/feature_mapper.hpp"
 #include "vbic/scenario/flight_loop.hpp"
 #include "vbic/scenario/mission.hpp"
@@ -11,29 +12,11 @@
 
 namespace vbic::scenario::detail {
 
-// The mission's phases in flight order; `contact` is the part of the approach after the touch.
-// Their names are what log.csv and metrics.json say.
-enum class Phase : unsigned char { none, takeoff, scan, mapping, plan, rescan, approach, contact, slide, retreat };
-
-[[nodiscard]] constexpr const char* to_string(Phase phase) {
-  switch (phase) {
-    case Phase::none: return "";
-    case Phase::takeoff: return "takeoff";
-    case Phase::scan: return "scan";
-    case Phase::mapping: return "mapping";
-    case Phase::plan: return "plan";
-    case Phase::rescan: return "rescan";
-    case Phase::approach: return "approach";
-    case Phase::contact: return "contact";
-    case Phase::slide: return "slide";
-    case Phase::retreat: return "retreat";
-  }
-  return "?";
-}
+using autonomy::MissionPhase;
 
 struct LogRow {
   LoopSample sample;
-  Phase phase = Phase::none;
+  MissionPhase phase = MissionPhase::none;
   double normal_force_N = 0;  ///< the true contact force along the surface normal
 };
 

@@ -35,6 +35,11 @@ struct Recording {
   std::map<std::int64_t, geometry::Wrenchd> force_torque;
   std::map<std::int64_t, Eigen::VectorXd> commands;
   std::map<std::int64_t, std::string> frames;  ///< the image file stem of each capture
+  struct PhaseChange {
+    std::int64_t time_ns = 0;  ///< plant time
+    std::string phase;
+  };
+  std::vector<PhaseChange> phases;  ///< a mission's phase changes (mav0/phases0), in order
 
   /// The images of the capture in period `step`, as recorded (colour and right, or colour and
   /// the exact depth). Throws std::runtime_error naming the file when one cannot be read.

@@ -6,6 +6,7 @@
 /// temporary name and renamed to its own when finish() succeeds, so a run that stops half-way
 /// never leaves a recording that looks whole.
 
+#include "vbic/autonomy/mission_params.hpp"
 #include "vbic/autonomy/plant.hpp"
 #include "vbic/geometry/pinhole_camera.hpp"
 #include "vbic/geometry/se3.hpp"
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
 
 namespace vbic::recording {
 
@@ -60,6 +62,11 @@ class RecordingWriter {
   void truth(double time_s, const robot::BodyState& state, const Eigen::Vector3d& gyro_bias_B,
              const Eigen::Vector3d& accel_bias_B);
 
+  /// What the robot was told before its mission (mav0/mission.yaml, recording/mission_file.hpp),
+  /// for a replay of the whole mission. Throws std::invalid_argument for params that do not validate.
+  void mission(const autonomy::MissionParams& params);
+  /// The mission entered `phase` (its name) at time_s (mav0/phases0/data.csv).
+  void phase(double time_s, const std::string& phase);
   /// Flushes everything and renames the folder to `dir`. Throws std::runtime_error on a write
   /// failure (the partial folder is then left for inspection, under its temporary name).
   void finish();

@@ -128,12 +128,16 @@ class FlightLoop {
   /// Puts the recording in its folder (FlightLoopParams::record_dir); nothing without one.
   /// Throws std::runtime_error when it cannot be written.
   void finish_recording();
-  /// The robot's side, e.g. for a state source that reads the plant's sensors itself.
+  /// The recording being written (FlightLoopParams::record_dir), or null.
+  [[nodiscard]] recording::RecordingWriter* recording_writer() { return writer_.get(); }
+  /// The robot's side, e.g. for a state source that reads the plant's sensors itself, or a
+  /// mission that flies it (autonomy/mission.hpp); then join_truth() after each of its ticks.
   [[nodiscard]] autonomy::FlightController& controller() { return controller_; }
+  /// The truth of the tick the controller has just made, beside what it recorded (run_for()
+  /// calls it on every tick; a caller that runs controller() itself calls it).
+  const LoopSample& join_truth(const autonomy::ControlRecord& record);
 
  private:
-  // The truth of the tick the controller has just recorded, beside it.
-  void record_tick(const autonomy::ControlRecord& record);
 
   SimulatedPlant plant_;
   std::unique_ptr<recording::RecordingWriter> writer_;

@@ -9,6 +9,7 @@
 /// run with its status instead of flying on. Metrics compare against the ground truth the
 /// simulator has (the true mesh, the true camera poses, the true contact force).
 
+#include "vbic/autonomy/mission_params.hpp"
 #include "vbic/io/scenario_file.hpp"
 
 #include <cmath>
@@ -77,6 +78,12 @@ struct MissionResult {
   std::vector<PhaseReport> phases;
   MissionMetrics metrics;
 };
+
+/// What the robot is told of the scenario (autonomy/mission_params.hpp): every key but the
+/// target's mesh and pose, the simulator's noise and the seed. Reads a polyline curve's file.
+/// Throws std::invalid_argument for values the mission rejects and std::runtime_error for a
+/// polyline file that cannot be read.
+[[nodiscard]] autonomy::MissionParams mission_params(const io::ScenarioFile& scenario);
 
 /// Runs the scenario and writes its outputs into options.out_dir (docs/scenario.md lists
 /// them). Throws std::invalid_argument, before anything is simulated or written, for an empty
