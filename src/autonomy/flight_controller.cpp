@@ -25,6 +25,13 @@ FlightController::FlightController(Plant& plant, const robot::MultirotorDescript
     : plant_(plant), controller_(robot, params, initial_thrusts_N) {
   hold(rigid(X_WB_start, "X_WB_start") * robot.tool.X_BE);
   next_tick_s_ = plant.time_s();
+  // Before the first tick, last() is the start: the hold, the start pose, the initial thrusts
+  // (a ramp planned from last().X_WD then starts where the vehicle is, not at the origin).
+  last_.time_s = plant.time_s();
+  last_.X_WB_measured = X_WB_start;
+  last_.X_WD = X_WB_start * robot.tool.X_BE;
+  last_.thrusts_N = initial_thrusts_N;
+  last_.tank_J = controller_.tank().energy_J();
 }
 
 void FlightController::set_state_source(std::function<void(double)> on_step,

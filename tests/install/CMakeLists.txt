@@ -9,5 +9,6 @@ add_test(NAME install.consumer_find_package
     -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -DCONSUMER_BUILD=${consumer_build}
     -DGENERATOR=${CMAKE_GENERATOR}
+    -DMISSION_SCENARIO=${PROJECT_SOURCE_DIR}/tests/scenario/data/quick_half_cylinder.yaml
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(install.consumer_find_package PROPERTIES TIMEOUT 300)

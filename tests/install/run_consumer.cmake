@@ -11,6 +11,11 @@ run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${CONSUMER_BUILD} -G ${GENERATOR}
 run(${CMAKE_COMMAND} --build ${CONSUMER_BUILD})
 run(${CONSUMER_BUILD}/consumer)
 run(${CONSUMER_BUILD}/runtime_consumer)
+# A whole mission recorded by the installed vbic, replayed by the runtime's consumer alone.
+if(EXISTS ${PREFIX}/bin/vbic)
+  run(${PREFIX}/bin/vbic run ${MISSION_SCENARIO} --out ${CONSUMER_BUILD}/mission --record ${CONSUMER_BUILD}/mission.rec --quiet)
+  run(${CONSUMER_BUILD}/runtime_consumer ${CONSUMER_BUILD}/mission.rec)
+endif()
 # The runtime's consumer needs no simulator: nothing of ODE, OSMesa, EGL or assimp in its link line.
 execute_process(COMMAND ldd ${CONSUMER_BUILD}/runtime_consumer OUTPUT_VARIABLE linked RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)

@@ -74,6 +74,7 @@ class FlightController {
   [[nodiscard]] planning::SetpointSample setpoint() const { return source_(trajectory_time_); }
   [[nodiscard]] const control::EnergyTank& tank() const { return controller_.tank(); }
   [[nodiscard]] const control::ImpedanceGains& gains() const { return controller_.gains(); }
+  /// The last tick's record; before the first tick, the start (hold pose, start pose, initial thrusts).
   [[nodiscard]] const ControlRecord& last() const { return last_; }
 
  private:

@@ -2,9 +2,12 @@
 // (vbic::autonomy) and the recordings (vbic::recording), no simulator. It flies the flight
 // controller on a plant of its own (a hovering vehicle whose motion capture wobbles), records
 // it, replays the recording through a second controller and checks every command comes back
-// bit for bit. run_consumer.cmake checks that the program links no ODE, OSMesa, EGL or assimp.
+// bit for bit. Given a mission's recording (`vbic run --record DIR`), it replays the whole
+// mission through the runtime (recording::replay_mission) and checks it the same way.
+// run_consumer.cmake checks that the program links no ODE, OSMesa, EGL or assimp.
 #include <vbic/autonomy/default_gains.hpp>
 #include <vbic/autonomy/flight_controller.hpp>
+#include <vbic/recording/mission_replay.hpp>
 #include <vbic/recording/recording.hpp>
 #include <vbic/recording/recording_plant.hpp>
 #include <vbic/recording/replay_plant.hpp>
@@ -40,8 +43,21 @@ class WobblingPlant final : public vbic::autonomy::Plant {
 
 }  // namespace
 
-int main() {
+int replay_whole_mission(const char* dir) {
+  const vbic::recording::MissionReplay replay = vbic::recording::replay_mission(dir);
+  if (!replay.identical() || replay.commands.commands_recorded < 1000) {
+    std::fprintf(stderr, "mission replay differs (%ld commands recorded): %s\n", replay.commands.commands_recorded,
+                 replay.first_difference().c_str());
+    return 1;
+  }
+  std::printf("runtime consumer: a whole mission (%s) replayed, %ld commands and %ld phase changes bit for bit\n",
+              vbic::autonomy::to_string(replay.outcome.status), replay.commands.commands_replayed, replay.phase_changes_recorded);
+  return 0;
+}
+
+int main(int argc, char** argv) {
   namespace fs = std::filesystem;
+  if (argc > 1) return replay_whole_mission(argv[1]);
   const vbic::robot::MultirotorDescription robot = vbic::robot::make_tilted_hexarotor();
   vbic::control::InteractionControllerParams params;
   params.gains = vbic::autonomy::free_flight_gains(robot);
