@@ -47,6 +47,14 @@ ContactAttitudePlan plan_contact_attitude(const robot::MultirotorDescription& ro
   if (!in(p.min_margin_N, -1e6, 1e6) || !in(p.comfort_margin_N, p.min_margin_N, 1e6)) {
     throw std::invalid_argument("plan_contact_attitude: expected finite min_margin_N <= comfort_margin_N");
   }
+  if (!in(p.gust_std_N, 0.0, 1e6) || !in(p.sigmas, 0.0, 10.0)) {
+    throw std::invalid_argument("plan_contact_attitude: expected gust_std_N in [0, 1e6] N and sigmas in [0, 10]");
+  }
+  if (p.correction_std_N.size() > 0 &&
+      (p.correction_std_N.size() != static_cast<Eigen::Index>(robot.rotors.size()) || !p.correction_std_N.allFinite() ||
+       p.correction_std_N.minCoeff() < 0)) {
+    throw std::invalid_argument("plan_contact_attitude: expected correction_std_N empty or one finite σ >= 0 per rotor");
+  }
   if (p.smoothing_samples < 0 || p.smoothing_samples > 1000) {
     throw std::invalid_argument("plan_contact_attitude: expected smoothing_samples in [0, 1000]");
   }
@@ -56,6 +64,11 @@ ContactAttitudePlan plan_contact_attitude(const robot::MultirotorDescription& ro
     if (!s.n_W.allFinite() || std::abs(s.n_W.norm() - 1.0) > 1e-6) throw std::invalid_argument(which + ": expected a unit normal");
     if (!in(s.f_d_N, 0.0, 1e6)) throw std::invalid_argument(which + ": expected f_d_N in [0, 1e6] N");
     if (!in(s.accel_mps2, 0.0, 1e3)) throw std::invalid_argument(which + ": expected accel_mps2 in [0, 1000]");
+    if (!s.slide_direction_W.allFinite() ||
+        (!s.slide_direction_W.isZero(0.0) && (std::abs(s.slide_direction_W.norm() - 1.0) > 1e-6 ||
+                                               std::abs(s.slide_direction_W.dot(s.n_W)) > 1e-3))) {
+      throw std::invalid_argument(which + ": expected slide_direction_W zero or a unit vector tangent to the surface");
+    }
     if (!is_rotation(s.R_WD_nominal) || (s.R_WD_nominal.col(0) + s.n_W).norm() > 1e-3) {
       throw std::invalid_argument(which + ": expected R_WD_nominal a rotation whose x axis is -n_W");
     }
@@ -63,8 +76,18 @@ ContactAttitudePlan plan_contact_attitude(const robot::MultirotorDescription& ro
   const control::WrenchEnvelope envelope(robot);
   const Eigen::Matrix3d R_BE = robot.tool.X_BE.linear();
   const auto check = [&](const ContactSample& s, const Eigen::Matrix3d& R_WD) {
-    const control::EnvelopeUncertainty u{p.disturbance_N + robot.mass_kg * s.accel_mps2, p.friction * s.f_d_N};
-    return envelope.check(R_WD * R_BE.transpose(), -s.f_d_N * s.n_W, s.n_W, u);
+    control::EnvelopeUncertainty u;
+    u.force_at_com_N = p.disturbance_N + robot.mass_kg * s.accel_mps2;
+    u.friction_N = p.friction * s.f_d_N;
+    u.gust_std_N = p.gust_std_N;
+    u.correction_std_N = p.correction_std_N;
+    u.sigmas = p.sigmas;
+    Eigen::Vector3d f_W = -s.f_d_N * s.n_W;
+    if (p.friction_along_path && !s.slide_direction_W.isZero(0.0)) {
+      f_W += p.friction * s.f_d_N * s.slide_direction_W;  // the tool drags the surface along
+      u.friction_N = 0.0;
+    }
+    return envelope.check(R_WD * R_BE.transpose(), f_W, s.n_W, u);
   };
   // The grid of candidates.
   std::vector<double> psis{0.0};

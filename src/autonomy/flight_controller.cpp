@@ -70,19 +70,25 @@ bool FlightController::control_tick() {
   const std::optional<robot::BodyState> measured = measured_state(t);
   if (!measured) return false;  // nothing delivered yet: the motors keep their last command
   const planning::SetpointSample sp = source_(trajectory_time_);
-  const control::ControlTick tick = controller_.tick(*measured, sp.X_WD, sp.V_D);
+  // The force loop reads the tool's sensor (never the truth): the pressing force is −f_x in E.
+  const WrenchSample sensed = plant_.force_torque();
+  const control::ForceReading force{sp.desired_force_N, -sensed.W_E[3], sp.track_force};
+  const control::ControlTick tick = controller_.tick(*measured, sp.X_WD, sp.V_D, force);
   trajectory_time_ += tick.law.speed_fraction * dt;
   plant_.command({t, tick.rotor_commands_N});
   last_.time_s = t;
   last_.trajectory_time_s = trajectory_time_;
   last_.X_WB_measured = measured->X_WB;
   last_.X_WD = sp.X_WD;
-  last_.W_E_sensed = plant_.force_torque().W_E;
+  last_.X_WD_spring = tick.X_WD_spring;
+  last_.force_correction_N = tick.force.correction_N;
+  last_.W_E_sensed = sensed.W_E;
   last_.desired_force_N = sp.desired_force_N;
   last_.tank_J = controller_.tank().energy_J();
   last_.granted_fraction = tick.law.speed_fraction;
   last_.dissipated_J += tick.law.command.dissipated_W * dt;
   last_.spilled_J += tick.law.tank.spilled_W * dt;
+  last_.spilled_J += tick.force.spilled_J;
   last_.allocation_scale = tick.allocation.scale;
   last_.thrusts_N = tick.allocation.thrusts_N;
   return true;

@@ -10,6 +10,7 @@ planning::SetpointSample interaction_setpoint(const planning::DesiredState& desi
   const Eigen::Matrix3d R_DW = desired.X_WD.linear().transpose();
   s.V_D << R_DW * desired.V_WD_W.head<3>(), R_DW * desired.V_WD_W.tail<3>();
   s.desired_force_N = desired.f_d;
+  s.track_force = true;  // the slide: the force loop, when on, tracks f_d
   return s;
 }
 

@@ -16,6 +16,7 @@ void InteractionControllerParams::validate() const {
   }
   gains.validate();
   tank.validate();
+  force_feedback.validate();
 }
 
 namespace {
@@ -45,6 +46,7 @@ InteractionController::InteractionController(const robot::MultirotorDescription&
     : params_(validated(params, robot)),
       allocator_(robot),
       tank_(params.tank),
+      force_feedback_(params.force_feedback),
       motors_(params.compensate_motor_lag ? robot.motor_time_constant_s : 0.0, 1.0 / params.control_rate_hz,
               robot.min_thrust_N, robot.max_thrust_N, initial_thrusts_N) {
   if (initial_thrusts_N.size() != static_cast<Eigen::Index>(robot.rotors.size())) {
@@ -54,11 +56,15 @@ InteractionController::InteractionController(const robot::MultirotorDescription&
 }
 
 ControlTick InteractionController::tick(const robot::BodyState& state, const geometry::Posed& X_WD,
-                                        const geometry::Twistd& V_D) {
+                                        const geometry::Twistd& V_D, const ForceReading& force) {
   const double dt = 1.0 / params_.control_rate_hz;
   ControlTick out;
+  // The force loop moves D along x_D first, the tank paying for the spring energy the move adds.
+  out.force = force_feedback_.step(force, state.X_WB * params_.gains.X_BE, X_WD, params_.gains, tank_, dt);
+  out.X_WD_spring = force_feedback_.corrected(X_WD);
   // The tank pays for the setpoint's motion; what it cannot pay for, the setpoint does not move.
-  out.law = tank_limited_impedance(state.X_WB, state.V_B, X_WD, V_D, params_.gains, tank_, dt);
+  out.law = tank_limited_impedance(state.X_WB, state.V_B, out.X_WD_spring, force_feedback_.corrected_twist(V_D),
+                                   params_.gains, tank_, dt);
   out.allocation = allocator_.allocate(out.law.command.W_B, out.law.command.W_gravity_B);
   out.rotor_commands_N = motors_.command(out.allocation.thrusts_N);
   return out;
@@ -78,8 +84,9 @@ InteractionController::GainSwitch InteractionController::switch_gains(const Impe
   if (!state.X_WB.matrix().allFinite() || !X_WD.matrix().allFinite()) {
     throw std::invalid_argument("InteractionController::switch_gains: the state and X_WD must be finite");
   }
-  // The spring's energy at the elongation the controller sees now, before and after.
-  const geometry::Posed X_DE = geometry::inverse(X_WD) * state.X_WB * params_.gains.X_BE;
+  // The spring's energy at the elongation the controller sees now, before and after (with D
+  // where the force loop has moved it).
+  const geometry::Posed X_DE = geometry::inverse(force_feedback_.corrected(X_WD)) * state.X_WB * params_.gains.X_BE;
   const double added_J = spring_energy(X_DE, gains.stiffness) - spring_energy(X_DE, params_.gains.stiffness);
   if (added_J > 0 && tank_.energy_J() - added_J < tank_.params().min_J) return {};
   GainSwitch out;

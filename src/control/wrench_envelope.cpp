@@ -42,6 +42,14 @@ EnvelopeCheck WrenchEnvelope::check(const Eigen::Matrix3d& R_WB, const Eigen::Ve
     throw std::invalid_argument("WrenchEnvelope::check: expected a unit normal n_W");
   }
   const auto bad = [](double v) { return !std::isfinite(v) || v < 0 || v > 1e6; };
+  if (bad(unknowns.gust_std_N) || !(std::isfinite(unknowns.sigmas) && unknowns.sigmas >= 0 && unknowns.sigmas <= 10)) {
+    throw std::invalid_argument("WrenchEnvelope::check: expected unknowns.gust_std_N in [0, 1e6] N and sigmas in [0, 10]");
+  }
+  const bool corrections = unknowns.correction_std_N.size() > 0;
+  if (corrections && (unknowns.correction_std_N.size() != M_inv_.rows() || !unknowns.correction_std_N.allFinite() ||
+                      unknowns.correction_std_N.minCoeff() < 0)) {
+    throw std::invalid_argument("WrenchEnvelope::check: expected unknowns.correction_std_N empty or one finite σ >= 0 per rotor");
+  }
   if (bad(unknowns.force_at_com_N) || bad(unknowns.friction_N)) {
     throw std::invalid_argument("WrenchEnvelope::check: expected unknowns.force_at_com_N and friction_N in [0, 1e6] N, got " +
                                 std::to_string(unknowns.force_at_com_N) + ", " + std::to_string(unknowns.friction_N));
@@ -63,8 +71,13 @@ EnvelopeCheck WrenchEnvelope::check(const Eigen::Matrix3d& R_WB, const Eigen::Ve
   out.worst_margin_N = INFINITY;
   for (int i = 0; i < 6; ++i) {
     const double lower = out.thrusts_N[i] - min_thrust_, upper = max_thrust_ - out.thrusts_N[i];
-    const double shift = unknowns.force_at_com_N * M_inv_.row(i).tail<3>().norm() +
-                         unknowns.friction_N * (P_t * friction_rows.row(i).transpose()).norm();
+    double shift = unknowns.force_at_com_N * M_inv_.row(i).tail<3>().norm() +
+                   unknowns.friction_N * (P_t * friction_rows.row(i).transpose()).norm();
+    if (unknowns.gust_std_N > 0 || corrections) {
+      const double gust = unknowns.gust_std_N * M_inv_.row(i).tail<3>().norm();
+      const double own = corrections ? unknowns.correction_std_N[i] : 0.0;
+      shift += unknowns.sigmas * std::sqrt(gust * gust + own * own);
+    }
     out.margin_N[i] = std::min(lower, upper) - shift;
     if (out.margin_N[i] < out.worst_margin_N) {
       out.worst_margin_N = out.margin_N[i];
@@ -73,6 +86,34 @@ EnvelopeCheck WrenchEnvelope::check(const Eigen::Matrix3d& R_WB, const Eigen::Ve
     }
   }
   return out;
+}
+
+Eigen::VectorXd WrenchEnvelope::correction_std_N(const ImpedanceGains& gains, const StateNoise& noise) const {
+  gains.validate();
+  for (const double s : {noise.position_m, noise.attitude_rad, noise.linear_velocity_mps, noise.angular_velocity_radps}) {
+    if (!(std::isfinite(s) && s >= 0 && s <= 1e3)) {
+      throw std::invalid_argument("WrenchEnvelope::correction_std_N: expected every noise σ in [0, 1000], got " + std::to_string(s));
+    }
+  }
+  // The spring at E, linearised, in B's axes: f_B = −K_tB (δp − [p_BE]× δθ), m_B = p_BE × f_B − K_oB δθ.
+  const Eigen::Matrix3d R_BE = gains.X_BE.linear();
+  const Eigen::Matrix3d K_tB = R_BE * gains.stiffness.K_t * R_BE.transpose();
+  const Eigen::Matrix3d K_oB = R_BE * gains.stiffness.K_o * R_BE.transpose();
+  const Eigen::Matrix3d P = skew(gains.X_BE.translation());
+  Eigen::Matrix<double, 6, 6> A;  // (δθ; δp) → (m_B; f_B)
+  A.bottomLeftCorner<3, 3>() = K_tB * P;
+  A.bottomRightCorner<3, 3>() = -K_tB;
+  A.topLeftCorner<3, 3>() = P * K_tB * P - K_oB;
+  A.topRightCorner<3, 3>() = -P * K_tB;
+  Eigen::Matrix<double, 6, 1> pose_var, twist_var;
+  pose_var << Eigen::Vector3d::Constant(noise.attitude_rad * noise.attitude_rad),
+      Eigen::Vector3d::Constant(noise.position_m * noise.position_m);
+  twist_var << Eigen::Vector3d::Constant(noise.angular_velocity_radps * noise.angular_velocity_radps),
+      Eigen::Vector3d::Constant(noise.linear_velocity_mps * noise.linear_velocity_mps);
+  const Eigen::Matrix<double, 6, 6> Sigma_W =
+      A * pose_var.asDiagonal() * A.transpose() + gains.damping * twist_var.asDiagonal() * gains.damping.transpose();
+  const Eigen::Matrix<double, 6, 6> Sigma_lambda = M_inv_ * Sigma_W * M_inv_.transpose();
+  return Sigma_lambda.diagonal().cwiseMax(0.0).cwiseSqrt();
 }
 
 }  // namespace vbic::control

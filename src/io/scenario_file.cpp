@@ -49,6 +49,9 @@ constexpr Range kMaxAccel{0.001, 10, "m/s²"};
 constexpr Range kApproachSpeed{0.001, 1, "m/s"};
 constexpr Range kTouchSpeed{0.0005, 0.1, "m/s"};
 constexpr Range kForceRise{0.05, 30, "s"};
+constexpr Range kForceFeedbackBandwidth{0.01, 20, "Hz"};  // control::ForceFeedbackParams; the contact mode is ~10 Hz
+constexpr Range kForceSensorNoise{0, 100, "N"};            // sim::ForceSensorParams
+constexpr Range kForceSensorBandwidth{0, 1e5, "Hz"};
 struct WholeRange {
   int lo, hi;
 };
@@ -253,7 +256,8 @@ class ScenarioParser : public detail::YamlReader {
 
   void gains(const YAML::Node& node, ScenarioFile::Gains& g) const {
     check_map(node, "gains", {"control_rate_hz", "free_flight_N_per_m", "rotational_N_m_per_rad", "normal_N_per_m",
-                              "tangential_N_per_m", "tank_initial_J", "tank_min_J", "tank_max_J"});
+                              "tangential_N_per_m", "tank_initial_J", "tank_min_J", "tank_max_J", "force_feedback",
+                              "force_feedback_hz"});
     ranged(node, "control_rate_hz", g.control_rate_hz, kControlRate);
     positive(node, "free_flight_N_per_m", g.free_flight_N_per_m);
     positive(node, "rotational_N_m_per_rad", g.rotational_N_m_per_rad);
@@ -262,6 +266,8 @@ class ScenarioParser : public detail::YamlReader {
     positive(node, "tank_initial_J", g.tank_initial_J);
     positive(node, "tank_min_J", g.tank_min_J);
     positive(node, "tank_max_J", g.tank_max_J);
+    if (const YAML::Node f = node["force_feedback"]) g.force_feedback = boolean(f, "force_feedback");
+    ranged(node, "force_feedback_hz", g.force_feedback_hz, kForceFeedbackBandwidth);
     if (!(g.tank_min_J <= g.tank_initial_J && g.tank_initial_J <= g.tank_max_J)) {
       fail(node, "expected gains.tank_min_J <= tank_initial_J <= tank_max_J, got " + std::to_string(g.tank_min_J) + ", " +
                      std::to_string(g.tank_initial_J) + ", " + std::to_string(g.tank_max_J));
@@ -356,7 +362,8 @@ class ScenarioParser : public detail::YamlReader {
     choice(root, "state_source", s.state_source, {"mocap", "visual"});
     if (const YAML::Node n = root["noise"]) {
       check_map(n, "noise", {"mocap_position_m", "mocap_attitude_rad", "mocap_latency_s", "wind_gust_N",
-                             "imu_accel_bias_mps2", "imu_gyro_bias_radps", "vision_latency_s"});
+                             "imu_accel_bias_mps2", "imu_gyro_bias_radps", "vision_latency_s", "force_sensor_noise_N",
+                             "force_sensor_bias_N", "force_sensor_bandwidth_hz"});
       positive(n, "mocap_position_m", s.noise.mocap_position_m, true);
       positive(n, "mocap_attitude_rad", s.noise.mocap_attitude_rad, true);
       positive(n, "mocap_latency_s", s.noise.mocap_latency_s, true);
@@ -367,6 +374,9 @@ class ScenarioParser : public detail::YamlReader {
       positive(n, "imu_accel_bias_mps2", s.noise.imu_accel_bias_mps2, true);
       positive(n, "imu_gyro_bias_radps", s.noise.imu_gyro_bias_radps, true);
       positive(n, "vision_latency_s", s.noise.vision_latency_s, true);
+      ranged(n, "force_sensor_noise_N", s.noise.force_sensor_noise_N, kForceSensorNoise);
+      ranged(n, "force_sensor_bias_N", s.noise.force_sensor_bias_N, kForceSensorNoise);
+      ranged(n, "force_sensor_bandwidth_hz", s.noise.force_sensor_bandwidth_hz, kForceSensorBandwidth);
       if (s.noise.vision_latency_s > kMaxVisionLatency_s) {
         fail(n["vision_latency_s"], "'vision_latency_s': expected at most " + shortest(kMaxVisionLatency_s) + " s");
       }
@@ -478,6 +488,10 @@ class ScenarioChecker {
     non_negative("noise.imu_accel_bias_mps2", s.noise.imu_accel_bias_mps2);
     non_negative("noise.imu_gyro_bias_radps", s.noise.imu_gyro_bias_radps);
     non_negative("noise.vision_latency_s", s.noise.vision_latency_s);
+    ranged("gains.force_feedback_hz", s.gains.force_feedback_hz, kForceFeedbackBandwidth);
+    ranged("noise.force_sensor_noise_N", s.noise.force_sensor_noise_N, kForceSensorNoise);
+    ranged("noise.force_sensor_bias_N", s.noise.force_sensor_bias_N, kForceSensorNoise);
+    ranged("noise.force_sensor_bandwidth_hz", s.noise.force_sensor_bandwidth_hz, kForceSensorBandwidth);
     if (s.noise.vision_latency_s > kMaxVisionLatency_s) {
       fail("noise.vision_latency_s", "expected at most " + shortest(kMaxVisionLatency_s) + " s");
     }

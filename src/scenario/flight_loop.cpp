@@ -15,13 +15,14 @@ control::InteractionControllerParams controller_params(const FlightLoopParams& p
   out.gains = params.gains;
   out.tank = params.tank;
   out.compensate_motor_lag = params.compensate_motor_lag;
+  out.force_feedback = params.force_feedback;
   return out;
 }
 
 // The plant's share.
 SimulatedPlantParams plant_params(const FlightLoopParams& params) {
   params.validate();
-  return {params.mocap, params.imu};
+  return {params.mocap, params.imu, params.force_sensor};
 }
 
 std::unique_ptr<recording::RecordingWriter> make_writer(const FlightLoopParams& params, double step_s) {
@@ -36,7 +37,7 @@ std::unique_ptr<recording::RecordingWriter> make_writer(const FlightLoopParams& 
 
 void FlightLoopParams::validate() const {
   controller_params(*this).validate();  // the rate, the gains, the tank
-  SimulatedPlantParams{mocap, imu}.validate();
+  SimulatedPlantParams{mocap, imu, force_sensor}.validate();
 }
 
 FlightLoop::FlightLoop(sim::World& world, const FlightLoopParams& params)
@@ -84,11 +85,13 @@ void FlightLoop::record_tick(const autonomy::ControlRecord& r) {
   last_.X_WB_measured = r.X_WB_measured;
   last_.X_WE = truth.X_WB * gains.X_BE;
   last_.X_WD = r.X_WD;
+  last_.X_WD_spring = r.X_WD_spring;
+  last_.force_correction_N = r.force_correction_N;
   last_.W_E_contact = r.W_E_sensed;
   last_.in_contact = world.contact().in_contact;
   last_.desired_force_N = r.desired_force_N;
   last_.tank_J = r.tank_J;
-  last_.spring_J = control::spring_energy(geometry::inverse(r.X_WD) * last_.X_WE, gains.stiffness);
+  last_.spring_J = control::spring_energy(geometry::inverse(r.X_WD_spring) * last_.X_WE, gains.stiffness);
   last_.kinetic_J = world.kinetic_energy_J();
   last_.granted_fraction = r.granted_fraction;
   last_.dissipated_J = r.dissipated_J;

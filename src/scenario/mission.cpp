@@ -74,6 +74,12 @@ Mission::Mission(const io::ScenarioFile& sc, const MissionOptions& options) : sc
   loop.imu.accel_bias_std = sc.noise.imu_accel_bias_mps2;
   loop.imu.gyro_bias_std = sc.noise.imu_gyro_bias_radps;
   loop.imu.seed = sc.seed + 2;
+  loop.force_feedback.enabled = sc.gains.force_feedback;
+  loop.force_feedback.bandwidth_hz = sc.gains.force_feedback_hz;
+  loop.force_sensor.noise_std_N = sc.noise.force_sensor_noise_N;
+  loop.force_sensor.bias_std_N = sc.noise.force_sensor_bias_N;
+  loop.force_sensor.bandwidth_hz = sc.noise.force_sensor_bandwidth_hz;
+  loop.force_sensor.seed = sc.seed + 3;
   if (!options.record_dir.empty()) {
     loop.record_dir = options.record_dir;
     recording::RecordedCamera camera;

@@ -132,6 +132,11 @@ autonomy::ContactAttitudePlan Mission::plan_attitude(const std::vector<double>& 
       if (abc > 1e-12) curvature = 2.0 * (b - a).cross(c - a).norm() / abc;  // of the circle through the three
     }
     s.accel_mps2 = std::min(1e3, sc_.timing.max_accel_mps2 + v * v * curvature);
+    if (sc_.gains.force_feedback && footpoints.size() > 1) {  // the way the tip slides, for the friction's direction
+      const Eigen::Vector3d chord = footpoints[std::min(k + 1, footpoints.size() - 1)].p_WF - footpoints[k > 0 ? k - 1 : 0].p_WF;
+      const Eigen::Vector3d t = chord - chord.dot(s.n_W) * s.n_W;
+      if (t.norm() > 1e-9) s.slide_direction_W = t.normalized();
+    }
   }
   autonomy::ContactAttitudeParams p;
   p.roll_free = sc_.curve.roll_free;
@@ -140,6 +145,22 @@ autonomy::ContactAttitudePlan Mission::plan_attitude(const std::vector<double>& 
   p.disturbance_N = kWindSigmas * sc_.noise.wind_gust_N;
   p.min_margin_N = kMinRotorMarginN;
   p.comfort_margin_N = kComfortRotorMarginN;
+  if (sc_.gains.force_feedback) {
+    // The slide as the loop with the force sensor flies it (autonomy/contact_attitude.hpp): friction
+    // along the path; the gusts (which the rotors now carry in full, the normal part too) and the
+    // controller's corrections to its noisy state as Gaussian rotor deviations, kWindSigmas σ.
+    control::StateNoise noise;
+    noise.position_m = sc_.noise.mocap_position_m;
+    noise.attitude_rad = sc_.noise.mocap_attitude_rad;
+    noise.linear_velocity_mps = sim::MotionCaptureParams{}.linear_velocity_noise_mps;
+    noise.angular_velocity_radps = sim::MotionCaptureParams{}.angular_velocity_noise_radps;
+    p.friction_along_path = true;
+    p.disturbance_N = 0.0;
+    p.gust_std_N = sc_.noise.wind_gust_N;
+    p.correction_std_N = control::WrenchEnvelope(robot_).correction_std_N(contact_gains_, noise);
+    p.sigmas = kWindSigmas;
+    p.min_margin_N = 0.0;  // kMinRotorMarginN stood for the corrections, which k σ now counts
+  }
   return autonomy::plan_contact_attitude(robot_, samples, p);
 }
 

@@ -12,6 +12,7 @@ namespace vbic::scenario {
 void SimulatedPlantParams::validate() const {
   mocap.validate();
   imu.validate();
+  force_sensor.validate();
 }
 
 namespace {
@@ -22,7 +23,7 @@ const SimulatedPlantParams& validated(const SimulatedPlantParams& params) {
 }  // namespace
 
 SimulatedPlant::SimulatedPlant(sim::World& world, const SimulatedPlantParams& params)
-    : world_(world), mocap_(validated(params).mocap), imu_(params.imu) {}
+    : world_(world), mocap_(validated(params).mocap), imu_(params.imu), force_sensor_(params.force_sensor) {}
 
 void SimulatedPlant::set_camera(const SimulatedCamera& camera) {
   if (camera.rig == nullptr) throw std::invalid_argument("SimulatedPlant::set_camera: no camera rig");
@@ -64,7 +65,16 @@ std::optional<robot::BodyState> SimulatedPlant::motion_capture() {
   return mocap_.latest(world_.time_s());
 }
 
-autonomy::WrenchSample SimulatedPlant::force_torque() { return {world_.time_s(), world_.contact().W_E}; }
+void SimulatedPlant::observe_force_torque() {
+  if (force_observed_period_ == periods_) return;
+  force_reading_ = force_sensor_.measure(world_.contact().W_E, world_.step_s());
+  force_observed_period_ = periods_;
+}
+
+autonomy::WrenchSample SimulatedPlant::force_torque() {
+  observe_force_torque();
+  return {world_.time_s(), force_reading_};
+}
 
 perception::CameraImages SimulatedPlant::capture() {
   if (!camera_) throw std::logic_error("SimulatedPlant::capture: no camera (set_camera)");
@@ -88,6 +98,7 @@ void SimulatedPlant::command(const autonomy::RotorCommand& command) { world_.com
 
 void SimulatedPlant::step() {
   observe_motion_capture();
+  observe_force_torque();
   world_.step();
   ++periods_;
 }

@@ -79,8 +79,11 @@ TEST(WrenchEnvelope, UncertaintyShiftIsTheWorstCaseOverDirections) {
   const Eigen::Vector3d n_W = -R_WB.col(0);
   const Eigen::Vector3d f_W = 5.0 * R_WB.col(0);
   const EnvelopeCheck base = envelope.check(R_WB, f_W, n_W, {});
-  const EnvelopeCheck wind = envelope.check(R_WB, f_W, n_W, {2.0, 0.0});
-  const EnvelopeCheck fric = envelope.check(R_WB, f_W, n_W, {0.0, 1.5});
+  EnvelopeUncertainty wind_only, friction_only;
+  wind_only.force_at_com_N = 2.0;
+  friction_only.friction_N = 1.5;
+  const EnvelopeCheck wind = envelope.check(R_WB, f_W, n_W, wind_only);
+  const EnvelopeCheck fric = envelope.check(R_WB, f_W, n_W, friction_only);
   const WrenchAllocator allocator(hexa);
   std::mt19937 rng(3);
   std::normal_distribution<double> g;
@@ -107,6 +110,75 @@ TEST(WrenchEnvelope, UncertaintyShiftIsTheWorstCaseOverDirections) {
   }
 }
 
+// A Gaussian gust of σ per axis moves rotor i by a Gaussian of σ ‖(M⁻¹)_{i,f}‖: k σ of it is
+// what a worst-case force of norm k σ costs, to rounding; with the controller's corrections the
+// two add in variance, less than their sum.
+EnvelopeUncertainty bounds(double force_at_com_N, double friction_N) {
+  EnvelopeUncertainty u;
+  u.force_at_com_N = force_at_com_N;
+  u.friction_N = friction_N;
+  return u;
+}
+
+TEST(WrenchEnvelope, AGaussianGustCostsItsSigmaAlongEachRotor) {
+  const robot::MultirotorDescription hexa = robot::make_tilted_hexarotor();
+  const WrenchEnvelope envelope(hexa);
+  const Eigen::Matrix3d R_WB = pitch(-0.3);
+  const Eigen::Vector3d n_W = -R_WB.col(0), f_W = 5.0 * R_WB.col(0);
+  EnvelopeUncertainty bound, gust, both;
+  bound.force_at_com_N = 3.0;
+  gust.gust_std_N = 1.0;
+  gust.sigmas = 3.0;
+  both = gust;
+  both.correction_std_N = Eigen::VectorXd::Constant(6, 0.4);
+  const EnvelopeCheck base = envelope.check(R_WB, f_W, n_W, {});
+  const EnvelopeCheck b = envelope.check(R_WB, f_W, n_W, bound), g = envelope.check(R_WB, f_W, n_W, gust);
+  const EnvelopeCheck c = envelope.check(R_WB, f_W, n_W, both);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(g.margin_N[i], b.margin_N[i], 1e-12) << i;
+    const double gust_shift = base.margin_N[i] - g.margin_N[i];
+    EXPECT_NEAR(base.margin_N[i] - c.margin_N[i], std::hypot(gust_shift, 3.0 * 0.4), 1e-12) << i;
+  }
+}
+
+// The corrections' σ against the law itself: perturb the state the impedance law is given by
+// samples of the noise, allocate the change of its wrench, and measure the rotors' spread.
+TEST(WrenchEnvelope, CorrectionSigmaIsTheLawsResponseToStateNoise) {
+  const robot::MultirotorDescription hexa = robot::make_tilted_hexarotor();
+  const WrenchEnvelope envelope(hexa);
+  ImpedanceGains gains;
+  gains.stiffness = SpringStiffness::diagonal({60, 400, 400}, {25, 25, 25});
+  gains.damping.diagonal() << 3, 3, 3, 20, 30, 30;
+  gains.mass_kg = hexa.mass_kg;
+  gains.X_BE = hexa.tool.X_BE;
+  StateNoise noise{2e-4, 1e-3, 5e-3, 5e-3};
+  const Eigen::VectorXd predicted = envelope.correction_std_N(gains, noise);
+  const geometry::Posed X_WB = geometry::make_pose(pitch(-0.3), Eigen::Vector3d(0.2, 0.1, 1.5));
+  const geometry::Posed X_WD = X_WB * gains.X_BE;
+  const geometry::Twistd zero = geometry::Twistd::Zero();
+  const ImpedanceCommand at_rest = impedance_wrench(X_WB, zero, X_WD, zero, gains);
+  const Eigen::Matrix<double, 6, 6> M_inv = Eigen::Matrix<double, 6, 6>(WrenchAllocator(hexa).wrench_map()).inverse();
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g;
+  const int n = 20000;
+  Eigen::VectorXd sum_sq = Eigen::VectorXd::Zero(6);
+  for (int s = 0; s < n; ++s) {
+    geometry::Twistd dx, dv;
+    dx << noise.attitude_rad * Eigen::Vector3d(g(rng), g(rng), g(rng)), noise.position_m * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    dv << noise.angular_velocity_radps * Eigen::Vector3d(g(rng), g(rng), g(rng)),
+        noise.linear_velocity_mps * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    const geometry::Posed X_noisy = X_WB * geometry::exp_se3(dx);
+    const ImpedanceCommand c = impedance_wrench(X_noisy, dv, X_WD, zero, gains);
+    // Gravity compensation turns with the attitude too: keep the law's correction only.
+    const geometry::Wrenchd dW = (c.W_B - c.W_gravity_B) - (at_rest.W_B - at_rest.W_gravity_B);
+    sum_sq += (M_inv * dW).cwiseAbs2();
+  }
+  const Eigen::VectorXd measured = (sum_sq / n).cwiseSqrt();
+  std::printf("[ measured ] corrections' σ per rotor: predicted %.3f..%.3f N, sampled %.3f..%.3f N\n", predicted.minCoeff(),
+              predicted.maxCoeff(), measured.minCoeff(), measured.maxCoeff());
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(measured[i] / predicted[i], 1.0, 0.03) << i;  // 5 σ of a σ from 20000 samples
+}
+
 TEST(WrenchEnvelope, RejectsEmptyNonFiniteAndHugeInputs) {
   using vbic::testing::kHuge;
   using vbic::testing::kNaN;
@@ -123,8 +195,10 @@ TEST(WrenchEnvelope, RejectsEmptyNonFiniteAndHugeInputs) {
       {"NaN rotation", [&] { (void)e.check(I * kNaN, z, n, {}); }, "R_WB"},
       {"huge force", [&] { (void)e.check(I, Eigen::Vector3d(kHuge, 0, 0), n, {}); }, "f_W"},
       {"zero normal", [&] { (void)e.check(I, z, z, {}); }, "n_W"},
-      {"negative disturbance", [&] { (void)e.check(I, z, n, {-1.0, 0.0}); }, "force_at_com_N"},
-      {"NaN friction", [&] { (void)e.check(I, z, n, {0.0, kNaN}); }, "friction_N"},
+      {"negative disturbance", [&] { (void)e.check(I, z, n, bounds(-1.0, 0.0)); }, "force_at_com_N"},
+      {"NaN friction", [&] { (void)e.check(I, z, n, bounds(0.0, kNaN)); }, "friction_N"},
+      {"negative gust", [&] { EnvelopeUncertainty u; u.gust_std_N = -1; (void)e.check(I, z, n, u); }, "gust_std_N"},
+      {"corrections for 5 rotors", [&] { EnvelopeUncertainty u; u.correction_std_N = Eigen::VectorXd::Ones(5); (void)e.check(I, z, n, u); }, "correction_std_N"},
   });
 }
 

@@ -38,6 +38,14 @@ struct ContactAttitudeParams {
   double min_margin_N = 0.25;      ///< below this worst-case rotor margin a sample is infeasible
   double comfort_margin_N = 2.0;   ///< the nominal attitude is kept where its margin is at least this (≥ min)
   int smoothing_samples = 5;       ///< half-width of the moving average along the path, 0–1000
+  /// The slide as the closed loop flies it (all off by default: the worst case above).
+  /// Kinetic friction opposes the sliding, whose direction the path gives: the tool pushes the
+  /// surface with μ f_d along ContactSample::slide_direction_W (where given) instead of a bound in
+  /// any tangent direction (through the boom the worst direction cost ~1.8 N of margin).
+  bool friction_along_path = false;
+  double gust_std_N = 0.0;          ///< σ per axis of the wind's gust force at the centre of mass, ≥ 0
+  Eigen::VectorXd correction_std_N; ///< σ per rotor of the controller's corrections (WrenchEnvelope::correction_std_N); empty: none
+  double sigmas = 3.0;              ///< k σ of the gust and the corrections (added in variance) kept, [0, 10]
 };
 
 /// One contact sample: the surface normal (unit, W), f_d (N, ≥ 0), the nominal tool frame R_WD
@@ -47,6 +55,7 @@ struct ContactSample {
   double f_d_N = 0.0;
   Eigen::Matrix3d R_WD_nominal = Eigen::Matrix3d::Identity();
   double accel_mps2 = 0.0;
+  Eigen::Vector3d slide_direction_W = Eigen::Vector3d::Zero();  ///< unit tangent the tip slides along (zero: unknown)
 };
 
 struct ContactAttitudePlan {

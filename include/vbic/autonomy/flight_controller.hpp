@@ -28,7 +28,9 @@ struct ControlRecord {
   double time_s = 0;
   double trajectory_time_s = 0;
   geometry::Posed X_WB_measured = geometry::Posed::Identity();  ///< the state the controller used
-  geometry::Posed X_WD = geometry::Posed::Identity();
+  geometry::Posed X_WD = geometry::Posed::Identity();         ///< the setpoint source's D
+  geometry::Posed X_WD_spring = geometry::Posed::Identity();  ///< D' the spring pulled to: D moved by the force loop
+  double force_correction_N = 0;                              ///< the force loop's f_c (0 while off)
   geometry::Wrenchd W_E_sensed = geometry::Wrenchd::Zero();     ///< the tool's force/torque sensor
   double desired_force_N = 0;
   double tank_J = 0;

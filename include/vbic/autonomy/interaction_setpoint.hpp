@@ -9,7 +9,7 @@
 
 namespace vbic::autonomy {
 
-/// The setpoint at trajectory time τ, with f_d logged. Pure, and it validates nothing: it runs
+/// The setpoint at trajectory time τ, with f_d logged and tracked by the force loop (when on). Pure, and it validates nothing: it runs
 /// every control tick on InteractionTrajectory::at()'s own (valid) output.
 [[nodiscard]] planning::SetpointSample interaction_setpoint(const planning::DesiredState& desired);
 

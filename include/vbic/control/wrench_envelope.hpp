@@ -15,7 +15,15 @@
 ///   - nothing else (the controller's corrections are the margin left over).
 /// margin_i = min(λ_i − λ_min, λ_max − λ_i) − (those shifts): the thrust rotor i has left in the
 /// worst case. A pose is inside the envelope when every margin is ≥ the margin asked for.
+///
+/// Random unknowns, optionally (all zero by default, which leaves the worst-case check as it was):
+///   - a Gaussian force at the centre of mass, σ_w per axis (wind gusts): rotor i moves by a
+///     Gaussian of σ_w ‖(M⁻¹)_{i,f}‖ (the force's direction in B does not matter: it is isotropic);
+///   - the controller's own corrections to a noisy state estimate, σ_c,i per rotor
+///     (correction_std_N() below);
+/// independent, so they add in variance: the shift is k √((σ_w ‖(M⁻¹)_{i,f}‖)² + σ_c,i²), k σ.
 
+#include "vbic/control/impedance_controller.hpp"
 #include "vbic/robot/multirotor.hpp"
 
 #include <Eigen/Core>
@@ -26,6 +34,18 @@ namespace vbic::control {
 struct EnvelopeUncertainty {
   double force_at_com_N = 0.0;   ///< norm bound of an unknown force at the centre of mass (wind, m·a)
   double friction_N = 0.0;       ///< norm bound of the tangential friction at the tip (μ f_n)
+  double gust_std_N = 0.0;       ///< σ_w per axis of a Gaussian force at the centre of mass
+  Eigen::VectorXd correction_std_N;  ///< σ_c,i per rotor (empty: none)
+  double sigmas = 3.0;           ///< k: how many σ of the random shift the margin keeps, in [0, 10]
+};
+
+/// The noise of the state the controller is given (motion capture or an estimate), σ per axis,
+/// isotropic: position (m), attitude (rad, rotation vector), linear (m/s) and angular (rad/s) velocity.
+struct StateNoise {
+  double position_m = 0.0;
+  double attitude_rad = 0.0;
+  double linear_velocity_mps = 0.0;
+  double angular_velocity_radps = 0.0;
 };
 
 struct EnvelopeCheck {
@@ -49,6 +69,14 @@ class WrenchEnvelope {
   /// not finite.
   [[nodiscard]] EnvelopeCheck check(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& f_W,
                                     const Eigen::Vector3d& n_W, const EnvelopeUncertainty& unknowns) const;
+
+  /// σ_c per rotor (N): the thrust the impedance law's corrections ask for when the state it is
+  /// given carries `noise`, one independent sample per tick. Linearised at the setpoint with the
+  /// tool frame along D: W_B = −(spring at E, moved to B) δx − K_d δV, λ = M⁻¹ W_B, so
+  /// Σ_λ = M⁻¹ (A Σ_x Aᵀ + K_d Σ_V K_dᵀ) M⁻ᵀ. It is the open loop's share (what the law does with
+  /// each noisy sample); the closed loop's response to it adds to it. Throws std::invalid_argument
+  /// for invalid gains or noise that is negative or not finite.
+  [[nodiscard]] Eigen::VectorXd correction_std_N(const ImpedanceGains& gains, const StateNoise& noise) const;
 
   [[nodiscard]] int rotors() const { return static_cast<int>(M_inv_.rows()); }
 

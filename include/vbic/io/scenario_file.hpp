@@ -50,6 +50,10 @@ struct ScenarioFile {
     double tank_initial_J = 100.0;   ///< the energy tank (control/energy_tank.hpp): T_init,
     double tank_min_J = 5.0;         ///< T_min, below which it never pays,
     double tank_max_J = 500.0;       ///< and T_max, above which it stops filling
+    /// The force loop (control/force_feedback.hpp): in the slide, the tool's force sensor moves
+    /// the setpoint along the normal to track f_d, the tank paying; off: eq. (7) alone.
+    bool force_feedback = false;
+    double force_feedback_hz = 3.0;  ///< its bandwidth ω_f / 2π, (0, 20] Hz
   } gains;
 
   struct Camera {
@@ -113,6 +117,10 @@ struct ScenarioFile {
     double mocap_attitude_rad = 1.0e-3;
     double mocap_latency_s = 0.005;
     double wind_gust_N = 0.0;
+    /// The tool's force/torque sensor (sim/force_sensor.hpp); all 0: ideal, the true wrench.
+    double force_sensor_noise_N = 0.0;       ///< σ of the white noise per 1 kHz sample, each force axis
+    double force_sensor_bias_N = 0.0;        ///< σ of the constant bias per force axis, drawn once per run
+    double force_sensor_bandwidth_hz = 0.0;  ///< first-order low-pass corner (0: none)
     // state_source: visual only
     double imu_accel_bias_mps2 = 2.0e-2;  ///< σ of the accelerometer bias, drawn once per run
     double imu_gyro_bias_radps = 1.0e-3;  ///< σ of the gyro bias

@@ -13,6 +13,9 @@ struct SetpointSample {
   geometry::Posed X_WD = geometry::Posed::Identity();
   geometry::Twistd V_D = geometry::Twistd::Zero();  ///< dX_WD/dτ as a body twist of D, in D
   double desired_force_N = 0.0;                      ///< f_d along x_D (logged; δ_off is in X_WD)
+  /// The controller's force loop, if it has one, tracks f_d here with the force sensor
+  /// (control/force_feedback.hpp); false: the setpoint alone sets the force (ramps, free flight).
+  bool track_force = false;
 };
 
 using SetpointSource = std::function<SetpointSample(double trajectory_time_s)>;

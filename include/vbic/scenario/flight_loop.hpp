@@ -46,6 +46,8 @@ struct FlightLoopParams {
   sim::MotionCaptureParams mocap;
   sim::ImuParams imu;                ///< the IMU the plant carries (read by a visual state source)
   bool compensate_motor_lag = true;  ///< invert the rotors' first-order lag (motor_lag_compensator.hpp)
+  control::ForceFeedbackParams force_feedback;  ///< the force loop (control/force_feedback.hpp); off by default
+  sim::ForceSensorParams force_sensor;          ///< the tool's force/torque sensor; ideal by default
   /// Record every sensor read, every command and the truth of each tick into this folder in the
   /// ASL / EuRoC layout (recording/recording_layout.hpp); empty: no recording. It must not exist
   /// or be an empty folder; finish_recording() puts it there.
@@ -64,12 +66,14 @@ struct LoopSample {
   geometry::Posed X_WB = geometry::Posed::Identity();  ///< true body pose
   geometry::Posed X_WB_measured = geometry::Posed::Identity();  ///< the state the controller used
   geometry::Posed X_WE = geometry::Posed::Identity();  ///< true tool pose
-  geometry::Posed X_WD = geometry::Posed::Identity();
+  geometry::Posed X_WD = geometry::Posed::Identity();         ///< the setpoint source's D
+  geometry::Posed X_WD_spring = geometry::Posed::Identity();  ///< D moved by the force loop: where the spring pulls
+  double force_correction_N = 0;                              ///< the force loop's f_c (0 while off)
   geometry::Wrenchd W_E_contact = geometry::Wrenchd::Zero();  ///< the tip's force sensor (last step)
   bool in_contact = false;
   double desired_force_N = 0;
   double tank_J = 0;
-  double spring_J = 0;          ///< at the true state
+  double spring_J = 0;          ///< at the true state, towards X_WD_spring
   double kinetic_J = 0;         ///< true
   double granted_fraction = 1;  ///< the tank's share of the setpoint's motion this tick
   double allocation_scale = 1;  ///< 1: the wrench was delivered in full

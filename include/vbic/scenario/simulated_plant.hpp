@@ -6,6 +6,7 @@
 /// on this side: the runtime gets sensor samples only; the evaluator asks the plant.
 #include "vbic/autonomy/plant.hpp"
 #include "vbic/geometry/se3.hpp"
+#include "vbic/sim/force_sensor.hpp"
 #include "vbic/sim/imu.hpp"
 #include "vbic/sim/motion_capture.hpp"
 #include "vbic/sim/world.hpp"
@@ -30,6 +31,7 @@ struct SimulatedCamera {
 struct SimulatedPlantParams {
   sim::MotionCaptureParams mocap;
   sim::ImuParams imu;
+  sim::ForceSensorParams force_sensor;  ///< the tool's force/torque sensor (default: ideal)
   /// Throws std::invalid_argument naming the first bad value.
   void validate() const;
 };
@@ -64,10 +66,15 @@ class SimulatedPlant final : public autonomy::Plant {
  private:
   // Motion capture observes the true state at the start of every period, once.
   void observe_motion_capture();
+  // The force sensor samples the contact once per period too, however often it is read.
+  void observe_force_torque();
 
   sim::World& world_;
   sim::MotionCapture mocap_;
   sim::Imu imu_;
+  sim::ForceSensor force_sensor_;
+  long force_observed_period_ = -1;
+  geometry::Wrenchd force_reading_ = geometry::Wrenchd::Zero();
   std::optional<SimulatedCamera> camera_;
   long periods_ = 0;
   long mocap_observed_period_ = -1;
