@@ -51,6 +51,34 @@ TEST(ContactAttitude, AComfortableWallKeepsTheNominalFrames) {
   }
 }
 
+// Friction along the path is one of the directions the worst case bounds: the margin with it is
+// the envelope's check with the tool dragging μ f_d along the slide, never below the worst case's.
+TEST(ContactAttitude, FrictionAlongThePathIsOneOfTheWorstCasesDirections) {
+  const robot::MultirotorDescription hexa = robot::make_tilted_hexarotor();
+  std::vector<ContactSample> samples = leaning(30, 30, 24);
+  for (std::size_t k = 0; k < samples.size(); ++k) {  // around a circle on the leaning face
+    const double a = 2 * std::numbers::pi * static_cast<double>(k) / samples.size();
+    const Eigen::Vector3d u = samples[k].R_WD_nominal.col(1), v = samples[k].R_WD_nominal.col(2);
+    samples[k].slide_direction_W = -std::sin(a) * u + std::cos(a) * v;
+  }
+  ContactAttitudeParams worst, along;
+  along.friction_along_path = true;
+  const ContactAttitudePlan w = plan_contact_attitude(hexa, samples, worst);
+  const ContactAttitudePlan g = plan_contact_attitude(hexa, samples, along);
+  const control::WrenchEnvelope envelope(hexa);
+  double gained = 0;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const ContactSample& s = samples[k];
+    control::EnvelopeUncertainty u;
+    u.force_at_com_N = hexa.mass_kg * s.accel_mps2;
+    const Eigen::Vector3d f_W = -s.f_d_N * s.n_W + along.friction * s.f_d_N * s.slide_direction_W;
+    EXPECT_NEAR(g.margin_N[k], envelope.check(s.R_WD_nominal * hexa.tool.X_BE.linear().transpose(), f_W, s.n_W, u).worst_margin_N, 1e-12);
+    EXPECT_GE(g.margin_N[k], w.margin_N[k] - 1e-12) << k;
+    gained = std::max(gained, g.margin_N[k] - w.margin_N[k]);
+  }
+  EXPECT_GT(gained, 0.5);  // the boom makes the worst direction costly: knowing it pays
+}
+
 // Leaning up, the nominal pitch runs a rotor into a limit; a tilt of the tool within the bound
 // gives margin back, smoothly along the path.
 TEST(ContactAttitude, TiltingTheToolRecoversMarginOnALeaningSurface) {

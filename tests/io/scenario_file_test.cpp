@@ -157,6 +157,31 @@ TEST(ScenarioFile, RollMayBeLeftFreeAndTheTiltIsBounded) {
   expect_error(base + "curve: {origin: [0.8, 0, 1.5], roll_deg: loose}\n", "roll_deg");
 }
 
+// The force loop and the force sensor: off and ideal unless given; their values are bounded.
+TEST(ScenarioFile, TheForceLoopAndItsSensorAreOptInAndBounded) {
+  const auto load = [&](const std::string& extra) {
+    const auto path = scratch_file();
+    std::ofstream(path) << kMinimal << extra;
+    return load_scenario_file(path);
+  };
+  const ScenarioFile plain = load("");
+  EXPECT_FALSE(plain.gains.force_feedback);
+  EXPECT_EQ(plain.noise.force_sensor_noise_N, 0.0);
+  EXPECT_EQ(plain.noise.force_sensor_bias_N, 0.0);
+  EXPECT_EQ(plain.noise.force_sensor_bandwidth_hz, 0.0);
+  const ScenarioFile on = load("gains: {force_feedback: true, force_feedback_hz: 2}\n"
+                               "noise: {force_sensor_noise_N: 0.05, force_sensor_bias_N: 0.02, force_sensor_bandwidth_hz: 100}\n");
+  EXPECT_TRUE(on.gains.force_feedback);
+  EXPECT_DOUBLE_EQ(on.gains.force_feedback_hz, 2.0);
+  EXPECT_DOUBLE_EQ(on.noise.force_sensor_noise_N, 0.05);
+  EXPECT_DOUBLE_EQ(on.noise.force_sensor_bias_N, 0.02);
+  EXPECT_DOUBLE_EQ(on.noise.force_sensor_bandwidth_hz, 100.0);
+  EXPECT_NE(error_of(kMinimal + "gains: {force_feedback: maybe}\n").find("force_feedback"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "gains: {force_feedback_hz: 50}\n").find("expected a number in [0.01, 20] Hz"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "noise: {force_sensor_noise_N: -1}\n").find("force_sensor_noise_N"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "noise: {force_sensor_gain: 1}\n").find("force_sensor_gain"), std::string::npos);
+}
+
 // yaml-cpp keeps the first of two equal keys and ignores a second document: both were taken
 // silently. Each is refused with the key and both lines.
 TEST(ScenarioFile, DuplicateKeysAndSecondDocumentsAreRefused) {

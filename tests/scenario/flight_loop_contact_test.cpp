@@ -151,6 +151,67 @@ TEST(FlightLoopContact, SlidesAlongAWallAtFiveCentimetresPerSecond) {
   EXPECT_GE(loop.tank().energy_J(), rig.params.tank.min_J);
 }
 
+// The force loop (control/force_feedback.hpp) on a wall with a steady 2 N push into it at the
+// centre of mass (a mean wind) and a noisy, biased, filtered force sensor: eq. (7) alone presses
+// f_d + 2 N; the loop, reading the sensor only, brings the true force to f_d (up to the sensor's
+// bias, which it cannot know). The energy audit stays closed with the loop on: kinetic + spring
+// (towards the moved setpoint) + tank + spilled − the environment's work drifts no more than
+// with the loop off, and the tank stays above its minimum.
+TEST(FlightLoopContact, TheForceLoopRejectsASteadyPushAndStaysPassive) {
+  const double f_d = 5.0, push = 2.0;
+  double error_off = 0, drift_off = 0;
+  for (const bool feedback : {false, true}) {
+    ContactRig rig(wall());
+    rig.world_params.wind.mean_force_W = Eigen::Vector3d(push, 0, 0);  // into the wall (+x)
+    rig.world = std::make_unique<sim::World>(rig.robot, rig.world_params);
+    rig.world->add_target(wall(), Posed::Identity());
+    sim::BodyState start;
+    start.X_WB.translation() = Eigen::Vector3d(kWallX - 0.08 - rig.robot.tool.X_BE.translation().x(), 0, kHeight);
+    geometry::Wrenchd W = geometry::Wrenchd::Zero();
+    W[5] = rig.robot.mass_kg * rig.world_params.gravity_mps2;
+    rig.world->reset_robot(start, Eigen::MatrixXd(robot::wrench_map(rig.robot)).fullPivLu().solve(W));
+    rig.params.force_feedback.enabled = feedback;
+    rig.params.force_sensor.noise_std_N = 0.05;
+    rig.params.force_sensor.bias_std_N = 0.02;
+    rig.params.force_sensor.bandwidth_hz = 100;
+    FlightLoop loop(*rig.world, rig.params);
+    loop.run_for(0.1);
+    approach(loop, pressing_pose(0, f_d, rig.k_normal()));
+    const Posed X_WD = pressing_pose(0, f_d, rig.k_normal());
+    loop.set_setpoint([X_WD, f_d](double) { return SetpointSample{X_WD, Twistd::Zero(), f_d, true}; });
+    const double balance0 = loop.last().energy_balance_J();
+    double drift = 0;
+    loop.run_for(4.0, [&](const LoopSample& s) {
+      drift = std::max(drift, std::abs(s.energy_balance_J() - balance0));
+      EXPECT_GE(s.tank_J, rig.params.tank.min_J);
+    });
+    double tail = 0;
+    int m = 0;
+    loop.run_for(1.0, [&](const LoopSample& s) {
+      drift = std::max(drift, std::abs(s.energy_balance_J() - balance0));
+      tail += normal_force(*rig.world);
+      ++m;
+    });
+    const double error = tail / m - f_d;
+    // What the loop cannot remove: the sensor's bias along the tool (E's x is +x_W here); the
+    // sensor is seeded, so the same params draw the same bias.
+    const double bias = -sim::ForceSensor(rig.params.force_sensor).bias_N().x();
+    std::printf("[ measured ] steady %.0f N push, force loop %s: mean force error %+.3f N (sensor bias %+.3f N), "
+                "energy audit drift %.4f J, correction %+.3f N\n", push, feedback ? "on " : "off", error, bias, drift,
+                loop.last().force_correction_N);
+    if (!feedback) {
+      error_off = error;
+      drift_off = drift;
+      EXPECT_NEAR(error, push, 0.1 * push);
+    } else {
+      EXPECT_NEAR(error, -bias, 0.02);
+      EXPECT_NEAR(loop.last().force_correction_N, -push, 0.1 * push);
+      EXPECT_LT(drift, std::max(0.05, 2 * drift_off));
+    }
+  }
+  EXPECT_GT(error_off, 1.5);
+}
+
 // A tank too small for the slide: the setpoint stops where the tank runs dry, the tank never
 // goes below its minimum, and the force never exceeds f_d by more than the spring's share of
 // the energy left (½ K Δδ² ≤ E above T_min, so Δf ≤ √(2 K E)).
