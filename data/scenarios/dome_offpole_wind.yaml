@@ -12,7 +12,7 @@ camera: {mode: stereo, rate_hz: 10}
 scan: {standoff_m: 0.9, arc_deg: 60, passes: 2, speed_mps: 0.15}
 curve: {spec: "line:length=0.16", origin: [0.8, 0, 1.5575], direction: [1, 0, 0], up: [0, 0, 1], samples: 100}
 force: {start_N: 4, end_N: 4}
-# The force loop on, with a force/torque sensor of the kind a tool carries: 0.05 N noise per
+# The force loop on, with a force/torque sensor of the kind a tool carries: 0.02 N noise per
 # sample, a 0.02 N bias left after taring, a 100 Hz filter (docs/control.md, "The force loop").
 gains: {force_feedback: true}
-noise: {wind_gust_N: 1, force_sensor_noise_N: 0.05, force_sensor_bias_N: 0.02, force_sensor_bandwidth_hz: 100}
+noise: {wind_gust_N: 1, force_sensor_noise_N: 0.02, force_sensor_bias_N: 0.02, force_sensor_bandwidth_hz: 100}

@@ -74,7 +74,8 @@ class WrenchEnvelope {
   /// given carries `noise`, one independent sample per tick. Linearised at the setpoint with the
   /// tool frame along D: W_B = −(spring at E, moved to B) δx − K_d δV, λ = M⁻¹ W_B, so
   /// Σ_λ = M⁻¹ (A Σ_x Aᵀ + K_d Σ_V K_dᵀ) M⁻ᵀ. It is the open loop's share (what the law does with
-  /// each noisy sample); the closed loop's response to it adds to it. Throws std::invalid_argument
+  /// each noisy sample); the closed loop's response to it adds to it, and gravity compensation
+  /// turning with the attitude noise (m g σ_θ, 0.025 N here) is left out. Throws std::invalid_argument
   /// for invalid gains or noise that is negative or not finite.
   [[nodiscard]] Eigen::VectorXd correction_std_N(const ImpedanceGains& gains, const StateNoise& noise) const;
 
