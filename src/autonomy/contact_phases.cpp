@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -45,8 +46,21 @@ ApproachOutcome approach(MissionFlight& flight, const planning::InteractionTraje
   controller.set_setpoint(creep.source);
   const double tick_s = 1.0 / params.control_rate_hz;
   const double creep_end_s = flight.time_s() + creep.duration_s;
-  bool touched = felt(controller.last());  // the last tick of the way in may have felt it already
-  const auto feel = [&](const ControlRecord& r) { touched = felt(r); };
+  // The touch on the sensor's mean over its last readings: one reading with an ideal sensor, the
+  // 50 ms window (kForceWindowS) with a noisy one, so that noise in free air is no touch.
+  const std::size_t touch_window = params.force_sensor_noise_N > 0 ? force_window_ticks(params.control_rate_hz) : 1;
+  std::deque<Eigen::Vector3d> recent{controller.last().W_E_sensed.tail<3>()};  // the way in may have felt it already
+  const auto mean_felt = [&] {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& f : recent) sum += f;
+    return (sum / static_cast<double>(recent.size())).norm() > kTouchForceN;
+  };
+  bool touched = mean_felt();
+  const auto feel = [&](const ControlRecord& r) {
+    recent.push_back(r.W_E_sensed.tail<3>());
+    if (recent.size() > touch_window) recent.pop_front();
+    touched = mean_felt();
+  };
   while (!touched && flight.time_s() < creep_end_s) flight.fly(tick_s, feel);
   if (!touched) {
     const std::string why = "no touch within " + std::to_string(kOvertravelM * 100).substr(0, 3) + " cm beyond the mapped surface";

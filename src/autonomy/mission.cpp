@@ -19,6 +19,7 @@ control::InteractionControllerParams mission_controller_params(const MissionPara
   out.control_rate_hz = params.control_rate_hz;
   out.gains = free_flight_gains(robot::make_tilted_hexarotor(params.vehicle), params.gains);
   out.tank = params.tank;
+  out.force_feedback = params.force_feedback;
   return out;
 }
 

@@ -41,6 +41,12 @@ void MissionParams::validate() const {
     fail("control_rate_hz", "within [10, 2000] Hz, got " + std::to_string(control_rate_hz));
   }
   tank.validate();
+  force_feedback.validate();
+  check_non_negative("force_sensor_noise_N", force_sensor_noise_N, 100);
+  check_non_negative("state_noise.position_m", state_noise.position_m, 10);
+  check_non_negative("state_noise.attitude_rad", state_noise.attitude_rad, 10);
+  check_non_negative("state_noise.linear_velocity_mps", state_noise.linear_velocity_mps, 100);
+  check_non_negative("state_noise.angular_velocity_radps", state_noise.angular_velocity_radps, 100);
   camera.calibration.validate();
   check_rigid("camera.X_BC", camera.X_BC);
   check_positive("camera.rate_hz", camera.rate_hz, 1000);

@@ -39,6 +39,11 @@ ContactAttitudePlan plan_attitude(const MissionParams& params, const robot::Mult
       if (abc > 1e-12) curvature = 2.0 * (b - a).cross(c - a).norm() / abc;  // of the circle through the three
     }
     s.accel_mps2 = std::min(1e3, params.timing.max_accel_mps2 + v * v * curvature);
+    if (params.force_feedback.enabled && footpoints.size() > 1) {  // the way the tip slides, for the friction's direction
+      const Eigen::Vector3d chord = footpoints[std::min(k + 1, footpoints.size() - 1)].p_WF - footpoints[k > 0 ? k - 1 : 0].p_WF;
+      const Eigen::Vector3d t = chord - chord.dot(s.n_W) * s.n_W;
+      if (t.norm() > 1e-9) s.slide_direction_W = t.normalized();
+    }
   }
   ContactAttitudeParams p;
   p.roll_free = params.curve.roll_free;
@@ -47,6 +52,17 @@ ContactAttitudePlan plan_attitude(const MissionParams& params, const robot::Mult
   p.disturbance_N = kWindSigmas * params.wind_gust_N;
   p.min_margin_N = kMinRotorMarginN;
   p.comfort_margin_N = kComfortRotorMarginN;
+  if (params.force_feedback.enabled) {
+    // The slide as the loop with the force sensor flies it (autonomy/contact_attitude.hpp): friction
+    // along the path; the gusts (which the rotors now carry in full, the normal part too) and the
+    // controller's corrections to its noisy state as Gaussian rotor deviations, kWindSigmas σ.
+    p.friction_along_path = true;
+    p.disturbance_N = 0.0;
+    p.gust_std_N = params.wind_gust_N;
+    p.correction_std_N = control::WrenchEnvelope(robot).correction_std_N(interaction_gains(robot, params.gains), params.state_noise);
+    p.sigmas = kWindSigmas;
+    p.min_margin_N = 0.0;  // kMinRotorMarginN stood for the corrections, which k σ now counts
+  }
   return plan_contact_attitude(robot, samples, p);
 }
 

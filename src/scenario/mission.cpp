@@ -41,6 +41,13 @@ autonomy::MissionParams mission_params(const io::ScenarioFile& sc) {
   p.tank.initial_J = sc.gains.tank_initial_J;
   p.tank.min_J = sc.gains.tank_min_J;
   p.tank.max_J = sc.gains.tank_max_J;
+  p.force_feedback.enabled = sc.gains.force_feedback;
+  p.force_feedback.bandwidth_hz = sc.gains.force_feedback_hz;
+  p.force_sensor_noise_N = sc.noise.force_sensor_noise_N;
+  p.state_noise.position_m = sc.noise.mocap_position_m;
+  p.state_noise.attitude_rad = sc.noise.mocap_attitude_rad;
+  p.state_noise.linear_velocity_mps = sim::MotionCaptureParams{}.linear_velocity_noise_mps;
+  p.state_noise.angular_velocity_radps = sim::MotionCaptureParams{}.angular_velocity_noise_radps;
   p.camera.calibration.intrinsics = camera_intrinsics(sc.camera);
   p.camera.calibration.baseline_m = sc.camera.baseline_m;
   p.camera.stereo = sc.camera.mode == "stereo";
@@ -131,6 +138,11 @@ MissionRun::MissionRun(const io::ScenarioFile& sc, const MissionOptions& options
   loop.imu.accel_bias_std = sc.noise.imu_accel_bias_mps2;
   loop.imu.gyro_bias_std = sc.noise.imu_gyro_bias_radps;
   loop.imu.seed = sc.seed + 2;
+  loop.force_feedback = controller.force_feedback;
+  loop.force_sensor.noise_std_N = sc.noise.force_sensor_noise_N;
+  loop.force_sensor.bias_std_N = sc.noise.force_sensor_bias_N;
+  loop.force_sensor.bandwidth_hz = sc.noise.force_sensor_bandwidth_hz;
+  loop.force_sensor.seed = sc.seed + 3;
   if (!options.record_dir.empty()) {
     loop.record_dir = options.record_dir;
     recording::RecordedCamera camera;

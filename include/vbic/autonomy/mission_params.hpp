@@ -9,6 +9,8 @@
 #include "vbic/autonomy/default_gains.hpp"
 #include "vbic/autonomy/scan_path.hpp"
 #include "vbic/control/energy_tank.hpp"
+#include "vbic/control/force_feedback.hpp"
+#include "vbic/control/wrench_envelope.hpp"
 #include "vbic/geometry/se3.hpp"
 #include "vbic/perception/stereo_calibration.hpp"
 #include "vbic/planning/curve_spec.hpp"
@@ -65,6 +67,13 @@ struct MissionParams {
   double control_rate_hz = 200.0;
   GainChoice gains;
   control::EnergyTankParams tank;
+  control::ForceFeedbackParams force_feedback;  ///< the controller's force loop in the slide (off: eq. (7) alone)
+  /// The noise of the controller's state as the robot knows it: with the force loop on, the plan
+  /// keeps a margin for the corrections it causes (control/wrench_envelope.hpp).
+  control::StateNoise state_noise;
+  /// σ of the tool's force sensor per axis and sample, as the robot knows it: above 0 the touch
+  /// is told on the sensor's 50 ms mean (one reading would fire on noise in free air).
+  double force_sensor_noise_N = 0.0;
   MissionCamera camera;
   bool dense_cloud = true;          ///< plan on the keyframes' dense cloud too (else the feature map alone)
   Eigen::Vector3d box_centre_W = Eigen::Vector3d::Zero();  ///< all the robot knows of the target
