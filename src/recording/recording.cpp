@@ -60,7 +60,10 @@ double number(const fs::path& path, const CsvRow& row, std::size_t i) {
   char* end = nullptr;
   errno = 0;
   const double value = std::strtod(cell.c_str(), &end);
-  if (cell.empty() || end != cell.c_str() + cell.size() || errno == ERANGE || !std::isfinite(value)) {
+  // An underflow (a subnormal, as a simulator's decaying signal gives) is a finite number and
+  // reads back to the bit; only an overflow is out of range.
+  const bool overflow = errno == ERANGE && std::abs(value) == HUGE_VAL;
+  if (cell.empty() || end != cell.c_str() + cell.size() || overflow || !std::isfinite(value)) {
     bad_cell(path, row, i, "a finite number");
   }
   return value;

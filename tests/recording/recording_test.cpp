@@ -47,7 +47,7 @@ class RecordingRoundTrip : public ::testing::Test {
     state_.V_B << n(rng), n(rng), n(rng), n(rng), n(rng), n(rng);
     writer.motion_capture(5, std::nullopt);
     writer.motion_capture(6, state_);
-    wrench_ << 1e-17, -0.0, 3.25, n(rng), n(rng), -n(rng);
+    wrench_ << 1e-17, -0.0, 3.25, 1.0325894482699098e-308, n(rng), -n(rng);  // a subnormal, as a decaying filter gives
     writer.force_torque(6, {0.006, wrench_});
     thrusts_ = Eigen::VectorXd::NullaryExpr(6, [&] { return 3 + n(rng); });
     writer.command(6, {0.006, thrusts_});
@@ -89,7 +89,7 @@ TEST_F(RecordingRoundTrip, GivesBackEveryBit) {
   const robot::BodyState& b = *r.motion_capture.at(6);
   EXPECT_EQ(std::memcmp(b.X_WB.matrix().data(), state_.X_WB.matrix().data(), 16 * sizeof(double)), 0);
   EXPECT_EQ(std::memcmp(b.V_B.data(), state_.V_B.data(), 6 * sizeof(double)), 0);
-  EXPECT_EQ(std::memcmp(r.force_torque.at(6).data(), wrench_.data(), 6 * sizeof(double)), 0);  // -0.0 and 1e-17 too
+  EXPECT_EQ(std::memcmp(r.force_torque.at(6).data(), wrench_.data(), 6 * sizeof(double)), 0);  // -0.0, 1e-17 and the subnormal too
   EXPECT_EQ(std::memcmp(r.commands.at(6).data(), thrusts_.data(), 6 * sizeof(double)), 0);
   const perception::CameraImages images = r.images(7);
   EXPECT_EQ(images.colour.rgb, images_.colour.rgb);
