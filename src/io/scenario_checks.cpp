@@ -2,6 +2,7 @@
 #include "scenario_rules.hpp"
 
 #include "vbic/geometry/so3.hpp"
+#include "vbic/planning/directed_projection.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -51,8 +52,8 @@ class ScenarioChecker {
                         std::to_string(s.gains.tank_initial_J) + ", " + std::to_string(s.gains.tank_max_J));
     }
 
-    choice("camera.mode", s.camera.mode, {"stereo", "rgbd"});
-    choice("camera.renderer", s.camera.renderer, {"osmesa", "egl"});
+    choice("camera.mode", s.camera.mode, kCameraModes);
+    choice("camera.renderer", s.camera.renderer, kRenderers);
     whole("camera.anisotropy", s.camera.anisotropy, kAnisotropy);
     whole("camera.width", s.camera.width, kImageSide);
     whole("camera.height", s.camera.height, kImageSide);
@@ -77,7 +78,11 @@ class ScenarioChecker {
     whole("curve.samples", s.curve.samples, kSamples);
     finite("curve.roll_deg", s.curve.roll_deg);
     ranged("curve.max_tilt_deg", s.curve.max_tilt_deg, kMaxTilt);
-    choice("curve.method", s.curve.method, {"fit", "dp", "dp_full"});
+    try {
+      (void)planning::parse_projection_method(s.curve.method);  // its owner's names
+    } catch (const std::invalid_argument& e) {
+      fail("curve.method", e.what());
+    }
     non_negative("curve.smoothing_m", s.curve.smoothing_m);
     non_negative("curve.bridge_gaps_m", s.curve.bridge_gaps_m);
 
@@ -90,7 +95,7 @@ class ScenarioChecker {
     ranged("timing.touch_speed_mps", s.timing.touch_speed_mps, kTouchSpeed);
     ranged("timing.force_rise_s", s.timing.force_rise_s, kForceRise);
 
-    choice("state_source", s.state_source, {"mocap", "visual"});
+    choice("state_source", s.state_source, kStateSources);
 
     non_negative("noise.mocap_position_m", s.noise.mocap_position_m);
     non_negative("noise.mocap_attitude_rad", s.noise.mocap_attitude_rad);
@@ -137,7 +142,7 @@ class ScenarioChecker {
                     std::to_string(v));
     }
   }
-  void choice(const std::string& key, const std::string& value, std::initializer_list<const char*> allowed) const {
+  void choice(const std::string& key, const std::string& value, Names allowed) const {
     std::string list;
     for (const char* a : allowed) {
       if (value == a) return;

@@ -8,6 +8,7 @@
 #include "vbic/planning/curve_plane.hpp"
 #include "vbic/planning/curve_sampling.hpp"
 #include "vbic/planning/curve_spec.hpp"
+#include "vbic/planning/directed_projection.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -82,7 +83,7 @@ class ScenarioParser : public detail::YamlReader {
       value = static_cast<int>(v);
     }
   }
-  void choice(const YAML::Node& map, const char* key, std::string& value, std::initializer_list<const char*> allowed) const {
+  void choice(const YAML::Node& map, const char* key, std::string& value, Names allowed) const {
     if (const YAML::Node n = map[key]) {
       value = text(n, key);
       std::string list;
@@ -152,8 +153,8 @@ class ScenarioParser : public detail::YamlReader {
   void camera(const YAML::Node& node, ScenarioFile::Camera& c) const {
     check_map(node, "camera", {"mode", "width", "height", "hfov_deg", "baseline_m", "rate_hz", "mount", "image_noise_sigma",
                                "renderer", "anisotropy"});
-    choice(node, "mode", c.mode, {"stereo", "rgbd"});
-    choice(node, "renderer", c.renderer, {"osmesa", "egl"});
+    choice(node, "mode", c.mode, kCameraModes);
+    choice(node, "renderer", c.renderer, kRenderers);
     whole(node, "anisotropy", c.anisotropy, kAnisotropy);
     whole(node, "width", c.width, kImageSide);
     whole(node, "height", c.height, kImageSide);
@@ -191,7 +192,14 @@ class ScenarioParser : public detail::YamlReader {
       c.roll_free = false;  // the user fixed it
     }
     ranged(node, "max_tilt_deg", c.max_tilt_deg, kMaxTilt);
-    choice(node, "method", c.method, {"fit", "dp", "dp_full"});
+    if (const YAML::Node n = node["method"]) {
+      c.method = text(n, "method");
+      try {
+        (void)planning::parse_projection_method(c.method);  // its owner's names
+      } catch (const std::invalid_argument& e) {
+        fail(n, std::string("'method': ") + e.what());
+      }
+    }
     positive(node, "smoothing_m", c.smoothing_m, true);
     positive(node, "bridge_gaps_m", c.bridge_gaps_m, true);
   }
@@ -234,7 +242,7 @@ class ScenarioParser : public detail::YamlReader {
       ranged(n, "touch_speed_mps", s.timing.touch_speed_mps, kTouchSpeed);
       ranged(n, "force_rise_s", s.timing.force_rise_s, kForceRise);
     }
-    choice(root, "state_source", s.state_source, {"mocap", "visual"});
+    choice(root, "state_source", s.state_source, kStateSources);
     if (const YAML::Node n = root["noise"]) {
       check_map(n, "noise", {"mocap_position_m", "mocap_attitude_rad", "mocap_latency_s", "wind_gust_N",
                              "imu_accel_bias_mps2", "imu_gyro_bias_radps", "vision_latency_s", "force_sensor_noise_N",

@@ -5,7 +5,9 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <optional>
+#include <span>
 #include <string>
 
 namespace vbic::io::detail {
@@ -48,6 +50,14 @@ constexpr double kMaxTilt_deg = 80;
 constexpr double kMaxHfov_deg = 170;
 constexpr double kMaxArc_deg = 360;
 constexpr double kMaxVisionLatency_s = 0.5;
+
+// The names a scenario may choose from, one list each for the reader and validate(). They name
+// what modules above io own (the camera kind, render's backends, autonomy's state sources);
+// the projection method is parsed by its owner, planning::parse_projection_method.
+using Names = std::span<const char* const>;
+inline constexpr std::array<const char*, 2> kCameraModes{"stereo", "rgbd"};
+inline constexpr std::array<const char*, 2> kRenderers{"osmesa", "egl"};
+inline constexpr std::array<const char*, 2> kStateSources{"mocap", "visual"};
 
 /// The shortest text of a number, and of a vector, for messages.
 [[nodiscard]] std::string shortest(double v);

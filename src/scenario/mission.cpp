@@ -207,9 +207,6 @@ MissionResult MissionRun::run() {
 MissionResult run_mission(const io::ScenarioFile& scenario, const MissionOptions& options) {
   if (options.out_dir.empty()) throw std::invalid_argument("run_mission: out_dir must be given");
   if (options.dump_every < 0) throw std::invalid_argument("run_mission: dump_every must be >= 0");
-  if (scenario.state_source != "mocap" && scenario.state_source != "visual") {
-    throw std::invalid_argument("run_mission: state_source must be 'mocap' or 'visual', got '" + scenario.state_source + "'");
-  }
   // A ScenarioFile made or changed in code has not been through the file's checks: a camera at
   // 1e9 Hz or a scan at 1e-9 m/s would stall simulated time or grow the log without bound.
   io::validate(scenario);
