@@ -3,6 +3,7 @@
 // first as a clean single sheet (a trimmed least-squares quadric with a residual test, tens of
 // microseconds), and only when that test fails with the robust mixture fit.
 #include "layered_surface_fit.hpp"
+#include "local_jet.hpp"
 #include "projection_methods.hpp"
 
 #include <Eigen/Geometry>
@@ -151,6 +152,17 @@ double curvature_radius_limit(const SurfaceLayer& layer, double r) {
   return 0.35 / std::max(kappa, 1e-9);
 }
 
+// The largest neighbourhood a local fit may use: 30 point spacings, and a tenth of the
+// cloud's extent (a sparse cloud's spacing would otherwise let one neighbourhood span the
+// whole object).
+double largest_local_radius(const ProjectionContext& ctx) {
+  return std::min(30.0 * ctx.scale.median_spacing_m, 0.1 * ctx.scale.extent_m);
+}
+
+// The normal's jets are fitted on a subsample of at most this many points: enough for the
+// cubic terms over the largest disc, at a cost linear in it.
+constexpr std::size_t kJetNeighbourhood = 4000;
+
 struct Attempt {
   Footpoint footpoint;
   bool surface_found = false;  // false: this cluster is not a surface; try the next one
@@ -167,9 +179,7 @@ RadiusLimits radius_limits(const ProjectionContext& ctx, double density) {
   const double spacing = ctx.scale.median_spacing_m;
   RadiusLimits lim;
   lim.min = 2.0 * spacing;
-  // A local fit stays local: at most 30 spacings, and a tenth of the cloud's extent (a
-  // sparse cloud's spacing would otherwise let one neighbourhood span the whole object).
-  lim.cap = std::min(30.0 * spacing, 0.1 * ctx.scale.extent_m);
+  lim.cap = largest_local_radius(ctx);
   lim.points = std::sqrt(static_cast<double>(ctx.params.neighbourhood_points) / (std::numbers::pi * density));
   return lim;
 }
@@ -321,6 +331,34 @@ void finish_footpoint(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, 
   fp.ray_parameter = t;
   // The slope of a least-squares fit over a disc: σ² / Σx² = σ² / (n r² / 4) per axis.
   fp.normal_sigma_rad = 2.0 * layer.sigma_across(r) / (r * std::sqrt(static_cast<double>(xy.size())));
+  // The normal from local jets around the footpoint (local_jet.hpp): the fit's radius was
+  // chosen to find the sheet and its crossing; the normal's own radius and order are chosen
+  // from its bias and noise, up to the largest neighbourhood a local fit may use.
+  std::vector<int> sheet;  // the points the fit holds, by position in the index
+  for (std::size_t k = 0; k < nb.size(); ++k) {
+    if (layer.responsibility[k] > 0.5) sheet.push_back(nb[k]);
+  }
+  std::sort(sheet.begin(), sheet.end());
+  std::vector<int> around;
+  const double r_max = std::max(r, largest_local_radius(ctx));
+  (void)ball_sample(ctx, f_R, r_max, kJetNeighbourhood, around);
+  std::vector<Eigen::Vector3d> local(around.size());
+  std::vector<char> on_sheet(around.size());
+  for (std::size_t k = 0; k < around.size(); ++k) {
+    local[k] = T.transpose() * (P[static_cast<std::size_t>(around[k])] - f_R);
+    on_sheet[k] = std::binary_search(sheet.begin(), sheet.end(), around[k]) ? 1 : 0;
+  }
+  JetNormalOptions options;
+  options.start_radius = r;
+  options.max_radius = r_max;
+  options.noise_sigma = layer.sigma_across(r);
+  const JetNormal jet = estimate_jet_normal(local, on_sheet, options);
+  if (!jet.valid) return;
+  Eigen::Vector3d n = T * jet.normal();
+  if (n.z() > 0) n = -n;
+  if (std::abs(n.z()) < std::cos(ctx.params.max_incidence_deg * kDeg)) return;
+  fp.n_WF = n;
+  fp.normal_sigma_rad = jet.sigma_rad();
 }
 
 // The points of `nb` in the local frame F centred at p0.

@@ -32,10 +32,11 @@ struct Footpoint {
   /// (n_WF · direction < 0), i.e. pointing out of the surface towards the robot.
   Eigen::Vector3d n_WF = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   double ray_parameter = std::numeric_limits<double>::quiet_NaN();  ///< t̃ of eq. (1), metres
-  /// Standard deviation of the normal's direction from the noise of the points it rests on
-  /// (radians, per tangent axis): 2σ / (r √n) for n points of scatter σ over a disc of radius r,
-  /// the least-squares slope's. `fit` only; NaN for `dp` / `dp_full` and when not ok. It does
-  /// not include a bias from curvature the local quadric cannot follow.
+  /// Uncertainty of the normal's direction (radians, per tangent axis, RMS): the root mean
+  /// squared error of the local jet it comes from, its noise (the least-squares slope's, from
+  /// the points' residual scatter) and its estimated bias from curvature that changes across
+  /// the neighbourhood (the cubic terms a quadric cannot follow). `fit` only; NaN for `dp` /
+  /// `dp_full` and when not ok.
   double normal_sigma_rad = std::numeric_limits<double>::quiet_NaN();
   int points_used = 0;   ///< cloud points that supported the estimate
   int iterations = 0;    ///< iterations the method took
