@@ -103,15 +103,21 @@ bool agree(const Jet& a, const Jet& b, double limit) {
   return d.dot(S.ldlt().solve(d)) <= limit * limit;
 }
 
-// Lepski's rule over one order: the last jet that agrees with every valid one before it;
+// Lepski's rule over one order: the last jet that agrees with every valid one before it but
+// at most one (a single smaller disc 3 standard errors off by chance, one time in a hundred,
+// would otherwise veto every larger one; a bias shows against all the smaller discs at once);
 // -1 if none is valid.
 int lepski(const std::vector<Jet>& jets, double limit) {
   int chosen = -1;
   for (std::size_t k = 0; k < jets.size(); ++k) {
     if (!jets[k].valid) continue;
-    bool agrees = true;
-    for (std::size_t j = 0; j < k && agrees; ++j) agrees = !jets[j].valid || agree(jets[k], jets[j], limit);
-    if (agrees) chosen = static_cast<int>(k);
+    int compared = 0, disagreements = 0;
+    for (std::size_t j = 0; j < k; ++j) {
+      if (!jets[j].valid) continue;
+      ++compared;
+      disagreements += agree(jets[k], jets[j], limit) ? 0 : 1;
+    }
+    if (disagreements == 0 || (disagreements == 1 && compared >= 3)) chosen = static_cast<int>(k);
   }
   return chosen;
 }
