@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -166,6 +167,50 @@ std::vector<std::size_t> trimmed_first_disc(const std::vector<BallPoint>& sorted
   return kept;
 }
 
+// How much the residuals' correlation across the disc inflates the jets' variances, from the
+// data: the residuals of `shape` averaged over cells of a third of the disc's radius. For
+// independent errors a cell's mean of m residuals has variance σ²/m, so Σ m ē² / (C σ²) is
+// about 1 (χ² with C degrees of freedom, over C); a map's errors are not independent (stereo
+// depth errors in patches, a keyframe's pose error shared by its points), and then it is the
+// design effect, the factor by which the least-squares variances understate the true ones.
+// Taken only where the data refute independence (beyond the 99 % point of that χ²): below it
+// the factor is noise.
+double correlation_inflation(const std::vector<BallPoint>& sorted, const std::vector<char>& inlier, std::size_t end,
+                             const Jet& shape) {
+  constexpr int kSide = 6;  // cells of r/3 across the disc's diameter
+  std::array<double, kSide * kSide> sum{};
+  std::array<int, kSide * kSide> count{};
+  double ss = 0;
+  int n = 0;
+  const double cell = shape.radius / 3.0;
+  for (std::size_t i = 0; i < end; ++i) {
+    if (!inlier[i]) continue;
+    const Eigen::Vector3d& l = sorted[i].l;
+    const double e = l.z() - shape.height(l.x(), l.y());
+    const int ix = std::clamp(static_cast<int>(std::floor(l.x() / cell)) + kSide / 2, 0, kSide - 1);
+    const int iy = std::clamp(static_cast<int>(std::floor(l.y() / cell)) + kSide / 2, 0, kSide - 1);
+    sum[static_cast<std::size_t>(ix * kSide + iy)] += e;
+    ++count[static_cast<std::size_t>(ix * kSide + iy)];
+    ss += e * e;
+    ++n;
+  }
+  if (n <= shape.terms || ss <= 0) return 1.0;
+  const double variance = ss / (n - shape.terms);
+  double between = 0;
+  int cells = 0;
+  for (std::size_t k = 0; k < sum.size(); ++k) {
+    if (count[k] == 0) continue;
+    between += sum[k] * sum[k] / count[k];
+    ++cells;
+  }
+  if (cells < 4) return 1.0;
+  const double statistic = between / variance;  // ~ χ² with `cells` degrees of freedom
+  // The 99 % point of χ²(C), by Wilson and Hilferty.
+  const double h = 2.0 / (9.0 * cells);
+  const double limit = cells * std::pow(1.0 - h + 2.326 * std::sqrt(h), 3);
+  return statistic > limit ? statistic / cells : 1.0;
+}
+
 void validate(const JetNormalOptions& o) {
   const auto fail = [](const std::string& what) { throw std::invalid_argument("estimate_jet_normal: " + what); };
   if (!(std::isfinite(o.start_radius) && o.start_radius > 0)) {
@@ -268,6 +313,16 @@ JetNormal estimate_jet_normal(const std::vector<Eigen::Vector3d>& points_L, cons
     Jet c = solve(m, 3, r, scale, sigma_floor);
     q.valid = q.valid && m.n >= o.min_points_quadric;
     c.valid = c.valid && m.n >= o.min_points_cubic;
+    // Correlated errors: the variances the tests and the comparison below rest on, from the
+    // residuals' own correlation (the cubic's where it is fitted: a quadric's residuals carry
+    // the cubic terms' pattern, which is not noise).
+    if (q.valid) {
+      const double f = correlation_inflation(sorted, inlier, next, c.valid ? c : q);
+      for (Jet* jet : {&q, &c}) {
+        jet->coeffs_cov *= f;
+        jet->slope_cov *= f;
+      }
+    }
     moments.push_back(m);
     quadric.push_back(q);
     cubic.push_back(c);
@@ -289,7 +344,13 @@ JetNormal estimate_jet_normal(const std::vector<Eigen::Vector3d>& points_L, cons
   const Jet* reference = k3 >= 0 ? &cubic[static_cast<std::size_t>(k3)] : nullptr;
   const Eigen::Vector4d c3 = reference ? Eigen::Vector4d(reference->coeffs.tail<4>()) : Eigen::Vector4d::Zero();
   const Eigen::Matrix4d c3_cov = reference ? Eigen::Matrix4d(reference->coeffs_cov.bottomRightCorner<4, 4>()) : Eigen::Matrix4d::Zero();
-  const bool cubic_terms_matter = reference && c3.dot(c3_cov.ldlt().solve(c3)) > o.cubic_significance;
+  // Significant, and beyond the sheet's scatter: where the quadric on the reference's disc
+  // already fits within the scatter the sheet was established with, terms that are
+  // significant only by the number of points are as likely the mapped cloud's own
+  // correlated error (a map bends by a millimetre or two over a few centimetres) as the
+  // surface, and a cubic would follow them at 2.5 times the quadric's noise.
+  const bool cubic_terms_matter = reference && c3.dot(c3_cov.ldlt().solve(c3)) > o.cubic_significance &&
+                                  quadric[static_cast<std::size_t>(k3)].sigma > o.noise_sigma;
   // The mean squared error of the quadric on disc k: its noise, and its bias from the cubic
   // terms. For least squares over the disc's own points the quadric's coefficients shift by
   // A₂₂⁻¹ A₂₃ c₃ (A the normal matrix, split into quadric and cubic terms); the bias

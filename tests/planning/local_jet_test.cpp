@@ -143,6 +143,43 @@ TEST(JetNormal, SharpRidgesNeedTheCubicAndReportItsError) {
   EXPECT_LT(s.calibration, 1.5);
 }
 
+TEST(JetNormal, APlaneMappedWithCorrelatedError) {
+  // A mapped cloud's error is not independent from point to point (a stereo pair's depth
+  // errors come in patches): a flat sheet whose points share a smooth error field of 1 mm RMS
+  // (random waves of 0.5 to 1.5 cm) besides their own 1.5 mm. Least squares counts every point
+  // as independent: Lepski's test then finds the larger discs "disagreeing" and stops at a
+  // small one, and the cubic terms come out "significant"; they are the error's. The quadric
+  // over the widest disc averages the field out best (without the correlation taken into
+  // account: 1.26° mean, 2 cubics of 30).
+  const HeightField plane{[](double, double) { return 0.0; }, [](double, double) { return Eigen::Vector2d::Zero(); }};
+  double mean_error = 0;
+  int cubic = 0, trials = 0;
+  for (std::uint64_t seed = 11; seed < 41; ++seed) {
+    Patch p = sample(plane, {0, 0}, 0.045, 6e5, 0.0015, 0.0, seed);
+    std::mt19937_64 rng(seed + 1000);
+    std::uniform_real_distribution<double> angle(0.0, 2 * std::numbers::pi), wavelength(0.005, 0.015);
+    std::vector<Eigen::Vector3d> waves;  // direction × wavenumber, phase
+    for (int k = 0; k < 8; ++k) {
+      const double a = angle(rng), kk = 2 * std::numbers::pi / wavelength(rng);
+      waves.emplace_back(kk * std::cos(a), kk * std::sin(a), angle(rng));
+    }
+    const double amplitude = 0.001 / std::sqrt(4.0);  // 8 waves of RMS A/√2: 1 mm RMS in all
+    for (auto& q : p.points_L) {
+      for (const auto& w : waves) q.z() += amplitude * std::cos(w.x() * q.x() + w.y() * q.y() + w.z());
+    }
+    // The scatter the sheet was established with counts both errors, as a fit on the map's
+    // points measures it.
+    const JetNormal jet = estimate_jet_normal(p.points_L, {}, options(std::hypot(0.0015, 0.001)));
+    ASSERT_TRUE(jet.valid);
+    mean_error += std::acos(std::clamp(jet.normal().z(), -1.0, 1.0)) / kDeg;
+    cubic += jet.order == 3;
+    ++trials;
+  }
+  mean_error /= trials;
+  EXPECT_LE(cubic, trials / 10);
+  EXPECT_LT(mean_error, 1.0);
+}
+
 TEST(JetNormal, LeavesOutAClusterInFrontAndASheetBehind) {
   const HeightField plane{[](double, double) { return 0.0; }, [](double, double) { return Eigen::Vector2d::Zero(); }};
   Patch p = sample(plane, {0, 0}, 0.045, 6e5, 0.0005, 0.0, 3);
