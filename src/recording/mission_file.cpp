@@ -1,74 +1,271 @@
 // mav0/mission.yaml: the mission's parameters, written with yaml-cpp's emitter at 17 significant
-// digits and read back with its parser (both round-trip a double exactly).
+// digits and read back with its parser (both round-trip a double exactly). One list of the
+// fields (fields() below) serves the writer and the reader, so that they cannot drift apart.
 #include "vbic/recording/mission_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
+#include <functional>
+#include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace vbic::recording {
 namespace {
 
-void emit_vector(YAML::Emitter& out, const char* key, const Eigen::Vector3d& v) {
-  out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq;
+// Every field of MissionParams, in file order, for an archive `a` that writes or reads them.
+template <class Params, class Archive>
+void fields(Params& p, Archive& a) {
+  a.section("vehicle", [&] {
+    a("arm_length_m", p.vehicle.arm_length_m);
+    a("tilt_deg", p.vehicle.tilt_deg);
+    a("first_arm_deg", p.vehicle.first_arm_deg);
+    a("mass_kg", p.vehicle.mass_kg);
+    a("inertia_diag_kg_m2", p.vehicle.inertia_diag_kg_m2);
+    a("drag_to_thrust_m", p.vehicle.drag_to_thrust_m);
+    a("thrust_coefficient", p.vehicle.thrust_coefficient);
+    a("max_thrust_N", p.vehicle.max_thrust_N);
+    a("motor_time_constant_s", p.vehicle.motor_time_constant_s);
+    a("tool_length_m", p.vehicle.tool_length_m);
+    a("tool_tip_radius_m", p.vehicle.tool_tip_radius_m);
+  });
+  a("gravity_mps2", p.gravity_mps2);
+  a("X_WB_start", p.X_WB_start);
+  a("control_rate_hz", p.control_rate_hz);
+  a.section("gains", [&] {
+    a("translational_N_per_m", p.gains.translational_N_per_m);
+    a("rotational_N_m_per_rad", p.gains.rotational_N_m_per_rad);
+    a("damping_ratio", p.gains.damping_ratio);
+    a("normal_N_per_m", p.gains.normal_N_per_m);
+    a("tangential_N_per_m", p.gains.tangential_N_per_m);
+    a("interaction_damping_ratio", p.gains.interaction_damping_ratio);
+  });
+  a.section("tank", [&] {
+    a("initial_J", p.tank.initial_J);
+    a("min_J", p.tank.min_J);
+    a("max_J", p.tank.max_J);
+  });
+  a.section("force_feedback", [&] {
+    a("enabled", p.force_feedback.enabled);
+    a("bandwidth_hz", p.force_feedback.bandwidth_hz);
+    a("max_correction_N", p.force_feedback.max_correction_N);
+    a("release_time_s", p.force_feedback.release_time_s);
+  });
+  a("force_sensor_noise_N", p.force_sensor_noise_N);
+  a.section("state_noise", [&] {
+    a("position_m", p.state_noise.position_m);
+    a("attitude_rad", p.state_noise.attitude_rad);
+    a("linear_velocity_mps", p.state_noise.linear_velocity_mps);
+    a("angular_velocity_radps", p.state_noise.angular_velocity_radps);
+  });
+  a.section("camera", [&] {
+    a("width", p.camera.calibration.intrinsics.width);
+    a("height", p.camera.calibration.intrinsics.height);
+    a("fx", p.camera.calibration.intrinsics.fx);
+    a("fy", p.camera.calibration.intrinsics.fy);
+    a("cx", p.camera.calibration.intrinsics.cx);
+    a("cy", p.camera.calibration.intrinsics.cy);
+    a("baseline_m", p.camera.calibration.baseline_m);
+    a("stereo", p.camera.stereo);
+    a("X_BC", p.camera.X_BC);
+    a("rate_hz", p.camera.rate_hz);
+  });
+  a("dense_cloud", p.dense_cloud);
+  a("box_centre_W", p.box_centre_W);
+  a("box_size", p.box_size);
+  a.section("scan", [&] {
+    a("standoff_m", p.scan.standoff_m);
+    a("arc_deg", p.scan.arc_deg);
+    a("passes", p.scan.passes);
+    a("speed_mps", p.scan.speed_mps);
+    a("angular_speed_radps", p.scan.angular_speed_radps);
+    a("min_height_m", p.scan.min_height_m);
+    a("waypoint_spacing_deg", p.scan.waypoint_spacing_deg);
+  });
+  a.section("curve", [&] {
+    a("kind", p.curve.spec.kind);
+    a("params", p.curve.spec.params);
+    a("path", p.curve.spec.path);
+    a("polyline", p.curve.polyline);
+    a("origin_W", p.curve.origin_W);
+    a("direction_W", p.curve.direction_W);
+    a("up_W", p.curve.up_W);
+    a("samples", p.curve.samples);
+    a("method", p.curve.method);
+    a("smoothing_m", p.curve.smoothing_m);
+    a("bridge_gaps_m", p.curve.bridge_gaps_m);
+    a("roll_deg", p.curve.roll_deg);
+    a("roll_free", p.curve.roll_free);
+    a("max_tilt_deg", p.curve.max_tilt_deg);
+  });
+  a("force_start_N", p.force_start_N);
+  a("force_end_N", p.force_end_N);
+  a.section("timing", [&] {
+    a("slide_speed_mps", p.timing.slide_speed_mps);
+    a("max_accel_mps2", p.timing.max_accel_mps2);
+    a("approach_speed_mps", p.timing.approach_speed_mps);
+    a("touch_speed_mps", p.timing.touch_speed_mps);
+    a("force_rise_s", p.timing.force_rise_s);
+  });
+  a("friction", p.friction);
+  a("wind_gust_N", p.wind_gust_N);
+  a("state_source", p.state_source);
+  a("vision_latency_s", p.vision_latency_s);
 }
 
-void emit_pose(YAML::Emitter& out, const char* key, const geometry::Posed& X) {
-  out << YAML::Key << key << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "rotation" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) out << X.linear()(r, c);
-  }
-  out << YAML::EndSeq;
-  emit_vector(out, "translation", X.translation());
-  out << YAML::EndMap;
-}
-
-template <class T>
-void emit(YAML::Emitter& out, const char* key, const T& value) {
-  out << YAML::Key << key << YAML::Value << value;
-}
-
-// Reading: every key required, its path named in the error.
-struct Reader {
-  std::string file;
-
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw std::runtime_error("mission parameters '" + file + "': '" + key + "': " + what);
-  }
-  YAML::Node at(const YAML::Node& node, const std::string& parent, const char* key) const {
-    const YAML::Node child = node[key];
-    if (!child) fail(parent.empty() ? key : parent + "." + key, "missing");
-    return child;
+class Writer {
+ public:
+  explicit Writer(YAML::Emitter& out) : out_(out) {}
+  void section(const char* key, const std::function<void()>& body) {
+    out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    body();
+    out_ << YAML::EndMap;
   }
   template <class T>
-  T get(const YAML::Node& node, const std::string& parent, const char* key) const {
-    const YAML::Node child = at(node, parent, key);
+  void operator()(const char* key, const T& value) {
+    out_ << YAML::Key << key << YAML::Value << value;
+  }
+  void operator()(const char* key, const Eigen::Vector3d& v) {
+    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq;
+  }
+  void operator()(const char* key, const geometry::Posed& X) {
+    section(key, [&] {
+      out_ << YAML::Key << "rotation" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) out_ << X.linear()(r, c);
+      }
+      out_ << YAML::EndSeq;
+      (*this)("translation", Eigen::Vector3d(X.translation()));
+    });
+  }
+  void operator()(const char* key, const std::optional<Eigen::Vector3d>& v) {
+    if (v) (*this)(key, *v);
+  }
+  void operator()(const char* key, const std::map<std::string, double>& values) {
+    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap;
+    for (const auto& [name, value] : values) out_ << YAML::Key << name << YAML::Value << value;
+    out_ << YAML::EndMap;
+  }
+  void operator()(const char* key, const std::vector<Eigen::Vector2d>& points) {
+    out_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+    for (const Eigen::Vector2d& q : points) out_ << YAML::Flow << YAML::BeginSeq << q.x() << q.y() << YAML::EndSeq;
+    out_ << YAML::EndSeq;
+  }
+  void operator()(const char* key, planning::ProjectionMethod method) { (*this)(key, std::string(planning::to_string(method))); }
+  void operator()(const char* key, autonomy::StateSource source) { (*this)(key, std::string(autonomy::to_string(source))); }
+
+ private:
+  YAML::Emitter& out_;
+};
+
+// Every key required; an error names the file and the dotted key.
+class Reader {
+ public:
+  Reader(std::string file, YAML::Node root) : file_(std::move(file)), nodes_{std::move(root)} {}
+
+  void section(const char* key, const std::function<void()>& body) {
+    const YAML::Node node = child(key);
+    if (!node.IsMap()) fail(key, "expected a map");
+    nodes_.push_back(node);
+    path_.push_back(key);
+    body();
+    path_.pop_back();
+    nodes_.pop_back();
+  }
+  template <class T>
+  void operator()(const char* key, T& value) {
+    const YAML::Node node = child(key);
     try {
-      return child.as<T>();
+      value = node.as<T>();
     } catch (const YAML::Exception& e) {
-      fail(parent.empty() ? key : parent + "." + key, e.what());
+      fail(key, e.what());
     }
   }
-  Eigen::Vector3d vector(const YAML::Node& node, const std::string& parent, const char* key) const {
-    const YAML::Node child = at(node, parent, key);
-    if (!child.IsSequence() || child.size() != 3) fail(parent + "." + key, "expected 3 numbers");
-    Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i) v[i] = child[i].as<double>();
-    return v;
+  void operator()(const char* key, Eigen::Vector3d& v) {
+    const std::vector<double> values = numbers(key, child(key), 3);
+    v = Eigen::Vector3d(values[0], values[1], values[2]);
   }
-  geometry::Posed pose(const YAML::Node& node, const std::string& parent, const char* key) const {
-    const YAML::Node child = at(node, parent, key);
-    const YAML::Node R = at(child, parent + "." + key, "rotation");
-    if (!R.IsSequence() || R.size() != 9) fail(parent + "." + key + ".rotation", "expected 9 numbers (row-major)");
-    geometry::Posed X = geometry::Posed::Identity();
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) X.linear()(r, c) = R[static_cast<std::size_t>(3 * r + c)].as<double>();
+  void operator()(const char* key, geometry::Posed& X) {
+    X = geometry::Posed::Identity();
+    section(key, [&] {
+      const std::vector<double> R = numbers("rotation", child("rotation"), 9);
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) X.linear()(r, c) = R[static_cast<std::size_t>(3 * r + c)];
+      }
+      Eigen::Vector3d t;
+      (*this)("translation", t);
+      X.translation() = t;
+    });
+  }
+  void operator()(const char* key, std::optional<Eigen::Vector3d>& v) {
+    v.reset();
+    if (!nodes_.back()[key]) return;  // the one optional key
+    Eigen::Vector3d value;
+    (*this)(key, value);
+    v = value;
+  }
+  void operator()(const char* key, std::map<std::string, double>& values) {
+    const YAML::Node node = child(key);
+    if (!node.IsMap()) fail(key, "expected a map of numbers");
+    values.clear();
+    for (const auto& entry : node) {
+      const std::string name = entry.first.as<std::string>();
+      values[name] = numbers(name.c_str(), entry.second, 1)[0];
     }
-    X.translation() = vector(child, parent + "." + key, "translation");
-    return X;
   }
+  void operator()(const char* key, std::vector<Eigen::Vector2d>& points) {
+    const YAML::Node node = child(key);
+    if (!node.IsSequence()) fail(key, "expected a list of [x, y]");
+    points.clear();
+    for (const YAML::Node& q : node) {
+      const std::vector<double> xy = numbers(key, q, 2);
+      points.emplace_back(xy[0], xy[1]);
+    }
+  }
+  void operator()(const char* key, planning::ProjectionMethod& method) {
+    std::string text;
+    (*this)(key, text);
+    try {
+      method = planning::parse_projection_method(text);
+    } catch (const std::invalid_argument& e) {
+      fail(key, e.what());
+    }
+  }
+  void operator()(const char* key, autonomy::StateSource& source) {
+    std::string text;
+    (*this)(key, text);
+    if (text == autonomy::to_string(autonomy::StateSource::motion_capture)) source = autonomy::StateSource::motion_capture;
+    else if (text == autonomy::to_string(autonomy::StateSource::visual)) source = autonomy::StateSource::visual;
+    else fail(key, "expected 'mocap' or 'visual', got '" + text + "'");
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    std::string dotted;
+    for (const std::string& part : path_) dotted += part + ".";
+    throw std::runtime_error("mission parameters '" + file_ + "': '" + dotted + key + "': " + what);
+  }
+
+ private:
+  YAML::Node child(const char* key) const {
+    const YAML::Node node = nodes_.back()[key];
+    if (!node) fail(key, "missing");
+    return node;
+  }
+  std::vector<double> numbers(const char* key, const YAML::Node& node, std::size_t count) const {
+    std::vector<double> out;
+    try {
+      if (count == 1 && node.IsScalar()) return {node.as<double>()};
+      if (!node.IsSequence() || node.size() != count) fail(key, "expected " + std::to_string(count) + " numbers");
+      for (const YAML::Node& n : node) out.push_back(n.as<double>());
+    } catch (const YAML::Exception& e) {
+      fail(key, e.what());
+    }
+    return out;
+  }
+
+  std::string file_;
+  std::vector<YAML::Node> nodes_;
+  std::vector<std::string> path_;
 };
 
 }  // namespace
@@ -79,113 +276,13 @@ void write_mission_params(std::ostream& stream, const autonomy::MissionParams& p
   out.SetDoublePrecision(17);
   out << YAML::Comment("what the robot was told before the mission (autonomy::MissionParams)");
   out << YAML::BeginMap;
-  out << YAML::Key << "vehicle" << YAML::Value << YAML::BeginMap;
-  emit(out, "arm_length_m", p.vehicle.arm_length_m);
-  emit(out, "tilt_deg", p.vehicle.tilt_deg);
-  emit(out, "first_arm_deg", p.vehicle.first_arm_deg);
-  emit(out, "mass_kg", p.vehicle.mass_kg);
-  emit_vector(out, "inertia_diag_kg_m2", p.vehicle.inertia_diag_kg_m2);
-  emit(out, "drag_to_thrust_m", p.vehicle.drag_to_thrust_m);
-  emit(out, "thrust_coefficient", p.vehicle.thrust_coefficient);
-  emit(out, "max_thrust_N", p.vehicle.max_thrust_N);
-  emit(out, "motor_time_constant_s", p.vehicle.motor_time_constant_s);
-  emit(out, "tool_length_m", p.vehicle.tool_length_m);
-  emit(out, "tool_tip_radius_m", p.vehicle.tool_tip_radius_m);
-  out << YAML::EndMap;
-  emit(out, "gravity_mps2", p.gravity_mps2);
-  emit_pose(out, "X_WB_start", p.X_WB_start);
-  emit(out, "control_rate_hz", p.control_rate_hz);
-  out << YAML::Key << "gains" << YAML::Value << YAML::BeginMap;
-  emit(out, "translational_N_per_m", p.gains.translational_N_per_m);
-  emit(out, "rotational_N_m_per_rad", p.gains.rotational_N_m_per_rad);
-  emit(out, "damping_ratio", p.gains.damping_ratio);
-  emit(out, "normal_N_per_m", p.gains.normal_N_per_m);
-  emit(out, "tangential_N_per_m", p.gains.tangential_N_per_m);
-  emit(out, "interaction_damping_ratio", p.gains.interaction_damping_ratio);
-  out << YAML::EndMap;
-  out << YAML::Key << "tank" << YAML::Value << YAML::BeginMap;
-  emit(out, "initial_J", p.tank.initial_J);
-  emit(out, "min_J", p.tank.min_J);
-  emit(out, "max_J", p.tank.max_J);
-  out << YAML::EndMap;
-  out << YAML::Key << "force_feedback" << YAML::Value << YAML::BeginMap;
-  emit(out, "enabled", p.force_feedback.enabled);
-  emit(out, "bandwidth_hz", p.force_feedback.bandwidth_hz);
-  emit(out, "max_correction_N", p.force_feedback.max_correction_N);
-  emit(out, "release_time_s", p.force_feedback.release_time_s);
-  out << YAML::EndMap;
-  emit(out, "force_sensor_noise_N", p.force_sensor_noise_N);
-  out << YAML::Key << "state_noise" << YAML::Value << YAML::BeginMap;
-  emit(out, "position_m", p.state_noise.position_m);
-  emit(out, "attitude_rad", p.state_noise.attitude_rad);
-  emit(out, "linear_velocity_mps", p.state_noise.linear_velocity_mps);
-  emit(out, "angular_velocity_radps", p.state_noise.angular_velocity_radps);
-  out << YAML::EndMap;
-  const geometry::PinholeIntrinsics& K = p.camera.calibration.intrinsics;
-  out << YAML::Key << "camera" << YAML::Value << YAML::BeginMap;
-  emit(out, "width", K.width);
-  emit(out, "height", K.height);
-  emit(out, "fx", K.fx);
-  emit(out, "fy", K.fy);
-  emit(out, "cx", K.cx);
-  emit(out, "cy", K.cy);
-  emit(out, "baseline_m", p.camera.calibration.baseline_m);
-  emit(out, "stereo", p.camera.stereo);
-  emit_pose(out, "X_BC", p.camera.X_BC);
-  emit(out, "rate_hz", p.camera.rate_hz);
-  out << YAML::EndMap;
-  emit(out, "dense_cloud", p.dense_cloud);
-  emit_vector(out, "box_centre_W", p.box_centre_W);
-  emit_vector(out, "box_size", p.box_size);
-  out << YAML::Key << "scan" << YAML::Value << YAML::BeginMap;
-  emit(out, "standoff_m", p.scan.standoff_m);
-  emit(out, "arc_deg", p.scan.arc_deg);
-  emit(out, "passes", p.scan.passes);
-  emit(out, "speed_mps", p.scan.speed_mps);
-  emit(out, "angular_speed_radps", p.scan.angular_speed_radps);
-  emit(out, "min_height_m", p.scan.min_height_m);
-  emit(out, "waypoint_spacing_deg", p.scan.waypoint_spacing_deg);
-  out << YAML::EndMap;
-  const autonomy::MissionCurve& c = p.curve;
-  out << YAML::Key << "curve" << YAML::Value << YAML::BeginMap;
-  emit(out, "kind", c.spec.kind);
-  out << YAML::Key << "params" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  for (const auto& [key, value] : c.spec.params) emit(out, key.c_str(), value);
-  out << YAML::EndMap;
-  emit(out, "path", c.spec.path);
-  out << YAML::Key << "polyline" << YAML::Value << YAML::BeginSeq;
-  for (const Eigen::Vector2d& q : c.polyline) out << YAML::Flow << YAML::BeginSeq << q.x() << q.y() << YAML::EndSeq;
-  out << YAML::EndSeq;
-  emit_vector(out, "origin_W", c.origin_W);
-  emit_vector(out, "direction_W", c.direction_W);
-  if (c.up_W) emit_vector(out, "up_W", *c.up_W);
-  emit(out, "samples", c.samples);
-  emit(out, "method", std::string(planning::to_string(c.method)));
-  emit(out, "smoothing_m", c.smoothing_m);
-  emit(out, "bridge_gaps_m", c.bridge_gaps_m);
-  emit(out, "roll_deg", c.roll_deg);
-  emit(out, "roll_free", c.roll_free);
-  emit(out, "max_tilt_deg", c.max_tilt_deg);
-  out << YAML::EndMap;
-  emit(out, "force_start_N", p.force_start_N);
-  emit(out, "force_end_N", p.force_end_N);
-  out << YAML::Key << "timing" << YAML::Value << YAML::BeginMap;
-  emit(out, "slide_speed_mps", p.timing.slide_speed_mps);
-  emit(out, "max_accel_mps2", p.timing.max_accel_mps2);
-  emit(out, "approach_speed_mps", p.timing.approach_speed_mps);
-  emit(out, "touch_speed_mps", p.timing.touch_speed_mps);
-  emit(out, "force_rise_s", p.timing.force_rise_s);
-  out << YAML::EndMap;
-  emit(out, "friction", p.friction);
-  emit(out, "wind_gust_N", p.wind_gust_N);
-  emit(out, "state_source", std::string(autonomy::to_string(p.state_source)));
-  emit(out, "vision_latency_s", p.vision_latency_s);
+  Writer writer(out);
+  fields(p, writer);
   out << YAML::EndMap;
   stream << out.c_str() << '\n';
 }
 
 autonomy::MissionParams read_mission_params(const std::filesystem::path& path) {
-  const Reader r{path.string()};
   YAML::Node root;
   try {
     root = YAML::LoadFile(path.string());
@@ -194,108 +291,8 @@ autonomy::MissionParams read_mission_params(const std::filesystem::path& path) {
   }
   if (!root.IsMap()) throw std::runtime_error("mission parameters '" + path.string() + "': expected a YAML map");
   autonomy::MissionParams p;
-  const YAML::Node v = r.at(root, "", "vehicle");
-  p.vehicle.arm_length_m = r.get<double>(v, "vehicle", "arm_length_m");
-  p.vehicle.tilt_deg = r.get<double>(v, "vehicle", "tilt_deg");
-  p.vehicle.first_arm_deg = r.get<double>(v, "vehicle", "first_arm_deg");
-  p.vehicle.mass_kg = r.get<double>(v, "vehicle", "mass_kg");
-  p.vehicle.inertia_diag_kg_m2 = r.vector(v, "vehicle", "inertia_diag_kg_m2");
-  p.vehicle.drag_to_thrust_m = r.get<double>(v, "vehicle", "drag_to_thrust_m");
-  p.vehicle.thrust_coefficient = r.get<double>(v, "vehicle", "thrust_coefficient");
-  p.vehicle.max_thrust_N = r.get<double>(v, "vehicle", "max_thrust_N");
-  p.vehicle.motor_time_constant_s = r.get<double>(v, "vehicle", "motor_time_constant_s");
-  p.vehicle.tool_length_m = r.get<double>(v, "vehicle", "tool_length_m");
-  p.vehicle.tool_tip_radius_m = r.get<double>(v, "vehicle", "tool_tip_radius_m");
-  p.gravity_mps2 = r.get<double>(root, "", "gravity_mps2");
-  p.X_WB_start = r.pose(root, "", "X_WB_start");
-  p.control_rate_hz = r.get<double>(root, "", "control_rate_hz");
-  const YAML::Node g = r.at(root, "", "gains");
-  p.gains.translational_N_per_m = r.get<double>(g, "gains", "translational_N_per_m");
-  p.gains.rotational_N_m_per_rad = r.get<double>(g, "gains", "rotational_N_m_per_rad");
-  p.gains.damping_ratio = r.get<double>(g, "gains", "damping_ratio");
-  p.gains.normal_N_per_m = r.get<double>(g, "gains", "normal_N_per_m");
-  p.gains.tangential_N_per_m = r.get<double>(g, "gains", "tangential_N_per_m");
-  p.gains.interaction_damping_ratio = r.get<double>(g, "gains", "interaction_damping_ratio");
-  const YAML::Node t = r.at(root, "", "tank");
-  p.tank.initial_J = r.get<double>(t, "tank", "initial_J");
-  p.tank.min_J = r.get<double>(t, "tank", "min_J");
-  p.tank.max_J = r.get<double>(t, "tank", "max_J");
-  const YAML::Node ff = r.at(root, "", "force_feedback");
-  p.force_feedback.enabled = r.get<bool>(ff, "force_feedback", "enabled");
-  p.force_feedback.bandwidth_hz = r.get<double>(ff, "force_feedback", "bandwidth_hz");
-  p.force_feedback.max_correction_N = r.get<double>(ff, "force_feedback", "max_correction_N");
-  p.force_feedback.release_time_s = r.get<double>(ff, "force_feedback", "release_time_s");
-  p.force_sensor_noise_N = r.get<double>(root, "", "force_sensor_noise_N");
-  const YAML::Node sn = r.at(root, "", "state_noise");
-  p.state_noise.position_m = r.get<double>(sn, "state_noise", "position_m");
-  p.state_noise.attitude_rad = r.get<double>(sn, "state_noise", "attitude_rad");
-  p.state_noise.linear_velocity_mps = r.get<double>(sn, "state_noise", "linear_velocity_mps");
-  p.state_noise.angular_velocity_radps = r.get<double>(sn, "state_noise", "angular_velocity_radps");
-  const YAML::Node cam = r.at(root, "", "camera");
-  geometry::PinholeIntrinsics& K = p.camera.calibration.intrinsics;
-  K.width = r.get<int>(cam, "camera", "width");
-  K.height = r.get<int>(cam, "camera", "height");
-  K.fx = r.get<double>(cam, "camera", "fx");
-  K.fy = r.get<double>(cam, "camera", "fy");
-  K.cx = r.get<double>(cam, "camera", "cx");
-  K.cy = r.get<double>(cam, "camera", "cy");
-  p.camera.calibration.baseline_m = r.get<double>(cam, "camera", "baseline_m");
-  p.camera.stereo = r.get<bool>(cam, "camera", "stereo");
-  p.camera.X_BC = r.pose(cam, "camera", "X_BC");
-  p.camera.rate_hz = r.get<double>(cam, "camera", "rate_hz");
-  p.dense_cloud = r.get<bool>(root, "", "dense_cloud");
-  p.box_centre_W = r.vector(root, "", "box_centre_W");
-  p.box_size = r.vector(root, "", "box_size");
-  const YAML::Node s = r.at(root, "", "scan");
-  p.scan.standoff_m = r.get<double>(s, "scan", "standoff_m");
-  p.scan.arc_deg = r.get<double>(s, "scan", "arc_deg");
-  p.scan.passes = r.get<int>(s, "scan", "passes");
-  p.scan.speed_mps = r.get<double>(s, "scan", "speed_mps");
-  p.scan.angular_speed_radps = r.get<double>(s, "scan", "angular_speed_radps");
-  p.scan.min_height_m = r.get<double>(s, "scan", "min_height_m");
-  p.scan.waypoint_spacing_deg = r.get<double>(s, "scan", "waypoint_spacing_deg");
-  const YAML::Node c = r.at(root, "", "curve");
-  autonomy::MissionCurve& curve = p.curve;
-  curve.spec.kind = r.get<std::string>(c, "curve", "kind");
-  const YAML::Node params = r.at(c, "curve", "params");
-  if (!params.IsMap()) r.fail("curve.params", "expected a map of numbers");
-  for (const auto& entry : params) curve.spec.params[entry.first.as<std::string>()] = entry.second.as<double>();
-  curve.spec.path = r.get<std::string>(c, "curve", "path");
-  const YAML::Node polyline = r.at(c, "curve", "polyline");
-  if (!polyline.IsSequence()) r.fail("curve.polyline", "expected a list of [x, y]");
-  for (const YAML::Node& q : polyline) {
-    if (!q.IsSequence() || q.size() != 2) r.fail("curve.polyline", "expected [x, y] points");
-    curve.polyline.emplace_back(q[0].as<double>(), q[1].as<double>());
-  }
-  curve.origin_W = r.vector(c, "curve", "origin_W");
-  curve.direction_W = r.vector(c, "curve", "direction_W");
-  if (c["up_W"]) curve.up_W = r.vector(c, "curve", "up_W");
-  curve.samples = r.get<int>(c, "curve", "samples");
-  try {
-    curve.method = planning::parse_projection_method(r.get<std::string>(c, "curve", "method"));
-  } catch (const std::invalid_argument& e) {
-    r.fail("curve.method", e.what());
-  }
-  curve.smoothing_m = r.get<double>(c, "curve", "smoothing_m");
-  curve.bridge_gaps_m = r.get<double>(c, "curve", "bridge_gaps_m");
-  curve.roll_deg = r.get<double>(c, "curve", "roll_deg");
-  curve.roll_free = r.get<bool>(c, "curve", "roll_free");
-  curve.max_tilt_deg = r.get<double>(c, "curve", "max_tilt_deg");
-  p.force_start_N = r.get<double>(root, "", "force_start_N");
-  p.force_end_N = r.get<double>(root, "", "force_end_N");
-  const YAML::Node tm = r.at(root, "", "timing");
-  p.timing.slide_speed_mps = r.get<double>(tm, "timing", "slide_speed_mps");
-  p.timing.max_accel_mps2 = r.get<double>(tm, "timing", "max_accel_mps2");
-  p.timing.approach_speed_mps = r.get<double>(tm, "timing", "approach_speed_mps");
-  p.timing.touch_speed_mps = r.get<double>(tm, "timing", "touch_speed_mps");
-  p.timing.force_rise_s = r.get<double>(tm, "timing", "force_rise_s");
-  p.friction = r.get<double>(root, "", "friction");
-  p.wind_gust_N = r.get<double>(root, "", "wind_gust_N");
-  const std::string source = r.get<std::string>(root, "", "state_source");
-  if (source == "mocap") p.state_source = autonomy::StateSource::motion_capture;
-  else if (source == "visual") p.state_source = autonomy::StateSource::visual;
-  else r.fail("state_source", "expected 'mocap' or 'visual', got '" + source + "'");
-  p.vision_latency_s = r.get<double>(root, "", "vision_latency_s");
+  Reader reader(path.string(), root);
+  fields(p, reader);
   try {
     p.validate();
   } catch (const std::invalid_argument& e) {
