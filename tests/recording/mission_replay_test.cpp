@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -19,9 +21,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Recorded once per test process, in a folder of its own: ctest runs each test as a process of
+// its own, side by side, and two of them writing one folder clobbered each other's recording.
 const fs::path& recorded_mission() {
   static const fs::path dir = [] {
-    const fs::path root = fs::temp_directory_path() / "vbic_mission_replay_test";
+    const fs::path root = fs::temp_directory_path() / ("vbic_mission_replay_test_" + std::to_string(::getpid()));
     fs::remove_all(root);
     scenario::MissionOptions options;
     options.out_dir = root / "run";
@@ -46,7 +50,7 @@ TEST(MissionReplay, GivesEveryCommandAndPhaseBackBitForBit) {
 // One motion-capture sample moved by a millimetre, half-way through: the controller's command
 // in that period is no longer the recorded one, and the replay says so.
 TEST(MissionReplay, CatchesARecordingThatWasChanged) {
-  const fs::path changed = fs::temp_directory_path() / "vbic_mission_replay_changed";
+  const fs::path changed = fs::temp_directory_path() / ("vbic_mission_replay_changed_" + std::to_string(::getpid()));
   fs::remove_all(changed);
   fs::copy(recorded_mission(), changed, fs::copy_options::recursive);
   const fs::path mocap = changed / "mav0" / "mocap0" / "data.csv";
@@ -77,7 +81,7 @@ TEST(MissionReplay, CatchesARecordingThatWasChanged) {
 }
 
 TEST(MissionReplay, RefusesAFolderWithoutAMission) {
-  const fs::path empty = fs::temp_directory_path() / "vbic_mission_replay_empty";
+  const fs::path empty = fs::temp_directory_path() / ("vbic_mission_replay_empty_" + std::to_string(::getpid()));
   fs::create_directories(empty / "mav0");
   try {
     (void)replay_mission(empty);
