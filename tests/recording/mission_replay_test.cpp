@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -25,8 +26,12 @@ namespace fs = std::filesystem;
 // its own, side by side, and two of them writing one folder clobbered each other's recording.
 const fs::path& recorded_mission() {
   static const fs::path dir = [] {
-    const fs::path root = fs::temp_directory_path() / ("vbic_mission_replay_test_" + std::to_string(::getpid()));
+    static const fs::path root = fs::temp_directory_path() / ("vbic_mission_replay_test_" + std::to_string(::getpid()));
     fs::remove_all(root);
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(root, ec);  // 10 MB a run: not left behind in /tmp
+    });
     scenario::MissionOptions options;
     options.out_dir = root / "run";
     options.record_dir = root / "recording";
