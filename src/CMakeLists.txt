@@ -68,3 +68,11 @@ file(GLOB scenario_sources CONFIGURE_DEPENDS scenario/*.cpp)
 vbic_add_module(scenario SOURCES ${scenario_sources}
   PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning vbic::io vbic::sim vbic::autonomy vbic::recording vbic::io_mesh
   PRIVATE_DEPS vbic::render vbic::perception)
+
+# The PCL adapter (include/vbic/pcl/cloud_adapter.hpp, header-only) for programs that hold their
+# clouds as pcl::PointCloud: vbic::pcl brings PCL's headers and pcl_common to what links it. The
+# library itself never includes PCL.
+include(VbicPCL)
+add_library(vbic_pcl INTERFACE)
+add_library(vbic::pcl ALIAS vbic_pcl)
+target_link_libraries(vbic_pcl INTERFACE vbic::geometry vbic::planning vbic_pcl::common)

@@ -10,7 +10,7 @@ set_target_properties(vbic_test_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vbic_set_warnings(vbic_test_support)
 
 # One test program per module; a test file per public header, mirroring its path.
-foreach(module geometry planning robot control autonomy recording io render sim scenario perception)
+foreach(module geometry planning robot control autonomy recording io render sim scenario perception pcl)
   file(GLOB_RECURSE module_tests CONFIGURE_DEPENDS ${module}/*_test.cpp)
   if(module_tests AND TARGET vbic::${module})
     add_executable(vbic_${module}_tests ${module_tests})
