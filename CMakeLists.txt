@@ -52,4 +52,5 @@ configure_package_config_file(cmake/vbicConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/vbicConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/vbicConfig.cmake ${PROJECT_BINARY_DIR}/vbicConfigVersion.cmake
+              cmake/VbicPCL.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vbic)

@@ -11,6 +11,9 @@ run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${CONSUMER_BUILD} -G ${GENERATOR}
 run(${CMAKE_COMMAND} --build ${CONSUMER_BUILD})
 run(${CONSUMER_BUILD}/consumer)
 run(${CONSUMER_BUILD}/runtime_consumer)
+if(EXISTS ${CONSUMER_BUILD}/pcl_consumer)
+  run(${CONSUMER_BUILD}/pcl_consumer)
+endif()
 # A whole mission recorded by the installed vbic, replayed by the runtime's consumer alone.
 if(EXISTS ${PREFIX}/bin/vbic)
   run(${PREFIX}/bin/vbic run ${MISSION_SCENARIO} --out ${CONSUMER_BUILD}/mission --record ${CONSUMER_BUILD}/mission.rec --quiet)
