@@ -36,6 +36,11 @@ endif()
 if(TARGET vbic_recording_tests)
   target_link_libraries(vbic_recording_tests PRIVATE vbic::sim vbic::scenario)
 endif()
+# The PCL tests write files with PCL's own writers for vbic's readers.
+if(TARGET vbic_pcl_tests)
+  include(VbicPCL)
+  target_link_libraries(vbic_pcl_tests PRIVATE vbic::io vbic_pcl::io)
+endif()
 add_test(NAME autonomy.runtime_dependencies
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/autonomy/runtime_dependencies_test.sh
                  ${PROJECT_SOURCE_DIR} $<TARGET_FILE:vbic_autonomy> $<TARGET_FILE:vbic_recording>)

@@ -7,6 +7,7 @@
 #include <cctype>
 #include <fstream>
 #include <sstream>
+#include <utility>
 #include <stdexcept>
 #include <string>
 
@@ -25,7 +26,7 @@ std::string lower_extension(const std::filesystem::path& path) {
 
 }  // namespace
 
-geometry::PointCloud read_point_cloud(const std::filesystem::path& path) {
+PointCloudFile read_point_cloud_file(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) fail(path, "no such file");
   if (!std::filesystem::is_regular_file(path, ec)) fail(path, "not a regular file");
@@ -45,7 +46,20 @@ geometry::PointCloud read_point_cloud(const std::filesystem::path& path) {
   } catch (const std::exception& e) {
     fail(path, e.what());
   }
-  if (cloud.empty()) fail(path, "holds no points");
+  PointCloudFile out;
+  // An organized cloud keeps its pixels without depth as NaN points: left out and counted.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    if (cloud.points[i].array().isNaN().all()) {
+      ++out.missing_points;
+      continue;
+    }
+    if (kept != i) cloud.points[kept] = cloud.points[i];
+    ++kept;
+  }
+  const std::size_t read = cloud.points.size();
+  cloud.points.resize(kept);
+  if (cloud.empty()) fail(path, read == 0 ? "holds no points" : "holds no points with a position (all " + std::to_string(read) + " are NaN)");
   // The bounds every entry point that takes a cloud checks (geometry::validate_point_cloud),
   // here with the file's name: a 1e308 read from a corrupt file is no position.
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
@@ -58,8 +72,11 @@ geometry::PointCloud read_point_cloud(const std::filesystem::path& path) {
       fail(path, text.str());
     }
   }
-  return cloud;
+  out.cloud = std::move(cloud);
+  return out;
 }
+
+geometry::PointCloud read_point_cloud(const std::filesystem::path& path) { return read_point_cloud_file(path).cloud; }
 
 void write_point_cloud_ply(const std::filesystem::path& path, const geometry::PointCloud& cloud) {
   // The file holds floats: a double beyond their range has no value there (its conversion is
