@@ -7,6 +7,7 @@
 #include "vbic/autonomy/contact_phases.hpp"
 #include "vbic/autonomy/plan_phase.hpp"
 #include "vbic/io/atomic_file.hpp"
+#include "vbic/io/footpoint_ply.hpp"
 #include "vbic/io/frame_folder.hpp"
 #include "vbic/io/image.hpp"
 #include "vbic/io/point_cloud_io.hpp"
@@ -127,6 +128,8 @@ void MissionRun::on_plan(const autonomy::ContactPlan& plan) {
   io::write_file_atomically(options_.out_dir / "projected.csv", [&](std::ostream& out) {
     planning::write_projection_table(out, projection.theta, projection.starts_W, projection.footpoints);
   });
+  // The footpoints the trajectory follows, for a viewer beside map.ply (io/footpoint_ply.hpp).
+  io::write_footpoints_ply(options_.out_dir / "footpoints.ply", plan.footpoints);
   // The footpoints the trajectory follows (smoothed) against the true mesh.
   plan_accuracy_ = evaluate_footpoints(plan.footpoints, *truth_);
   MissionMetrics& m = result_.metrics;

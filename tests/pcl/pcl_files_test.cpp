@@ -1,6 +1,7 @@
 // vbic's own cloud readers on files PCL itself wrote (pcl::io::savePCDFile* and savePLYFile*):
 // an organized depth cloud with missing pixels in every PCD encoding and as PLY, read back to
 // the same points with the missing ones counted, not refused.
+#include "vbic/io/footpoint_ply.hpp"
 #include "vbic/io/point_cloud_io.hpp"
 
 #include <pcl/io/pcd_io.h>
@@ -91,6 +92,29 @@ TEST(PclWrittenFiles, AFileOfMissingPixelsOnlyHoldsNoPoints) {
     ADD_FAILURE() << "read a cloud without a single position";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("all 12 are NaN"), std::string::npos) << e.what();
+  }
+  fs::remove(path);
+}
+
+// The other way: the plan vbic writes (footpoints.ply) opened by PCL with its normals.
+TEST(PclWrittenFiles, PclReadsTheFootpointsWithTheirNormals) {
+  std::vector<planning::Footpoint> footpoints(4);
+  for (std::size_t k = 0; k < footpoints.size(); ++k) {
+    footpoints[k].status = planning::FootpointStatus::ok;
+    footpoints[k].p_WF = Eigen::Vector3d(1.0, 0.1 * static_cast<double>(k), 1.5);
+    footpoints[k].n_WF = Eigen::Vector3d(-0.6, 0.0, 0.8);
+  }
+  footpoints[2] = planning::Footpoint{};  // a miss: no vertex
+  const fs::path path = scratch("footpoints.ply");
+  write_footpoints_ply(path, footpoints);
+  pcl::PointCloud<pcl::PointNormal> cloud;
+  ASSERT_EQ(pcl::io::loadPLYFile(path.string(), cloud), 0);
+  ASSERT_EQ(cloud.size(), 3u);
+  const std::size_t sample[3] = {0, 1, 3};
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_FLOAT_EQ(cloud[i].y, static_cast<float>(0.1 * static_cast<double>(sample[i])));
+    EXPECT_FLOAT_EQ(cloud[i].normal_x, -0.6f);
+    EXPECT_FLOAT_EQ(cloud[i].normal_z, 0.8f);
   }
   fs::remove(path);
 }
