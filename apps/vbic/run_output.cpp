@@ -15,8 +15,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Every name a mission writes at the top of its folder (docs/scenario.md, "Outputs").
-constexpr std::array<const char*, 10> kRunEntries = {"metrics.json", "log.csv", "projected.csv", "envelope.csv",
-                                                   "map.ply", "dense.ply", "trajectory_true.txt",
+constexpr std::array<const char*, 11> kRunEntries = {"metrics.json", "log.csv", "projected.csv", "envelope.csv",
+                                                   "footpoints.ply", "map.ply", "dense.ply", "trajectory_true.txt",
                                                    "trajectory_estimated.txt", "frames", "figures"};
 
 bool is_run_entry(const std::string& name) {
