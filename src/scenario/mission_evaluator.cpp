@@ -101,6 +101,15 @@ CameraAccuracy evaluate_cameras(std::span<const CameraRecord> cameras, std::span
     }
   }
   out.ate_rmse_m = n ? std::sqrt(sum_sq / n) : NAN;
+  // The drift over a second, on the tracked frames (their true poses beside their estimates).
+  std::vector<double> t;
+  std::vector<geometry::Posed> X_true;
+  for (std::size_t k = 0; k < cameras.size() && k < estimated.size(); ++k) {
+    if (estimated[k].status != perception::TrackingStatus::ok) continue;
+    t.push_back(cameras[k].time_s);
+    X_true.push_back(cameras[k].X_WC_true);
+  }
+  out.rpe_1s = relative_pose_error(t, X_true, out.X_WC_estimated, 1.0);
   return out;
 }
 

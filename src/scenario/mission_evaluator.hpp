@@ -6,6 +6,7 @@
 
 #include "mission_log.hpp"
 #include "vbic/planning/interaction_trajectory.hpp"
+#include "vbic/scenario/mission_evaluation.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -47,6 +48,7 @@ struct FlightAccuracy {
 
 struct CameraAccuracy {
   double ate_rmse_m = NAN;  ///< camera positions, estimated (through X_WM) vs true
+  RelativePoseError rpe_1s;  ///< the estimate's drift over 1 s (relative_pose_error)
   std::vector<double> t_true, t_estimated;
   std::vector<geometry::Posed> X_WC_true, X_WC_estimated;
 };

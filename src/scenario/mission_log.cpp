@@ -86,7 +86,8 @@ void write_metrics_json(const std::filesystem::path& path, const MissionResult& 
           << ", \"end_s\": " << num(p.end_s) << ", \"wall_s\": " << num(p.wall_s) << "}";
     }
     out << "\n  ],\n";
-    out << "  \"mapping\": {\"ate_rmse_m\": " << num(m.ate_rmse_m) << ", \"map_median_err_m\": " << num(m.map_median_err_m)
+    out << "  \"mapping\": {\"ate_rmse_m\": " << num(m.ate_rmse_m) << ", \"rpe_1s_m\": " << num(m.rpe_1s_m)
+        << ", \"rpe_1s_deg\": " << num(m.rpe_1s_deg) << ", \"map_median_err_m\": " << num(m.map_median_err_m)
         << ", \"map_within_1cm\": " << num(m.map_within_1cm) << ", \"map_points\": " << m.map_points
         << ", \"dense_points\": " << m.dense_points << ", \"dense_median_err_m\": " << num(m.dense_median_err_m)
         << ", \"frames\": " << m.frames << ", \"frames_lost\": " << m.frames_lost << ", \"keyframes\": " << m.keyframes

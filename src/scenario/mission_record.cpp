@@ -102,6 +102,8 @@ void MissionRun::on_map(const autonomy::MapProducts& map) {
   // Camera trajectory against the truth.
   const CameraAccuracy cameras = evaluate_cameras(cameras_, map.trajectory_M, map.X_WM);
   m.ate_rmse_m = cameras.ate_rmse_m;
+  m.rpe_1s_m = cameras.rpe_1s.translation_rmse_m;
+  m.rpe_1s_deg = cameras.rpe_1s.rotation_rmse_deg;
   io::write_tum_poses(options_.out_dir / "trajectory_true.txt", cameras.t_true, cameras.X_WC_true);
   io::write_tum_poses(options_.out_dir / "trajectory_estimated.txt", cameras.t_estimated, cameras.X_WC_estimated);
   perception::write_map_ply(options_.out_dir / "map.ply", map.points_W, "world frame W (z up)");

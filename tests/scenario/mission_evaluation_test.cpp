@@ -62,3 +62,57 @@ TEST(MissionEvaluation, FootpointsGiveTheirRmsDistanceAndMeanNormalAngleAndFaile
 
 }  // namespace
 }  // namespace vbic::scenario
+
+// The relative pose error against motions of known error: a trajectory moved as a whole has
+// none (the ATE would count it), one that drifts 1 cm/s along x has 1 cm over each second.
+namespace vbic::scenario {
+namespace {
+
+struct Helix {
+  std::vector<double> t;
+  std::vector<geometry::Posed> X;
+  Helix() {
+    for (int k = 0; k <= 100; ++k) {
+      const double s = 0.1 * k;  // 10 Hz for 10 s
+      geometry::Posed X_k = geometry::Posed::Identity();
+      X_k.linear() = Eigen::AngleAxisd(0.3 * s, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      X_k.translation() = Eigen::Vector3d(std::cos(0.3 * s), std::sin(0.3 * s), 0.05 * s);
+      t.push_back(s);
+      X.push_back(X_k);
+    }
+  }
+};
+
+TEST(RelativePoseError, IsBlindToAWholeTrajectorysOffsetAndMeasuresDrift) {
+  const Helix truth;
+  geometry::Posed offset = geometry::Posed::Identity();
+  offset.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  offset.translation() = Eigen::Vector3d(0.3, -0.1, 0.2);
+  std::vector<geometry::Posed> moved, drifting;
+  for (std::size_t k = 0; k < truth.X.size(); ++k) {
+    moved.push_back(offset * truth.X[k]);
+    geometry::Posed d = truth.X[k];
+    d.translation().x() += 0.01 * truth.t[k];  // 1 cm/s in W
+    drifting.push_back(d);
+  }
+  const RelativePoseError none = relative_pose_error(truth.t, truth.X, moved, 1.0);
+  EXPECT_EQ(none.pairs, 91);  // every pose with one a second later
+  EXPECT_LT(none.translation_rmse_m, 1e-12);
+  EXPECT_LT(none.rotation_rmse_deg, 1e-9);
+  const RelativePoseError drift = relative_pose_error(truth.t, truth.X, drifting, 1.0);
+  EXPECT_NEAR(drift.translation_rmse_m, 0.01, 1e-9);  // the 1 cm of W's x over each second, in any frame
+  EXPECT_LT(drift.rotation_rmse_deg, 1e-9);
+}
+
+TEST(RelativePoseError, RejectsWhatItCannotMeasure) {
+  const Helix truth;
+  EXPECT_THROW((void)relative_pose_error(truth.t, truth.X, std::span(truth.X).first(10), 1.0), std::invalid_argument);
+  EXPECT_THROW((void)relative_pose_error(truth.t, truth.X, truth.X, 0.0), std::invalid_argument);
+  std::vector<double> back = truth.t;
+  back[5] = 0.0;
+  EXPECT_THROW((void)relative_pose_error(back, truth.X, truth.X, 1.0), std::invalid_argument);
+  EXPECT_EQ(relative_pose_error(truth.t, truth.X, truth.X, 100.0).pairs, 0);  // no pair that far apart
+}
+
+}  // namespace
+}  // namespace vbic::scenario

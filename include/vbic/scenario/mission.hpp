@@ -40,6 +40,8 @@ struct PhaseReport {
 struct MissionMetrics {
   // mapping
   double ate_rmse_m = NAN;          ///< camera positions, estimated vs true, in W (no alignment)
+  double rpe_1s_m = NAN;            ///< relative pose error over 1 s (drift), translation
+  double rpe_1s_deg = NAN;          ///< and rotation
   double map_median_err_m = NAN;    ///< map points' distance to the true mesh
   double map_within_1cm = NAN;      ///< their fraction within 1 cm
   int map_points = 0;

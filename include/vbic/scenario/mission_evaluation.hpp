@@ -4,6 +4,7 @@
 /// map, the dense cloud) by their points' distance to the true surface, footpoints by their
 /// position and normal error. The robot's pipeline never reads the truth; these are the places
 /// a run's metrics do.
+#include "vbic/geometry/se3.hpp"
 #include "vbic/planning/footpoint.hpp"
 #include "vbic/scenario/mesh_ground_truth.hpp"
 
@@ -34,5 +35,18 @@ struct FootpointAccuracy {
 /// Throws std::invalid_argument for an ok footpoint with a non-finite position.
 [[nodiscard]] FootpointAccuracy evaluate_footpoints(const std::vector<planning::Footpoint>& footpoints,
                                                     const MeshGroundTruth& truth);
+
+struct RelativePoseError {
+  int pairs = 0;
+  double translation_rmse_m = NAN;  ///< RMS of the relative motion's translation error
+  double rotation_rmse_deg = NAN;   ///< RMS of its rotation error
+};
+/// The relative pose error (the TUM RGB-D benchmark's RPE): for each pose i, the first pose j at
+/// least `delta_s` later (to a microsecond: timestamps are sums of periods); the error of the estimated motion from i to j against the true one,
+/// E = (X_true,i⁻¹ X_true,j)⁻¹ (X_est,i⁻¹ X_est,j). It measures drift, blind to a constant
+/// offset of the whole trajectory (which the ATE counts). Throws std::invalid_argument for sizes
+/// that differ, times that are not finite and non-decreasing, or delta_s not finite and > 0.
+[[nodiscard]] RelativePoseError relative_pose_error(std::span<const double> t_s, std::span<const geometry::Posed> X_true,
+                                                    std::span<const geometry::Posed> X_estimated, double delta_s);
 
 }  // namespace vbic::scenario
