@@ -5,6 +5,8 @@
 
 #include "vbic/control/spatial_spring.hpp"
 
+#include "support/contact_gains.hpp"
+
 #include <gtest/gtest.h>
 
 #include "support/expect_rejects.hpp"
@@ -18,15 +20,7 @@ namespace {
 
 using geometry::Posed;
 
-ImpedanceGains contact_gains() {
-  ImpedanceGains g;
-  g.stiffness = SpringStiffness::diagonal({60, 400, 400}, {25, 25, 25});
-  g.damping.diagonal() << 4, 4, 3, 20, 50, 50;
-  g.mass_kg = 2.5;
-  g.X_BE = geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.55, 0, 0));
-  g.damp_relative_to_setpoint = true;
-  return g;
-}
+ImpedanceGains contact_gains() { return testing::contact_like_gains(); }
 
 ForceFeedbackParams on(double bandwidth_hz = 3.0) {
   ForceFeedbackParams p;

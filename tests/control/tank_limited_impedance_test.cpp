@@ -6,6 +6,8 @@
 
 #include "support/rigid_body.hpp"
 
+#include "support/contact_gains.hpp"
+
 #include <gtest/gtest.h>
 
 #include "support/expect_rejects.hpp"
@@ -22,16 +24,7 @@ namespace {
 using geometry::Posed;
 using geometry::Twistd;
 
-// Contact-like gains: soft along the boom, stiff across it, damped relative to the setpoint.
-ImpedanceGains relative_damper_gains() {
-  ImpedanceGains g;
-  g.stiffness = SpringStiffness::diagonal({60, 400, 400}, {25, 25, 25});
-  g.damping.diagonal() << 4, 4, 3, 20, 50, 50;
-  g.mass_kg = 2.5;
-  g.X_BE = geometry::make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.55, 0, 0));
-  g.damp_relative_to_setpoint = true;
-  return g;
-}
+ImpedanceGains relative_damper_gains() { return testing::contact_like_gains(); }
 
 // D swings back and forth along a screw motion: X_WD(τ) = X_0 exp(A sin(ω τ) ξ).
 struct SwingingSetpoint {
