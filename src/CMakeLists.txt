@@ -18,9 +18,9 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 file(GLOB io_sources CONFIGURE_DEPENDS io/*.cpp)
 list(REMOVE_ITEM io_sources ${CMAKE_CURRENT_SOURCE_DIR}/io/mesh_io.cpp)
-# io checks a scenario's curve through planning's own parsers when it reads the file.
-vbic_add_module(io SOURCES ${io_sources} PUBLIC_DEPS vbic::geometry
-  PRIVATE_DEPS vbic::planning opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
+# io writes the planner's footpoints (footpoint_ply.hpp).
+vbic_add_module(io SOURCES ${io_sources} PUBLIC_DEPS vbic::geometry vbic::planning
+  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
 # Mesh files (load_mesh, save_mesh_obj in io/triangle_mesh.hpp) are a library of their own, so
 # that what a robot links (autonomy, recording, io's other formats) does not pull in assimp.
 vbic_add_module(io_mesh SOURCES io/mesh_io.cpp PUBLIC_DEPS vbic::io PRIVATE_DEPS assimp::assimp)
@@ -63,11 +63,13 @@ file(GLOB recording_sources CONFIGURE_DEPENDS recording/*.cpp)
 vbic_add_module(recording SOURCES ${recording_sources}
   PUBLIC_DEPS vbic::geometry vbic::robot vbic::autonomy vbic::io PRIVATE_DEPS yaml-cpp)
 
-# Ties the modules into missions: the closed loop in the simulated world, phases, metrics.
+# Ties the modules into missions: the scenario file (read here, above every module whose names
+# it holds, with io's YAML reader), the closed loop in the simulated world, phases, metrics.
 file(GLOB scenario_sources CONFIGURE_DEPENDS scenario/*.cpp)
 vbic_add_module(scenario SOURCES ${scenario_sources}
   PUBLIC_DEPS vbic::geometry vbic::robot vbic::control vbic::planning vbic::io vbic::sim vbic::autonomy vbic::recording vbic::io_mesh
-  PRIVATE_DEPS vbic::render vbic::perception)
+              vbic::render vbic::perception
+  PRIVATE_DEPS yaml-cpp)
 
 # The PCL adapter (include/vbic/pcl/cloud_adapter.hpp, header-only) for programs that hold their
 # clouds as pcl::PointCloud: vbic::pcl brings PCL's headers and pcl_common to what links it. The

@@ -1,7 +1,7 @@
 // vbic run: the whole mission of a scenario file in the simulated world, with its outputs.
 #include "commands.hpp"
 #include "run_output.hpp"
-#include "vbic/io/scenario_file.hpp"
+#include "vbic/scenario/scenario_file.hpp"
 #include "vbic/scenario/mission.hpp"
 
 #include <chrono>
@@ -79,7 +79,7 @@ void write_figures(const std::filesystem::path& run_dir) {
 int run(const RunOptions& o) {
   const std::filesystem::path scenario_path =
       o.scenario.empty() ? data_dir() / "scenarios" / "half_cylinder.yaml" : std::filesystem::path(o.scenario);
-  io::ScenarioFile scenario = io::load_scenario_file(scenario_path, o.overrides);
+  scenario::ScenarioFile scenario = scenario::load_scenario_file(scenario_path, o.overrides);
   if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
   // A recording is never written over anything: refused before the mission writes a byte.
   if (!o.record.empty()) {

@@ -74,12 +74,4 @@ void MissionParams::validate() const {
   check_non_negative("vision_latency_s", vision_latency_s, 10);
 }
 
-const char* to_string(StateSource source) {
-  switch (source) {
-    case StateSource::motion_capture: return "mocap";
-    case StateSource::visual: return "visual";
-  }
-  return "?";
-}
-
 }  // namespace vbic::autonomy

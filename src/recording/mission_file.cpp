@@ -235,9 +235,11 @@ class Reader {
   void operator()(const char* key, autonomy::StateSource& source) {
     std::string text;
     (*this)(key, text);
-    if (text == autonomy::to_string(autonomy::StateSource::motion_capture)) source = autonomy::StateSource::motion_capture;
-    else if (text == autonomy::to_string(autonomy::StateSource::visual)) source = autonomy::StateSource::visual;
-    else fail(key, "expected 'mocap' or 'visual', got '" + text + "'");
+    try {
+      source = autonomy::parse_state_source(text);
+    } catch (const std::invalid_argument& e) {
+      fail(key, e.what());
+    }
   }
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     std::string dotted;

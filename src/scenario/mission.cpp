@@ -18,13 +18,13 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-geometry::PinholeIntrinsics camera_intrinsics(const io::ScenarioFile::Camera& camera) {
+geometry::PinholeIntrinsics camera_intrinsics(const ScenarioFile::Camera& camera) {
   return geometry::PinholeIntrinsics::from_horizontal_fov(camera.width, camera.height, camera.hfov_deg * kDeg);
 }
 
 }  // namespace
 
-autonomy::MissionParams mission_params(const io::ScenarioFile& sc) {
+autonomy::MissionParams mission_params(const ScenarioFile& sc) {
   autonomy::MissionParams p;
   p.vehicle.mass_kg = sc.robot.mass_kg;
   p.vehicle.tilt_deg = sc.robot.tilt_deg;
@@ -38,11 +38,8 @@ autonomy::MissionParams mission_params(const io::ScenarioFile& sc) {
   p.gains.rotational_N_m_per_rad = sc.gains.rotational_N_m_per_rad;
   p.gains.normal_N_per_m = sc.gains.normal_N_per_m;
   p.gains.tangential_N_per_m = sc.gains.tangential_N_per_m;
-  p.tank.initial_J = sc.gains.tank_initial_J;
-  p.tank.min_J = sc.gains.tank_min_J;
-  p.tank.max_J = sc.gains.tank_max_J;
-  p.force_feedback.enabled = sc.gains.force_feedback;
-  p.force_feedback.bandwidth_hz = sc.gains.force_feedback_hz;
+  p.tank = sc.gains.tank;
+  p.force_feedback = sc.gains.force_feedback;
   p.force_sensor_noise_N = sc.noise.force_sensor_noise_N;
   p.state_noise.position_m = sc.noise.mocap_position_m;
   p.state_noise.attitude_rad = sc.noise.mocap_attitude_rad;
@@ -50,16 +47,13 @@ autonomy::MissionParams mission_params(const io::ScenarioFile& sc) {
   p.state_noise.angular_velocity_radps = sim::MotionCaptureParams{}.angular_velocity_noise_radps;
   p.camera.calibration.intrinsics = camera_intrinsics(sc.camera);
   p.camera.calibration.baseline_m = sc.camera.baseline_m;
-  p.camera.stereo = sc.camera.mode == "stereo";
+  p.camera.stereo = sc.camera.mode == perception::CameraKind::stereo;
   p.camera.X_BC = sc.camera.X_BC;
   p.camera.rate_hz = sc.camera.rate_hz;
   p.dense_cloud = sc.mapping.dense;
   p.box_centre_W = sc.target.box_centre_W;
   p.box_size = sc.target.box_size;
-  p.scan.standoff_m = sc.scan.standoff_m;
-  p.scan.arc_deg = sc.scan.arc_deg;
-  p.scan.passes = sc.scan.passes;
-  p.scan.speed_mps = sc.scan.speed_mps;
+  p.scan = sc.scan;
   autonomy::MissionCurve& c = p.curve;
   c.spec = planning::parse_curve_spec(sc.curve.spec);
   if (c.spec.kind == "polyline") {
@@ -73,7 +67,7 @@ autonomy::MissionParams mission_params(const io::ScenarioFile& sc) {
   c.direction_W = sc.curve.direction_W;
   c.up_W = sc.curve.up_W;
   c.samples = sc.curve.samples;
-  c.method = planning::parse_projection_method(sc.curve.method);
+  c.method = sc.curve.method;
   c.smoothing_m = sc.curve.smoothing_m;
   c.bridge_gaps_m = sc.curve.bridge_gaps_m;
   c.roll_deg = sc.curve.roll_deg;
@@ -81,14 +75,10 @@ autonomy::MissionParams mission_params(const io::ScenarioFile& sc) {
   c.max_tilt_deg = sc.curve.max_tilt_deg;
   p.force_start_N = sc.force.start_N;
   p.force_end_N = sc.force.end_N;
-  p.timing.slide_speed_mps = sc.timing.slide_speed_mps;
-  p.timing.max_accel_mps2 = sc.timing.max_accel_mps2;
-  p.timing.approach_speed_mps = sc.timing.approach_speed_mps;
-  p.timing.touch_speed_mps = sc.timing.touch_speed_mps;
-  p.timing.force_rise_s = sc.timing.force_rise_s;
+  p.timing = sc.timing;
   p.friction = sc.target.friction;
   p.wind_gust_N = sc.noise.wind_gust_N;
-  p.state_source = sc.state_source == "visual" ? autonomy::StateSource::visual : autonomy::StateSource::motion_capture;
+  p.state_source = sc.state_source;
   p.vision_latency_s = sc.noise.vision_latency_s;
   p.validate();
   return p;
@@ -96,7 +86,7 @@ autonomy::MissionParams mission_params(const io::ScenarioFile& sc) {
 
 namespace detail {
 
-MissionRun::MissionRun(const io::ScenarioFile& sc, const MissionOptions& options)
+MissionRun::MissionRun(const ScenarioFile& sc, const MissionOptions& options)
     : sc_(sc), options_(options), params_(mission_params(sc)), robot_(robot::make_tilted_hexarotor(params_.vehicle)) {
   mesh_ = io::load_mesh(sc.target.mesh);
   truth_ = std::make_unique<MeshGroundTruth>(mesh_, sc.target.X_WT);
@@ -113,7 +103,7 @@ MissionRun::MissionRun(const io::ScenarioFile& sc, const MissionOptions& options
 
   render::RendererParams render_params;
   render_params.max_anisotropy = static_cast<float>(sc.camera.anisotropy);
-  renderer_ = render::make_renderer(render::parse_renderer_backend(sc.camera.renderer), render_params);
+  renderer_ = render::make_renderer(sc.camera.renderer, render_params);
   renderer_->add_mesh(mesh_, sc.target.X_WT);
   render::CameraRigParams rig;
   rig.intrinsics = params_.camera.calibration.intrinsics;
@@ -204,12 +194,12 @@ MissionResult MissionRun::run() {
 
 }  // namespace detail
 
-MissionResult run_mission(const io::ScenarioFile& scenario, const MissionOptions& options) {
+MissionResult run_mission(const ScenarioFile& scenario, const MissionOptions& options) {
   if (options.out_dir.empty()) throw std::invalid_argument("run_mission: out_dir must be given");
   if (options.dump_every < 0) throw std::invalid_argument("run_mission: dump_every must be >= 0");
   // A ScenarioFile made or changed in code has not been through the file's checks: a camera at
   // 1e9 Hz or a scan at 1e-9 m/s would stall simulated time or grow the log without bound.
-  io::validate(scenario);
+  validate(scenario);
   detail::MissionRun mission(scenario, options);
   return mission.run();
 }

@@ -73,12 +73,12 @@ void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>&
   });
 }
 
-void write_metrics_json(const std::filesystem::path& path, const MissionResult& r, const io::ScenarioFile& scenario) {
+void write_metrics_json(const std::filesystem::path& path, const MissionResult& r, const ScenarioFile& scenario) {
   const MissionMetrics& m = r.metrics;
   io::write_file_atomically(path, [&](std::ostream& out) {
     out << "{\n  \"status\": " << json_string(r.status) << ",\n  \"message\": " << json_string(r.message)
         << ",\n  \"scenario\": " << json_string(scenario.path.string()) << ",\n  \"seed\": " << scenario.seed
-        << ",\n  \"state_source\": " << json_string(scenario.state_source) << ",\n  \"phases\": [";
+        << ",\n  \"state_source\": " << json_string(autonomy::to_string(scenario.state_source)) << ",\n  \"phases\": [";
     for (std::size_t k = 0; k < r.phases.size(); ++k) {
       const PhaseReport& p = r.phases[k];
       out << (k ? "," : "") << "\n    {\"name\": " << json_string(p.name) << ", \"status\": " << json_string(p.status)

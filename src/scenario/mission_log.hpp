@@ -30,6 +30,6 @@ struct CameraRecord {
 /// log.csv: one row per control tick.
 void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>& rows);
 /// metrics.json: status, phases and metrics.
-void write_metrics_json(const std::filesystem::path& path, const MissionResult& result, const io::ScenarioFile& scenario);
+void write_metrics_json(const std::filesystem::path& path, const MissionResult& result, const ScenarioFile& scenario);
 
 }  // namespace vbic::scenario::detail

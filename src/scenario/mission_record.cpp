@@ -192,7 +192,7 @@ void MissionRun::on_report(const autonomy::PhaseReport& r) {
     io::write_tum_poses(options_.out_dir / "frames" / "poses.txt", dumped_t_, dumped_X_WC_);
     io::write_camera_yaml(options_.out_dir / "frames" / "camera.yaml",
                           {params_.camera.calibration.intrinsics, params_.camera.stereo ? sc_.camera.baseline_m : 0.0, 1000.0,
-                           sc_.camera.mode});
+                           std::string(perception::to_string(sc_.camera.mode))});
   }
   std::string slide_line;
   if (r.phase == MissionPhase::slide && trajectory_) {
@@ -228,7 +228,7 @@ void MissionRun::on_report(const autonomy::PhaseReport& r) {
 void MissionRun::third_person_view(const geometry::Posed& X_WB) const {
   render::RendererParams params;
   params.background_rgb = Eigen::Vector3f(0.92f, 0.94f, 0.97f);
-  const std::unique_ptr<render::Renderer> renderer = render::make_renderer(render::parse_renderer_backend(sc_.camera.renderer), params);
+  const std::unique_ptr<render::Renderer> renderer = render::make_renderer(sc_.camera.renderer, params);
   renderer->add_mesh(mesh_, sc_.target.X_WT);
   for (const io::TriangleMesh& part : make_robot_model(robot_)) renderer->add_mesh(part, X_WB);
   const Eigen::Vector3d p_WE = (X_WB * robot_.tool.X_BE).translation();

@@ -29,7 +29,7 @@ namespace vbic::scenario::detail {
 
 class MissionRun final : public autonomy::MissionObserver {
  public:
-  MissionRun(const io::ScenarioFile& scenario, const MissionOptions& options);
+  MissionRun(const ScenarioFile& scenario, const MissionOptions& options);
   MissionResult run();
 
   void on_phase(autonomy::MissionPhase phase) override;
@@ -53,7 +53,7 @@ class MissionRun final : public autonomy::MissionObserver {
   [[nodiscard]] std::string evaluated_message(const autonomy::PhaseReport& report);
   void third_person_view(const geometry::Posed& X_WB) const;
 
-  const io::ScenarioFile& sc_;
+  const ScenarioFile& sc_;
   MissionOptions options_;
   autonomy::MissionParams params_;
   robot::MultirotorDescription robot_;

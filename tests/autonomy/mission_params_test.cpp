@@ -53,10 +53,5 @@ TEST(MissionParams, RejectsWhatTheModulesReject) {
   EXPECT_THROW(p.validate(), std::invalid_argument);
 }
 
-TEST(MissionParams, StateSourcesHaveTheScenarioFilesNames) {
-  EXPECT_STREQ(to_string(StateSource::motion_capture), "mocap");
-  EXPECT_STREQ(to_string(StateSource::visual), "visual");
-}
-
 }  // namespace
 }  // namespace vbic::autonomy

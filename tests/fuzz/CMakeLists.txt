@@ -1,7 +1,8 @@
 # The parser fuzzer (README "Tests"): mutation fuzzing of every input through the library's
 # entry points, and the replay of its corpus of cases that once failed.
 add_executable(vbic_fuzz_parsers fuzz_parsers.cpp case_runner.cpp mutator.cpp parser_families.cpp)
-target_link_libraries(vbic_fuzz_parsers PRIVATE vbic::io vbic::io_mesh vbic::planning vbic::geometry)
+# vbic::scenario for the scenario file, which is read above every module whose names it holds.
+target_link_libraries(vbic_fuzz_parsers PRIVATE vbic::io vbic::io_mesh vbic::planning vbic::geometry vbic::scenario)
 vbic_set_warnings(vbic_fuzz_parsers)
 
 # The corpus is fast (one child process per case) and runs with every test run.

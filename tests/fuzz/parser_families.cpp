@@ -5,7 +5,7 @@
 #include "vbic/io/image.hpp"
 #include "vbic/io/image_sequence.hpp"
 #include "vbic/io/point_cloud_io.hpp"
-#include "vbic/io/scenario_file.hpp"
+#include "vbic/scenario/scenario_file.hpp"
 #include "vbic/io/scene_file.hpp"
 #include "vbic/io/triangle_mesh.hpp"
 #include "vbic/planning/curve_sampling.hpp"
@@ -119,7 +119,7 @@ std::vector<ParserFamily> parser_families() {
       {"pcd", "cloud.pcd", nothing, read_and_project_cloud, {}},
       {"xyz", "cloud.xyz", nothing, read_and_project_cloud, {}},
       {"polyline", "curve.csv", nothing, read_and_sample_polyline, {}},
-      {"scenario", "scenario.yaml", nothing, [](const fs::path& p) { (void)io::load_scenario_file(p); }, {}},
+      {"scenario", "scenario.yaml", nothing, [](const fs::path& p) { (void)scenario::load_scenario_file(p); }, {}},
       {"scene", "scene.yaml", nothing, [](const fs::path& p) { (void)io::load_scene_file(p); }, {}},
       {"calibration", "camera.yaml", nothing, [](const fs::path& p) { (void)io::read_camera_calibration(p); }, {}},
       {"tum", "rgb.txt", prepare_tum,

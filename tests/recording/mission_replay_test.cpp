@@ -3,7 +3,7 @@
 // caught where it was changed; a folder that holds no mission is refused.
 #include "vbic/recording/mission_replay.hpp"
 
-#include "vbic/io/scenario_file.hpp"
+#include "vbic/scenario/scenario_file.hpp"
 #include "vbic/scenario/mission.hpp"
 
 #include <gtest/gtest.h>
@@ -36,7 +36,7 @@ const fs::path& recorded_mission() {
     options.out_dir = root / "run";
     options.record_dir = root / "recording";
     const scenario::MissionResult result =
-        scenario::run_mission(io::load_scenario_file("tests/scenario/data/quick_half_cylinder.yaml"), options);
+        scenario::run_mission(scenario::load_scenario_file("tests/scenario/data/quick_half_cylinder.yaml"), options);
     EXPECT_EQ(result.status, "ok") << result.message;
     return options.record_dir;
   }();

@@ -36,7 +36,7 @@ std::string slurp(const std::filesystem::path& p) {
 }
 
 TEST(Mission, QuickScenarioMeetsTheFloorsAndWritesItsOutputs) {
-  const io::ScenarioFile sc = io::load_scenario_file(kQuick);
+  const ScenarioFile sc = load_scenario_file(kQuick);
   MissionOptions options;
   options.out_dir = scratch("quick");
   options.dump_every = 5;
@@ -86,8 +86,8 @@ TEST(Mission, QuickScenarioMeetsTheFloorsAndWritesItsOutputs) {
 // (where the camera already sees the target, so the map is anchored at the known start) to the
 // retreat. Measured when added: ATE 3.8 mm, state error 3 mm / 0.15°, force RMS 0.38 N, contact 100 %.
 TEST(Mission, TheVisualStateSourceClosesTheLoopOnTheCamera) {
-  const io::ScenarioFile sc =
-      io::load_scenario_file(kQuick, {"state_source=visual", "robot.start_position=[0.55, 0, 1.3]"});
+  const ScenarioFile sc =
+      load_scenario_file(kQuick, {"state_source=visual", "robot.start_position=[0.55, 0, 1.3]"});
   MissionOptions options;
   options.out_dir = scratch("visual");
   const MissionResult r = run_mission(sc, options);
@@ -110,7 +110,7 @@ TEST(Mission, TheVisualStateSourceClosesTheLoopOnTheCamera) {
 // Two runs of the same scenario must both succeed and write byte-identical outputs: two runs
 // that fail the same way, or write nothing, prove nothing about repeatability.
 TEST(Mission, TheSameScenarioAndSeedGiveTheSameRun) {
-  const io::ScenarioFile sc = io::load_scenario_file(kQuick);
+  const ScenarioFile sc = load_scenario_file(kQuick);
   MissionOptions a, b;
   a.out_dir = scratch("repeat_a");
   b.out_dir = scratch("repeat_b");
@@ -148,7 +148,7 @@ TEST(Mission, TheSameScenarioAndSeedGiveTheSameRun) {
 }
 
 TEST(Mission, AFeaturelessTargetStopsBeforeFlyingAtIt) {
-  io::ScenarioFile sc = io::load_scenario_file(kQuick);
+  ScenarioFile sc = load_scenario_file(kQuick);
   sc.target.mesh = "data/targets/board_featureless/board_featureless.obj";
   sc.target.X_WT = geometry::Posed::Identity();
   // Standing upright, its face (+z_T) towards −x_W.
@@ -164,7 +164,7 @@ TEST(Mission, AFeaturelessTargetStopsBeforeFlyingAtIt) {
 }
 
 TEST(Mission, ACurveBesideTheTargetStopsAtPlanning) {
-  io::ScenarioFile sc = io::load_scenario_file(kQuick);
+  ScenarioFile sc = load_scenario_file(kQuick);
   sc.curve.origin_W = Eigen::Vector3d(0.8, 1.5, 1.5);  // 1.5 m to the side of the panel
   MissionOptions options;
   options.out_dir = scratch("beside");
@@ -181,8 +181,8 @@ TEST(Mission, ACurveBesideTheTargetStopsAtPlanning) {
 // keyframe policy of 2026-12-19 one pass of 60° left a hole where the lemniscate crosses itself;
 // with keyframes where the view has changed, that scan's clouds have none.)
 TEST(Mission, AHoleInTheFirstProjectionIsLookedAtAgain) {
-  const io::ScenarioFile sc =
-      io::load_scenario_file("data/scenarios/freeform.yaml", {"scan.passes=1", "scan.arc_deg=35"});
+  const ScenarioFile sc =
+      load_scenario_file("data/scenarios/freeform.yaml", {"scan.passes=1", "scan.arc_deg=35"});
   MissionOptions options;
   options.out_dir = scratch("rescan");
   const MissionResult r = run_mission(sc, options);
@@ -204,26 +204,26 @@ TEST(Mission, AHoleInTheFirstProjectionIsLookedAtAgain) {
 TEST(RunMission, RejectsEmptyNonFiniteAndHugeInputs) {
   using vbic::testing::kHuge;
   using vbic::testing::kNaN;
-  const io::ScenarioFile good = io::load_scenario_file(kQuick);
+  const ScenarioFile good = load_scenario_file(kQuick);
   const std::filesystem::path out = scratch("rejects");
   std::filesystem::remove_all(out);
   const auto run_with = [&](auto change, MissionOptions options = {}) {
     return [=] {
-      io::ScenarioFile s = good;
+      ScenarioFile s = good;
       change(s);
       MissionOptions o = options;
       if (o.out_dir.empty()) o.out_dir = out;
       (void)run_mission(s, o);
     };
   };
-  const auto same = [](io::ScenarioFile&) {};
+  const auto same = [](ScenarioFile&) {};
   MissionOptions negative_dump;
   negative_dump.out_dir = out;
   negative_dump.dump_every = -1;
   vbic::testing::expect_all_rejected({
       {"no out_dir", [&] { (void)run_mission(good, MissionOptions{}); }, "out_dir"},
       {"dump_every -1", run_with(same, negative_dump), "dump_every"},
-      {"state source bogus", run_with([](auto& s) { s.state_source = "gps"; }), "state_source"},
+      {"state source bogus", run_with([](auto& s) { s.state_source = static_cast<autonomy::StateSource>(7); }), "state_source"},
       {"camera at 1e9 Hz (simulated time would stall)", run_with([](auto& s) { s.camera.rate_hz = 1e9; }), "camera.rate_hz"},
       {"scan at 1e-9 m/s (the log would grow without bound)", run_with([](auto& s) { s.scan.speed_mps = 1e-9; }), "scan.speed_mps"},
       {"start NaN", run_with([&](auto& s) { s.robot.start_position_W.x() = kNaN; }), "robot.start_position"},

@@ -8,6 +8,7 @@
 
 #include "vbic/autonomy/default_gains.hpp"
 #include "vbic/autonomy/scan_path.hpp"
+#include "vbic/autonomy/state_source.hpp"
 #include "vbic/control/energy_tank.hpp"
 #include "vbic/control/force_feedback.hpp"
 #include "vbic/control/wrench_envelope.hpp"
@@ -24,10 +25,6 @@
 #include <vector>
 
 namespace vbic::autonomy {
-
-/// Where the controller's state comes from: motion capture, or the IMU corrected by the camera
-/// poses of the feature mapper (visual_inertial_estimator.hpp).
-enum class StateSource : unsigned char { motion_capture, visual };
 
 struct MissionCamera {
   perception::StereoCalibration calibration;  ///< of the rectified images (RGB-D: a virtual baseline)
@@ -93,6 +90,5 @@ struct MissionParams {
   void validate() const;
 };
 
-[[nodiscard]] const char* to_string(StateSource source);
 
 }  // namespace vbic::autonomy

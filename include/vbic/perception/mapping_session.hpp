@@ -21,6 +21,7 @@
 #include "vbic/geometry/point_cloud.hpp"
 #include "vbic/io/image.hpp"
 #include "vbic/perception/camera_images.hpp"
+#include "vbic/perception/camera_kind.hpp"
 #include "vbic/perception/dense_cloud.hpp"
 #include "vbic/perception/feature_mapper.hpp"
 #include "vbic/perception/front_end.hpp"
@@ -29,8 +30,6 @@
 #include <memory>
 
 namespace vbic::perception {
-
-enum class CameraKind { stereo, rgbd };
 
 struct MappingSessionParams {
   CameraKind camera = CameraKind::stereo;

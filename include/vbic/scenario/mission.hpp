@@ -10,7 +10,7 @@
 /// simulator has (the true mesh, the true camera poses, the true contact force).
 
 #include "vbic/autonomy/mission_params.hpp"
-#include "vbic/io/scenario_file.hpp"
+#include "vbic/scenario/scenario_file.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -85,14 +85,14 @@ struct MissionResult {
 /// target's mesh and pose, the simulator's noise and the seed. Reads a polyline curve's file.
 /// Throws std::invalid_argument for values the mission rejects and std::runtime_error for a
 /// polyline file that cannot be read.
-[[nodiscard]] autonomy::MissionParams mission_params(const io::ScenarioFile& scenario);
+[[nodiscard]] autonomy::MissionParams mission_params(const ScenarioFile& scenario);
 
 /// Runs the scenario and writes its outputs into options.out_dir (docs/scenario.md lists
 /// them). Throws std::invalid_argument, before anything is simulated or written, for an empty
-/// out_dir, dump_every < 0 or a scenario io::validate() rejects (as a ScenarioFile made in code
+/// out_dir, dump_every < 0 or a scenario scenario::validate() rejects (as a ScenarioFile made in code
 /// may be), and std::invalid_argument / std::runtime_error for a scenario that cannot be set up
 /// otherwise (bad mesh, unwritable folder); a mission that fails in flight returns its status
 /// instead.
-[[nodiscard]] MissionResult run_mission(const io::ScenarioFile& scenario, const MissionOptions& options);
+[[nodiscard]] MissionResult run_mission(const ScenarioFile& scenario, const MissionOptions& options);
 
 }  // namespace vbic::scenario

@@ -1,4 +1,4 @@
-#include "vbic/io/scenario_file.hpp"
+#include "vbic/scenario/scenario_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-namespace vbic::io {
+namespace vbic::scenario {
 namespace {
 
 // One file per test: ctest runs the tests of this file in parallel processes.
@@ -53,12 +53,13 @@ TEST(ScenarioFile, DefaultsFillWhatIsNotGiven) {
   EXPECT_EQ(error_of(kMinimal), "");
   const auto path = scratch_file();
   const ScenarioFile s = load_scenario_file(path);
-  EXPECT_EQ(s.camera.mode, "stereo");
-  EXPECT_EQ(s.camera.renderer, "osmesa");
+  EXPECT_EQ(s.camera.mode, perception::CameraKind::stereo);
+  EXPECT_EQ(s.camera.renderer, render::RendererBackend::osmesa);
   EXPECT_EQ(s.camera.anisotropy, 1);
   EXPECT_EQ(s.scan.passes, 2);
   EXPECT_DOUBLE_EQ(s.gains.control_rate_hz, 200.0);
-  EXPECT_EQ(s.state_source, "mocap");
+  EXPECT_EQ(s.state_source, autonomy::StateSource::motion_capture);
+  EXPECT_EQ(s.curve.method, planning::ProjectionMethod::fit);
   // The default camera looks along +x_B: z_C = x_B.
   EXPECT_TRUE(s.camera.X_BC.linear().col(2).isApprox(Eigen::Vector3d::UnitX()));
 }
@@ -66,8 +67,15 @@ TEST(ScenarioFile, DefaultsFillWhatIsNotGiven) {
 TEST(ScenarioFile, ErrorsNameTheKeyAndTheLine) {
   EXPECT_NE(error_of(kMinimal + "scan: {standof_m: 1}\n").find("line 5: unknown key 'standof_m' in scan"), std::string::npos);
   EXPECT_NE(error_of(kMinimal + "scan:\n  passes: many\n").find("line 6: 'passes': expected a number"), std::string::npos);
-  EXPECT_NE(error_of(kMinimal + "camera: {mode: sonar}\n").find("expected one of stereo, rgbd"), std::string::npos);
-  EXPECT_NE(error_of(kMinimal + "camera: {renderer: vulkan}\n").find("expected one of osmesa, egl"), std::string::npos);
+  // Names are parsed by the modules that own them, and their words reach the user with the line.
+  EXPECT_NE(error_of(kMinimal + "camera: {mode: sonar}\n").find("line 5: 'mode': unknown camera kind 'sonar' (expected stereo or rgbd)"),
+            std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "camera: {renderer: vulkan}\n").find("line 5: 'renderer': unknown renderer backend 'vulkan' (expected osmesa or egl)"),
+            std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "state_source: gps\n").find("line 5: 'state_source': unknown state source 'gps' (expected mocap or visual)"),
+            std::string::npos);
+  EXPECT_NE(error_of(kMinimal, {"curve.method=mls"}).find("--set 'curve.method=mls': 'method': unknown projection method 'mls'"),
+            std::string::npos);
   for (const char* bad : {"0", "17", "2.5"}) {
     EXPECT_NE(error_of(kMinimal + "camera: {anisotropy: " + bad + "}\n").find("'anisotropy': expected a whole number in [1, 16]"),
               std::string::npos)
@@ -100,9 +108,9 @@ TEST(ScenarioFile, OverridesApplyBeforeTheChecks) {
 }
 
 }  // namespace
-}  // namespace vbic::io
+}  // namespace vbic::scenario
 
-namespace vbic::io {
+namespace vbic::scenario {
 namespace {
 
 void expect_error(const std::string& text, const std::string& fragment, const std::vector<std::string>& overrides = {}) {
@@ -165,14 +173,14 @@ TEST(ScenarioFile, TheForceLoopAndItsSensorAreOptInAndBounded) {
     return load_scenario_file(path);
   };
   const ScenarioFile plain = load("");
-  EXPECT_FALSE(plain.gains.force_feedback);
+  EXPECT_FALSE(plain.gains.force_feedback.enabled);
   EXPECT_EQ(plain.noise.force_sensor_noise_N, 0.0);
   EXPECT_EQ(plain.noise.force_sensor_bias_N, 0.0);
   EXPECT_EQ(plain.noise.force_sensor_bandwidth_hz, 0.0);
   const ScenarioFile on = load("gains: {force_feedback: true, force_feedback_hz: 2}\n"
                                "noise: {force_sensor_noise_N: 0.05, force_sensor_bias_N: 0.02, force_sensor_bandwidth_hz: 100}\n");
-  EXPECT_TRUE(on.gains.force_feedback);
-  EXPECT_DOUBLE_EQ(on.gains.force_feedback_hz, 2.0);
+  EXPECT_TRUE(on.gains.force_feedback.enabled);
+  EXPECT_DOUBLE_EQ(on.gains.force_feedback.bandwidth_hz, 2.0);
   EXPECT_DOUBLE_EQ(on.noise.force_sensor_noise_N, 0.05);
   EXPECT_DOUBLE_EQ(on.noise.force_sensor_bias_N, 0.02);
   EXPECT_DOUBLE_EQ(on.noise.force_sensor_bandwidth_hz, 100.0);
@@ -245,8 +253,8 @@ TEST(ScenarioFile, ValidateRejectsEmptyNonFiniteAndHugeValuesByKey) {
       {"tilt 85", with([](auto& s) { s.robot.tilt_deg = 85; }), "'robot.tilt_deg'"},
       {"start 1e300", with([&](auto& s) { s.robot.start_position_W.z() = kHuge; }), "'robot.start_position'"},
       {"control 1 Hz", with([](auto& s) { s.gains.control_rate_hz = 1; }), "'gains.control_rate_hz'"},
-      {"tanks out of order", with([](auto& s) { s.gains.tank_min_J = 1000; }), "'gains'"},
-      {"camera mode bogus", with([](auto& s) { s.camera.mode = "mono"; }), "'camera.mode'"},
+      {"tanks out of order", with([](auto& s) { s.gains.tank.min_J = 1000; }), "'gains'"},
+      {"camera mode bogus", with([](auto& s) { s.camera.mode = static_cast<perception::CameraKind>(5); }), "'camera.mode'"},
       {"camera width 0", with([](auto& s) { s.camera.width = 0; }), "'camera.width'"},
       {"camera rate NaN", with([&](auto& s) { s.camera.rate_hz = kNaN; }), "'camera.rate_hz'"},
       {"camera mount NaN", with([&](auto& s) { s.camera.X_BC.linear()(0, 0) = kNaN; }), "'camera.mount'"},
@@ -254,7 +262,7 @@ TEST(ScenarioFile, ValidateRejectsEmptyNonFiniteAndHugeValuesByKey) {
       {"direction zero", with([](auto& s) { s.curve.direction_W.setZero(); }), "'curve.direction'"},
       {"up NaN", with([&](auto& s) { s.curve.up_W = Eigen::Vector3d(0, 0, kNaN); }), "'curve.up'"},
       {"up along the direction", with([](auto& s) { s.curve.up_W = s.curve.direction_W; }), "'curve.up'"},
-      {"method bogus", with([](auto& s) { s.curve.method = "mls"; }), "'curve.method'"},
+      {"method bogus", with([](auto& s) { s.curve.method = static_cast<planning::ProjectionMethod>(9); }), "'curve.method'"},
       {"force -1", with([](auto& s) { s.force.end_N = -1; }), "'force.end_N'"},
       {"touch 1 m/s", with([](auto& s) { s.timing.touch_speed_mps = 1; }), "'timing.touch_speed_mps'"},
       {"latency 2 s", with([](auto& s) { s.noise.vision_latency_s = 2; }), "'noise.vision_latency_s'"},
@@ -265,4 +273,4 @@ TEST(ScenarioFile, ValidateRejectsEmptyNonFiniteAndHugeValuesByKey) {
 }
 
 }  // namespace
-}  // namespace vbic::io
+}  // namespace vbic::scenario

@@ -1,9 +1,10 @@
 // Scenario files (docs/scenario.md). Every section is a map with a fixed set of keys; each value
 // is checked where it is read, and errors name the key and the line.
-#include "vbic/io/scenario_file.hpp"
+#include "vbic/scenario/scenario_file.hpp"
 
 #include "scenario_rules.hpp"
-#include "yaml_reader.hpp"
+// io's YAML reader (private to src/, not installed): every value checked, each error at its line.
+#include "../io/yaml_reader.hpp"
 
 #include "vbic/planning/curve_plane.hpp"
 #include "vbic/planning/curve_sampling.hpp"
@@ -16,7 +17,7 @@
 #include <numbers>
 #include <sstream>
 
-namespace vbic::io {
+namespace vbic::scenario {
 
 ScenarioFile::Camera::Camera() {
   // Looking along the boom (+x_B): x_C = −y_B, y_C = −z_B, z_C = x_B.
@@ -29,7 +30,7 @@ namespace {
 
 using namespace detail;
 
-class ScenarioParser : public detail::YamlReader {
+class ScenarioParser : public io::detail::YamlReader {
  public:
   explicit ScenarioParser(std::filesystem::path path) : YamlReader("scenario", std::move(path)) {}
 
@@ -83,15 +84,16 @@ class ScenarioParser : public detail::YamlReader {
       value = static_cast<int>(v);
     }
   }
-  void choice(const YAML::Node& map, const char* key, std::string& value, Names allowed) const {
+  /// Reads the name at `key` of `map` into `value` when present, through its owner's parser.
+  template <typename T, typename Parse>
+  void named(const YAML::Node& map, const char* key, T& value, Parse parse) const {
     if (const YAML::Node n = map[key]) {
-      value = text(n, key);
-      std::string list;
-      for (const char* a : allowed) {
-        if (value == a) return;
-        list += list.empty() ? a : std::string(", ") + a;
+      const std::string name = text(n, key);
+      try {
+        value = parse(name);
+      } catch (const std::invalid_argument& e) {
+        fail(n, std::string("'") + key + "': " + e.what());
       }
-      fail(n, std::string("'") + key + "': expected one of " + list + ", got '" + value + "'");
     }
   }
   Eigen::Vector3d required_vector(const YAML::Node& map, const char* key, const std::string& section) const {
@@ -139,22 +141,22 @@ class ScenarioParser : public detail::YamlReader {
     positive(node, "rotational_N_m_per_rad", g.rotational_N_m_per_rad);
     positive(node, "normal_N_per_m", g.normal_N_per_m);
     positive(node, "tangential_N_per_m", g.tangential_N_per_m);
-    positive(node, "tank_initial_J", g.tank_initial_J);
-    positive(node, "tank_min_J", g.tank_min_J);
-    positive(node, "tank_max_J", g.tank_max_J);
-    if (const YAML::Node f = node["force_feedback"]) g.force_feedback = boolean(f, "force_feedback");
-    ranged(node, "force_feedback_hz", g.force_feedback_hz, kForceFeedbackBandwidth);
-    if (!(g.tank_min_J <= g.tank_initial_J && g.tank_initial_J <= g.tank_max_J)) {
-      fail(node, "expected gains.tank_min_J <= tank_initial_J <= tank_max_J, got " + std::to_string(g.tank_min_J) + ", " +
-                     std::to_string(g.tank_initial_J) + ", " + std::to_string(g.tank_max_J));
+    positive(node, "tank_initial_J", g.tank.initial_J);
+    positive(node, "tank_min_J", g.tank.min_J);
+    positive(node, "tank_max_J", g.tank.max_J);
+    if (const YAML::Node f = node["force_feedback"]) g.force_feedback.enabled = boolean(f, "force_feedback");
+    ranged(node, "force_feedback_hz", g.force_feedback.bandwidth_hz, kForceFeedbackBandwidth);
+    if (!(g.tank.min_J <= g.tank.initial_J && g.tank.initial_J <= g.tank.max_J)) {
+      fail(node, "expected gains.tank_min_J <= tank_initial_J <= tank_max_J, got " + std::to_string(g.tank.min_J) + ", " +
+                     std::to_string(g.tank.initial_J) + ", " + std::to_string(g.tank.max_J));
     }
   }
 
   void camera(const YAML::Node& node, ScenarioFile::Camera& c) const {
     check_map(node, "camera", {"mode", "width", "height", "hfov_deg", "baseline_m", "rate_hz", "mount", "image_noise_sigma",
                                "renderer", "anisotropy"});
-    choice(node, "mode", c.mode, kCameraModes);
-    choice(node, "renderer", c.renderer, kRenderers);
+    named(node, "mode", c.mode, perception::parse_camera_kind);
+    named(node, "renderer", c.renderer, render::parse_renderer_backend);
     whole(node, "anisotropy", c.anisotropy, kAnisotropy);
     whole(node, "width", c.width, kImageSide);
     whole(node, "height", c.height, kImageSide);
@@ -166,7 +168,7 @@ class ScenarioParser : public detail::YamlReader {
     positive(node, "image_noise_sigma", c.image_noise_sigma, true);
   }
 
-  void scan(const YAML::Node& node, ScenarioFile::Scan& s) const {
+  void scan(const YAML::Node& node, autonomy::ScanParams& s) const {
     check_map(node, "scan", {"standoff_m", "arc_deg", "passes", "speed_mps"});
     ranged(node, "standoff_m", s.standoff_m, kStandoff);
     positive(node, "arc_deg", s.arc_deg);
@@ -192,14 +194,7 @@ class ScenarioParser : public detail::YamlReader {
       c.roll_free = false;  // the user fixed it
     }
     ranged(node, "max_tilt_deg", c.max_tilt_deg, kMaxTilt);
-    if (const YAML::Node n = node["method"]) {
-      c.method = text(n, "method");
-      try {
-        (void)planning::parse_projection_method(c.method);  // its owner's names
-      } catch (const std::invalid_argument& e) {
-        fail(n, std::string("'method': ") + e.what());
-      }
-    }
+    named(node, "method", c.method, planning::parse_projection_method);
     positive(node, "smoothing_m", c.smoothing_m, true);
     positive(node, "bridge_gaps_m", c.bridge_gaps_m, true);
   }
@@ -242,7 +237,7 @@ class ScenarioParser : public detail::YamlReader {
       ranged(n, "touch_speed_mps", s.timing.touch_speed_mps, kTouchSpeed);
       ranged(n, "force_rise_s", s.timing.force_rise_s, kForceRise);
     }
-    choice(root, "state_source", s.state_source, kStateSources);
+    named(root, "state_source", s.state_source, autonomy::parse_state_source);
     if (const YAML::Node n = root["noise"]) {
       check_map(n, "noise", {"mocap_position_m", "mocap_attitude_rad", "mocap_latency_s", "wind_gust_N",
                              "imu_accel_bias_mps2", "imu_gyro_bias_radps", "vision_latency_s", "force_sensor_noise_N",
@@ -300,7 +295,7 @@ ScenarioFile load_scenario_file(const std::filesystem::path& path, const std::ve
     } catch (const YAML::Exception& e) {
       throw std::runtime_error("--set '" + text + "': the value is not valid YAML (" + e.msg + ")");
     }
-    detail::YamlReader::check_unique_keys(value, [&](const YAML::Mark&, const std::string& what) {
+    io::detail::YamlReader::check_unique_keys(value, [&](const YAML::Mark&, const std::string& what) {
       throw std::runtime_error("--set '" + text + "': " + what);
     });
     // Walk (and create) the maps down to the last key; the checks below then judge it.
@@ -334,4 +329,4 @@ ScenarioFile load_scenario_file(const std::filesystem::path& path, const std::ve
   return scenario;
 }
 
-}  // namespace vbic::io
+}  // namespace vbic::scenario

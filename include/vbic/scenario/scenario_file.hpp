@@ -2,10 +2,22 @@
 /// \file
 /// The mission scenario file (YAML, every key documented in docs/scenario.md): the target and
 /// what the robot is told of it, the robot, gains, camera, scan, the user's curve, force and
-/// timing, state source, noise and seed. This reads plain values; `vbic::scenario` turns them
-/// into the modules' parameter structs. Units are SI unless the key says otherwise.
+/// timing, state source, noise and seed. Read once, here, above every module it names: each
+/// choice is parsed by the module that owns it (the camera kind by perception, the renderer by
+/// render, the projection method by planning, the state source by autonomy), and
+/// its sections are the modules' own parameter structs where the runtime takes them as they are
+/// (scan, timing, tank, force loop); scenario::mission_params() composes the rest.
+/// Units are SI unless the key says otherwise.
 
+#include "vbic/autonomy/mission_params.hpp"
+#include "vbic/autonomy/scan_path.hpp"
+#include "vbic/autonomy/state_source.hpp"
+#include "vbic/control/energy_tank.hpp"
+#include "vbic/control/force_feedback.hpp"
 #include "vbic/geometry/se3.hpp"
+#include "vbic/perception/camera_kind.hpp"
+#include "vbic/planning/directed_projection.hpp"
+#include "vbic/render/renderer_backend.hpp"
 
 #include <Eigen/Core>
 
@@ -15,7 +27,7 @@
 #include <string>
 #include <vector>
 
-namespace vbic::io {
+namespace vbic::scenario {
 
 struct ScenarioFile {
   std::filesystem::path path;  ///< the file itself (relative paths inside resolve against it)
@@ -47,17 +59,14 @@ struct ScenarioFile {
     double rotational_N_m_per_rad = 25.0;
     double normal_N_per_m = 60.0;
     double tangential_N_per_m = 400.0;
-    double tank_initial_J = 100.0;   ///< the energy tank (control/energy_tank.hpp): T_init,
-    double tank_min_J = 5.0;         ///< T_min, below which it never pays,
-    double tank_max_J = 500.0;       ///< and T_max, above which it stops filling
+    control::EnergyTankParams tank;               ///< tank_initial_J, tank_min_J, tank_max_J (control/energy_tank.hpp)
     /// The force loop (control/force_feedback.hpp): in the slide, the tool's force sensor moves
     /// the setpoint along the normal to track f_d, the tank paying; off: eq. (7) alone.
-    bool force_feedback = false;
-    double force_feedback_hz = 3.0;  ///< its bandwidth ω_f / 2π, (0, 20] Hz
+    control::ForceFeedbackParams force_feedback;  ///< force_feedback (on/off) and force_feedback_hz
   } gains;
 
   struct Camera {
-    std::string mode = "stereo";  ///< stereo | rgbd
+    perception::CameraKind mode = perception::CameraKind::stereo;  ///< stereo | rgbd
     int width = 640;
     int height = 480;
     double hfov_deg = 66.0;
@@ -65,17 +74,13 @@ struct ScenarioFile {
     double rate_hz = 10.0;      ///< frames fed to the mapping during the scan
     geometry::Posed X_BC;       ///< camera.mount; default 0.15 m ahead, 0.08 m up, looking along +x_B
     double image_noise_sigma = 0.0;  ///< grey levels
-    std::string renderer = "osmesa";  ///< osmesa | egl (render/renderer_backend.hpp); same images
+    render::RendererBackend renderer = render::RendererBackend::osmesa;  ///< osmesa | egl; same images
     int anisotropy = 1;         ///< max anisotropic filtering, 1–16 (render::RendererParams::max_anisotropy)
     Camera();
   } camera;
 
-  struct Scan {
-    double standoff_m = 1.0;    ///< camera distance to the bounding box's nearest face
-    double arc_deg = 90.0;      ///< arc of viewpoints around the box, centred on the robot's side
-    int passes = 2;             ///< heights: passes evenly over the box's height (1: its centre)
-    double speed_mps = 0.15;
-  } scan;
+  autonomy::ScanParams scan;  ///< standoff_m, arc_deg, passes, speed_mps (autonomy/scan_path.hpp); the rest its defaults
+
 
   struct Mapping {
     bool dense = true;          ///< plan on a dense cloud from the keyframes' stereo/depth (else the sparse feature map)
@@ -92,7 +97,7 @@ struct ScenarioFile {
     /// and turns the tool about its axis only where the wrench envelope asks (autonomy/contact_attitude.hpp).
     bool roll_free = true;
     double max_tilt_deg = 0.0;  ///< how far the planner may tilt the tool axis off the normal, [0, 30] (0: never)
-    std::string method = "fit";
+    planning::ProjectionMethod method = planning::ProjectionMethod::fit;  ///< fit | dp | dp_full
     double smoothing_m = 0.01;  ///< σ of the footpoints' smoothing along the path (0: none)
     double bridge_gaps_m = 0.0; ///< fill runs of failed footpoints up to this long from their neighbours (0: any failure stops)
   } curve;
@@ -102,15 +107,10 @@ struct ScenarioFile {
     double end_N = 5.0;         ///< f_d at its end (linear in θ between)
   } force;
 
-  struct Timing {
-    double slide_speed_mps = 0.05;
-    double max_accel_mps2 = 0.1;
-    double approach_speed_mps = 0.05;  ///< from 15 cm out to 2 cm before the expected surface
-    double touch_speed_mps = 0.005;    ///< the last 2 cm, until the force sensor feels the touch
-    double force_rise_s = 1.0;         ///< after the touch, the force's smooth rise to f_d
-  } timing;
+  autonomy::MissionTiming timing;  ///< autonomy/mission_params.hpp
 
-  std::string state_source = "mocap";  ///< mocap | visual (IMU + the feature mapper's camera poses)
+
+  autonomy::StateSource state_source = autonomy::StateSource::motion_capture;  ///< mocap | visual (IMU + the feature mapper's camera poses)
 
   struct Noise {
     double mocap_position_m = 2.0e-4;
@@ -142,4 +142,4 @@ struct ScenarioFile {
 /// Throws std::invalid_argument "scenario '<path>': '<dotted.key>': ..." naming the first bad key.
 void validate(const ScenarioFile& scenario);
 
-}  // namespace vbic::io
+}  // namespace vbic::scenario

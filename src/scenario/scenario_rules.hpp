@@ -1,16 +1,15 @@
 #pragma once
-// What the scenario file's reader and validate() share (private to src/io): the physical ranges
+// What the scenario file's reader and validate() share (private to src/scenario): the physical ranges
 // of the keys that have one, and the checks of values derived from several keys.
-#include "vbic/io/scenario_file.hpp"
+#include "vbic/scenario/scenario_file.hpp"
 
 #include <Eigen/Core>
 
 #include <array>
 #include <optional>
-#include <span>
 #include <string>
 
-namespace vbic::io::detail {
+namespace vbic::scenario::detail {
 
 // Physical ranges of the values a run cannot survive outside (docs/scenario.md lists them):
 // a frame rate or a speed far out makes simulated time stop or a flight last for ever, and a
@@ -51,14 +50,6 @@ constexpr double kMaxHfov_deg = 170;
 constexpr double kMaxArc_deg = 360;
 constexpr double kMaxVisionLatency_s = 0.5;
 
-// The names a scenario may choose from, one list each for the reader and validate(). They name
-// what modules above io own (the camera kind, render's backends, autonomy's state sources);
-// the projection method is parsed by its owner, planning::parse_projection_method.
-using Names = std::span<const char* const>;
-inline constexpr std::array<const char*, 2> kCameraModes{"stereo", "rgbd"};
-inline constexpr std::array<const char*, 2> kRenderers{"osmesa", "egl"};
-inline constexpr std::array<const char*, 2> kStateSources{"mocap", "visual"};
-
 /// The shortest text of a number, and of a vector, for messages.
 [[nodiscard]] std::string shortest(double v);
 [[nodiscard]] std::string vector_text(const Eigen::Vector3d& v);
@@ -76,4 +67,4 @@ struct Problem {
 /// file is read): an error found only in the plan phase would come after the whole scan.
 [[nodiscard]] std::optional<Problem> curve_problem(const ScenarioFile& s);
 
-}  // namespace vbic::io::detail
+}  // namespace vbic::scenario::detail

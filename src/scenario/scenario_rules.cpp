@@ -10,7 +10,7 @@
 #include <numbers>
 #include <sstream>
 
-namespace vbic::io::detail {
+namespace vbic::scenario::detail {
 
 std::string shortest(double v) {
   std::ostringstream out;
@@ -95,4 +95,4 @@ std::optional<Problem> curve_problem(const ScenarioFile& s) {
   return std::nullopt;
 }
 
-}  // namespace vbic::io::detail
+}  // namespace vbic::scenario::detail

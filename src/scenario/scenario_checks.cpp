@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace vbic::io {
+namespace vbic::scenario {
 namespace {
 
 using namespace detail;
@@ -44,16 +44,16 @@ class ScenarioChecker {
     positive("gains.rotational_N_m_per_rad", s.gains.rotational_N_m_per_rad);
     positive("gains.normal_N_per_m", s.gains.normal_N_per_m);
     positive("gains.tangential_N_per_m", s.gains.tangential_N_per_m);
-    positive("gains.tank_initial_J", s.gains.tank_initial_J);
-    positive("gains.tank_min_J", s.gains.tank_min_J);
-    positive("gains.tank_max_J", s.gains.tank_max_J);
-    if (!(s.gains.tank_min_J <= s.gains.tank_initial_J && s.gains.tank_initial_J <= s.gains.tank_max_J)) {
-      fail("gains", "expected tank_min_J <= tank_initial_J <= tank_max_J, got " + std::to_string(s.gains.tank_min_J) + ", " +
-                        std::to_string(s.gains.tank_initial_J) + ", " + std::to_string(s.gains.tank_max_J));
+    positive("gains.tank_initial_J", s.gains.tank.initial_J);
+    positive("gains.tank_min_J", s.gains.tank.min_J);
+    positive("gains.tank_max_J", s.gains.tank.max_J);
+    if (!(s.gains.tank.min_J <= s.gains.tank.initial_J && s.gains.tank.initial_J <= s.gains.tank.max_J)) {
+      fail("gains", "expected tank_min_J <= tank_initial_J <= tank_max_J, got " + std::to_string(s.gains.tank.min_J) + ", " +
+                        std::to_string(s.gains.tank.initial_J) + ", " + std::to_string(s.gains.tank.max_J));
     }
 
-    choice("camera.mode", s.camera.mode, kCameraModes);
-    choice("camera.renderer", s.camera.renderer, kRenderers);
+    named("camera.mode", s.camera.mode, perception::parse_camera_kind);
+    named("camera.renderer", s.camera.renderer, render::parse_renderer_backend);
     whole("camera.anisotropy", s.camera.anisotropy, kAnisotropy);
     whole("camera.width", s.camera.width, kImageSide);
     whole("camera.height", s.camera.height, kImageSide);
@@ -78,11 +78,7 @@ class ScenarioChecker {
     whole("curve.samples", s.curve.samples, kSamples);
     finite("curve.roll_deg", s.curve.roll_deg);
     ranged("curve.max_tilt_deg", s.curve.max_tilt_deg, kMaxTilt);
-    try {
-      (void)planning::parse_projection_method(s.curve.method);  // its owner's names
-    } catch (const std::invalid_argument& e) {
-      fail("curve.method", e.what());
-    }
+    named("curve.method", s.curve.method, planning::parse_projection_method);
     non_negative("curve.smoothing_m", s.curve.smoothing_m);
     non_negative("curve.bridge_gaps_m", s.curve.bridge_gaps_m);
 
@@ -95,7 +91,7 @@ class ScenarioChecker {
     ranged("timing.touch_speed_mps", s.timing.touch_speed_mps, kTouchSpeed);
     ranged("timing.force_rise_s", s.timing.force_rise_s, kForceRise);
 
-    choice("state_source", s.state_source, kStateSources);
+    named("state_source", s.state_source, autonomy::parse_state_source);
 
     non_negative("noise.mocap_position_m", s.noise.mocap_position_m);
     non_negative("noise.mocap_attitude_rad", s.noise.mocap_attitude_rad);
@@ -105,7 +101,7 @@ class ScenarioChecker {
     non_negative("noise.imu_accel_bias_mps2", s.noise.imu_accel_bias_mps2);
     non_negative("noise.imu_gyro_bias_radps", s.noise.imu_gyro_bias_radps);
     non_negative("noise.vision_latency_s", s.noise.vision_latency_s);
-    ranged("gains.force_feedback_hz", s.gains.force_feedback_hz, kForceFeedbackBandwidth);
+    ranged("gains.force_feedback_hz", s.gains.force_feedback.bandwidth_hz, kForceFeedbackBandwidth);
     ranged("noise.force_sensor_noise_N", s.noise.force_sensor_noise_N, kForceSensorNoise);
     ranged("noise.force_sensor_bias_N", s.noise.force_sensor_bias_N, kForceSensorNoise);
     ranged("noise.force_sensor_bandwidth_hz", s.noise.force_sensor_bandwidth_hz, kForceSensorBandwidth);
@@ -142,13 +138,15 @@ class ScenarioChecker {
                     std::to_string(v));
     }
   }
-  void choice(const std::string& key, const std::string& value, Names allowed) const {
-    std::string list;
-    for (const char* a : allowed) {
-      if (value == a) return;
-      list += list.empty() ? a : std::string(", ") + a;
+  /// A choice made in code is one its owner names (an enum cast from a bad number is not).
+  template <typename T, typename Parse>
+  void named(const std::string& key, T value, Parse parse) const {
+    const std::string name(to_string(value));
+    try {
+      if (parse(name) == value) return;
+    } catch (const std::invalid_argument&) {
     }
-    fail(key, "expected one of " + list + ", got '" + value + "'");
+    fail(key, "expected one of its owner's names, got the value " + std::to_string(static_cast<int>(value)));
   }
   void position(const std::string& key, const Eigen::Vector3d& p) const {
     if (!(p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxPosition_m)) {
@@ -170,4 +168,4 @@ class ScenarioChecker {
 
 void validate(const ScenarioFile& scenario) { ScenarioChecker(scenario).run(); }
 
-}  // namespace vbic::io
+}  // namespace vbic::scenario
