@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 
 #include <optional>
+#include <vector>
 
 namespace vbic::autonomy {
 
@@ -52,10 +53,17 @@ MissionOutcome Mission::run() {
       contact_plan = plan(flight_, map.map);
       failure = contact_plan.failure;
     }
-    // One closer look at the holes the curve fell into, then the plan once more.
-    if (failure && failure->status == PhaseStatus::footpoint_not_ok && !contact_plan.plan.hole_points_W.empty()) {
+    // One closer look at the holes the curve fell into and at the normals it is unsure of, then
+    // the plan once more.
+    std::vector<Eigen::Vector3d> look_points_W;
+    if (failure && failure->status == PhaseStatus::footpoint_not_ok) look_points_W = contact_plan.plan.hole_points_W;
+    if (!failure || failure->status == PhaseStatus::footpoint_not_ok) {
+      const std::vector<Eigen::Vector3d>& unsure = contact_plan.plan.uncertain_points_W;
+      if (!failure || !look_points_W.empty()) look_points_W.insert(look_points_W.end(), unsure.begin(), unsure.end());
+    }
+    if (!look_points_W.empty()) {
       phase_start_s = flight_.time_s();
-      rescan_holes(flight_, contact_plan.plan.hole_points_W, map.map);
+      rescan_holes(flight_, look_points_W, map.map);
       contact_plan = plan(flight_, map.map);
       failure = contact_plan.failure;
     }

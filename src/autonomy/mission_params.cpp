@@ -62,6 +62,10 @@ void MissionParams::validate() const {
   check_non_negative("curve.bridge_gaps_m", curve.bridge_gaps_m);
   if (!std::isfinite(curve.roll_deg)) fail("curve.roll_deg", "finite");
   check_non_negative("curve.max_tilt_deg", curve.max_tilt_deg, 30);
+  if (!(curve.max_normal_sigma_deg > 0 && curve.max_normal_sigma_deg <= 90)) {
+    throw std::invalid_argument("MissionParams: curve.max_normal_sigma_deg must be in (0, 90], got " +
+                                std::to_string(curve.max_normal_sigma_deg));
+  }
   check_non_negative("force_start_N", force_start_N, 1e4);
   check_non_negative("force_end_N", force_end_N, 1e4);
   check_positive("timing.slide_speed_mps", timing.slide_speed_mps, 100);

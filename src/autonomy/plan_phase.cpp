@@ -90,7 +90,8 @@ PlanOutcome plan_contact(const MissionParams& params, const robot::MultirotorDes
   std::optional<planning::DirectedProjector> dense;
   if (dense_W.size() >= kMinPlanPoints) dense.emplace(dense_W, plane.direction, projection);
   ContactPlan& plan = out.plan;
-  plan.projection = planning::project_curve(samples, plane, projector, dense ? &*dense : nullptr);
+  const double max_normal_sigma_rad = c.max_normal_sigma_deg * std::numbers::pi / 180.0;
+  plan.projection = planning::project_curve(samples, plane, projector, dense ? &*dense : nullptr, 1, max_normal_sigma_rad);
   const std::vector<double>& theta = plan.projection.theta;
   const std::vector<Eigen::Vector3d>& starts = plan.projection.starts_W;
   std::vector<planning::Footpoint> footpoints = plan.projection.footpoints;
@@ -105,6 +106,10 @@ PlanOutcome plan_contact(const MissionParams& params, const robot::MultirotorDes
   // A closer look is worth it for up to 3 holes in the cloud (not for grazing rays, the target's
   // edge or a curve off the target), and only with a dense cloud to fill them.
   if (plan.first_bad && params.dense_cloud) plan.hole_points_W = planning::hole_look_points(starts, plane.direction, plan.footpoints, 3);
+  // Normals still uncertain after the dense cloud was asked: a closer look at up to 3 runs of them.
+  if (params.dense_cloud && plan.projection.uncertain > 0) {
+    plan.uncertain_points_W = planning::uncertain_look_points(plan.projection.footpoints, max_normal_sigma_rad, 3);
+  }
   if (plan.first_bad) {
     const auto ok = std::count_if(plan.footpoints.begin(), plan.footpoints.end(), [](const planning::Footpoint& f) { return f.ok(); });
     out.failure = PhaseFailure{PhaseStatus::footpoint_not_ok,
@@ -142,6 +147,14 @@ PlanOutcome plan_contact(const MissionParams& params, const robot::MultirotorDes
   return out;
 }
 
+std::string describe_uncertain_normals(const planning::CurveProjection& projection, double max_normal_sigma_deg) {
+  if (projection.surer_from_fallback == 0 && projection.uncertain == 0) return {};
+  char line[160];
+  std::snprintf(line, sizeof line, "; normals: %d surer from the dense cloud, %d still uncertain (sigma > %.3g deg)",
+                projection.surer_from_fallback, projection.uncertain, max_normal_sigma_deg);
+  return line;
+}
+
 std::string describe_attitude(const ContactAttitudePlan& attitude) {
   if (!attitude.deviates || attitude.margin_N.empty()) return {};
   const double min_margin = *std::min_element(attitude.margin_N.begin(), attitude.margin_N.end());
@@ -172,6 +185,8 @@ PlanOutcome plan(MissionFlight& flight, const MapProducts& map) {
   char line[320];
   std::snprintf(line, sizeof line, "%zu footpoints ok (%d from the dense cloud, %d bridged); slide %.1f s", plan.footpoints.size(),
                 plan.projection.from_fallback, plan.bridged, plan.trajectory->duration());
+  std::strncat(line, describe_uncertain_normals(plan.projection, flight.params().curve.max_normal_sigma_deg).c_str(),
+               sizeof line - std::strlen(line) - 1);
   std::strncat(line, describe_attitude(*plan.attitude).c_str(), sizeof line - std::strlen(line) - 1);
   flight.report({MissionPhase::plan, PhaseStatus::ok, line, t0, t0});
   return out;

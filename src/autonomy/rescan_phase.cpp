@@ -41,7 +41,7 @@ void rescan_holes(MissionFlight& flight, const std::vector<Eigen::Vector3d>& hol
   for (const Eigen::Vector3d& p : added_M.points) map.dense_W.points.push_back(map.X_WM * p);
   flight.observer().on_dense_extended(map.dense_W, added_M.size());
   char line[160];
-  std::snprintf(line, sizeof line, "%zu hole(s) looked at from %.2f m: %zu frames used, %zu dense points added",
+  std::snprintf(line, sizeof line, "%zu place(s) looked at from %.2f m: %zu frames used, %zu dense points added",
                 hole_points_W.size(), standoff, views.size(), added_M.size());
   flight.report({MissionPhase::rescan, added_M.empty() ? PhaseStatus::nothing_seen : PhaseStatus::ok, line, t0, flight.time_s()});
 }

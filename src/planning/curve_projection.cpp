@@ -22,10 +22,17 @@ void check_direction(const DirectedProjector& projector, const CurvePlane& plane
 }  // namespace
 
 CurveProjection project_curve(const std::vector<CurveSample>& samples, const CurvePlane& plane,
-                              const DirectedProjector& primary, const DirectedProjector* fallback, int threads) {
+                              const DirectedProjector& primary, const DirectedProjector* fallback, int threads,
+                              double max_normal_sigma_rad) {
   if (threads < 1 || threads > 256) {
     throw std::invalid_argument("project_curve: threads must be in [1, 256], got " + std::to_string(threads));
   }
+  if (!(max_normal_sigma_rad > 0)) {
+    throw std::invalid_argument("project_curve: max_normal_sigma_rad must be > 0 (infinity: no bound), got " +
+                                std::to_string(max_normal_sigma_rad));
+  }
+  // A NaN σ (dp's normals, which have none) compares false: never called uncertain.
+  const auto uncertain = [&](const Footpoint& f) { return f.ok() && f.normal_sigma_rad > max_normal_sigma_rad; };
   check_direction(primary, plane, "primary");
   if (fallback) check_direction(*fallback, plane, "fallback");
   CurveProjection out;
@@ -40,7 +47,7 @@ CurveProjection project_curve(const std::vector<CurveSample>& samples, const Cur
     }
   }
   out.footpoints.resize(samples.size());
-  std::vector<char> filled(samples.size(), 0);
+  std::vector<char> filled(samples.size(), 0), surer(samples.size(), 0);
   const auto project_share = [&](std::size_t first, std::size_t stride) {
     for (std::size_t k = first; k < samples.size(); k += stride) {
       Footpoint f = primary.project(out.starts_W[k]);
@@ -49,6 +56,12 @@ CurveProjection project_curve(const std::vector<CurveSample>& samples, const Cur
         if (g.status == FootpointStatus::ok) {
           f = g;
           filled[k] = 1;
+        }
+      } else if (uncertain(f) && fallback) {
+        Footpoint g = fallback->project(out.starts_W[k]);
+        if (g.ok() && g.normal_sigma_rad < f.normal_sigma_rad) {
+          f = g;
+          surer[k] = 1;
         }
       }
       out.footpoints[k] = f;
@@ -77,6 +90,8 @@ CurveProjection project_curve(const std::vector<CurveSample>& samples, const Cur
     }
   }
   for (const char f : filled) out.from_fallback += f;
+  for (const char f : surer) out.surer_from_fallback += f;
+  for (const Footpoint& f : out.footpoints) out.uncertain += uncertain(f);
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "vbic/planning/footpoint_gaps.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -104,6 +105,36 @@ std::vector<Eigen::Vector3d> hole_look_points(const std::vector<Eigen::Vector3d>
     k = end;
   }
   if (points.size() > static_cast<std::size_t>(max_runs)) return {};
+  return points;
+}
+
+std::vector<Eigen::Vector3d> uncertain_look_points(const std::vector<Footpoint>& footpoints, double max_normal_sigma_rad,
+                                                   int max_runs) {
+  if (!(max_normal_sigma_rad > 0)) {
+    throw std::invalid_argument("uncertain_look_points: max_normal_sigma_rad must be > 0, got " + std::to_string(max_normal_sigma_rad));
+  }
+  if (max_runs < 1) throw std::invalid_argument("uncertain_look_points: max_runs must be >= 1, got " + std::to_string(max_runs));
+  const auto uncertain = [&](std::size_t k) { return footpoints[k].ok() && footpoints[k].normal_sigma_rad > max_normal_sigma_rad; };
+  struct Run {
+    std::size_t middle;
+    double worst_sigma_rad;
+  };
+  std::vector<Run> runs;
+  for (std::size_t k = 0; k < footpoints.size(); ++k) {
+    if (!uncertain(k)) continue;
+    std::size_t end = k;
+    double worst = 0.0;
+    for (; end < footpoints.size() && uncertain(end); ++end) worst = std::max(worst, footpoints[end].normal_sigma_rad);
+    runs.push_back({(k + end - 1) / 2, worst});
+    k = end;
+  }
+  std::stable_sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.worst_sigma_rad > b.worst_sigma_rad; });
+  if (runs.size() > static_cast<std::size_t>(max_runs)) runs.resize(static_cast<std::size_t>(max_runs));
+  std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.middle < b.middle; });
+  std::vector<Eigen::Vector3d> points;
+  for (const Run& r : runs) {
+    if (footpoints[r.middle].p_WF.allFinite()) points.push_back(footpoints[r.middle].p_WF);
+  }
   return points;
 }
 

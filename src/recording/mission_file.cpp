@@ -98,6 +98,7 @@ void fields(Params& p, Archive& a) {
     a("roll_deg", p.curve.roll_deg);
     a("roll_free", p.curve.roll_free);
     a("max_tilt_deg", p.curve.max_tilt_deg);
+    a("max_normal_sigma_deg", p.curve.max_normal_sigma_deg);
   });
   a("force_start_N", p.force_start_N);
   a("force_end_N", p.force_end_N);

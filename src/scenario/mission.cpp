@@ -73,6 +73,7 @@ autonomy::MissionParams mission_params(const ScenarioFile& sc) {
   c.roll_deg = sc.curve.roll_deg;
   c.roll_free = sc.curve.roll_free;
   c.max_tilt_deg = sc.curve.max_tilt_deg;
+  c.max_normal_sigma_deg = sc.curve.max_normal_sigma_deg;
   p.force_start_N = sc.force.start_N;
   p.force_end_N = sc.force.end_N;
   p.timing = sc.timing;

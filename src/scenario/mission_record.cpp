@@ -141,7 +141,8 @@ void MissionRun::on_plan(const autonomy::ContactPlan& plan) {
   m.footpoint_rmse_m = plan_accuracy_.rmse_m;
   m.normal_mean_err_deg = plan_accuracy_.normal_mean_err_deg;
   if (plan.attitude) write_envelope_table(options_.out_dir / "envelope.csv", projection.theta, plan.footpoints, *plan.attitude);
-  attitude_note_ = plan.attitude ? autonomy::describe_attitude(*plan.attitude) : std::string();
+  attitude_note_ = autonomy::describe_uncertain_normals(projection, params_.curve.max_normal_sigma_deg) +
+                  (plan.attitude ? autonomy::describe_attitude(*plan.attitude) : std::string());
   trajectory_ = plan.trajectory;
 }
 

@@ -78,6 +78,7 @@ class ScenarioChecker {
     whole("curve.samples", s.curve.samples, kSamples);
     finite("curve.roll_deg", s.curve.roll_deg);
     ranged("curve.max_tilt_deg", s.curve.max_tilt_deg, kMaxTilt);
+    ranged("curve.max_normal_sigma_deg", s.curve.max_normal_sigma_deg, kMaxNormalSigma);
     named("curve.method", s.curve.method, planning::parse_projection_method);
     non_negative("curve.smoothing_m", s.curve.smoothing_m);
     non_negative("curve.bridge_gaps_m", s.curve.bridge_gaps_m);

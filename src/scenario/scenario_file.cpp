@@ -179,7 +179,7 @@ class ScenarioParser : public io::detail::YamlReader {
 
   void curve(const YAML::Node& node, ScenarioFile::Curve& c) const {
     check_map(node, "curve", {"spec", "origin", "direction", "up", "samples", "roll_deg", "method", "smoothing_m",
-                              "bridge_gaps_m", "max_tilt_deg"});
+                              "bridge_gaps_m", "max_tilt_deg", "max_normal_sigma_deg"});
     if (const YAML::Node s = node["spec"]) c.spec = text(s, "spec");
     if (!node["origin"]) fail(node, "curve: missing 'origin'");
     c.origin_W = position(node["origin"], "origin");
@@ -194,6 +194,7 @@ class ScenarioParser : public io::detail::YamlReader {
       c.roll_free = false;  // the user fixed it
     }
     ranged(node, "max_tilt_deg", c.max_tilt_deg, kMaxTilt);
+    ranged(node, "max_normal_sigma_deg", c.max_normal_sigma_deg, kMaxNormalSigma);
     named(node, "method", c.method, planning::parse_projection_method);
     positive(node, "smoothing_m", c.smoothing_m, true);
     positive(node, "bridge_gaps_m", c.bridge_gaps_m, true);

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -19,9 +20,9 @@ namespace {
 
 constexpr double kWallX = 1.0;
 
-geometry::PointCloud wall_cloud(int per_side, double spacing_m) {
+geometry::PointCloud wall_cloud(int per_side, double spacing_m, double noise_m = 2e-4) {
   std::mt19937 rng(7);
-  std::normal_distribution<double> noise(0.0, 2e-4);
+  std::normal_distribution<double> noise(0.0, noise_m);
   geometry::PointCloud cloud;
   for (int i = 0; i < per_side; ++i) {
     for (int j = 0; j < per_side; ++j) {
@@ -36,7 +37,9 @@ struct Planner {
   MissionParams params = testing::valid_mission_params();
   robot::MultirotorDescription robot = robot::make_tilted_hexarotor(params.vehicle);
   control::ImpedanceGains gains = interaction_gains(robot, params.gains);
-  PlanOutcome plan(const geometry::PointCloud& map) const { return plan_contact(params, robot, gains, map, {}); }
+  PlanOutcome plan(const geometry::PointCloud& map, const geometry::PointCloud& dense = {}) const {
+    return plan_contact(params, robot, gains, map, dense);
+  }
 };
 
 TEST(PlanContact, PutsTheFootpointsOnTheWallWithItsNormal) {
@@ -89,6 +92,47 @@ TEST(PlanContact, AForceBeyondTheRotorsIsInfeasibleBeforeTheApproach) {
   EXPECT_NE(out.failure->message.find("rotor"), std::string::npos) << out.failure->message;
   ASSERT_TRUE(out.plan.attitude);
   EXPECT_TRUE(out.plan.attitude->first_infeasible);
+}
+
+TEST(PlanContact, UncertainNormalsAskForACloserLookAndTakeTheDenseCloudsWhereSurer) {
+  Planner planner;
+  planner.params.curve.max_normal_sigma_deg = 0.5;
+  const double bound_rad = 0.5 * std::numbers::pi / 180.0;
+  const geometry::PointCloud rough = wall_cloud(61, 0.01, 3e-3);  // a map of 3 mm noise, 1 cm apart
+  const PlanOutcome alone = planner.plan(rough);
+  ASSERT_FALSE(alone.failure) << alone.failure->message;
+  const planning::CurveProjection& p = alone.plan.projection;
+  ASSERT_GT(p.uncertain, 0) << "the rough map must leave some normals unsure for the test to mean anything";
+  // Without a dense cloud to take them from, each run of unsure normals asks for a look at its
+  // middle footpoint, on the wall.
+  ASSERT_FALSE(alone.plan.uncertain_points_W.empty());
+  EXPECT_LE(alone.plan.uncertain_points_W.size(), 3u);
+  for (const Eigen::Vector3d& q : alone.plan.uncertain_points_W) {
+    EXPECT_NEAR(q.x(), kWallX, 0.01);
+    bool is_unsure_footpoint = false;
+    for (const planning::Footpoint& f : p.footpoints) is_unsure_footpoint |= f.p_WF == q && f.normal_sigma_rad > bound_rad;
+    EXPECT_TRUE(is_unsure_footpoint);
+  }
+  // With a fine dense cloud beside it, the unsure normals come from there and are truer.
+  const PlanOutcome with_dense = planner.plan(rough, wall_cloud(301, 0.002));
+  ASSERT_FALSE(with_dense.failure) << with_dense.failure->message;
+  const planning::CurveProjection& q = with_dense.plan.projection;
+  EXPECT_GT(q.surer_from_fallback, 0);
+  EXPECT_LT(q.uncertain, p.uncertain);
+  EXPECT_EQ(with_dense.plan.uncertain_points_W.empty(), q.uncertain == 0);
+  double error_alone = 0.0, error_with_dense = 0.0;  // of the normals replaced
+  for (std::size_t k = 0; k < p.footpoints.size(); ++k) {
+    if (q.footpoints[k].n_WF == p.footpoints[k].n_WF) continue;
+    const auto angle = [](const planning::Footpoint& f) {
+      return std::acos(std::clamp(f.n_WF.normalized().dot(-Eigen::Vector3d::UnitX()), -1.0, 1.0));
+    };
+    error_alone += angle(p.footpoints[k]);
+    error_with_dense += angle(q.footpoints[k]);
+  }
+  EXPECT_LT(error_with_dense, 0.5 * error_alone);
+  // Off without a dense cloud in the mission: no closer look is asked.
+  planner.params.dense_cloud = false;
+  EXPECT_TRUE(planner.plan(rough).plan.uncertain_points_W.empty());
 }
 
 TEST(PlanContact, RejectsInvalidParams) {

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -97,6 +98,60 @@ TEST(CurveProjection, RejectsBadThreadsDirectionsAndSamples) {
     EXPECT_NE(std::string(e.what()).find("sample 5"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(project_curve({}, s.plane, projector).footpoints.empty());
+}
+
+TEST(CurveProjection, AnUncertainNormalIsTakenFromTheFallbackOnlyWhereItsIsSurer) {
+  const HalfCylinderScene& s = scene();
+  // The primary cloud sparse and rough (a third of the points, σ 1.5 mm) on the half of the
+  // surface where the curve's right side falls: there its normals are unsure. The fallback is
+  // the fine cloud.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.0015);
+  const Eigen::Vector3d right_W = s.plane.to_world(Eigen::Vector2d(1.0, 0.0)) - s.plane.to_world(Eigen::Vector2d::Zero());
+  const Eigen::Vector3d centre_W = s.plane.to_world(Eigen::Vector2d::Zero());
+  geometry::PointCloud rough;
+  for (std::size_t i = 0; i < s.cloud.points.size(); ++i) {
+    const Eigen::Vector3d& p = s.cloud.points[i];
+    if ((p - centre_W).dot(right_W) < 0) {
+      rough.points.push_back(p);
+    } else if (i % 3 == 0) {
+      rough.points.push_back(p + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+    }
+  }
+  const DirectedProjector primary(rough, s.plane.direction);
+  const DirectedProjector fallback(s.cloud, s.plane.direction);
+  const CurveProjection unbounded = project_curve(s.samples, s.plane, primary, &fallback);
+  const double bound_rad = 0.15 * std::acos(-1.0) / 180;  // the fine cloud's are below 0.1°
+  const CurveProjection bounded = project_curve(s.samples, s.plane, primary, &fallback, 1, bound_rad);
+  EXPECT_EQ(unbounded.surer_from_fallback, 0);
+  EXPECT_GE(bounded.surer_from_fallback, 3) << "the rough patch must make some normals unsure for the test to mean anything";
+  double error_before = 0.0, error_after = 0.0;
+  int replaced = 0;
+  for (std::size_t k = 0; k < s.samples.size(); ++k) {
+    const Footpoint& a = unbounded.footpoints[k];
+    const Footpoint& b = bounded.footpoints[k];
+    ASSERT_TRUE(a.ok() && b.ok()) << k;
+    if (!(a.normal_sigma_rad > bound_rad)) {
+      EXPECT_EQ(b.p_WF, a.p_WF) << "a sure normal is kept, sample " << k;
+      EXPECT_EQ(b.n_WF, a.n_WF) << k;
+      continue;
+    }
+    if (b.n_WF == a.n_WF) continue;  // the fallback's was not surer
+    ++replaced;
+    EXPECT_LT(b.normal_sigma_rad, a.normal_sigma_rad) << k;
+    EXPECT_EQ(b.p_WF, fallback.project(unbounded.starts_W[k]).p_WF) << k;
+    const auto hit = s.surface->intersect(unbounded.starts_W[k], s.plane.direction);
+    ASSERT_TRUE(hit.has_value());
+    error_before += std::acos(std::min(1.0, a.n_WF.dot(hit->normal)));
+    error_after += std::acos(std::min(1.0, b.n_WF.dot(hit->normal)));
+  }
+  EXPECT_EQ(replaced, bounded.surer_from_fallback);
+  EXPECT_LT(error_after, 0.5 * error_before) << "the replaced normals must be truer, not only surer";
+  int still = 0;
+  for (const Footpoint& f : bounded.footpoints) still += f.normal_sigma_rad > bound_rad;
+  EXPECT_EQ(bounded.uncertain, still);
+  EXPECT_THROW((void)project_curve(s.samples, s.plane, primary, &fallback, 1, 0.0), std::invalid_argument);
+  EXPECT_THROW((void)project_curve(s.samples, s.plane, primary, &fallback, 1, std::nan("")), std::invalid_argument);
 }
 
 }  // namespace

@@ -182,5 +182,33 @@ TEST(FootpointGaps, RejectsEmptyNonFiniteAndHugeInputs) {
   EXPECT_TRUE(hole_look_points({}, rays.direction, none, 1).empty());
 }
 
+TEST(UncertainLookPoints, TheMiddleOfEachUncertainRunTheSurestLeftOut) {
+  TiltedPlaneRays rays(30);
+  const double deg = std::acos(-1.0) / 180;
+  for (Footpoint& f : rays.footpoints) f.normal_sigma_rad = 0.5 * deg;
+  const auto set = [&](int from, int to, double sigma_deg) {
+    for (int k = from; k < to; ++k) rays.footpoints[static_cast<std::size_t>(k)].normal_sigma_rad = sigma_deg * deg;
+  };
+  set(2, 5, 3.0);    // middle 3
+  set(10, 11, 6.0);  // middle 10
+  set(20, 27, 4.0);  // middle 23
+  rays.footpoints[15].normal_sigma_rad = std::nan("");  // no σ (dp): not uncertain
+  rays.fail(17, 18, FootpointStatus::hole);             // not ok: a hole's business, not this
+  const std::vector<Eigen::Vector3d> all = uncertain_look_points(rays.footpoints, 2.5 * deg, 3);
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all[0], rays.footpoints[3].p_WF);
+  EXPECT_EQ(all[1], rays.footpoints[10].p_WF);
+  EXPECT_EQ(all[2], rays.footpoints[23].p_WF);
+  // Two at most: the run of 3° (the surest) is left out, the others stay in path order.
+  const std::vector<Eigen::Vector3d> two = uncertain_look_points(rays.footpoints, 2.5 * deg, 2);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0], rays.footpoints[10].p_WF);
+  EXPECT_EQ(two[1], rays.footpoints[23].p_WF);
+  EXPECT_TRUE(uncertain_look_points(rays.footpoints, 7.0 * deg, 3).empty());
+  EXPECT_THROW((void)uncertain_look_points(rays.footpoints, 0.0, 3), std::invalid_argument);
+  EXPECT_THROW((void)uncertain_look_points(rays.footpoints, std::nan(""), 3), std::invalid_argument);
+  EXPECT_THROW((void)uncertain_look_points(rays.footpoints, deg, 0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace vbic::planning

@@ -174,6 +174,28 @@ TEST(Mission, ACurveBesideTheTargetStopsAtPlanning) {
   std::filesystem::remove_all(options.out_dir);
 }
 
+// Normals the plan is unsure of get a closer look too. The quick scenario's feature map is
+// sparse (300 points) and its normals 1.2° off on average, their σ up to 0.84°; with the bound
+// at 0.15° the dense cloud's are taken where surer, the rest (measured: 16 of 25) asks for a
+// look, and the plan made again on the finer dense cloud is truer (measured: 0.33°).
+TEST(Mission, UncertainNormalsAreLookedAtAgain) {
+  const ScenarioFile sc = load_scenario_file(kQuick, {"curve.max_normal_sigma_deg=0.15"});
+  MissionOptions options;
+  options.out_dir = scratch("unsure");
+  const MissionResult r = run_mission(sc, options);
+  ASSERT_EQ(r.status, "ok") << r.message;
+  std::vector<std::string> sequence;
+  for (const PhaseReport& p : r.phases) sequence.push_back(p.name + ":" + p.status);
+  const std::vector<std::string> expected = {"takeoff:ok", "scan:ok",  "mapping:ok", "plan:ok",   "rescan:ok",
+                                             "plan:ok",    "approach:ok", "slide:ok", "retreat:ok"};
+  ASSERT_EQ(sequence, expected);
+  EXPECT_NE(r.phases[3].message.find("still uncertain (sigma > 0.15 deg)"), std::string::npos) << r.phases[3].message;
+  EXPECT_LT(r.metrics.normal_mean_err_deg, 0.6) << "the closer look must make the normals truer (1.2° without it)";
+  EXPECT_LT(r.metrics.footpoint_rmse_m, 0.001);
+  EXPECT_DOUBLE_EQ(r.metrics.contact_fraction, 1.0);
+  std::filesystem::remove_all(options.out_dir);
+}
+
 // The bundled freeform panel scanned in one pass of 35° instead of two of 60°: both clouds keep a
 // hole at the curve's side (measured: footpoint 50 of 150 an edge). The mission must look at
 // the hole again from closer, project once more and fly the whole curve. Measured: 1 hole, 10

@@ -47,6 +47,10 @@ struct MissionCurve {
   double roll_deg = 0.0;        ///< ϕ_des about the tool axis (the start of a free roll)
   bool roll_free = true;        ///< the planner may turn ϕ inside the wrench envelope
   double max_tilt_deg = 0.0;    ///< how far the tool axis may leave the normal
+  /// A normal whose σ (Footpoint::normal_sigma_rad) is above this asks for a closer look, as a
+  /// hole does, and the dense cloud's is taken where it is surer. Above every bundled mission's
+  /// largest (2.05°, board_lean30), well below the 4° a slide can bear.
+  double max_normal_sigma_deg = 2.5;
 };
 
 struct MissionTiming {

@@ -51,6 +51,7 @@ struct ContactPlan {
   int bridged = 0;
   std::optional<std::size_t> first_bad;           ///< the first footpoint not ok after bridging
   std::vector<Eigen::Vector3d> hole_points_W;     ///< where a closer look could fill the holes
+  std::vector<Eigen::Vector3d> uncertain_points_W;  ///< where a closer look could make uncertain normals surer
   std::optional<planning::InteractionTrajectory> trajectory;
   std::optional<ContactAttitudePlan> attitude;
 };

@@ -46,6 +46,11 @@ struct PlanOutcome {
 /// nominal one (margins, tilt, roll), else empty: what the plan's report adds.
 [[nodiscard]] std::string describe_attitude(const ContactAttitudePlan& attitude);
 
+/// "; normals: 3 surer from the dense cloud, 1 still uncertain (sigma > 2.5 deg)" when the
+/// projection met normals less sure than `max_normal_sigma_deg`, else empty (the plan phase's
+/// message, so that plans that never meet one read as before).
+[[nodiscard]] std::string describe_uncertain_normals(const planning::CurveProjection& projection, double max_normal_sigma_deg);
+
 /// The phase: plan_contact() on the map, the plan told to the observer, the report.
 [[nodiscard]] PlanOutcome plan(MissionFlight& flight, const MapProducts& map);
 

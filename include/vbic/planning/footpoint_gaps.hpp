@@ -38,4 +38,12 @@ int bridge_gaps(const std::vector<Eigen::Vector3d>& starts_W, const Eigen::Vecto
                                                             const Eigen::Vector3d& direction_W,
                                                             const std::vector<Footpoint>& footpoints, int max_runs);
 
+/// Where a closer look could make uncertain normals surer: the middle footpoint of each run of
+/// ok footpoints whose normal's σ exceeds `max_normal_sigma_rad` (a NaN σ is not uncertain),
+/// at most `max_runs` of them, the runs with the largest σ first, then in path order. Empty when
+/// none is uncertain. Throws std::invalid_argument for max_normal_sigma_rad NaN or <= 0 or
+/// max_runs < 1.
+[[nodiscard]] std::vector<Eigen::Vector3d> uncertain_look_points(const std::vector<Footpoint>& footpoints,
+                                                                 double max_normal_sigma_rad, int max_runs);
+
 }  // namespace vbic::planning

@@ -100,6 +100,7 @@ struct ScenarioFile {
     planning::ProjectionMethod method = planning::ProjectionMethod::fit;  ///< fit | dp | dp_full
     double smoothing_m = 0.01;  ///< σ of the footpoints' smoothing along the path (0: none)
     double bridge_gaps_m = 0.0; ///< fill runs of failed footpoints up to this long from their neighbours (0: any failure stops)
+    double max_normal_sigma_deg = 2.5;  ///< a normal less sure than this asks for a closer look (autonomy::MissionCurve)
   } curve;
 
   struct Force {
