@@ -48,6 +48,29 @@ add_test(NAME autonomy.runtime_dependencies
 add_subdirectory(install)
 add_subdirectory(fuzz)
 
+# The Python module under pytest (tests/python/), imported from the build tree: the mission's
+# tests apart so that the two run side by side, each with its own temporary folder; no cache or
+# bytecode written into the sources. With the CLI built, the projection is checked against it.
+if(VBIC_BUILD_PYTHON)
+  set(python_env PYTHONPATH=${PROJECT_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python)  # pytest makes --basetemp, not its parent
+  if(VBIC_BUILD_APPS)
+    list(APPEND python_env VBIC_CLI=$<TARGET_FILE:vbic>)
+  endif()
+  foreach(part bindings mission)
+    if(part STREQUAL "mission")
+      set(selection tests/python/test_mission.py)
+    else()
+      set(selection tests/python --ignore=tests/python/test_mission.py)
+    endif()
+    add_test(NAME python.${part}
+             COMMAND ${Python_EXECUTABLE} -m pytest ${selection} -q -p no:cacheprovider
+                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python/${part}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python.${part} PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
+  endforeach()
+endif()
+
 if(VBIC_BUILD_APPS)
   # The scripts run vbic themselves; under the sanitizers they get the launcher wrapped around it.
   set(vbic_under_test $<TARGET_FILE:vbic>)

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,20 @@ inline py::array_t<double> to_array(const Eigen::Vector3d& v) {
   py::array_t<double> out(3);
   for (int i = 0; i < 3; ++i) out.mutable_data()[i] = v[i];
   return out;
+}
+
+/// The library reports a file it cannot use as std::runtime_error naming the file; from Python
+/// that is bad input (as json.load raises ValueError), unless it is the filesystem's own error.
+/// Safe without the GIL: py::value_error becomes a Python exception only once it is held again.
+template <typename F>
+auto bad_input_as_value_error(F&& f) {
+  try {
+    return f();
+  } catch (const std::filesystem::filesystem_error&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw py::value_error(e.what());
+  }
 }
 
 /// A path argument (str or os.PathLike) that must exist: FileNotFoundError naming `what` otherwise.

@@ -31,19 +31,6 @@ namespace fs = std::filesystem;
 // ORB-SLAM2's TUM setting, fx · b = 40 px, as `vbic map` uses for RGB-D without a baseline.
 constexpr double kRgbdVirtualBaselinePx = 40.0;
 
-// The library reports a file it cannot use as std::runtime_error naming the file; from Python
-// that is bad input (as json.load raises ValueError), unless it is the filesystem's own error.
-template <typename F>
-auto bad_input_as_value_error(F&& f) {
-  try {
-    return f();
-  } catch (const fs::filesystem_error&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    throw py::value_error(e.what());
-  }
-}
-
 perception::StereoCalibration stereo_calibration(const io::CameraCalibration& c, bool stereo, const std::string& file) {
   perception::StereoCalibration calib;
   calib.intrinsics.fx = c.fx;

@@ -1,9 +1,10 @@
 // The Python module vbic._vbic: point clouds, curves and their sampling, the directed projection
 // and the interaction trajectory (this file); mapping an image sequence and running a scenario
 // (mission.cpp). Arrays are checked where they enter (arrays.hpp); the library's exceptions reach
-// Python with their messages (std::invalid_argument → ValueError, std::runtime_error →
-// RuntimeError). Every call that reads a file or works on a cloud runs without the GIL, on
-// copies made before it is released.
+// Python with their messages: std::invalid_argument as ValueError, a file that cannot be read as
+// ValueError too (bad_input_as_value_error), any other std::runtime_error (a file that cannot be
+// written) as RuntimeError. Every call that reads a file or works on a cloud runs without the
+// GIL, on copies made before it is released.
 #include "arrays.hpp"
 
 #include "vbic/io/point_cloud_io.hpp"
@@ -41,7 +42,7 @@ py::array_t<double> read_point_cloud(const std::filesystem::path& path) {
   geometry::PointCloud cloud;
   {
     py::gil_scoped_release release;
-    cloud = io::read_point_cloud(path);
+    cloud = bad_input_as_value_error([&] { return io::read_point_cloud(path); });
   }
   return to_array(cloud.points);
 }
@@ -97,7 +98,7 @@ std::unique_ptr<planning::Curve> curve_from_spec(const std::string& text) {
   if (spec.kind == "polyline") {
     std::ifstream in(existing_path(spec.path, "curve: polyline file"));
     if (!in) throw std::runtime_error("curve: cannot open polyline file '" + spec.path + "'");
-    polyline = planning::parse_polyline_csv(in, spec.path);
+    polyline = planning::parse_polyline_csv(in, spec.path);  // std::invalid_argument: ValueError
   }
   return planning::make_curve(spec, polyline);
 }
@@ -300,7 +301,7 @@ void bind_clouds(py::module_& m) {
         "Reads the points of a cloud file as an (N, 3) float64 array (metres): .ply (ASCII or binary),\n"
         ".pcd (ascii, binary, binary_compressed), .xyz or .txt (x y z per line). All-NaN points (an\n"
         "organized cloud's pixels without depth) are left out. Raises FileNotFoundError for a missing\n"
-        "file and RuntimeError naming the file and the problem for one that cannot be read.");
+        "file and ValueError naming the file and the problem for one that cannot be read.");
   m.def("write_point_cloud", &write_point_cloud, py::arg("path"), py::arg("points"),
         "Writes an (N, 3) array of points as a binary little-endian PLY (float32 x, y, z), atomically\n"
         "(beside the target, then renamed). Values that are float32 numbers read back bit for bit.\n"
