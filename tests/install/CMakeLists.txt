@@ -10,5 +10,7 @@ add_test(NAME install.consumer_find_package
     -DCONSUMER_BUILD=${consumer_build}
     -DGENERATOR=${CMAKE_GENERATOR}
     -DMISSION_SCENARIO=${PROJECT_SOURCE_DIR}/tests/scenario/data/quick_half_cylinder.yaml
+    "-DPYTHON=$<$<BOOL:${VBIC_BUILD_PYTHON}>:${Python_EXECUTABLE}>"
+    -DPYTHON_DIR=${VBIC_PYTHON_INSTALL_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(install.consumer_find_package PROPERTIES TIMEOUT 300)

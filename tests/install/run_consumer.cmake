@@ -14,6 +14,11 @@ run(${CONSUMER_BUILD}/runtime_consumer)
 if(EXISTS ${CONSUMER_BUILD}/pcl_consumer)
   run(${CONSUMER_BUILD}/pcl_consumer)
 endif()
+# The Python package as installed: imported from the prefix alone, its libraries found there.
+if(PYTHON)
+  run(${CMAKE_COMMAND} -E env PYTHONPATH=${PREFIX}/${PYTHON_DIR} PYTHONDONTWRITEBYTECODE=1
+      ${PYTHON} ${CONSUMER_SOURCE}/consumer.py ${PREFIX})
+endif()
 # A whole mission recorded by the installed vbic, replayed by the runtime's consumer alone.
 if(EXISTS ${PREFIX}/bin/vbic)
   run(${PREFIX}/bin/vbic run ${MISSION_SCENARIO} --out ${CONSUMER_BUILD}/mission --record ${CONSUMER_BUILD}/mission.rec --quiet)

@@ -1,5 +1,8 @@
 """run_scenario (vbic run) and map_dataset (vbic map) on the short mission of the test suite."""
+import _thread
 import json
+import tempfile
+import threading
 import time
 
 import numpy as np
@@ -105,3 +108,31 @@ def test_overrides_reach_the_scenario(source_dir, tmp_path):
                                      overrides={"curve.origin": [0.8, 2.0, 1.5], "scan.passes": 1})
     assert metrics["status"] != "ok" and out == tmp_path / "off"
     assert metrics["phases"][-1]["name"] == "plan"
+
+
+def test_the_readme_example_runs(source_dir, tmp_path, monkeypatch):
+    text = (source_dir / "README.md").read_text()
+    section = text[text.index("## From Python"):]
+    example = section[section.index("```python\n") + len("```python\n"):section.index("\n```\n")]
+    monkeypatch.chdir(source_dir)
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # run_scenario's folder, out=None
+    exec(compile(example, "README.md", "exec"), {})
+    assert len(list(tmp_path.glob("vbic-quick_half_cylinder-*/metrics.json"))) == 1
+
+
+def test_ctrl_c_and_a_failing_progress_callback_stop_the_run(source_dir, tmp_path):
+    class Stop(Exception):
+        pass
+
+    def progress(line):
+        raise Stop(line)
+
+    with pytest.raises(Stop, match="scan"):
+        vbic.run_scenario(source_dir / QUICK, out=tmp_path / "a", progress=progress)
+    timer = threading.Timer(0.2, _thread.interrupt_main)  # as Ctrl-C would, while the C++ runs
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            vbic.run_scenario(source_dir / QUICK, out=tmp_path / "b")
+    finally:
+        timer.cancel()
