@@ -11,6 +11,7 @@
 #include "vbic/perception/mapping_session.hpp"
 #include "vbic/perception/feature_mapper.hpp"
 #include "vbic/perception/front_end.hpp"
+#include "vbic/perception/image_sequence_mapping.hpp"
 #include "vbic/perception/map_output.hpp"
 #include "vbic/perception/stereo_calibration.hpp"
 
@@ -42,79 +43,10 @@ struct MapOptions {
   bool no_relocalisation = false;
 };
 
-// ORB-SLAM2's TUM setting, fx · b = 40 px: how much the bundle adjustment trusts RGB-D depth
-// relative to pixels when the calibration names no (virtual) baseline.
-constexpr double kRgbdVirtualBaselinePx = 40.0;
-
 std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
-}
-
-perception::StereoCalibration stereo_calibration(const io::CameraCalibration& c, bool stereo,
-                                                 const std::string& file) {
-  perception::StereoCalibration calib;
-  calib.intrinsics.fx = c.fx;
-  calib.intrinsics.fy = c.fy;
-  calib.intrinsics.cx = c.cx;
-  calib.intrinsics.cy = c.cy;
-  calib.intrinsics.width = c.width;
-  calib.intrinsics.height = c.height;
-  if (stereo) {
-    if (!c.baseline_m || *c.baseline_m <= 0) {
-      throw std::invalid_argument("calibration '" + file + "': a stereo dataset needs 'baseline' (metres, > 0)");
-    }
-    calib.baseline_m = *c.baseline_m;
-  } else {
-    calib.baseline_m = c.baseline_m && *c.baseline_m > 0 ? *c.baseline_m : kRgbdVirtualBaselinePx / c.fx;
-  }
-  try {
-    calib.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("calibration '" + file + "': " + e.what());
-  }
-  return calib;
-}
-
-// The images of one frame, as the front end and the dense cloud need them.
-struct FrameImages {
-  io::RgbImage colour, right;
-  io::DepthImage depth;
-};
-
-FrameImages load(const io::SequenceFrame& f, bool stereo, double depth_scale) {
-  FrameImages im;
-  im.colour = io::read_rgb_image(f.colour);
-  if (stereo) {
-    im.right = io::read_rgb_image(f.right);
-  } else {
-    im.depth = io::read_depth_png(f.depth, depth_scale);
-  }
-  return im;
-}
-
-// Before mapping anything: the first frame's images against the calibration, and its depth units.
-void check_first_frame(const FrameImages& im, const io::SequenceFrame& f, const perception::StereoCalibration& calib,
-                       bool stereo, double depth_scale) {
-  const auto size_check = [&](int w, int h, const fs::path& path) {
-    if (w != calib.intrinsics.width || h != calib.intrinsics.height) {
-      throw std::invalid_argument("image '" + path.string() + "' is " + std::to_string(w) + "x" + std::to_string(h) +
-                                  " but the calibration says " + std::to_string(calib.intrinsics.width) + "x" +
-                                  std::to_string(calib.intrinsics.height));
-    }
-  };
-  size_check(im.colour.width, im.colour.height, f.colour);
-  if (stereo) {
-    size_check(im.right.width, im.right.height, f.right);
-    return;
-  }
-  size_check(im.depth.width, im.depth.height, f.depth);
-  const std::string units = perception::check_depth_units(im.depth);
-  if (!units.empty()) {
-    throw std::invalid_argument("depth '" + f.depth.string() + "' read with depth_scale " + number(depth_scale) +
-                                " per metre: " + units + " (set 'depth_scale' in the calibration)");
-  }
 }
 
 // The output folder, checked before a mapping that may take minutes: it, or the nearest of its
@@ -145,8 +77,8 @@ int run_map(const MapOptions& o) {
   const io::CameraCalibration file_calib =
       o.calib.empty() && format == io::SequenceFormat::euroc ? io::read_euroc_calibration(o.dataset) : io::read_camera_calibration(o.calib);
   const io::ImageSequence seq = io::read_image_sequence(o.dataset, format);
-  const perception::StereoCalibration calib =
-      stereo_calibration(file_calib, seq.stereo, o.calib.empty() ? (o.dataset + "/mav0/*/sensor.yaml") : o.calib);
+  const perception::StereoCalibration calib = perception::sequence_calibration(
+      file_calib, seq.stereo, o.calib.empty() ? (o.dataset + "/mav0/*/sensor.yaml") : o.calib);
   const double depth_scale = file_calib.depth_scale.value_or(io::default_depth_scale(format));
   const int n = o.max_frames > 0 ? std::min<int>(o.max_frames, static_cast<int>(seq.frames.size()))
                                  : static_cast<int>(seq.frames.size());
@@ -174,15 +106,12 @@ int run_map(const MapOptions& o) {
   // Loop detection at keyframes (place recognition included), relocalisation of failed frames.
   double loop_ms = 0.0, max_loop_ms = 0.0, reloc_ms = 0.0, max_reloc_ms = 0.0;
   int keyframes_seen = 0, reloc_tries = 0;
-  const auto take = [&] {
-    const int i = session.results_taken();
-    const io::SequenceFrame& f = seq.frames[static_cast<std::size_t>(i)];
-    perception::SessionFrameResult result;
-    try {
-      result = session.take_result();
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("frame " + std::to_string(i) + " ('" + f.colour.string() + "'): " + e.what());
-    }
+  // Frames are read one ahead of the session's work on them (perception::feed_sequence).
+  const auto on_frame = [&](const perception::SequenceFrameReport& report) {
+    const int i = report.index;
+    const perception::SessionFrameResult& result = report.result;
+    load_ms += report.read_ms;
+    total_ms += report.read_ms;
     const perception::TrackResult& r = result.track;
     // The worker's time on this frame: front end, tracking, keyframe insertion (with its waits).
     const double path_ms = result.front_end_ms + r.tracking_ms + r.mapping_ms + r.ba_wait_ms;
@@ -218,18 +147,7 @@ int run_map(const MapOptions& o) {
       window_ms = 0.0;
     }
   };
-  for (int i = 0; i < n; ++i) {
-    const io::SequenceFrame& f = seq.frames[static_cast<std::size_t>(i)];
-    const auto t0 = std::chrono::steady_clock::now();
-    FrameImages im = load(f, seq.stereo, depth_scale);
-    if (i == 0) check_first_frame(im, f, calib, seq.stereo, depth_scale);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    load_ms += ms;
-    total_ms += ms;
-    (void)session.add_frame({std::move(im.colour), std::move(im.right), std::move(im.depth), f.timestamp_s});
-    while (session.frames_added() - session.results_taken() > 1) take();  // one frame behind the reading
-  }
-  while (session.results_taken() < session.frames_added()) take();
+  (void)perception::feed_sequence(session, seq, calib, depth_scale, n, on_frame);
 
   const auto t_ba = std::chrono::steady_clock::now();
   const perception::MapperSummary summary = session.finish();

@@ -1,14 +1,14 @@
 // The Python module's long calls: mapping an image sequence on disk (what `vbic map` does,
-// through perception::MappingSession) and running a scenario in the simulator (what `vbic run`
-// does, through scenario::run_mission). Both run without the GIL; a file whose content is wrong
-// (a scenario, a calibration, a sequence list) raises ValueError with the library's message.
+// through perception::feed_sequence and MappingSession) and running a scenario in the simulator
+// (what `vbic run` does, through scenario::run_mission). Both run without the GIL; a file whose
+// content is wrong (a scenario, a calibration, a sequence list, an image) raises ValueError with
+// the library's message.
 #include "arrays.hpp"
 
-#include "vbic/io/image.hpp"
 #include "vbic/io/image_sequence.hpp"
 #include "vbic/io/scenario_file.hpp"
+#include "vbic/perception/image_sequence_mapping.hpp"
 #include "vbic/perception/mapping_session.hpp"
-#include "vbic/perception/stereo_calibration.hpp"
 #include "vbic/scenario/mission.hpp"
 
 #include <pybind11/functional.h>
@@ -28,64 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// ORB-SLAM2's TUM setting, fx · b = 40 px, as `vbic map` uses for RGB-D without a baseline.
-constexpr double kRgbdVirtualBaselinePx = 40.0;
-
-perception::StereoCalibration stereo_calibration(const io::CameraCalibration& c, bool stereo, const std::string& file) {
-  perception::StereoCalibration calib;
-  calib.intrinsics.fx = c.fx;
-  calib.intrinsics.fy = c.fy;
-  calib.intrinsics.cx = c.cx;
-  calib.intrinsics.cy = c.cy;
-  calib.intrinsics.width = c.width;
-  calib.intrinsics.height = c.height;
-  if (stereo && (!c.baseline_m || *c.baseline_m <= 0)) {
-    throw std::invalid_argument("calibration '" + file + "': a stereo dataset needs 'baseline' (metres, > 0)");
-  }
-  calib.baseline_m = stereo ? *c.baseline_m : (c.baseline_m && *c.baseline_m > 0 ? *c.baseline_m : kRgbdVirtualBaselinePx / c.fx);
-  try {
-    calib.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("calibration '" + file + "': " + e.what());
-  }
-  return calib;
-}
-
-perception::CameraImages load_frame(const io::SequenceFrame& f, bool stereo, double depth_scale) {
-  perception::CameraImages im;
-  im.colour = io::read_rgb_image(f.colour);
-  if (stereo) {
-    im.right = io::read_rgb_image(f.right);
-  } else {
-    im.depth = io::read_depth_png(f.depth, depth_scale);
-  }
-  im.timestamp_s = f.timestamp_s;
-  return im;
-}
-
-// The first frame against the calibration, and its depth units, before anything is mapped.
-void check_first_frame(const perception::CameraImages& im, const io::SequenceFrame& f,
-                       const perception::StereoCalibration& calib, bool stereo, double depth_scale) {
-  const auto size_check = [&](int w, int h, const fs::path& path) {
-    if (w != calib.intrinsics.width || h != calib.intrinsics.height) {
-      throw std::invalid_argument("image '" + path.string() + "' is " + std::to_string(w) + "x" + std::to_string(h) +
-                                  " but the calibration says " + std::to_string(calib.intrinsics.width) + "x" +
-                                  std::to_string(calib.intrinsics.height));
-    }
-  };
-  size_check(im.colour.width, im.colour.height, f.colour);
-  if (stereo) {
-    size_check(im.right.width, im.right.height, f.right);
-    return;
-  }
-  size_check(im.depth.width, im.depth.height, f.depth);
-  const std::string units = perception::check_depth_units(im.depth);
-  if (!units.empty()) {
-    throw std::invalid_argument("depth '" + f.depth.string() + "' read with depth_scale " + std::to_string(depth_scale) +
-                                " per metre: " + units + " (set 'depth_scale' in the calibration)");
-  }
-}
-
 struct MappedSequence {
   bool stereo = false;
   int unmatched = 0;
@@ -102,10 +44,9 @@ MappedSequence map_sequence(const fs::path& dataset, io::SequenceFormat format, 
     return calib_path ? io::read_camera_calibration(*calib_path) : io::read_euroc_calibration(dataset);
   });
   const io::ImageSequence seq = bad_input_as_value_error([&] { return io::read_image_sequence(dataset, format); });
-  const perception::StereoCalibration calib = stereo_calibration(
+  const perception::StereoCalibration calib = perception::sequence_calibration(
       file_calib, seq.stereo, calib_path ? calib_path->string() : (dataset / "mav0/*/sensor.yaml").string());
   const double depth_scale = file_calib.depth_scale.value_or(io::default_depth_scale(format));
-  const int n = max_frames > 0 ? std::min<int>(max_frames, static_cast<int>(seq.frames.size())) : static_cast<int>(seq.frames.size());
 
   perception::MappingSessionParams params;
   params.camera = seq.stereo ? perception::CameraKind::stereo : perception::CameraKind::rgbd;
@@ -113,23 +54,7 @@ MappedSequence map_sequence(const fs::path& dataset, io::SequenceFormat format, 
   params.mapper.relocalisation = relocalisation;
   params.dense = dense;
   perception::MappingSession session(calib, params);
-  const auto take = [&] {
-    const int i = session.results_taken();
-    try {
-      (void)session.take_result();
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("frame " + std::to_string(i) + " ('" + seq.frames[static_cast<std::size_t>(i)].colour.string() +
-                                  "'): " + e.what());
-    }
-  };
-  for (int i = 0; i < n; ++i) {
-    const io::SequenceFrame& f = seq.frames[static_cast<std::size_t>(i)];
-    perception::CameraImages images = bad_input_as_value_error([&] { return load_frame(f, seq.stereo, depth_scale); });
-    if (i == 0) check_first_frame(images, f, calib, seq.stereo, depth_scale);
-    (void)session.add_frame(std::move(images));
-    while (session.frames_added() - session.results_taken() > 1) take();  // one frame behind the reading
-  }
-  while (session.results_taken() < session.frames_added()) take();
+  (void)bad_input_as_value_error([&] { return perception::feed_sequence(session, seq, calib, depth_scale, max_frames); });
 
   MappedSequence out;
   out.stereo = seq.stereo;
