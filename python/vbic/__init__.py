@@ -99,7 +99,8 @@ def run_scenario(
     record: Optional[PathLike] = None,
     progress: Optional[Callable[[str], None]] = None,
 ) -> ScenarioRun:
-    """Runs a scenario's whole mission in the simulator, as `vbic run` does (docs/scenario.md).
+    """Runs a scenario's whole mission in the simulator, as `vbic run` does (docs/scenario.md),
+    without the PNG figures (tools/plot_run.py OUT draws them).
 
     seed: replaces the scenario's seed (None: the file's). overrides: {dotted.key: value} applied
     before the checks, as `--set key=value` (values: str in YAML syntax, numbers, bools, lists), or
