@@ -129,8 +129,13 @@ def run_scenario(
         _new_or_empty_folder(out_dir, "out")
     if record is not None:
         _new_or_empty_folder(pathlib.Path(record), "record")
-    _vbic._run_mission(os.fspath(path), texts, seed, out_dir, dump_every,
-                       None if record is None else pathlib.Path(record), progress)
+    try:
+        _vbic._run_mission(os.fspath(path), texts, seed, out_dir, dump_every,
+                           None if record is None else pathlib.Path(record), progress)
+    except BaseException:
+        if out is None and not any(out_dir.iterdir()):
+            out_dir.rmdir()  # refused before it wrote anything: no empty folder left behind
+        raise
     with open(out_dir / "metrics.json", encoding="utf-8") as f:
         metrics = json.load(f)
     return ScenarioRun(metrics, out_dir)

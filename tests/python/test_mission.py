@@ -88,13 +88,19 @@ def test_map_dataset_bad_input(run, tmp_path):
         vbic.map_dataset(out / "frames", "vbic", tmp_path / "camera.yaml")
 
 
-def test_run_scenario_bad_input(source_dir, tmp_path):
+def test_run_scenario_bad_input(source_dir, tmp_path, monkeypatch):
     with pytest.raises(ValueError, match="scan.passes"):
         vbic.run_scenario(source_dir / QUICK, overrides={"scan.passes": "many"}, out=tmp_path / "a")
     with pytest.raises(ValueError, match="nosuch"):
         vbic.run_scenario(source_dir / QUICK, overrides={"nosuch.key": 1}, out=tmp_path / "b")
+    tempdir = tmp_path / "temporary"
+    tempdir.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(tempdir))  # where out=None makes its folder
     with pytest.raises(FileNotFoundError):
         vbic.run_scenario(tmp_path / "none.yaml")
+    with pytest.raises(ValueError, match="scan.passes"):
+        vbic.run_scenario(source_dir / QUICK, overrides=["scan.passes=many"])
+    assert not any(tempdir.iterdir()), "a refused run left its temporary folder"
     (tmp_path / "busy").mkdir()
     (tmp_path / "busy" / "notes.txt").write_text("mine")
     with pytest.raises(ValueError, match="not an empty folder"):
