@@ -6,7 +6,7 @@
 #include "arrays.hpp"
 
 #include "vbic/io/image_sequence.hpp"
-#include "vbic/io/scenario_file.hpp"
+#include "vbic/scenario/scenario_file.hpp"
 #include "vbic/perception/image_sequence_mapping.hpp"
 #include "vbic/perception/mapping_session.hpp"
 #include "vbic/scenario/mission.hpp"
@@ -140,8 +140,8 @@ py::dict run_mission(const fs::path& path, const std::vector<std::string>& overr
                      const std::optional<std::function<void(const std::string&)>>& progress) {
   existing_path(path, "run_scenario: path");
   if (seed && *seed < 0) throw py::value_error("run_scenario: seed: expected a number >= 0, got " + std::to_string(*seed));
-  io::ScenarioFile scenario = bad_input_as_value_error([&] { return io::load_scenario_file(path, overrides); });
-  if (seed) scenario.seed = static_cast<std::uint64_t>(*seed);
+  scenario::ScenarioFile file = bad_input_as_value_error([&] { return scenario::load_scenario_file(path, overrides); });
+  if (seed) file.seed = static_cast<std::uint64_t>(*seed);
   scenario::MissionOptions options;
   options.out_dir = out;
   options.dump_every = dump_every;
@@ -156,7 +156,7 @@ py::dict run_mission(const fs::path& path, const std::vector<std::string>& overr
   scenario::MissionResult result;
   {
     py::gil_scoped_release release;
-    result = scenario::run_mission(scenario, options);
+    result = scenario::run_mission(file, options);
   }
   py::dict d;
   d["status"] = result.status;
