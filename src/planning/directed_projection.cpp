@@ -268,17 +268,29 @@ DirectedProjector::~DirectedProjector() = default;
 DirectedProjector::DirectedProjector(DirectedProjector&&) noexcept = default;
 DirectedProjector& DirectedProjector::operator=(DirectedProjector&&) noexcept = default;
 
-Footpoint DirectedProjector::project(const Eigen::Vector3d& p_WS) const {
+Footpoint DirectedProjector::project(const Eigen::Vector3d& p_WS) const { return project(p_WS, nullptr); }
+
+Footpoint DirectedProjector::project(const Eigen::Vector3d& p_WS, DirectedProjectionTrace* trace) const {
   if (!impl_) throw std::logic_error("DirectedProjector::project: the projector was moved from");
   if (!p_WS.allFinite()) throw std::invalid_argument("DirectedProjector::project: the curve point is not finite");
+  if (trace && impl_->params.method == ProjectionMethod::fit) {
+    throw std::invalid_argument("DirectedProjector::project: trace: the fit method has no iterations of eqs. (3)-(6); "
+                                "expected a projector with method dp or dp_full");
+  }
   const detail::ProjectionContext ctx{impl_->index, impl_->params, impl_->scale};
   const Eigen::Matrix3d& R_RW = impl_->index.R_RW();
   const Eigen::Vector3d q_S = R_RW * p_WS;
+  if (trace) {
+    *trace = DirectedProjectionTrace{};
+    trace->p_W_start = p_WS;
+    trace->direction_W = impl_->direction;
+    trace->cylinder_radius_m = impl_->params.cylinder_radius_m;
+  }
   Footpoint fp;
   switch (impl_->params.method) {
     case ProjectionMethod::fit: fp = detail::project_fit(ctx, q_S); break;
-    case ProjectionMethod::dp: fp = detail::project_dp(ctx, q_S, false); break;
-    case ProjectionMethod::dp_full: fp = detail::project_dp(ctx, q_S, true); break;
+    case ProjectionMethod::dp: fp = detail::project_dp(ctx, q_S, false, trace); break;
+    case ProjectionMethod::dp_full: fp = detail::project_dp(ctx, q_S, true, trace); break;
   }
   if (fp.ok()) {
     // Rebuild the point from the ray parameter so it lies on its ray exactly (eq. (1)).

@@ -31,7 +31,31 @@ Eigen::Vector3d tangent_plane_normal(const ProjectionContext& ctx, const Eigen::
   return n;
 }
 
-Footpoint project_dp(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, bool full_cloud) {
+namespace {
+
+// The trace's share of one iteration's cuts: which working points left and why. `slot` maps
+// each working point to its entry in trace.points and becomes the kept points' map.
+void record_cuts(const std::vector<double>& alpha, const std::vector<double>& dist, double alpha_lim, double d_lim,
+                 int j, std::vector<int>& slot, std::vector<int>& kept_slot, DirectedProjectionTrace& trace) {
+  using Cut = DirectedProjectionTrace::Cut;
+  kept_slot.clear();
+  for (std::size_t w = 0; w < slot.size(); ++w) {
+    const bool by_weight = alpha[w] < alpha_lim, by_distance = dist[w] > d_lim;
+    if (!by_weight && !by_distance) {
+      kept_slot.push_back(slot[w]);
+      continue;
+    }
+    DirectedProjectionTrace::Point& p = trace.points[static_cast<std::size_t>(slot[w])];
+    p.cut = by_weight && by_distance ? Cut::weight_and_distance : by_weight ? Cut::weight : Cut::distance;
+    p.removed_after = j;
+  }
+  slot.swap(kept_slot);
+}
+
+}  // namespace
+
+Footpoint project_dp(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, bool full_cloud,
+                     DirectedProjectionTrace* trace) {
   const auto& P = ctx.index.points();
   const ProjectionParams& prm = ctx.params;
   std::vector<int> working;
@@ -42,6 +66,20 @@ Footpoint project_dp(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, b
   if (working.empty()) {
     working.resize(P.size());
     std::iota(working.begin(), working.end(), 0);
+    if (trace) trace->whole_cloud = true;
+  }
+  // The trace (only when asked for): each working point's slot in trace->points, kept in step
+  // with `working`, so a cut can say which point it removed. Nothing below reads it back.
+  std::vector<int> slot, kept_slot;
+  const Eigen::Matrix3d& R_RW = ctx.index.R_RW();
+  if (trace) {
+    trace->points.clear();
+    trace->points.reserve(working.size());
+    slot.resize(working.size());
+    for (std::size_t w = 0; w < working.size(); ++w) {
+      trace->points.push_back({ctx.index.cloud_index(working[w]), DirectedProjectionTrace::Cut::kept, 0});
+      slot[w] = static_cast<int>(w);
+    }
   }
 
   Footpoint fp;
@@ -79,8 +117,21 @@ Footpoint project_dp(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, b
     // set's mean, σ/√|C_k|, cannot be told from noise, and cutting further only averages fewer
     // points. tolerance_m is a floor, as for fit.
     const double eps = std::max(prm.tolerance_m, ctx.scale.noise_m / std::sqrt(static_cast<double>(working.size())));
+    if (trace) {
+      DirectedProjectionTrace::Iteration it;
+      it.p_W_test = R_RW.transpose() * test;
+      it.p_W_proj = R_RW.transpose() * proj;
+      it.working_points = static_cast<int>(working.size());
+      it.alpha_mean = alpha_mean;
+      it.alpha_max = alpha_max;
+      it.alpha_lim = alpha_lim;
+      it.distance_limit_m = std::numeric_limits<double>::infinity();
+      it.epsilon_m = eps;
+      trace->iterations.push_back(it);
+    }
     if ((proj - test).norm() <= eps || alpha_max == 1.0) {
       converged = true;
+      if (trace) trace->iterations.back().last = true;
       break;
     }
     // Back-side rejection (Sec. III-A). The paper gives no formula; we mirror eq. (6) on the
@@ -96,6 +147,7 @@ Footpoint project_dp(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, b
     for (std::size_t w = 0; w < working.size(); ++w) {
       if (alpha[w] >= alpha_lim && dist[w] <= d_lim) kept.push_back(working[w]);
     }
+    if (trace) trace->iterations.back().distance_limit_m = d_lim;
     // Never cut below min_points: eq. (6) alone keeps the highest weight but goes on halving
     // the set down to one noisy point, and ANDed with the distance cut it can keep nothing (the
     // highest weight may be among the furthest points). The set then is final, and so is its
@@ -103,8 +155,10 @@ Footpoint project_dp(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, b
     // weights are ≈ 1 at these scales, see the header).
     if (kept.size() < static_cast<std::size_t>(prm.min_points)) {
       converged = true;
+      if (trace) trace->iterations.back().last = true;
       break;
     }
+    if (trace) record_cuts(alpha, dist, alpha_lim, d_lim, j, slot, kept_slot, *trace);
     working.swap(kept);
     test = proj;
   }

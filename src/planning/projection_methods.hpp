@@ -4,6 +4,7 @@
 
 #include "ray_frame_index.hpp"
 #include "vbic/planning/directed_projection.hpp"
+#include "vbic/planning/projection_trace.hpp"
 
 namespace vbic::planning::detail {
 
@@ -23,8 +24,10 @@ struct ProjectionContext {
 
 [[nodiscard]] Footpoint project_fit(const ProjectionContext& ctx, const Eigen::Vector3d& q_S);
 /// `full_cloud`: the original DP on the whole cloud; otherwise the paper's modified DP.
+/// `trace`, when given, receives the working set and the iterations (its points, iterations and
+/// whole_cloud are written; the caller fills the rest); null costs nothing.
 [[nodiscard]] Footpoint project_dp(const ProjectionContext& ctx, const Eigen::Vector3d& q_S,
-                                   bool full_cloud);
+                                   bool full_cloud, DirectedProjectionTrace* trace = nullptr);
 /// Rusu's least-squares tangent plane through the k nearest neighbours of q (Sec. II-C),
 /// oriented against +z (the projection direction). NaN when fewer than 3 neighbours exist.
 [[nodiscard]] Eigen::Vector3d tangent_plane_normal(const ProjectionContext& ctx, const Eigen::Vector3d& q, int k);

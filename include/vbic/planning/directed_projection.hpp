@@ -6,6 +6,7 @@
 
 #include "vbic/geometry/point_cloud.hpp"
 #include "vbic/planning/footpoint.hpp"
+#include "vbic/planning/projection_trace.hpp"
 
 #include <Eigen/Core>
 
@@ -98,6 +99,11 @@ class DirectedProjector {
   /// Footpoint of the ray p_WS + t̃ n̂ (eq. (1)). Throws std::invalid_argument if p_WS is not
   /// finite; every other outcome is reported in the footpoint's status.
   [[nodiscard]] Footpoint project(const Eigen::Vector3d& p_WS) const;
+  /// As project(p_WS), and for `dp` / `dp_full` the iterations it took written into `*trace`
+  /// (replacing what it held; projection_trace.hpp): the same footpoint, bit for bit. A null
+  /// `trace` is project(p_WS). Throws std::invalid_argument as project(p_WS) does, and for a
+  /// trace asked of the `fit` method, which is no iteration of eqs. (3)-(6).
+  [[nodiscard]] Footpoint project(const Eigen::Vector3d& p_WS, DirectedProjectionTrace* trace) const;
   [[nodiscard]] std::vector<Footpoint> project(const std::vector<Eigen::Vector3d>& p_WS) const;
 
   /// Parameters with every derived default filled in.
