@@ -32,3 +32,26 @@ if(VBIC_BUILD_TESTS)
   target_link_libraries(planner_rays PRIVATE vbic::planning vbic_test_support)
   vbic_set_warnings(planner_rays)
 endif()
+
+# The data of the paper's Figs. 4 and 5 (tools/paper_figures.sh draws them): curves projected by
+# fit and dp onto analytic surfaces, and one dp footpoint traced through its iterations.
+if(VBIC_BUILD_TESTS)
+  add_executable(paper_projection paper_projection.cpp)
+  target_link_libraries(paper_projection PRIVATE vbic::planning vbic::io vbic_test_support)
+  vbic_set_warnings(paper_projection)
+endif()
+
+# Each footpoint of a `vbic run` against the true mesh (Figs. 6 and 7 of tools/paper_figures.sh).
+if(TARGET vbic::scenario)
+  add_executable(run_footpoint_errors run_footpoint_errors.cpp)
+  target_link_libraries(run_footpoint_errors PRIVATE vbic::scenario vbic::io vbic::io_mesh)
+  vbic_set_warnings(run_footpoint_errors)
+endif()
+
+# tools/paper_figures.sh --quick end to end: the figures are written at their size and print
+# the runs' metrics (tests/tools/paper_figures_test.sh). The full script is a tool, not a test.
+if(VBIC_BUILD_TESTS AND TARGET vbic AND TARGET run_footpoint_errors)
+  add_test(NAME tools.paper_figures
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/paper_figures_test.sh ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE:vbic> $<TARGET_FILE:paper_projection> $<TARGET_FILE:run_footpoint_errors>)
+endif()
