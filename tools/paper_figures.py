@@ -288,8 +288,11 @@ def run_numbers(run, errors_csv):
 
 def projection_axes(ax, run, errors_csv, title):
     m, rows, ok, err, nerr = run_numbers(run, errors_csv)
-    dense = os.path.join(run, "dense.ply")
-    cloud = read_ply_xyz(dense if os.path.exists(dense) else os.path.join(run, "map.ply"))
+    # The planner projects onto the feature map (bundle-adjusted) and fills its holes from the
+    # dense stereo cloud (autonomy/plan_phase.cpp): both drawn, the map on top.
+    dense_path = os.path.join(run, "dense.ply")
+    fmap = read_ply_xyz(os.path.join(run, "map.ply"))
+    dense = read_ply_xyz(dense_path) if os.path.exists(dense_path) else np.zeros((0, 3))
     proj = rows_of(os.path.join(run, "projected.csv"))
     proj_ok = [r for r in proj if r["status"] == "ok"]
     des, pfoot = vec(proj, "des_"), vec(proj_ok, "foot_")
@@ -302,9 +305,13 @@ def projection_axes(ax, run, errors_csv, title):
     des = des + shift
     # The cloud near the curve: what the planner's projection saw.
     lo, hi = foot.min(axis=0) - 0.06, foot.max(axis=0) + 0.06
-    near = cloud[((cloud > lo) & (cloud < hi)).all(axis=1)]
-    near = subsample(near, 6000)
-    ax.scatter(*near.T, s=1.0, c="0.62", marker="o", linewidths=0, depthshade=False)
+    inside = lambda c: c[((c > lo) & (c < hi)).all(axis=1)]  # noqa: E731
+    near_dense, near_map = subsample(inside(dense), 4000), inside(fmap)
+    near = np.vstack([near_dense, near_map])
+    ax.scatter(*near_dense.T, s=0.8, c="0.75", marker="o", linewidths=0, depthshade=False,
+               label=f"dense cloud ({len(dense)} points; {m['planning']['from_dense']} footpoints from it)")
+    ax.scatter(*near_map.T, s=2.5, c="0.3", marker="o", linewidths=0, depthshade=False,
+               label=f"feature map, the planner's cloud ({len(fmap)} points)")
     ax.plot(*des.T, color="tab:green", lw=1.5, label="desired curve γ_d (its plane moved to 8 cm before the surface)")
     for k in range(0, len(proj), max(1, len(proj) // 10)):
         r = proj[k]
@@ -349,7 +356,7 @@ def fig6(run, errors_csv, out):
     ax.set_title("(a) the robot and the target in the simulator (third-person render)", fontsize=10)
     ax3 = fig.add_subplot(1, 2, 2, projection="3d")
     m0, _, ok0, err0, nerr0 = run_numbers(run, errors_csv)
-    title = (f"(b) the plan on the dense cloud: {len(ok0)} footpoints, RMS {np.sqrt(np.mean(err0 ** 2)):.2f} mm "
+    title = (f"(b) the plan: {len(ok0)} footpoints, RMS {np.sqrt(np.mean(err0 ** 2)):.2f} mm "
              f"from the true surface, normals {np.mean(nerr0):.2f}°")
     sc, m, ok, err, nerr = projection_axes(ax3, run, errors_csv, title)
     fig.colorbar(sc, ax=ax3, shrink=0.6, label="footpoint distance to the true surface (mm)")
@@ -422,14 +429,15 @@ def fig8(out, runs):
         shown.append({"name": name, "frames": len(t_est), "ate_mm": ate * 1e3, "max_err_mm": float(err.max()) * 1e3,
                       "rms_per_axis_mm": per_axis, "metrics_ate_mm": m["mapping"]["ate_rmse_m"] * 1e3,
                       "scan_s": float(t_est[-1] - t_est[0]) if len(t_est) else 0.0})
-    note = ("Fig. 8: estimated vs true camera position in vbic's default conditions (the simulated stereo camera, "
-            "the autonomous scan of the scenario, vbic's feature mapper registered to the world by the first camera). "
-            "The paper's conditions (a RealSense D435 RGB-D camera with its depth noise, a manual flight of about "
-            "200 s, ORB-SLAM2, an error of about 10 cm mostly in z) need sensor models vbic does not have yet: "
-            "they are not drawn.")
+    note = ("Fig. 8: estimated vs true camera position in vbic's default conditions (the simulated, noise-free "
+            "stereo camera, the scenario's autonomous scan, vbic's feature mapper registered to the world at the "
+            "first camera). The paper's conditions (a real D435 with lens distortion, calibration errors, motion "
+            "blur and auto-exposure, a manual flight of about 200 s, ORB-SLAM2; about 10 cm of error, mostly in z) "
+            "need sensor models vbic does not have yet (issue 19, section 2): they are not drawn.")
     import textwrap
-    fig.suptitle("\n".join(textwrap.wrap(note, 95 * len(runs))), fontsize=9)
-    fig.tight_layout(rect=(0, 0, 1, 0.9))
+    lines = textwrap.wrap(note, 95 * len(runs))
+    fig.suptitle("\n".join(lines), fontsize=9)
+    fig.tight_layout()  # makes room for the suptitle itself
     tmp = os.path.join(os.path.dirname(os.path.abspath(out)), "." + os.path.basename(out) + ".tmp.png")
     fig.savefig(tmp, dpi=DPI)
     os.replace(tmp, out)
