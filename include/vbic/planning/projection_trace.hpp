@@ -39,7 +39,8 @@ struct DirectedProjectionTrace {
     double distance_limit_m = 0;
     double epsilon_m = 0;  ///< the stopping threshold ε of line 11
     /// The iteration's last: it stopped on line 11 (|ξ_test − ξ_proj| ≤ ε or α_max = 1) or
-    /// because the cuts would leave fewer than min_points.
+    /// because the cuts would leave fewer than min_points (the set then stays as it was). No
+    /// iteration is last when the loop ran out at j_max (status no_convergence).
     bool last = false;
   };
 
@@ -48,7 +49,8 @@ struct DirectedProjectionTrace {
   double cylinder_radius_m = 0;  ///< ρ_cyl
   /// The selection cylinder held no point (or the method is dp_full): C_k started as the whole cloud.
   bool whole_cloud = false;
-  /// C_k at j = 1 (the points inside the selection cylinder), ascending by the index's order.
+  /// C_k at j = 1: the points inside the selection cylinder (or the whole cloud), in the order
+  /// the projector's spatial index holds them.
   std::vector<Point> points;
   std::vector<Iteration> iterations;
 };
