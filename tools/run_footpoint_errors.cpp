@@ -9,9 +9,9 @@
 // Prints the RMS distance and the mean normal error over the ok footpoints; they equal
 // metrics.json's planning.footpoint_rmse_m and normal_mean_err_deg up to the PLY's float
 // rounding (tests/tools/paper_figures_test.sh checks it).
-#include "vbic/io/scenario_file.hpp"
 #include "vbic/io/triangle_mesh.hpp"
 #include "vbic/scenario/mesh_ground_truth.hpp"
+#include "vbic/scenario/scenario_file.hpp"
 
 #include <Eigen/Core>
 
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const io::ScenarioFile sc = io::load_scenario_file(argv[1]);
+    const scenario::ScenarioFile sc = scenario::load_scenario_file(argv[1]);
     const scenario::MeshGroundTruth truth(io::load_mesh(sc.target.mesh), sc.target.X_WT);
     const std::vector<PlyFootpoint> fps = read_footpoints(std::string(argv[2]) + "/footpoints.ply");
     std::ofstream csv(argv[3]);
