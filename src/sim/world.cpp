@@ -120,7 +120,14 @@ struct World::Impl {
   WorldParams params;
   Eigen::Matrix<double, 6, Eigen::Dynamic> M;
   SoftConstraint softness;
-  double motor_blend = 1.0;  // exact first-order step: 1 − exp(−h/τ)
+  Eigen::VectorXd motor_blend;  // per rotor, exact first-order step: 1 − exp(−h/τ)
+  // The build flown (WorldParams::plant): its mass, inertia about its centre of mass C, C in B
+  // (the ODE body is C, with B's axes), the motors' limits and slew per step, the thrust scales.
+  bool exact = true;
+  double mass_kg = 0;
+  Eigen::Matrix3d inertia_B = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d p_BC = Eigen::Vector3d::Zero();
+  double min_state_N = 0, max_state_N = 0, max_step_N = 0;
 
   dWorldID world = nullptr;
   dBodyID body = nullptr;
@@ -152,6 +159,10 @@ struct World::Impl {
     if (world) dWorldDestroy(world);  // destroys the bodies too
   }
 
+  // B's pose and twist from the ODE body's (C's), and back.
+  [[nodiscard]] geometry::Posed X_WB() const;
+  void set_pose_B(const geometry::Posed& X_WB);
+  void set_twist_B(const geometry::Twistd& V_B);
   void apply_forces();
   void make_contact();
   [[nodiscard]] Eigen::Vector3d predicted_slip(const Eigen::Vector3d& p_W, const Eigen::Vector3d& n_W, dBodyID target_body) const;
@@ -163,18 +174,46 @@ World::World(const robot::MultirotorDescription& robot, const WorldParams& param
   params.validate();
   // The drag is a force from the velocity at the start of the step: beyond d h = m it reverses
   // the velocity within one step, and the step after grows it (a numerical blow-up, not drag).
-  if (!(params.linear_drag_N_s_per_m * params.step_s < robot.mass_kg)) {
+  params.plant.validate(robot);
+  const PlantDeviation& plant = params.plant;
+  const double mass_kg = plant.exact() ? robot.mass_kg : robot.mass_kg * plant.mass_scale;
+  if (!(params.linear_drag_N_s_per_m * params.step_s < mass_kg)) {
     throw std::invalid_argument("WorldParams: linear_drag_N_s_per_m " + std::to_string(params.linear_drag_N_s_per_m) +
                                 " times step_s " + std::to_string(params.step_s) + " must stay below the mass " +
-                                std::to_string(robot.mass_kg) + " kg (the step would reverse the velocity)");
+                                std::to_string(mass_kg) + " kg (the step would reverse the velocity)");
   }
   init_ode_once();
   Impl& s = *impl_;
   s.robot = robot;
   s.params = params;
-  s.M = robot::wrench_map(robot);
+  s.exact = plant.exact();
+  s.mass_kg = mass_kg;
+  s.inertia_B = robot.inertia_B;
+  s.min_state_N = robot.min_thrust_N;
+  s.max_state_N = robot.max_thrust_N;
+  const auto n = static_cast<Eigen::Index>(robot.rotors.size());
+  s.motor_blend = Eigen::VectorXd::Ones(n);
+  if (s.exact) {
+    s.M = robot::wrench_map(robot);
+    if (robot.motor_time_constant_s > 0) {
+      s.motor_blend.setConstant(1.0 - std::exp(-params.step_s / robot.motor_time_constant_s));
+    }
+  } else {
+    // J_true = S^½ J S^½: each principal moment scaled, the matrix still positive definite.
+    const Eigen::Vector3d root = plant.inertia_scale.cwiseSqrt();
+    s.inertia_B = root.asDiagonal() * robot.inertia_B * root.asDiagonal();
+    s.p_BC = plant.com_offset_B;
+    s.M = sim::true_wrench_map(robot, plant);
+    s.min_state_N = std::max(robot.min_thrust_N, plant.idle_thrust_N);
+    if (plant.max_thrust_N > 0) s.max_state_N = std::min(robot.max_thrust_N, plant.max_thrust_N);
+    s.max_step_N = plant.max_thrust_rate_N_per_s * params.step_s;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double scale = plant.rotors.empty() ? 1.0 : plant.rotors[static_cast<std::size_t>(i)].time_constant_scale;
+      const double tau = robot.motor_time_constant_s * scale;
+      if (tau > 0) s.motor_blend[i] = 1.0 - std::exp(-params.step_s / tau);
+    }
+  }
   s.softness = soft_constraint(params.contact, params.step_s);
-  if (robot.motor_time_constant_s > 0) s.motor_blend = 1.0 - std::exp(-params.step_s / robot.motor_time_constant_s);
   s.rng.seed(params.wind.seed);
 
   s.world = dWorldCreate();
@@ -182,16 +221,15 @@ World::World(const robot::MultirotorDescription& robot, const WorldParams& param
   s.contact_joints = dJointGroupCreate(0);
   s.body = dBodyCreate(s.world);
   dMass mass;
-  const Eigen::Matrix3d& J = robot.inertia_B;
-  dMassSetParameters(&mass, robot.mass_kg, 0, 0, 0, J(0, 0), J(1, 1), J(2, 2), J(0, 1), J(0, 2), J(1, 2));
+  const Eigen::Matrix3d& J = s.inertia_B;
+  dMassSetParameters(&mass, s.mass_kg, 0, 0, 0, J(0, 0), J(1, 1), J(2, 2), J(0, 1), J(0, 2), J(1, 2));
   dBodySetMass(s.body, &mass);
   dBodySetFiniteRotationMode(s.body, 1);  // exact exp(ω h) orientation update
   s.tip = dCreateSphere(nullptr, robot.tool.tip_radius_m);
   dGeomSetBody(s.tip, s.body);
-  const Eigen::Vector3d c = robot.tool.p_B_tip_centre();
+  const Eigen::Vector3d c = s.exact ? robot.tool.p_B_tip_centre() : Eigen::Vector3d(robot.tool.p_B_tip_centre() - s.p_BC);
   dGeomSetOffsetPosition(s.tip, c.x(), c.y(), c.z());
 
-  const auto n = static_cast<Eigen::Index>(robot.rotors.size());
   s.thrusts = Eigen::VectorXd::Zero(n);
   s.commands = Eigen::VectorXd::Zero(n);
 }
@@ -262,8 +300,8 @@ void World::reset_robot(const BodyState& state, const Eigen::VectorXd& thrusts_N
   command_thrusts(thrusts_N);
   Impl& s = *impl_;
   s.thrusts = s.commands;
-  set_body_pose(s.body, state.X_WB);
-  set_body_twist(s.body, state.V_B);
+  s.set_pose_B(state.X_WB);
+  s.set_twist_B(state.V_B);
   dBodySetForce(s.body, 0, 0, 0);
   dBodySetTorque(s.body, 0, 0, 0);
 }
@@ -275,7 +313,7 @@ void World::command_thrusts(const Eigen::VectorXd& thrusts_N) {
                                 " thrusts, got " + std::to_string(thrusts_N.size()));
   }
   if (!thrusts_N.allFinite()) throw std::invalid_argument("World::command_thrusts: thrusts must be finite");
-  s.commands = thrusts_N.cwiseMax(s.robot.min_thrust_N).cwiseMin(s.robot.max_thrust_N);
+  s.commands = thrusts_N.cwiseMax(s.min_state_N).cwiseMin(s.max_state_N);
 }
 
 void World::set_disturbance_W(const geometry::Wrenchd& W_W) {
@@ -283,6 +321,26 @@ void World::set_disturbance_W(const geometry::Wrenchd& W_W) {
     throw std::invalid_argument("World::set_disturbance_W: wrench must be finite, at most 1e6 N and N·m per axis");
   }
   impl_->disturbance_W = W_W;
+}
+
+geometry::Posed World::Impl::X_WB() const {
+  const Eigen::Matrix3d R_WB = rotation_of(body);
+  const Eigen::Vector3d p_WC = to_eigen(dBodyGetPosition(body));
+  return geometry::make_pose(R_WB, exact ? p_WC : Eigen::Vector3d(p_WC - R_WB * p_BC));
+}
+
+void World::Impl::set_pose_B(const geometry::Posed& X_WB) {
+  if (exact) return set_body_pose(body, X_WB);
+  geometry::Posed X_WC = X_WB;
+  X_WC.translation() += X_WB.linear() * p_BC;
+  set_body_pose(body, X_WC);
+}
+
+void World::Impl::set_twist_B(const geometry::Twistd& V_B) {
+  if (exact) return set_body_twist(body, V_B);
+  geometry::Twistd V_C = V_B;  // C moves with v_B + ω × p_BC, in the same axes
+  V_C.tail<3>() += V_B.head<3>().cross(p_BC);
+  set_body_twist(body, V_C);
 }
 
 void World::Impl::apply_forces() {
@@ -312,9 +370,9 @@ Eigen::Vector3d World::Impl::predicted_slip(const Eigen::Vector3d& p_W, const Ei
   const Eigen::Matrix3d R_WB = rotation_of(body);
   const Eigen::Vector3d w_W = to_eigen(dBodyGetAngularVel(body));
   const Eigen::Vector3d r_W = p_W - to_eigen(dBodyGetPosition(body));
-  const Eigen::Matrix3d J_W = R_WB * robot.inertia_B * R_WB.transpose();
+  const Eigen::Matrix3d J_W = R_WB * inertia_B * R_WB.transpose();
   const Eigen::Vector3d a_com =
-      to_eigen(dBodyGetForce(body)) / robot.mass_kg - Eigen::Vector3d(0, 0, params.gravity_mps2);
+      to_eigen(dBodyGetForce(body)) / mass_kg - Eigen::Vector3d(0, 0, params.gravity_mps2);
   const Eigen::Vector3d alpha_W = J_W.ldlt().solve(to_eigen(dBodyGetTorque(body)) - w_W.cross(J_W * w_W));
   const Eigen::Vector3d a_point = a_com + alpha_W.cross(r_W) + w_W.cross(w_W.cross(r_W));
   const Eigen::Vector3d v_rel =
@@ -405,15 +463,17 @@ void World::step() {
   s.environment_work_J += 0.5 * s.params.step_s * work;
   if (s.contact.in_contact) {
     const Eigen::Vector3d f_W = to_eigen(s.feedback.f1);  // on the robot, through the contact point
-    const Eigen::Matrix3d R_WB = rotation_of(s.body);
-    const Eigen::Vector3d p_WB = to_eigen(dBodyGetPosition(s.body));
-    const geometry::Posed X_WE = geometry::make_pose(R_WB, p_WB) * s.robot.tool.X_BE;
+    const geometry::Posed X_WE = s.X_WB() * s.robot.tool.X_BE;
     const Eigen::Matrix3d R_EW = X_WE.linear().transpose();
     s.contact.f_W = f_W;
     s.contact.W_E << R_EW * (s.contact.p_W - X_WE.translation()).cross(f_W), R_EW * f_W;
   }
   dJointGroupEmpty(s.contact_joints);
-  s.thrusts += s.motor_blend * (s.commands - s.thrusts);  // the motors lag behind their commands
+  if (s.max_step_N > 0) {  // the motors lag behind their commands, at most so fast
+    s.thrusts += s.motor_blend.cwiseProduct(s.commands - s.thrusts).cwiseMax(-s.max_step_N).cwiseMin(s.max_step_N);
+  } else {
+    s.thrusts += s.motor_blend.cwiseProduct(s.commands - s.thrusts);
+  }
   ++s.steps;
 }
 
@@ -424,9 +484,10 @@ BodyState World::body_state() const {
   const Impl& s = *impl_;
   BodyState state;
   const Eigen::Matrix3d R_WB = rotation_of(s.body);
-  state.X_WB = geometry::make_pose(R_WB, to_eigen(dBodyGetPosition(s.body)));
+  state.X_WB = s.X_WB();
   state.V_B << R_WB.transpose() * to_eigen(dBodyGetAngularVel(s.body)),
       R_WB.transpose() * to_eigen(dBodyGetLinearVel(s.body));
+  if (!s.exact) state.V_B.tail<3>() -= state.V_B.head<3>().cross(s.p_BC);  // B moves with v_C − ω × p_BC
   return state;
 }
 
@@ -434,18 +495,23 @@ const Eigen::VectorXd& World::rotor_thrusts_N() const { return impl_->thrusts; }
 geometry::Wrenchd World::rotor_wrench_B() const { return impl_->rotor_wrench; }
 const ContactReading& World::contact() const { return impl_->contact; }
 const robot::MultirotorDescription& World::robot() const { return impl_->robot; }
+const PlantDeviation& World::plant() const { return impl_->params.plant; }
+double World::true_mass_kg() const { return impl_->mass_kg; }
+const Eigen::Matrix3d& World::true_inertia_B() const { return impl_->inertia_B; }
+const Eigen::Matrix<double, 6, Eigen::Dynamic>& World::true_wrench_map() const { return impl_->M; }
 
 double World::kinetic_energy_J() const {
-  const BodyState state = body_state();
-  const Eigen::Vector3d w = state.V_B.head<3>();
-  const Eigen::Vector3d v = state.V_B.tail<3>();
-  return 0.5 * impl_->robot.mass_kg * v.squaredNorm() + 0.5 * w.dot(impl_->robot.inertia_B * w);
+  const Impl& s = *impl_;
+  const Eigen::Matrix3d R_WB = rotation_of(s.body);
+  const Eigen::Vector3d w = R_WB.transpose() * to_eigen(dBodyGetAngularVel(s.body));
+  const Eigen::Vector3d v = R_WB.transpose() * to_eigen(dBodyGetLinearVel(s.body));  // of the centre of mass
+  return 0.5 * s.mass_kg * v.squaredNorm() + 0.5 * w.dot(s.inertia_B * w);
 }
 
 double World::environment_work_J() const { return impl_->environment_work_J; }
 
 double World::potential_energy_J() const {
-  return impl_->robot.mass_kg * impl_->params.gravity_mps2 * to_eigen(dBodyGetPosition(impl_->body)).z();
+  return impl_->mass_kg * impl_->params.gravity_mps2 * to_eigen(dBodyGetPosition(impl_->body)).z();
 }
 
 }  // namespace vbic::sim

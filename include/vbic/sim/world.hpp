@@ -10,6 +10,13 @@
 /// gusts (an Ornstein–Uhlenbeck force, seeded) act at the centre of mass. Rotor gyroscopic
 /// effects and blade flapping are not modelled.
 ///
+/// The build and its description. WorldParams::plant says how the simulated build differs
+/// from the description (plant_deviation.hpp: mass, inertia, centre of mass, each rotor's
+/// placement, thrust, drag and lag, idle thrust, top speed and slew); the world flies the
+/// deviated build, while robot() stays the description, the model the controller is given.
+/// Poses and twists are B's (the frame the description, the markers, the camera and the tool
+/// are fixed to), wherever the true centre of mass sits. The default is the description itself.
+///
 /// Contact. Only the tool tip (a sphere, robot::RigidTool) collides, against the targets'
 /// triangle meshes, as a spring–damper with Coulomb friction in physical units (contact_model.hpp).
 /// The deepest contact per step is kept, so the stiffness does not add up over a mesh's
@@ -24,6 +31,7 @@
 #include "vbic/robot/multirotor.hpp"
 #include "vbic/sim/body_state.hpp"
 #include "vbic/sim/contact_model.hpp"
+#include "vbic/sim/plant_deviation.hpp"
 
 #include <Eigen/Core>
 
@@ -45,6 +53,9 @@ struct WorldParams {
   ContactParameters contact;
   double linear_drag_N_s_per_m = 0.0;  ///< body drag force −d v_W at the centre of mass
   WindParams wind;
+  /// How the simulated build differs from the description (default: not at all). Checked
+  /// against the description by World's constructor.
+  PlantDeviation plant;
 
   /// Throws std::invalid_argument naming the first bad value (forces are bounded by 1e6 N).
   void validate() const;
@@ -64,8 +75,9 @@ struct ContactReading {
 
 class World {
  public:
-  /// Throws std::invalid_argument for an invalid description or parameters, or a drag so strong
-  /// that one step reverses the velocity (linear_drag_N_s_per_m · step_s >= mass_kg).
+  /// Throws std::invalid_argument for an invalid description or parameters, a plant deviation
+  /// PlantDeviation::validate rejects for it, or a drag so strong that one step reverses the
+  /// velocity (linear_drag_N_s_per_m · step_s >= the true mass).
   ///
   /// The simulable range: positions within ±1e6 m (geometry::kMaxCoordinate_m), |v| <= 1e4 m/s,
   /// |ω| <= 1e4 rad/s, forces and torques from outside at most 1e6 N (N·m) per axis. Arguments
@@ -94,7 +106,8 @@ class World {
   /// Throws std::invalid_argument for a state that is not finite or beyond the simulable range,
   /// or thrusts as command_thrusts() does.
   void reset_robot(const BodyState& state, const Eigen::VectorXd& thrusts_N);
-  /// Rotor thrust commands (N), clamped to the limits; the motors follow with their lag.
+  /// Rotor thrust commands (N), clamped to the limits (the description's, or the plant's idle
+  /// thrust and top speed); the motors follow with their lag and slew.
   /// Throws for a wrong size or non-finite values.
   void command_thrusts(const Eigen::VectorXd& thrusts_N);
   /// An extra wrench on the body (in W, about the centre of mass), e.g. a test disturbance.
@@ -108,11 +121,22 @@ class World {
   [[nodiscard]] double time_s() const;
   [[nodiscard]] double step_s() const;
   [[nodiscard]] BodyState body_state() const;
-  [[nodiscard]] const Eigen::VectorXd& rotor_thrusts_N() const;  ///< the motors' actual thrusts
-  [[nodiscard]] geometry::Wrenchd rotor_wrench_B() const;        ///< M λ applied in the last step
+  /// The motors' states λ in commanded newtons (the thrust the controller would get for them;
+  /// the true thrust is each rotor's thrust_scale times this: the same for the exact plant).
+  [[nodiscard]] const Eigen::VectorXd& rotor_thrusts_N() const;
+  /// M_true λ applied in the last step: about the true centre of mass, in B's axes.
+  [[nodiscard]] geometry::Wrenchd rotor_wrench_B() const;
   [[nodiscard]] const ContactReading& contact() const;           ///< from the last step
+  /// The description: the model the controller keeps, not the build that flies.
   [[nodiscard]] const robot::MultirotorDescription& robot() const;
-  /// Kinetic energy of the vehicle (J) and its potential energy m g z (J).
+  /// How the build flown differs from robot() (WorldParams::plant), and its true mass (kg),
+  /// inertia about its true centre of mass (kg·m², in B) and body-wrench map (true_wrench_map).
+  [[nodiscard]] const PlantDeviation& plant() const;
+  [[nodiscard]] double true_mass_kg() const;
+  [[nodiscard]] const Eigen::Matrix3d& true_inertia_B() const;
+  [[nodiscard]] const Eigen::Matrix<double, 6, Eigen::Dynamic>& true_wrench_map() const;
+  /// Kinetic energy of the vehicle (J) and its potential energy m g z (J), of the true build
+  /// (its mass, inertia and centre of mass).
   [[nodiscard]] double kinetic_energy_J() const;
   [[nodiscard]] double potential_energy_J() const;
   /// Work (J) the environment has done on the vehicle since the start: the contact at the tool,
