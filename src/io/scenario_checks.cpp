@@ -113,6 +113,20 @@ class ScenarioChecker {
       fail("noise.vision_latency_s", "expected at most " + shortest(kMaxVisionLatency_s) + " s");
     }
 
+    choice("plant.preset", s.plant.preset, kPlantPresets);
+    ranged("plant.mass_error", s.plant.mass_error, kPlantRelative);
+    ranged("plant.inertia_error", s.plant.inertia_error, kPlantRelative);
+    ranged("plant.com_offset_m", s.plant.com_offset_m, kPlantOffset);
+    ranged("plant.rotor_tilt_deg", s.plant.rotor_tilt_deg, kPlantTilt);
+    ranged("plant.rotor_position_m", s.plant.rotor_position_m, kPlantOffset);
+    ranged("plant.thrust_coefficient_error", s.plant.thrust_coefficient_error, kPlantRelative);
+    ranged("plant.drag_coefficient_error", s.plant.drag_coefficient_error, kPlantRelative);
+    ranged("plant.motor_time_constant_error", s.plant.motor_time_constant_error, kPlantRelative);
+    ranged("plant.idle_thrust_N", s.plant.idle_thrust_N, kPlantThrust);
+    ranged("plant.max_thrust_N", s.plant.max_thrust_N, kPlantThrust);
+    ranged("plant.max_thrust_rate_N_per_s", s.plant.max_thrust_rate_N_per_s, kPlantThrustRate);
+    if (const auto problem = plant_problem(s)) fail(problem->key, problem->message);
+
     if (const auto problem = flight_problem(s)) fail(problem->key, problem->message);
     if (const auto problem = curve_problem(s)) fail(problem->key, problem->message);
   }

@@ -25,6 +25,24 @@ ScenarioFile::Camera::Camera() {
   X_BC.translation() = Eigen::Vector3d(0.15, 0.0, 0.08);
 }
 
+ScenarioFile::Plant ScenarioFile::Plant::realistic() {
+  // A carbon-frame hexarotor of the paper's size, weighed and measured with care (docs/scenario.md).
+  Plant p;
+  p.preset = "realistic";
+  p.mass_error = 0.05;
+  p.inertia_error = 0.05;
+  p.com_offset_m = 0.01;
+  p.rotor_tilt_deg = 1.0;
+  p.rotor_position_m = 0.003;
+  p.thrust_coefficient_error = 0.05;
+  p.drag_coefficient_error = 0.05;
+  p.motor_time_constant_error = 0.2;
+  p.idle_thrust_N = 0.5;
+  p.max_thrust_N = 12.0;
+  p.max_thrust_rate_N_per_s = 200.0;
+  return p;
+}
+
 namespace {
 
 using namespace detail;
@@ -204,10 +222,31 @@ class ScenarioParser : public detail::YamlReader {
     positive(node, "bridge_gaps_m", c.bridge_gaps_m, true);
   }
 
+  void plant(const YAML::Node& node, ScenarioFile::Plant& p) const {
+    check_map(node, "plant", {"preset", "mass_error", "inertia_error", "com_offset_m", "rotor_tilt_deg", "rotor_position_m",
+                              "thrust_coefficient_error", "drag_coefficient_error", "motor_time_constant_error",
+                              "idle_thrust_N", "max_thrust_N", "max_thrust_rate_N_per_s"});
+    std::string preset = p.preset;
+    choice(node, "preset", preset, kPlantPresets);
+    if (preset == "realistic") p = ScenarioFile::Plant::realistic();  // the keys below override its values
+    p.preset = preset;
+    ranged(node, "mass_error", p.mass_error, kPlantRelative);
+    ranged(node, "inertia_error", p.inertia_error, kPlantRelative);
+    ranged(node, "com_offset_m", p.com_offset_m, kPlantOffset);
+    ranged(node, "rotor_tilt_deg", p.rotor_tilt_deg, kPlantTilt);
+    ranged(node, "rotor_position_m", p.rotor_position_m, kPlantOffset);
+    ranged(node, "thrust_coefficient_error", p.thrust_coefficient_error, kPlantRelative);
+    ranged(node, "drag_coefficient_error", p.drag_coefficient_error, kPlantRelative);
+    ranged(node, "motor_time_constant_error", p.motor_time_constant_error, kPlantRelative);
+    ranged(node, "idle_thrust_N", p.idle_thrust_N, kPlantThrust);
+    ranged(node, "max_thrust_N", p.max_thrust_N, kPlantThrust);
+    ranged(node, "max_thrust_rate_N_per_s", p.max_thrust_rate_N_per_s, kPlantThrustRate);
+  }
+
   ScenarioFile scenario(const YAML::Node& root) const {
     if (!root.IsMap()) fail(root, "expected a map at the top level");
     check_map(root, "the scenario", {"description", "seed", "target", "robot", "gains", "camera", "scan", "mapping",
-                                     "curve", "force", "timing", "state_source", "noise"});
+                                     "curve", "force", "timing", "state_source", "noise", "plant"});
     ScenarioFile s;
     s.path = path();
     if (const YAML::Node d = root["description"]) s.description = text(d, "description");
@@ -264,9 +303,15 @@ class ScenarioParser : public detail::YamlReader {
         fail(n["vision_latency_s"], "'vision_latency_s': expected at most " + shortest(kMaxVisionLatency_s) + " s");
       }
     }
+    if (const YAML::Node n = root["plant"]) plant(n, s.plant);
     // What is derived from several keys, before anything flies (flight_problem, curve_problem),
     // reported at the key it is most about.
     const YAML::Node robot = root["robot"], scan = root["scan"], curve = root["curve"];
+    if (const auto problem = plant_problem(s)) {
+      const YAML::Node p = root["plant"];
+      const std::string key = problem->key.substr(problem->key.find('.') + 1);
+      fail(p && p[key] ? p[key] : (p ? p : root), problem->message);
+    }
     if (const auto problem = flight_problem(s)) {
       const YAML::Node at = problem->key == "robot.start_position"
                                 ? (robot && robot["start_position"] ? robot["start_position"] : root["target"])

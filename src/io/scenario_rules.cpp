@@ -5,6 +5,7 @@
 #include "vbic/planning/curve_sampling.hpp"
 #include "vbic/planning/curve_spec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -26,6 +27,15 @@ std::string vector_text(const Eigen::Vector3d& v) {
 
 // What is derived from several keys, before anything flies: the start outside the box's
 // footprint (plan_scan's condition), and a take-off and scan that end in reasonable time.
+std::optional<Problem> plant_problem(const ScenarioFile& s) {
+  const double top = s.plant.max_thrust_N > 0 ? std::min(s.plant.max_thrust_N, s.robot.max_thrust_N) : s.robot.max_thrust_N;
+  if (!(s.plant.idle_thrust_N < top)) {
+    return Problem{"plant.idle_thrust_N", "'idle_thrust_N' " + shortest(s.plant.idle_thrust_N) +
+                                              " N: expected below the top speed's thrust " + shortest(top) + " N"};
+  }
+  return std::nullopt;
+}
+
 std::optional<Problem> flight_problem(const ScenarioFile& s) {
   const Eigen::Vector2d to_start = (s.robot.start_position_W - s.target.box_centre_W).head<2>();
   const double half_footprint = 0.5 * s.target.box_size.head<2>().norm();

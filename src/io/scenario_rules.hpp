@@ -39,6 +39,11 @@ constexpr Range kForceRise{0.05, 30, "s"};
 constexpr Range kForceFeedbackBandwidth{0.01, 20, "Hz"};  // control::ForceFeedbackParams; the contact mode is ~10 Hz
 constexpr Range kForceSensorNoise{0, 100, "N"};            // sim::ForceSensorParams
 constexpr Range kForceSensorBandwidth{0, 1e5, "Hz"};
+constexpr Range kPlantRelative{0, 0.5, "(a fraction)"};       // sim::PlantTolerances' relative errors
+constexpr Range kPlantOffset{0, 0.1, "m"};
+constexpr Range kPlantTilt{0, 10, "deg"};
+constexpr Range kPlantThrust{0, 1e6, "N"};
+constexpr Range kPlantThrustRate{0, 1e9, "N/s"};
 struct WholeRange {
   int lo, hi;
 };
@@ -58,6 +63,7 @@ using Names = std::span<const char* const>;
 inline constexpr std::array<const char*, 2> kCameraModes{"stereo", "rgbd"};
 inline constexpr std::array<const char*, 2> kRenderers{"osmesa", "egl"};
 inline constexpr std::array<const char*, 2> kStateSources{"mocap", "visual"};
+inline constexpr std::array<const char*, 2> kPlantPresets{"exact", "realistic"};
 
 /// The shortest text of a number, and of a vector, for messages.
 [[nodiscard]] std::string shortest(double v);
@@ -75,5 +81,7 @@ struct Problem {
 /// The curve, its plane and what is drawn in the world, through planning's own parsers (a polyline
 /// file is read): an error found only in the plan phase would come after the whole scan.
 [[nodiscard]] std::optional<Problem> curve_problem(const ScenarioFile& s);
+/// The plant's idle thrust below its top speed (and the robot's max_thrust_N).
+[[nodiscard]] std::optional<Problem> plant_problem(const ScenarioFile& s);
 
 }  // namespace vbic::io::detail

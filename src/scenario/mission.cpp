@@ -5,6 +5,7 @@
 
 #include "vbic/io/triangle_mesh.hpp"
 #include "vbic/render/renderer_backend.hpp"
+#include "vbic/scenario/plant_deviation.hpp"
 
 #include <Eigen/Geometry>
 
@@ -108,6 +109,8 @@ MissionRun::MissionRun(const io::ScenarioFile& sc, const MissionOptions& options
   world.wind.gust_force_std_N = sc.noise.wind_gust_N;
   world.wind.seed = sc.seed;
   world.gravity_mps2 = params_.gravity_mps2;
+  // The build flown differs from robot_, the description the robot's code keeps (`plant:` keys).
+  world.plant = draw_plant(sc, robot_);
   world_ = std::make_unique<sim::World>(robot_, world);
   world_->add_target(mesh_, sc.target.X_WT);
 
@@ -198,7 +201,7 @@ MissionResult MissionRun::run() {
   third_person_view(X_WB_shown);
   write_log_csv(options_.out_dir / "log.csv", log_);
   loop_->finish_recording();
-  write_metrics_json(options_.out_dir / "metrics.json", result_, sc_);
+  write_metrics_json(options_.out_dir / "metrics.json", result_, sc_, world_->plant());
   return result_;
 }
 

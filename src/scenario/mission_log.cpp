@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ostream>
+#include <sstream>
 
 namespace vbic::scenario::detail {
 namespace {
@@ -73,7 +74,39 @@ void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>&
   });
 }
 
-void write_metrics_json(const std::filesystem::path& path, const MissionResult& r, const io::ScenarioFile& scenario) {
+namespace {
+
+// The build drawn (metrics.json's `plant`), per rotor in order.
+void write_plant(std::ostream& out, const io::ScenarioFile& scenario, const sim::PlantDeviation& d) {
+  // Through a stream (not "[" + std::string: GCC 12 warns falsely of an overlap there).
+  auto list = [&](auto&& value) {
+    std::ostringstream text;
+    text << '[';
+    for (std::size_t i = 0; i < d.rotors.size(); ++i) text << (i ? ", " : "") << num(value(d.rotors[i]));
+    text << ']';
+    return text.str();
+  };
+  auto vec = [](const Eigen::Vector3d& v) {
+    std::ostringstream text;
+    text << '[' << num(v.x()) << ", " << num(v.y()) << ", " << num(v.z()) << ']';
+    return text.str();
+  };
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  out << "  \"plant\": {\"preset\": " << json_string(scenario.plant.preset) << ", \"mass_scale\": " << num(d.mass_scale)
+      << ", \"inertia_scale\": " << vec(d.inertia_scale) << ", \"com_offset_m\": " << vec(d.com_offset_B)
+      << ", \"rotor_tilt_deg\": " << list([&](const sim::RotorDeviation& r) { return r.tilt_B.norm() * kDeg; })
+      << ", \"rotor_offset_m\": " << list([](const sim::RotorDeviation& r) { return r.p_offset_B.norm(); })
+      << ", \"thrust_scale\": " << list([](const sim::RotorDeviation& r) { return r.thrust_scale; })
+      << ", \"drag_scale\": " << list([](const sim::RotorDeviation& r) { return r.drag_scale; })
+      << ", \"time_constant_scale\": " << list([](const sim::RotorDeviation& r) { return r.time_constant_scale; })
+      << ", \"idle_thrust_N\": " << num(d.idle_thrust_N) << ", \"max_thrust_N\": " << num(d.max_thrust_N)
+      << ", \"max_thrust_rate_N_per_s\": " << num(d.max_thrust_rate_N_per_s) << "},\n";
+}
+
+}  // namespace
+
+void write_metrics_json(const std::filesystem::path& path, const MissionResult& r, const io::ScenarioFile& scenario,
+                        const sim::PlantDeviation& plant) {
   const MissionMetrics& m = r.metrics;
   io::write_file_atomically(path, [&](std::ostream& out) {
     out << "{\n  \"status\": " << json_string(r.status) << ",\n  \"message\": " << json_string(r.message)
@@ -103,6 +136,7 @@ void write_metrics_json(const std::filesystem::path& path, const MissionResult& 
         << ", \"energy_balance_drift_J\": " << num(m.energy_balance_drift_J) << "},\n";
     out << "  \"state\": {\"position_rmse_m\": " << num(m.state_position_rmse_m) << ", \"attitude_rmse_deg\": "
         << num(m.state_attitude_rmse_deg) << ", \"camera_frames\": " << m.camera_frames << "},\n";
+    if (!plant.exact()) write_plant(out, scenario, plant);
     out << "  \"timing\": {\"wall_s\": " << num(m.wall_s) << ", \"sim_s\": " << num(m.sim_s) << "}\n}\n";
   });
 }

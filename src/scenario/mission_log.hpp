@@ -5,6 +5,7 @@
 #include "vbic/perception/feature_mapper.hpp"
 #include "vbic/scenario/flight_loop.hpp"
 #include "vbic/scenario/mission.hpp"
+#include "vbic/sim/plant_deviation.hpp"
 
 #include <filesystem>
 #include <string>
@@ -29,7 +30,9 @@ struct CameraRecord {
 
 /// log.csv: one row per control tick.
 void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>& rows);
-/// metrics.json: status, phases and metrics.
-void write_metrics_json(const std::filesystem::path& path, const MissionResult& result, const io::ScenarioFile& scenario);
+/// metrics.json: status, phases and metrics; with a plant that is not exact, the build drawn
+/// (`plant`: its scales, offsets and limits; absent for the exact plant).
+void write_metrics_json(const std::filesystem::path& path, const MissionResult& result, const io::ScenarioFile& scenario,
+                        const sim::PlantDeviation& plant);
 
 }  // namespace vbic::scenario::detail

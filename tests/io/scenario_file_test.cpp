@@ -182,6 +182,61 @@ TEST(ScenarioFile, TheForceLoopAndItsSensorAreOptInAndBounded) {
   EXPECT_NE(error_of(kMinimal + "noise: {force_sensor_gain: 1}\n").find("force_sensor_gain"), std::string::npos);
 }
 
+// The plant (sim/plant_deviation.hpp): exact unless told, a preset of a real build's
+// tolerances that single keys override, every value bounded, the idle below the top speed.
+TEST(ScenarioFile, ThePlantIsExactUnlessToldAndItsPresetCanBeOverridden) {
+  const auto load = [&](const std::string& extra, const std::vector<std::string>& overrides = {}) {
+    const auto path = scratch_file();
+    std::ofstream(path) << kMinimal << extra;
+    return load_scenario_file(path, overrides);
+  };
+  const ScenarioFile plain = load("");
+  EXPECT_EQ(plain.plant.preset, "exact");
+  EXPECT_EQ(plain.plant.mass_error, 0.0);
+  EXPECT_EQ(plain.plant.max_thrust_rate_N_per_s, 0.0);
+  const ScenarioFile::Plant realistic = ScenarioFile::Plant::realistic();
+  const ScenarioFile preset = load("plant: {preset: realistic}\n");
+  EXPECT_EQ(preset.plant.preset, "realistic");
+  EXPECT_EQ(preset.plant.mass_error, realistic.mass_error);
+  EXPECT_EQ(preset.plant.com_offset_m, realistic.com_offset_m);
+  EXPECT_EQ(preset.plant.idle_thrust_N, realistic.idle_thrust_N);
+  EXPECT_EQ(preset.plant.max_thrust_rate_N_per_s, realistic.max_thrust_rate_N_per_s);
+  EXPECT_GT(realistic.mass_error, 0.0);
+  // A key beside the preset wins, in the file or from --set, whatever the order.
+  const ScenarioFile mixed = load("plant: {com_offset_m: 0.02, preset: realistic}\n");
+  EXPECT_EQ(mixed.plant.com_offset_m, 0.02);
+  EXPECT_EQ(mixed.plant.mass_error, realistic.mass_error);
+  const ScenarioFile set = load("", {"plant.preset=realistic", "plant.mass_error=0"});
+  EXPECT_EQ(set.plant.mass_error, 0.0);
+  EXPECT_EQ(set.plant.inertia_error, realistic.inertia_error);
+  const ScenarioFile keys = load("plant: {mass_error: 0.1, inertia_error: 0.2, rotor_tilt_deg: 2, rotor_position_m: 0.005,\n"
+                                 "  thrust_coefficient_error: 0.03, drag_coefficient_error: 0.04, motor_time_constant_error: 0.3,\n"
+                                 "  idle_thrust_N: 0.3, max_thrust_N: 11, max_thrust_rate_N_per_s: 150}\n");
+  EXPECT_EQ(keys.plant.preset, "exact");
+  EXPECT_EQ(keys.plant.mass_error, 0.1);
+  EXPECT_EQ(keys.plant.inertia_error, 0.2);
+  EXPECT_EQ(keys.plant.rotor_tilt_deg, 2.0);
+  EXPECT_EQ(keys.plant.rotor_position_m, 0.005);
+  EXPECT_EQ(keys.plant.thrust_coefficient_error, 0.03);
+  EXPECT_EQ(keys.plant.drag_coefficient_error, 0.04);
+  EXPECT_EQ(keys.plant.motor_time_constant_error, 0.3);
+  EXPECT_EQ(keys.plant.idle_thrust_N, 0.3);
+  EXPECT_EQ(keys.plant.max_thrust_N, 11.0);
+  EXPECT_EQ(keys.plant.max_thrust_rate_N_per_s, 150.0);
+  EXPECT_NE(error_of(kMinimal + "plant: {preset: sloppy}\n").find("expected one of exact, realistic"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "plant: {mass_error: 0.7}\n").find("'mass_error': expected a number in [0, 0.5]"),
+            std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "plant: {com_offset_m: -0.01}\n").find("'com_offset_m'"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "plant: {rotor_tilt_deg: 45}\n").find("'rotor_tilt_deg'"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "plant: {mass_err: 0.1}\n").find("unknown key 'mass_err'"), std::string::npos);
+  const std::string idle = error_of(kMinimal + "plant: {idle_thrust_N: 13}\n");
+  EXPECT_NE(idle.find("'idle_thrust_N' 13 N: expected below the top speed's thrust 12.5 N"), std::string::npos) << idle;
+  EXPECT_NE(idle.find("line"), std::string::npos) << idle;
+  EXPECT_NE(error_of(kMinimal + "plant: {idle_thrust_N: 5, max_thrust_N: 4}\n").find("top speed's thrust 4 N"),
+            std::string::npos);
+  EXPECT_NE(error_of(kMinimal, {"plant.max_thrust_rate_N_per_s=-1"}).find("--set"), std::string::npos);
+}
+
 // yaml-cpp keeps the first of two equal keys and ignores a second document: both were taken
 // silently. Each is refused with the key and both lines.
 TEST(ScenarioFile, DuplicateKeysAndSecondDocumentsAreRefused) {
@@ -258,6 +313,11 @@ TEST(ScenarioFile, ValidateRejectsEmptyNonFiniteAndHugeValuesByKey) {
       {"force -1", with([](auto& s) { s.force.end_N = -1; }), "'force.end_N'"},
       {"touch 1 m/s", with([](auto& s) { s.timing.touch_speed_mps = 1; }), "'timing.touch_speed_mps'"},
       {"latency 2 s", with([](auto& s) { s.noise.vision_latency_s = 2; }), "'noise.vision_latency_s'"},
+      {"plant preset bogus", with([](auto& s) { s.plant.preset = "sloppy"; }), "'plant.preset'"},
+      {"plant mass NaN", with([&](auto& s) { s.plant.mass_error = kNaN; }), "'plant.mass_error'"},
+      {"plant tilt 20", with([](auto& s) { s.plant.rotor_tilt_deg = 20; }), "'plant.rotor_tilt_deg'"},
+      {"plant rate inf", with([&](auto& s) { s.plant.max_thrust_rate_N_per_s = kInf; }), "'plant.max_thrust_rate_N_per_s'"},
+      {"plant idle at the top", with([](auto& s) { s.plant.idle_thrust_N = 12.5; }), "'plant.idle_thrust_N'"},
       {"start inside the box", with([](auto& s) { s.robot.start_position_W = s.target.box_centre_W; }), "'robot.start_position'"},
       {"an hour-long scan", with([](auto& s) { s.scan.arc_deg = 360; s.scan.speed_mps = 0.01; s.robot.start_position_W.x() = -900; }), "'scan.speed_mps'"},
       {"a curve too large for the world", with([](auto& s) { s.curve.spec = "circle:r=5000"; }), "'curve.spec'"},

@@ -126,6 +126,25 @@ struct ScenarioFile {
     double imu_gyro_bias_radps = 1.0e-3;  ///< σ of the gyro bias
     double vision_latency_s = 0.05;       ///< a camera pose reaches the estimator this long after its frame
   } noise;
+
+  /// How the simulated vehicle differs from the model the controller keeps (sim/plant_deviation.hpp):
+  /// tolerances the build is drawn within from the seed, and its rotor limits. All 0: the exact plant.
+  struct Plant {
+    std::string preset = "exact";          ///< exact | realistic (realistic(): the values below it starts from)
+    double mass_error = 0.0;               ///< relative, mass uniform in m (1 ± this), [0, 0.5]
+    double inertia_error = 0.0;            ///< relative, each principal moment on its own, [0, 0.5]
+    double com_offset_m = 0.0;             ///< the centre of mass uniform in a ball of this radius around B, [0, 0.1] m
+    double rotor_tilt_deg = 0.0;           ///< each thrust axis turned by up to this, [0, 10]°
+    double rotor_position_m = 0.0;         ///< each hub uniform in a ball of this radius, [0, 0.1] m
+    double thrust_coefficient_error = 0.0; ///< relative, per rotor, [0, 0.5]
+    double drag_coefficient_error = 0.0;   ///< relative, per rotor, [0, 0.5]
+    double motor_time_constant_error = 0.0;  ///< relative, per rotor, [0, 0.5]
+    double idle_thrust_N = 0.0;            ///< the armed motors' lowest thrust (0: none), below the top speed's
+    double max_thrust_N = 0.0;             ///< top speed as thrust (0, or above robot.max_thrust_N: the model's)
+    double max_thrust_rate_N_per_s = 0.0;  ///< slew limit of each rotor's thrust (0: none), [0, 1e9]
+    /// The tolerances of a real build of the paper's hexarotor (docs/scenario.md, `plant.preset`).
+    [[nodiscard]] static Plant realistic();
+  } plant;
 };
 
 /// Reads and checks a scenario file. Throws std::runtime_error "scenario '<path>' line N: ..."

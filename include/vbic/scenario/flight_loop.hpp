@@ -94,8 +94,10 @@ class FlightLoop {
   ~FlightLoop();
   FlightLoop(const FlightLoop&) = delete;
   FlightLoop& operator=(const FlightLoop&) = delete;
-  /// The loop drives `world` (not owned; must outlive the loop). Throws std::invalid_argument
-  /// for invalid parameters, or gains whose mass or tool differ from the world's robot.
+  /// The loop drives `world` (not owned; must outlive the loop). The controller is built from
+  /// world.robot(), the description; a build that differs from it (sim::WorldParams::plant)
+  /// stays on the simulator's side. Throws std::invalid_argument for invalid parameters, or
+  /// gains whose mass or tool differ from the description.
   FlightLoop(sim::World& world, const FlightLoopParams& params);
 
   /// Follow `source` from trajectory time `start_s` on. Throws std::invalid_argument for an empty
