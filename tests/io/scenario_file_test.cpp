@@ -35,7 +35,7 @@ const std::string kMinimal =
 
 TEST(ScenarioFile, BundledScenariosLoad) {
   // The tests' own scenarios too: the reader's range checks must pass every one in the tree.
-  for (const char* dir : {"data/scenarios", "tests/scenario/data"}) {
+  for (const char* dir : {"data/scenarios", "tests/scenario/data", "bench/scenarios"}) {
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
       if (entry.path().extension() != ".yaml") continue;
       const ScenarioFile s = load_scenario_file(entry.path());
@@ -278,7 +278,7 @@ TEST(ScenarioFile, ValidateRejectsEmptyNonFiniteAndHugeValuesByKey) {
   using vbic::testing::kInf;
   using vbic::testing::kNaN;
   // Every file in the tree passes; a ScenarioFile made in code gets the same checks by key.
-  for (const char* dir : {"data/scenarios", "tests/scenario/data"}) {
+  for (const char* dir : {"data/scenarios", "tests/scenario/data", "bench/scenarios"}) {
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
       if (entry.path().extension() != ".yaml") continue;
       EXPECT_NO_THROW(validate(load_scenario_file(entry.path()))) << entry.path();
