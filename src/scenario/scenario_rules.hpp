@@ -8,6 +8,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace vbic::scenario::detail {
 
@@ -39,6 +40,11 @@ constexpr Range kForceRise{0.05, 30, "s"};
 constexpr Range kForceFeedbackBandwidth{0.01, 20, "Hz"};  // control::ForceFeedbackParams; the contact mode is ~10 Hz
 constexpr Range kForceSensorNoise{0, 100, "N"};            // sim::ForceSensorParams
 constexpr Range kForceSensorBandwidth{0, 1e5, "Hz"};
+constexpr Range kPlantRelative{0, 0.5, "(a fraction)"};       // sim::PlantTolerances' relative errors
+constexpr Range kPlantOffset{0, 0.1, "m"};
+constexpr Range kPlantTilt{0, 10, "deg"};
+constexpr Range kPlantThrust{0, 1e6, "N"};
+constexpr Range kPlantThrustRate{0, 1e9, "N/s"};
 struct WholeRange {
   int lo, hi;
 };
@@ -50,6 +56,10 @@ constexpr double kMaxTilt_deg = 80;
 constexpr double kMaxHfov_deg = 170;
 constexpr double kMaxArc_deg = 360;
 constexpr double kMaxVisionLatency_s = 0.5;
+
+// The names of the plant's presets, which the scenario file itself owns (ScenarioFile::Plant):
+// the name if it is one, else std::invalid_argument naming it and the choices.
+[[nodiscard]] std::string parse_plant_preset(std::string_view name);
 
 /// The shortest text of a number, and of a vector, for messages.
 [[nodiscard]] std::string shortest(double v);
@@ -67,5 +77,7 @@ struct Problem {
 /// The curve, its plane and what is drawn in the world, through planning's own parsers (a polyline
 /// file is read): an error found only in the plan phase would come after the whole scan.
 [[nodiscard]] std::optional<Problem> curve_problem(const ScenarioFile& s);
+/// The plant's idle thrust below its top speed (and the robot's max_thrust_N).
+[[nodiscard]] std::optional<Problem> plant_problem(const ScenarioFile& s);
 
 }  // namespace vbic::scenario::detail
