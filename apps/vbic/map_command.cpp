@@ -4,6 +4,7 @@
 #include "commands.hpp"
 
 #include "vbic/geometry/pinhole_camera.hpp"
+#include "vbic/io/calibration.hpp"
 #include "vbic/io/image.hpp"
 #include "vbic/io/image_sequence.hpp"
 #include "vbic/io/point_cloud_io.hpp"
@@ -11,6 +12,7 @@
 #include "vbic/perception/mapping_session.hpp"
 #include "vbic/perception/feature_mapper.hpp"
 #include "vbic/perception/front_end.hpp"
+#include "vbic/perception/image_rectifier.hpp"
 #include "vbic/perception/map_output.hpp"
 #include "vbic/perception/stereo_calibration.hpp"
 
@@ -33,7 +35,7 @@ namespace fs = std::filesystem;
 struct MapOptions {
   std::string dataset;
   std::string format;
-  std::string calib;
+  std::vector<std::string> calib;  // one or two files (ROS camera_info, EuRoC sensor.yaml: one per camera)
   std::string out;
   bool dense = false;
   int max_frames = 0;  // 0: all
@@ -52,29 +54,25 @@ std::string number(double v) {
   return buf;
 }
 
-perception::StereoCalibration stereo_calibration(const io::CameraCalibration& c, bool stereo,
+// The rectified pinhole calibration the mapper takes: the rectifier's, with a virtual baseline
+// for RGB-D when the file gives none, checked for its units.
+perception::StereoCalibration stereo_calibration(const perception::ImageRectifier& rectifier, bool stereo,
                                                  const std::string& file) {
-  perception::StereoCalibration calib;
-  calib.intrinsics.fx = c.fx;
-  calib.intrinsics.fy = c.fy;
-  calib.intrinsics.cx = c.cx;
-  calib.intrinsics.cy = c.cy;
-  calib.intrinsics.width = c.width;
-  calib.intrinsics.height = c.height;
-  if (stereo) {
-    if (!c.baseline_m || *c.baseline_m <= 0) {
-      throw std::invalid_argument("calibration '" + file + "': a stereo dataset needs 'baseline' (metres, > 0)");
-    }
-    calib.baseline_m = *c.baseline_m;
-  } else {
-    calib.baseline_m = c.baseline_m && *c.baseline_m > 0 ? *c.baseline_m : kRgbdVirtualBaselinePx / c.fx;
-  }
+  perception::StereoCalibration calib = rectifier.calibration();
+  if (!stereo && !(calib.baseline_m > 0)) calib.baseline_m = kRgbdVirtualBaselinePx / calib.intrinsics.fx;
   try {
     calib.validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("calibration '" + file + "': " + e.what());
   }
   return calib;
+}
+
+// The calibration files named by --calib (or the EuRoC folder itself), for messages.
+std::string calibration_names(const io::RigCalibration& rig) {
+  std::string names;
+  for (const fs::path& f : rig.files) names += (names.empty() ? "" : ", ") + f.string();
+  return names;
 }
 
 // The images of one frame, as the front end and the dense cloud need them.
@@ -84,7 +82,7 @@ struct FrameImages {
 };
 
 FrameImages load(const io::SequenceFrame& f, bool stereo, double depth_scale) {
-  FrameImages im;
+  FrameImages im;  // as the cameras took them (distorted, unrectified: ImageRectifier next)
   im.colour = io::read_rgb_image(f.colour);
   if (stereo) {
     im.right = io::read_rgb_image(f.right);
@@ -95,21 +93,21 @@ FrameImages load(const io::SequenceFrame& f, bool stereo, double depth_scale) {
 }
 
 // Before mapping anything: the first frame's images against the calibration, and its depth units.
-void check_first_frame(const FrameImages& im, const io::SequenceFrame& f, const perception::StereoCalibration& calib,
-                       bool stereo, double depth_scale) {
-  const auto size_check = [&](int w, int h, const fs::path& path) {
-    if (w != calib.intrinsics.width || h != calib.intrinsics.height) {
+void check_first_frame(const FrameImages& im, const io::SequenceFrame& f, const io::RigCalibration& rig, bool stereo,
+                       double depth_scale) {
+  const auto size_check = [&](int w, int h, const fs::path& path, const io::CameraModel& camera) {
+    if (w != camera.width || h != camera.height) {
       throw std::invalid_argument("image '" + path.string() + "' is " + std::to_string(w) + "x" + std::to_string(h) +
-                                  " but the calibration says " + std::to_string(calib.intrinsics.width) + "x" +
-                                  std::to_string(calib.intrinsics.height));
+                                  " but the calibration says " + std::to_string(camera.width) + "x" +
+                                  std::to_string(camera.height));
     }
   };
-  size_check(im.colour.width, im.colour.height, f.colour);
+  size_check(im.colour.width, im.colour.height, f.colour, rig.left);
   if (stereo) {
-    size_check(im.right.width, im.right.height, f.right);
+    size_check(im.right.width, im.right.height, f.right, rig.right ? *rig.right : rig.left);
     return;
   }
-  size_check(im.depth.width, im.depth.height, f.depth);
+  size_check(im.depth.width, im.depth.height, f.depth, rig.left);
   const std::string units = perception::check_depth_units(im.depth);
   if (!units.empty()) {
     throw std::invalid_argument("depth '" + f.depth.string() + "' read with depth_scale " + number(depth_scale) +
@@ -141,13 +139,19 @@ int run_map(const MapOptions& o) {
     throw std::invalid_argument(std::string("--calib is needed for a ") + io::to_string(format) +
                                 " dataset (only a EuRoC folder carries its own calibration)");
   }
+  if (o.calib.size() > 2) throw std::invalid_argument("--calib: expected one or two files (one per camera), got " + std::to_string(o.calib.size()));
   // A EuRoC folder carries its calibration in its sensor.yaml files.
-  const io::CameraCalibration file_calib =
-      o.calib.empty() && format == io::SequenceFormat::euroc ? io::read_euroc_calibration(o.dataset) : io::read_camera_calibration(o.calib);
+  std::vector<fs::path> calib_paths(o.calib.begin(), o.calib.end());
+  if (calib_paths.empty()) calib_paths.push_back(o.dataset);
+  const io::RigCalibration rig = io::read_calibration(calib_paths);
   const io::ImageSequence seq = io::read_image_sequence(o.dataset, format);
-  const perception::StereoCalibration calib =
-      stereo_calibration(file_calib, seq.stereo, o.calib.empty() ? (o.dataset + "/mav0/*/sensor.yaml") : o.calib);
-  const double depth_scale = file_calib.depth_scale.value_or(io::default_depth_scale(format));
+  const std::string calib_name = calibration_names(rig);
+  if (seq.stereo && !rig.right) {
+    throw std::invalid_argument("calibration '" + calib_name + "': a stereo dataset needs 'baseline' (metres, > 0) or a second camera");
+  }
+  const perception::ImageRectifier rectifier(rig, seq.stereo ? perception::CameraKind::stereo : perception::CameraKind::rgbd);
+  const perception::StereoCalibration calib = stereo_calibration(rectifier, seq.stereo, calib_name);
+  const double depth_scale = rig.depth_scale.value_or(io::default_depth_scale(format));
   const int n = o.max_frames > 0 ? std::min<int>(o.max_frames, static_cast<int>(seq.frames.size()))
                                  : static_cast<int>(seq.frames.size());
   if (!o.quiet) {
@@ -157,6 +161,8 @@ int run_map(const MapOptions& o) {
                                    : "",
                  calib.intrinsics.width, calib.intrinsics.height, calib.intrinsics.fx, calib.baseline_m,
                  seq.stereo ? "" : (" (virtual), depth_scale " + number(depth_scale)).c_str());
+    std::fprintf(stderr, "vbic map: calibration %s (%s): %s\n", rig.format.c_str(), calib_name.c_str(),
+                 rectifier.description().c_str());
   }
 
   perception::MappingSessionParams session_params;
@@ -222,11 +228,12 @@ int run_map(const MapOptions& o) {
     const io::SequenceFrame& f = seq.frames[static_cast<std::size_t>(i)];
     const auto t0 = std::chrono::steady_clock::now();
     FrameImages im = load(f, seq.stereo, depth_scale);
-    if (i == 0) check_first_frame(im, f, calib, seq.stereo, depth_scale);
+    if (i == 0) check_first_frame(im, f, rig, seq.stereo, depth_scale);
+    perception::CameraImages images = rectifier.rectify({std::move(im.colour), std::move(im.right), std::move(im.depth), f.timestamp_s});
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     load_ms += ms;
     total_ms += ms;
-    (void)session.add_frame({std::move(im.colour), std::move(im.right), std::move(im.depth), f.timestamp_s});
+    (void)session.add_frame(std::move(images));
     while (session.frames_added() - session.results_taken() > 1) take();  // one frame behind the reading
   }
   while (session.results_taken() < session.frames_added()) take();
@@ -256,10 +263,19 @@ int run_map(const MapOptions& o) {
 
   const fs::path out(o.out);
   fs::create_directories(out);
-  perception::write_tum_trajectory(out / "trajectory.txt", session.trajectory());
-  const std::vector<perception::KeyframePose> keyframes = session.keyframes();
+  // The mapper saw the rectified left camera Q; the outputs are of the raw left camera L, the one
+  // the calibration (and a ground truth) describes: the same centres, turned by R_LQ.
+  std::vector<perception::TrajectoryPose> trajectory = session.trajectory();
+  for (perception::TrajectoryPose& p : trajectory) p.X_MC = rectifier.to_left_camera(p.X_MC);
+  perception::write_tum_trajectory(out / "trajectory.txt", trajectory);
+  std::vector<perception::KeyframePose> keyframes = session.keyframes();
+  for (perception::KeyframePose& k : keyframes) k.X_MC = rectifier.to_left_camera(k.X_MC);
   perception::write_tum_keyframes(out / "keyframes.txt", keyframes);
-  const std::vector<perception::MappedPoint> points = session.map_points();
+  std::vector<perception::MappedPoint> points = session.map_points();
+  for (perception::MappedPoint& p : points) {
+    p.p_M = rectifier.to_left_camera(p.p_M);
+    p.view_direction_M = rectifier.to_left_camera(p.view_direction_M);
+  }
   perception::write_map_ply(out / "map.ply", points);
   if (points.empty()) {
     // Not a failure (the poses are good), but the planner will have nothing to project onto.
@@ -269,7 +285,8 @@ int run_map(const MapOptions& o) {
 
   std::size_t dense_points = 0;
   if (o.dense) {
-    const geometry::PointCloud cloud = session.dense_cloud_M();
+    geometry::PointCloud cloud = session.dense_cloud_M();
+    for (Eigen::Vector3d& p : cloud.points) p = rectifier.to_left_camera(p);
     dense_points = cloud.size();
     if (cloud.empty()) {
       std::fprintf(stderr, "vbic map: warning: the dense cloud is empty (no view agreed on any surface)\n");
@@ -292,14 +309,15 @@ std::function<int()> add_map_command(CLI::App& app) {
   auto o = std::make_shared<MapOptions>();
   CLI::App* cmd = app.add_subcommand("map", "Map an image sequence: camera trajectory and map point cloud");
   cmd->add_option("--dataset", o->dataset, "Dataset folder")->required();
-  cmd->add_option("--format", o->format, "Layout: tum-rgbd (rgb.txt, depth.txt), euroc (mav0/cam0, cam1; rectified), "
+  cmd->add_option("--format", o->format, "Layout: tum-rgbd (rgb.txt, depth.txt), euroc (mav0/cam0, cam1 or depth0; raw or rectified), "
                                          "vbic (colour/, right/ or depth/, poses.txt)")
       ->required()
       ->check(CLI::IsMember({"tum-rgbd", "euroc", "vbic"}));
   cmd->add_option("--calib", o->calib,
-                  "Calibration YAML: fx, fy, cx, cy, width, height (px), baseline (m, stereo), depth_scale "
-                  "(depth PNG value per metre; default 5000 for tum-rgbd, 1000 for vbic); euroc without it: "
-                  "the dataset's own mav0/cam0, cam1 (or depth0) sensor.yaml");
+                  "Calibration file, detected by content: vbic's YAML (fx, fy, cx, cy, width, height, baseline, "
+                  "depth_scale), an ORB-SLAM2/3 settings file, a Kalibr camchain.yaml, ROS camera_info or EuRoC "
+                  "sensor.yaml (give --calib twice, left then right, for a pair); distorted and unrectified "
+                  "images are undistorted and rectified. euroc without it: the dataset's own mav0/*/sensor.yaml");
   cmd->add_option("--out", o->out, "Output folder: trajectory.txt, keyframes.txt (TUM), map.ply [, dense.ply]")
       ->required();
   cmd->add_flag("--dense", o->dense, "Also a dense cloud from the keyframes' images (dense.ply)");

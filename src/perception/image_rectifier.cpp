@@ -1,0 +1,258 @@
+// Undistortion and stereo rectification with OpenCV: the rectification and the maps once, a
+// cv::remap per image and frame.
+#include "vbic/perception/image_rectifier.hpp"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace vbic::perception {
+
+namespace {
+
+cv::Mat to_cv(const Eigen::MatrixXd& m) {
+  cv::Mat out(static_cast<int>(m.rows()), static_cast<int>(m.cols()), CV_64F);
+  for (int r = 0; r < out.rows; ++r) {
+    for (int c = 0; c < out.cols; ++c) out.at<double>(r, c) = m(r, c);
+  }
+  return out;
+}
+
+Eigen::MatrixXd from_cv(const cv::Mat& m) {
+  cv::Mat d;
+  m.convertTo(d, CV_64F);
+  Eigen::MatrixXd out(d.rows, d.cols);
+  for (int r = 0; r < d.rows; ++r) {
+    for (int c = 0; c < d.cols; ++c) out(r, c) = d.at<double>(r, c);
+  }
+  return out;
+}
+
+cv::Mat coefficients(const io::CameraModel& c) {
+  if (c.coefficients.empty()) return cv::Mat::zeros(1, 4, CV_64F);
+  cv::Mat d(1, static_cast<int>(c.coefficients.size()), CV_64F);
+  for (int k = 0; k < d.cols; ++k) d.at<double>(0, k) = c.coefficients[static_cast<std::size_t>(k)];
+  return d;
+}
+
+bool fisheye(const io::CameraModel& c) { return c.distortion == io::DistortionModel::equidistant; }
+
+// The maps of one camera into its rectified view.
+struct CameraMaps {
+  cv::Mat x, y;
+  int width = 0, height = 0;
+};
+
+CameraMaps make_maps(const io::CameraModel& c, const cv::Mat& R, const cv::Mat& P, const cv::Size& out) {
+  CameraMaps m;
+  m.width = c.width;
+  m.height = c.height;
+  if (fisheye(c)) {
+    cv::fisheye::initUndistortRectifyMap(to_cv(c.K()), coefficients(c), R, P, out, CV_32FC1, m.x, m.y);
+  } else {
+    cv::initUndistortRectifyMap(to_cv(c.K()), coefficients(c), R, P, out, CV_32FC1, m.x, m.y);
+  }
+  return m;
+}
+
+std::string number(double v, const char* format = "%.4g") {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+}  // namespace
+
+struct ImageRectifier::Impl {
+  StereoCalibration calib;
+  bool identity = true;
+  bool stereo = false;
+  Eigen::Matrix3d R_LQ = Eigen::Matrix3d::Identity();
+  CameraMaps left, right;
+  std::string description;
+};
+
+ImageRectifier::ImageRectifier(const io::RigCalibration& rig, CameraKind camera, const ImageRectifierParams& params)
+    : impl_(std::make_unique<Impl>()) {
+  if (!(params.alpha >= 0 && params.alpha <= 1)) {
+    throw std::invalid_argument("ImageRectifier: alpha must be in [0, 1], got " + std::to_string(params.alpha));
+  }
+  Impl& s = *impl_;
+  s.stereo = camera == CameraKind::stereo;
+  const io::CameraModel& L = rig.left;
+  const cv::Size size(L.width, L.height);
+  const auto set_intrinsics = [&](const Eigen::MatrixXd& P) {
+    s.calib.intrinsics.fx = P(0, 0);
+    s.calib.intrinsics.fy = P(1, 1);
+    s.calib.intrinsics.cx = P(0, 2);
+    s.calib.intrinsics.cy = P(1, 2);
+    s.calib.intrinsics.width = L.width;
+    s.calib.intrinsics.height = L.height;
+  };
+  if (!s.stereo) {
+    s.calib.baseline_m = rig.baseline_m();
+    const bool given_identity = !rig.left_rect || (rig.left_rect->R.isIdentity(1e-12) && rig.left_rect->P.leftCols<3>().isApprox(L.K(), 1e-12));
+    if (L.undistorted() && given_identity) {
+      set_intrinsics(L.K());
+      s.description = "pinhole, undistorted: images used as they are";
+      return;
+    }
+    s.identity = false;
+    cv::Mat R = cv::Mat::eye(3, 3, CV_64F), P;
+    const char* how = "";
+    if (rig.left_rect) {
+      R = to_cv(rig.left_rect->R);
+      P = to_cv(rig.left_rect->P.leftCols<3>());
+      how = "with the file's rectification and projection matrices";
+    } else if (fisheye(L)) {
+      cv::fisheye::estimateNewCameraMatrixForUndistortRectify(to_cv(L.K()), coefficients(L), size, R, P, params.alpha);
+      how = "by cv::fisheye";
+    } else {
+      P = cv::getOptimalNewCameraMatrix(to_cv(L.K()), coefficients(L), size, params.alpha, size);
+      how = "by cv::undistort maps";
+    }
+    s.R_LQ = from_cv(R).transpose();
+    set_intrinsics(from_cv(P));
+    s.left = make_maps(L, R, P, size);
+    s.description = std::string(io::to_string(L.distortion)) + " camera undistorted " + how + ", fx " +
+                    number(L.fx, "%.1f") + " → " + number(s.calib.intrinsics.fx, "%.1f");
+    return;
+  }
+
+  if (!rig.right || !rig.X_LR) {
+    throw std::invalid_argument("ImageRectifier: a stereo sequence needs a calibration with two cameras (or a baseline); " +
+                                (rig.files.empty() ? std::string("the calibration") : "'" + rig.files[0].string() + "'") +
+                                " describes one camera");
+  }
+  const io::CameraModel& Rc = *rig.right;
+  if (rig.rectified_pinhole()) {
+    set_intrinsics(L.K());
+    s.calib.baseline_m = rig.X_LR->translation().x();
+    s.description = "rectified pinhole pair: images used as they are";
+    return;
+  }
+  if (Rc.width != L.width || Rc.height != L.height) {
+    throw std::invalid_argument("ImageRectifier: the right camera is " + std::to_string(Rc.width) + "x" + std::to_string(Rc.height) +
+                                ", the left " + std::to_string(L.width) + "x" + std::to_string(L.height) + "; expected one size");
+  }
+  s.identity = false;
+  cv::Mat R1, R2, P1, P2, Q;
+  std::string how;
+  if (rig.left_rect && rig.right_rect) {
+    R1 = to_cv(rig.left_rect->R);
+    R2 = to_cv(rig.right_rect->R);
+    P1 = to_cv(rig.left_rect->P);
+    P2 = to_cv(rig.right_rect->P);
+    how = "with the file's rectification and projection matrices";
+  } else {
+    if (fisheye(L) != fisheye(Rc)) {
+      throw std::invalid_argument(std::string("ImageRectifier: the cameras have different lens models (") + io::to_string(L.distortion) +
+                                  " and " + io::to_string(Rc.distortion) + "); expected one model for both");
+    }
+    // OpenCV's (R, T) maps points of the left camera into the right one: the inverse of X_LR.
+    const geometry::Posed X_RL = rig.X_LR->inverse();
+    const cv::Mat R = to_cv(X_RL.linear()), T = to_cv(X_RL.translation());
+    if (fisheye(L)) {
+      cv::fisheye::stereoRectify(to_cv(L.K()), coefficients(L), to_cv(Rc.K()), coefficients(Rc), size, R, T, R1, R2, P1, P2, Q,
+                                 cv::CALIB_ZERO_DISPARITY, size, params.alpha);
+      how = "by cv::fisheye::stereoRectify";
+    } else {
+      cv::stereoRectify(to_cv(L.K()), coefficients(L), to_cv(Rc.K()), coefficients(Rc), size, R, T, R1, R2, P1, P2, Q,
+                        cv::CALIB_ZERO_DISPARITY, params.alpha, size);
+      how = "by cv::stereoRectify";
+    }
+  }
+  const Eigen::MatrixXd p1 = from_cv(P1), p2 = from_cv(P2);
+  // A horizontal pair: the right camera's rectified projection shifted along u only.
+  if (!(p2(0, 3) < 0) || std::abs(p2(1, 3)) > 1e-6 * std::abs(p2(0, 3)) || std::abs(p1(0, 2) - p2(0, 2)) > 1e-6 ||
+      std::abs(p1(1, 2) - p2(1, 2)) > 1e-6 || std::abs(p1(0, 0) - p2(0, 0)) > 1e-6) {
+    throw std::invalid_argument("ImageRectifier: the rectified pair is not horizontal with the right camera at +x (P2 = " +
+                                number(p2(0, 3)) + ", " + number(p2(1, 3)) + " in its last column); expected the right camera "
+                                "beside the left one, on its +x side");
+  }
+  s.calib.baseline_m = -p2(0, 3) / p2(0, 0);
+  set_intrinsics(p1);
+  s.R_LQ = from_cv(R1).transpose();
+  s.left = make_maps(L, R1, P1(cv::Rect(0, 0, 3, 3)), size);
+  s.right = make_maps(Rc, R2, P2(cv::Rect(0, 0, 3, 3)), size);
+  const double turn_deg = Eigen::AngleAxisd(rig.X_LR->linear()).angle() * 180.0 / 3.14159265358979323846;
+  s.description = std::string(io::to_string(L.distortion)) + " pair (right camera turned " + number(turn_deg, "%.2f") +
+                  "°) rectified " + how + ": fx " + number(L.fx, "%.1f") + " → " + number(s.calib.intrinsics.fx, "%.1f") +
+                  ", baseline " + number(s.calib.baseline_m, "%.4f") + " m";
+}
+
+ImageRectifier::~ImageRectifier() = default;
+ImageRectifier::ImageRectifier(ImageRectifier&&) noexcept = default;
+ImageRectifier& ImageRectifier::operator=(ImageRectifier&&) noexcept = default;
+
+const StereoCalibration& ImageRectifier::calibration() const { return impl_->calib; }
+bool ImageRectifier::identity() const { return impl_->identity; }
+const Eigen::Matrix3d& ImageRectifier::R_LQ() const { return impl_->R_LQ; }
+const std::string& ImageRectifier::description() const { return impl_->description; }
+
+namespace {
+
+void check_size(int w, int h, const CameraMaps& m, const char* what) {
+  if (w != m.width || h != m.height) {
+    throw std::invalid_argument(std::string("ImageRectifier: ") + what + " image is " + std::to_string(w) + "x" + std::to_string(h) +
+                                ", the calibration says " + std::to_string(m.width) + "x" + std::to_string(m.height));
+  }
+}
+
+io::RgbImage remap_rgb(const io::RgbImage& in, const CameraMaps& m, const char* what) {
+  check_size(in.width, in.height, m, what);
+  if (in.rgb.size() != static_cast<std::size_t>(in.width) * static_cast<std::size_t>(in.height) * 3) {
+    throw std::invalid_argument(std::string("ImageRectifier: ") + what + " image has " + std::to_string(in.rgb.size()) +
+                                " bytes, expected width · height · 3");
+  }
+  io::RgbImage out{m.x.cols, m.x.rows, std::vector<std::uint8_t>(static_cast<std::size_t>(m.x.cols) * static_cast<std::size_t>(m.x.rows) * 3)};
+  const cv::Mat src(in.height, in.width, CV_8UC3, const_cast<std::uint8_t*>(in.rgb.data()));
+  cv::Mat dst(out.height, out.width, CV_8UC3, out.rgb.data());
+  cv::remap(src, dst, m.x, m.y, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  return out;
+}
+
+io::DepthImage remap_depth(const io::DepthImage& in, const CameraMaps& m) {
+  check_size(in.width, in.height, m, "depth");
+  if (in.depth_m.size() != static_cast<std::size_t>(in.width) * static_cast<std::size_t>(in.height)) {
+    throw std::invalid_argument("ImageRectifier: depth image has " + std::to_string(in.depth_m.size()) + " values, expected width · height");
+  }
+  io::DepthImage out{m.x.cols, m.x.rows, std::vector<float>(static_cast<std::size_t>(m.x.cols) * static_cast<std::size_t>(m.x.rows))};
+  const cv::Mat src(in.height, in.width, CV_32F, const_cast<float*>(in.depth_m.data()));
+  cv::Mat dst(out.height, out.width, CV_32F, out.depth_m.data());
+  cv::remap(src, dst, m.x, m.y, cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
+  return out;
+}
+
+}  // namespace
+
+CameraImages ImageRectifier::rectify(CameraImages images) const {
+  const Impl& s = *impl_;
+  if (images.colour.empty()) throw std::invalid_argument("ImageRectifier: no colour (left) image");
+  if (s.stereo && images.right.empty()) throw std::invalid_argument("ImageRectifier: no right image for a stereo calibration");
+  if (!s.stereo && images.depth.empty()) throw std::invalid_argument("ImageRectifier: no depth image for an RGB-D calibration");
+  if (s.identity) return images;
+  images.colour = remap_rgb(images.colour, s.left, "colour (left)");
+  if (s.stereo) {
+    images.right = remap_rgb(images.right, s.right, "right");
+  } else {
+    images.depth = remap_depth(images.depth, s.left);
+  }
+  return images;
+}
+
+geometry::Posed ImageRectifier::to_left_camera(const geometry::Posed& X_Q0Q) const {
+  geometry::Posed X_LQ = geometry::Posed::Identity();
+  X_LQ.linear() = impl_->R_LQ;
+  return X_LQ * X_Q0Q * X_LQ.inverse();
+}
+
+Eigen::Vector3d ImageRectifier::to_left_camera(const Eigen::Vector3d& p_Q0) const { return impl_->R_LQ * p_Q0; }
+
+}  // namespace vbic::perception
