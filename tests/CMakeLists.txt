@@ -26,6 +26,11 @@ endforeach()
 if(TARGET vbic_perception_tests AND TARGET vbic::render)
   target_link_libraries(vbic_perception_tests PRIVATE vbic::render vbic::io)
 endif()
+# The rectifier's tests project their ground truth with OpenCV's own lens models.
+if(TARGET vbic_perception_tests)
+  find_package(OpenCV REQUIRED COMPONENTS core calib3d)
+  target_link_libraries(vbic_perception_tests PRIVATE opencv_core opencv_calib3d)
+endif()
 
 # The autonomy tests close the loop around the simulated IMU and world (the plant), which the
 # library itself never links; the script checks that it does not.

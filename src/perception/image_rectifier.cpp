@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -61,6 +62,28 @@ CameraMaps make_maps(const io::CameraModel& c, const cv::Mat& R, const cv::Mat& 
   return m;
 }
 
+// Whether every pixel on the border of the rectified image samples inside the raw one (the
+// valid region of a lens is convex enough for its border to decide).
+bool all_valid(const CameraMaps& m) {
+  const auto inside = [&](int u, int v) {
+    const float x = m.x.at<float>(v, u), y = m.y.at<float>(v, u);
+    return x >= 0 && y >= 0 && x <= m.width - 1 && y <= m.height - 1;
+  };
+  for (int u = 0; u < m.x.cols; ++u) {
+    if (!inside(u, 0) || !inside(u, m.x.rows - 1)) return false;
+  }
+  for (int v = 0; v < m.x.rows; ++v) {
+    if (!inside(0, v) || !inside(m.x.cols - 1, v)) return false;
+  }
+  return true;
+}
+
+// The rectified camera of keep_focal_length: the raw focal length, centred.
+cv::Mat centred_camera(const io::CameraModel& c) {
+  const double f = std::min(c.fx, c.fy);
+  return (cv::Mat_<double>(3, 3) << f, 0, 0.5 * (c.width - 1), 0, f, 0.5 * (c.height - 1), 0, 0, 1);
+}
+
 std::string number(double v, const char* format = "%.4g") {
   char buf[32];
   std::snprintf(buf, sizeof buf, format, v);
@@ -110,12 +133,21 @@ ImageRectifier::ImageRectifier(const io::RigCalibration& rig, CameraKind camera,
       R = to_cv(rig.left_rect->R);
       P = to_cv(rig.left_rect->P.leftCols<3>());
       how = "with the file's rectification and projection matrices";
-    } else if (fisheye(L)) {
-      cv::fisheye::estimateNewCameraMatrixForUndistortRectify(to_cv(L.K()), coefficients(L), size, R, P, params.alpha);
-      how = "by cv::fisheye";
     } else {
-      P = cv::getOptimalNewCameraMatrix(to_cv(L.K()), coefficients(L), size, params.alpha, size);
-      how = "by cv::undistort maps";
+      if (params.keep_focal_length) {
+        P = centred_camera(L);
+        s.left = make_maps(L, R, P, size);
+        how = fisheye(L) ? "by cv::fisheye, at its own focal length" : "at its own focal length";
+      }
+      if (!params.keep_focal_length || !all_valid(s.left)) {
+        if (fisheye(L)) {
+          cv::fisheye::estimateNewCameraMatrixForUndistortRectify(to_cv(L.K()), coefficients(L), size, R, P, params.alpha);
+          how = "by cv::fisheye";
+        } else {
+          P = cv::getOptimalNewCameraMatrix(to_cv(L.K()), coefficients(L), size, params.alpha, size);
+          how = "at OpenCV's optimal camera matrix";
+        }
+      }
     }
     s.R_LQ = from_cv(R).transpose();
     set_intrinsics(from_cv(P));
@@ -166,6 +198,20 @@ ImageRectifier::ImageRectifier(const io::RigCalibration& rig, CameraKind camera,
       cv::stereoRectify(to_cv(L.K()), coefficients(L), to_cv(Rc.K()), coefficients(Rc), size, R, T, R1, R2, P1, P2, Q,
                         cv::CALIB_ZERO_DISPARITY, params.alpha, size);
       how = "by cv::stereoRectify";
+    }
+  }
+  if (params.keep_focal_length && !(rig.left_rect && rig.right_rect)) {
+    // The same rectified rotations, at the raw focal length (P2 keeps the baseline's shift).
+    const cv::Mat K_new = centred_camera(L);
+    cv::Mat P1k = cv::Mat::zeros(3, 4, CV_64F), P2k = cv::Mat::zeros(3, 4, CV_64F);
+    K_new.copyTo(P1k(cv::Rect(0, 0, 3, 3)));
+    K_new.copyTo(P2k(cv::Rect(0, 0, 3, 3)));
+    P2k.at<double>(0, 3) = P2.at<double>(0, 3) / P2.at<double>(0, 0) * K_new.at<double>(0, 0);
+    P2k.at<double>(1, 3) = P2.at<double>(1, 3) / P2.at<double>(0, 0) * K_new.at<double>(0, 0);
+    if (all_valid(make_maps(L, R1, K_new, size)) && all_valid(make_maps(Rc, R2, K_new, size))) {
+      P1 = P1k;
+      P2 = P2k;
+      how += ", at the left camera's focal length";
     }
   }
   const Eigen::MatrixXd p1 = from_cv(P1), p2 = from_cv(P2);

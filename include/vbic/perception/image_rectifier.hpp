@@ -28,6 +28,12 @@
 namespace vbic::perception {
 
 struct ImageRectifierParams {
+  /// The rectified camera keeps the raw left camera's focal length (the smaller of fx, fy) and
+  /// image size, its principal point at the image centre, when every pixel of both rectified
+  /// images then sees into its raw image: the mapper keeps the resolution the lens gave (OpenCV's
+  /// alpha = 0 zooms out barrel-distorted images, 6 % on EuRoC-like lenses). Otherwise, or when
+  /// false, OpenCV's own choice for `alpha`.
+  bool keep_focal_length = true;
   /// OpenCV's free scaling: 0 keeps only valid pixels in the rectified images (no black border),
   /// 1 keeps every source pixel. In [0, 1].
   double alpha = 0.0;
