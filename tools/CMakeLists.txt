@@ -21,8 +21,9 @@ vbic_set_warnings(make_targets)
 # `vbic map`, tools/colmap_compare.sh and the mapping benchmarks; docs/mapping.md).
 if(TARGET vbic::render)
   find_package(CLI11 REQUIRED)
-  add_executable(render_scan render_scan.cpp)
-  target_link_libraries(render_scan PRIVATE vbic::render vbic::io vbic::io_mesh CLI11::CLI11)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+  add_executable(render_scan render_scan.cpp lens_warp.cpp)
+  target_link_libraries(render_scan PRIVATE vbic::render vbic::io vbic::io_mesh CLI11::CLI11 opencv_core opencv_imgproc)
   vbic_set_warnings(render_scan)
 endif()
 
@@ -31,4 +32,11 @@ if(VBIC_BUILD_TESTS)
   add_executable(planner_rays planner_rays.cpp)
   target_link_libraries(planner_rays PRIVATE vbic::planning vbic_test_support)
   vbic_set_warnings(planner_rays)
+endif()
+
+# The error of a `vbic map` map against the scene it was rendered from (docs/benchmarks.md).
+if(TARGET vbic::scenario)
+  add_executable(map_accuracy map_accuracy.cpp)
+  target_link_libraries(map_accuracy PRIVATE vbic::scenario vbic::io vbic::io_mesh)
+  vbic_set_warnings(map_accuracy)
 endif()
