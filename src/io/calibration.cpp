@@ -174,7 +174,9 @@ Kind detect(const fs::path& path) {
   if (root["camera_matrix"]) return Kind::ros;
   if (root["cam0"]) return Kind::kalibr;
   if (root["T_BS"] || root["sensor_type"]) return Kind::euroc;
-  if (root["fx"]) return Kind::vbic;
+  for (const char* key : {"fx", "fy", "cx", "cy", "width", "height", "baseline"}) {
+    if (root[key]) return Kind::vbic;  // vbic's flat file (read_camera_calibration names what is missing)
+  }
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
     if (key.rfind("Camera.", 0) == 0 || key.rfind("Camera1.", 0) == 0) return Kind::orbslam;

@@ -53,6 +53,36 @@ check "map points about 1 m ahead of the first camera" \
 check "--max-frames 5 --quiet: 5 poses, silent but for the empty-map warning" \
   "[ \$(grep -Evc '^#' $work/map5/trajectory.txt) -eq 5 ] && [ -z \"\$(grep -v 'warning: map.ply is empty' $work/err5)\" ]"
 
+# The same rectified pinhole pair as a Kalibr camchain (T_cn_cnm1: cam0's points in cam1, so
+# -baseline along x): read by content, nothing to remap, the same trajectory to the bit.
+field() { sed -n "s/^$1: *\([^ #]*\).*/\1/p" "$seq/camera.yaml"; }
+cat > "$work/camchain.yaml" <<CHAIN
+cam0:
+  cam_overlaps: [1]
+  camera_model: pinhole
+  distortion_coeffs: [0.0, 0.0, 0.0, 0.0]
+  distortion_model: radtan
+  intrinsics: [$(field fx), $(field fy), $(field cx), $(field cy)]
+  resolution: [$(field width), $(field height)]
+  rostopic: /cam0/image_raw
+cam1:
+  T_cn_cnm1:
+  - [1.0, 0.0, 0.0, -$(field baseline)]
+  - [0.0, 1.0, 0.0, 0.0]
+  - [0.0, 0.0, 1.0, 0.0]
+  - [0.0, 0.0, 0.0, 1.0]
+  cam_overlaps: [0]
+  camera_model: pinhole
+  distortion_coeffs: [0.0, 0.0, 0.0, 0.0]
+  distortion_model: radtan
+  intrinsics: [$(field fx), $(field fy), $(field cx), $(field cy)]
+  resolution: [$(field width), $(field height)]
+  rostopic: /cam1/image_raw
+CHAIN
+"$vbic" map --dataset "$seq" --format vbic --calib "$work/camchain.yaml" --out "$work/map_kalibr" 2>"$work/err_kalibr"
+check "Kalibr camchain of the same pair: exit 0, detected" "grep -q 'calibration kalibr' $work/err_kalibr || { cat $work/err_kalibr; false; }"
+check "Kalibr camchain of the same pair: the same trajectory" "cmp -s $work/map/trajectory.txt $work/map_kalibr/trajectory.txt"
+
 # Bad inputs: exit 2, a message naming the problem, no output folder.
 bad() {  # bad NAME PATTERN ARGS...
   local name="$1" pattern="$2"; shift 2
@@ -73,6 +103,9 @@ sed 's/^width:.*/width: 320/' "$seq/camera.yaml" > "$work/size.yaml"
 bad "calibration size differs from the images" "640x480" --dataset "$seq" --format vbic --calib "$work/size.yaml"
 mkdir -p "$work/empty/colour" "$work/empty/right"; echo "# no frames" > "$work/empty/poses.txt"
 bad "empty sequence" "empty sequence" --dataset "$work/empty" --format vbic --calib "$seq/camera.yaml"
+bad "three calibration files" "one or two" --dataset "$seq" --format vbic --calib "$seq/camera.yaml" --calib "$seq/camera.yaml" --calib "$seq/camera.yaml"
+sed 's/camera_model: pinhole/camera_model: omni/' "$work/camchain.yaml" > "$work/omni.yaml"
+bad "Kalibr omni camera" "'cam0.camera_model': only 'pinhole'" --dataset "$seq" --format vbic --calib "$work/omni.yaml"
 rm "$seq/right/000004.png"
 bad "missing image" "000004.png' not found" --dataset "$seq" --format vbic --calib "$seq/camera.yaml"
 
