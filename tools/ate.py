@@ -2,6 +2,11 @@
 """Absolute trajectory error of a TUM trajectory against a TUM ground truth (python3 stdlib only).
 
     ate.py ESTIMATE.txt GROUND_TRUTH.txt [--align none|se3|sim3|all] [--first-frame]
+    ate.py ESTIMATE.txt mav0/state_groundtruth_estimate0/data.csv --T-BS mav0/cam0/sensor.yaml
+
+The ground truth may also be EuRoC's state_groundtruth_estimate0/data.csv (found by its commas:
+`timestamp_ns, p_RS_R xyz, q_RS_R wxyz, ...`, the body B in the world), turned into the camera's
+poses X_WC = X_WB T_BS with the T_BS of cam0's sensor.yaml (--T-BS; identity without it).
 
 Both files hold `t tx ty tz qx qy qz qw` lines ('#' comments). Poses are matched by time stamp
 (nearest within 1 ms). Alignments:
@@ -28,6 +33,45 @@ def read_tum(path):
                 raise SystemExit(f'{path}: expected 8 columns, got {len(v)}: {line}')
             out.append((v[0], v[1:4], v[4:8]))
     return out
+
+
+def read_euroc_truth(path, T_BS):
+    """EuRoC ground truth (body poses) as TUM camera poses: X_WC = X_WB T_BS."""
+    R_BS = [row[:3] for row in T_BS[:3]]
+    p_BS = [T_BS[i][3] for i in range(3)]
+    out = []
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if not line or line.startswith('#'):
+                continue
+            v = [float(x) for x in line.split(',')]
+            if len(v) < 8:
+                raise SystemExit(f'{path}: expected timestamp_ns, p xyz, q wxyz, ...: {line}')
+            R_WB = quat_to_matrix((v[5], v[6], v[7], v[4]))
+            p_WC = [v[1 + i] + sum(R_WB[i][k] * p_BS[k] for k in range(3)) for i in range(3)]
+            R_WC = [[sum(R_WB[i][k] * R_BS[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+            out.append((v[0] * 1e-9, p_WC, matrix_to_quat(R_WC)))
+    return out
+
+
+def read_T_BS(path):
+    """The T_BS `data: [...]` list of a EuRoC sensor.yaml, as a 4 x 4."""
+    text = open(path).read()
+    at = text.index('T_BS')
+    body = text[text.index('[', at) + 1:text.index(']', at)]
+    v = [float(x) for x in body.replace('\n', ' ').split(',')]
+    if len(v) != 16:
+        raise SystemExit(f'{path}: T_BS data needs 16 numbers, got {len(v)}')
+    return [v[4 * r:4 * r + 4] for r in range(4)]
+
+
+def matrix_to_quat(R):  # (x, y, z, w)
+    w = math.sqrt(max(0.0, 1 + R[0][0] + R[1][1] + R[2][2])) / 2
+    x = math.copysign(math.sqrt(max(0.0, 1 + R[0][0] - R[1][1] - R[2][2])) / 2, R[2][1] - R[1][2])
+    y = math.copysign(math.sqrt(max(0.0, 1 - R[0][0] + R[1][1] - R[2][2])) / 2, R[0][2] - R[2][0])
+    z = math.copysign(math.sqrt(max(0.0, 1 - R[0][0] - R[1][1] + R[2][2])) / 2, R[1][0] - R[0][1])
+    return (x, y, z, w)
 
 
 def quat_to_matrix(q):  # (x, y, z, w)
@@ -117,9 +161,17 @@ def main(argv):
     if '--align' in argv:
         mode = argv[argv.index('--align') + 1]
         args = [a for a in args if a != mode]
+    T_BS = [[1.0 if i == j else 0.0 for j in range(4)] for i in range(4)]
+    if '--T-BS' in argv:
+        sensor = argv[argv.index('--T-BS') + 1]
+        args = [a for a in args if a != sensor]
+        T_BS = read_T_BS(sensor)
     if len(args) != 2:
         raise SystemExit(__doc__)
-    est_all, gt_all = read_tum(args[0]), read_tum(args[1])
+    with open(args[1]) as f:
+        euroc = any(',' in line for line in f if line.strip() and not line.startswith('#'))
+    est_all = read_tum(args[0])
+    gt_all = read_euroc_truth(args[1], T_BS) if euroc else read_tum(args[1])
     if not est_all or not gt_all:
         raise SystemExit('empty trajectory')
     gt_times = [g[0] for g in gt_all]
