@@ -2,6 +2,7 @@
 #include "parser_families.hpp"
 
 #include "vbic/geometry/point_cloud.hpp"
+#include "vbic/io/calibration.hpp"
 #include "vbic/io/image.hpp"
 #include "vbic/io/image_sequence.hpp"
 #include "vbic/io/point_cloud_io.hpp"
@@ -121,7 +122,7 @@ std::vector<ParserFamily> parser_families() {
       {"polyline", "curve.csv", nothing, read_and_sample_polyline, {}},
       {"scenario", "scenario.yaml", nothing, [](const fs::path& p) { (void)io::load_scenario_file(p); }, {}},
       {"scene", "scene.yaml", nothing, [](const fs::path& p) { (void)io::load_scene_file(p); }, {}},
-      {"calibration", "camera.yaml", nothing, [](const fs::path& p) { (void)io::read_camera_calibration(p); }, {}},
+      {"calibration", "camera.yaml", nothing, [](const fs::path& p) { (void)io::read_calibration({p}); }, {}},
       {"tum", "rgb.txt", prepare_tum,
        [](const fs::path& p) { (void)io::read_image_sequence(p.parent_path(), SequenceFormat::tum_rgbd); }, {}},
       {"euroc", "mav0/cam0/data.csv", prepare_euroc,
