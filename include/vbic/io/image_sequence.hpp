@@ -53,8 +53,8 @@ struct ImageSequence {
 
 /// EuRoC: cam0 (left) and cam1 (right) entries with equal timestamps (ns) form a frame; without
 /// cam1, cam0 and depth0 (16-bit depth PNGs, as `vbic run --record` writes for an RGB-D camera)
-/// do. The images must already be rectified (EuRoC's raw ones are not): the mapper assumes a
-/// rectified pair.
+/// do. Raw (distorted, unrectified) images are fine: read_calibration (io/calibration.hpp)
+/// reads their sensor.yaml files and perception::ImageRectifier rectifies them for the mapper.
 [[nodiscard]] ImageSequence read_euroc_sequence(const std::filesystem::path& dir);
 
 /// vbic frame folder: line k of poses.txt (comments aside) is frame k, files NNNNNN.png with
@@ -86,8 +86,9 @@ struct CameraCalibration {
 /// `data:`); the baseline is the distance between cam0 and cam1, the depth scale depth0's
 /// `depth_scale_per_metre`. Only rectified pinhole images are taken: a pair that is not
 /// rectified (cam1 not a pure translation along cam0's x) or non-zero distortion coefficients
-/// are refused (they need undistortion and rectification first). Throws std::runtime_error
-/// naming the file, the key and its line.
+/// are refused (they need undistortion and rectification first: read_calibration in
+/// io/calibration.hpp reads them, with their distortion). Throws std::runtime_error naming the
+/// file, the key and its line.
 [[nodiscard]] CameraCalibration read_euroc_calibration(const std::filesystem::path& dir);
 
 /// The depth_scale a layout implies when the calibration gives none: 5000 for TUM RGB-D (its
