@@ -130,11 +130,24 @@ io::RgbImage LensWarp::warp(const io::RgbImage& in) const {
 }
 
 io::DepthImage LensWarp::warp(const io::DepthImage& in) const {
-  const cv::Mat src(in.height, in.width, CV_32F, const_cast<float*>(in.depth_m.data()));
+  // As a registered depth camera gives it: bilinear on smooth surfaces (the four neighbours within
+  // 1 %), the nearest pixel across edges.
   io::DepthImage out{impl_->depth_x.cols, impl_->depth_x.rows, {}};
-  out.depth_m.resize(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height));
-  cv::Mat dst(out.height, out.width, CV_32F, out.depth_m.data());
-  cv::remap(src, dst, impl_->depth_x, impl_->depth_y, cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
+  out.depth_m.assign(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height), 0.0f);
+  const auto at = [&](int u, int v) { return in.depth_m[static_cast<std::size_t>(v) * in.width + u]; };
+  for (int v = 0; v < out.height; ++v) {
+    for (int u = 0; u < out.width; ++u) {
+      const float x = impl_->depth_x.at<float>(v, u), y = impl_->depth_y.at<float>(v, u);
+      if (!(x >= 0 && y >= 0 && x < in.width - 1 && y < in.height - 1)) continue;
+      const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+      const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
+      const float d00 = at(x0, y0), d10 = at(x0 + 1, y0), d01 = at(x0, y0 + 1), d11 = at(x0 + 1, y0 + 1);
+      const float lo = std::min(std::min(d00, d10), std::min(d01, d11)), hi = std::max(std::max(d00, d10), std::max(d01, d11));
+      out.depth_m[static_cast<std::size_t>(v) * out.width + u] =
+          lo > 0 && hi - lo <= 0.01f * lo ? (1 - fy) * ((1 - fx) * d00 + fx * d10) + fy * ((1 - fx) * d01 + fx * d11)
+                                          : at(static_cast<int>(std::lround(x)), static_cast<int>(std::lround(y)));
+    }
+  }
   return out;
 }
 

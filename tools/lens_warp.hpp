@@ -4,7 +4,8 @@
 //
 // For each pixel of the distorted image the undistorted ray is found by inverting the lens model
 // (Newton's method on the model OpenCV uses: cv::projectPoints, cv::fisheye::projectPoints), and
-// the pinhole render is sampled there (cv::remap, bilinear; nearest for depth). With
+// the pinhole render is sampled there (cv::remap, bilinear; depth bilinear on smooth surfaces,
+// the nearest pixel across edges). With
 // `supersample` s > 1 the canvas is rendered s times finer and the distorted image is made at s
 // times its resolution, then averaged over each pixel's s x s block (cv::resize, INTER_AREA), as a
 // sensor integrates over its pixels: the warp's bilinear sampling alone would blur a

@@ -90,6 +90,28 @@ std::string number(double v, const char* format = "%.4g") {
   return buf;
 }
 
+// A camera model built in code is checked as a file's is (io's readers check theirs).
+void check_model(const io::CameraModel& c, const char* which) {
+  const auto fail = [&](const std::string& what) {
+    throw std::invalid_argument(std::string("ImageRectifier: ") + which + " camera: " + what);
+  };
+  if (c.width < 1 || c.width > 65536 || c.height < 1 || c.height > 65536) {
+    fail("width and height must be in [1, 65536] px, got " + std::to_string(c.width) + "x" + std::to_string(c.height));
+  }
+  if (!(std::isfinite(c.fx) && c.fx > 0 && c.fx <= 1e6 && std::isfinite(c.fy) && c.fy > 0 && c.fy <= 1e6)) {
+    fail("fx and fy must be in (0, 1e6] px, got " + number(c.fx) + " and " + number(c.fy));
+  }
+  if (!(std::isfinite(c.cx) && std::isfinite(c.cy))) fail("cx and cy must be finite, got " + number(c.cx) + " and " + number(c.cy));
+  const std::size_t n = c.coefficients.size();
+  const bool count_ok = c.distortion == io::DistortionModel::none ? n == 0
+                        : c.distortion == io::DistortionModel::equidistant ? n == 4
+                                                                            : n == 4 || n == 5 || n == 8;
+  if (!count_ok) fail(std::string(io::to_string(c.distortion)) + " distortion with " + std::to_string(n) + " coefficients");
+  for (const double k : c.coefficients) {
+    if (!(std::isfinite(k) && std::abs(k) <= 1e3)) fail("distortion coefficients must be finite and within ±1000, got " + number(k));
+  }
+}
+
 }  // namespace
 
 struct ImageRectifier::Impl {
@@ -108,6 +130,11 @@ ImageRectifier::ImageRectifier(const io::RigCalibration& rig, CameraKind camera,
   }
   Impl& s = *impl_;
   s.stereo = camera == CameraKind::stereo;
+  check_model(rig.left, "left");
+  if (s.stereo && rig.right) check_model(*rig.right, "right");
+  if (s.stereo && rig.X_LR && !(rig.X_LR->matrix().allFinite() && rig.X_LR->translation().cwiseAbs().maxCoeff() <= 1e3)) {
+    throw std::invalid_argument("ImageRectifier: X_LR (the right camera in the left's frame) must be finite, within ±1000 m");
+  }
   const io::CameraModel& L = rig.left;
   const cv::Size size(L.width, L.height);
   const auto set_intrinsics = [&](const Eigen::MatrixXd& P) {
@@ -264,15 +291,35 @@ io::RgbImage remap_rgb(const io::RgbImage& in, const CameraMaps& m, const char* 
   return out;
 }
 
+// Depth at the map's positions: bilinear where the four neighbours are all valid and agree
+// within 1 % (a smooth surface: no half-pixel misregistration with the colour image), the
+// nearest pixel elsewhere (an edge or a hole: depths are not blended across it).
 io::DepthImage remap_depth(const io::DepthImage& in, const CameraMaps& m) {
   check_size(in.width, in.height, m, "depth");
   if (in.depth_m.size() != static_cast<std::size_t>(in.width) * static_cast<std::size_t>(in.height)) {
     throw std::invalid_argument("ImageRectifier: depth image has " + std::to_string(in.depth_m.size()) + " values, expected width · height");
   }
-  io::DepthImage out{m.x.cols, m.x.rows, std::vector<float>(static_cast<std::size_t>(m.x.cols) * static_cast<std::size_t>(m.x.rows))};
-  const cv::Mat src(in.height, in.width, CV_32F, const_cast<float*>(in.depth_m.data()));
-  cv::Mat dst(out.height, out.width, CV_32F, out.depth_m.data());
-  cv::remap(src, dst, m.x, m.y, cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
+  io::DepthImage out{m.x.cols, m.x.rows, std::vector<float>(static_cast<std::size_t>(m.x.cols) * static_cast<std::size_t>(m.x.rows), 0.0f)};
+  const auto at = [&](int u, int v) { return in.depth_m[static_cast<std::size_t>(v) * in.width + u]; };
+  for (int v = 0; v < out.height; ++v) {
+    for (int u = 0; u < out.width; ++u) {
+      const float x = m.x.at<float>(v, u), y = m.y.at<float>(v, u);
+      if (!(x >= 0 && y >= 0 && x <= in.width - 1 && y <= in.height - 1)) continue;
+      const int x0 = std::min(static_cast<int>(x), in.width - 2 < 0 ? 0 : in.width - 2);
+      const int y0 = std::min(static_cast<int>(y), in.height - 2 < 0 ? 0 : in.height - 2);
+      const int x1 = std::min(x0 + 1, in.width - 1), y1 = std::min(y0 + 1, in.height - 1);
+      const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
+      const float d00 = at(x0, y0), d10 = at(x1, y0), d01 = at(x0, y1), d11 = at(x1, y1);
+      const float lo = std::min(std::min(d00, d10), std::min(d01, d11)), hi = std::max(std::max(d00, d10), std::max(d01, d11));
+      float d = 0.0f;
+      if (lo > 0 && hi - lo <= 0.01f * lo) {
+        d = (1 - fy) * ((1 - fx) * d00 + fx * d10) + fy * ((1 - fx) * d01 + fx * d11);
+      } else {
+        d = at(static_cast<int>(std::lround(x)), static_cast<int>(std::lround(y)));
+      }
+      out.depth_m[static_cast<std::size_t>(v) * out.width + u] = d;
+    }
+  }
   return out;
 }
 

@@ -472,7 +472,8 @@ TEST_F(CalibrationTest, RejectsBadValuesNamingFileAndKey) {
       {"kcx.yaml", kalibr_cx, "'intrinsics'", "principal point"},
       {"rosmodel.yaml", ros_bad, "'distortion_model'", "plumb_bob"},
       {"rosr.yaml", ros_r, "'rectification_matrix'", "rotation"},
-      {"noformat.yaml", "width: 3\nfocal: 2\n", "not a calibration file", "Kalibr"},
+      {"noformat.yaml", "size: 3\nfocal: 2\n", "not a calibration file", "Kalibr"},
+      {"vbic_typo.yaml", "width: 640\nfocal: 2\n", "unknown key 'focal'", "fx, fy"},
       {"orb_nofx.yaml", "%YAML:1.0\nCamera.fy: 400\nCamera.width: 640\nCamera.height: 480\n", "'Camera.fx'", "missing"},
       {"euroc_T.yaml", euroc_yaml("c", "1, 0, 0", "458, 457, 367, 248", "0, 0, 0, 0"), "'T_BS.data'", "16 numbers"},
   };
@@ -488,6 +489,27 @@ TEST_F(CalibrationTest, RejectsBadValuesNamingFileAndKey) {
   EXPECT_NE(error_of([&] { (void)read_calibration({k, k}); }).find("holds both cameras in one file"), std::string::npos);
   EXPECT_NE(error_of([&] { (void)read_calibration({dir_ / "nope.yaml"}); }).find("no such file"), std::string::npos);
   EXPECT_NE(error_of([&] { (void)read_calibration({}); }).find("one or two files"), std::string::npos);
+}
+
+TEST_F(CalibrationTest, RejectsEmptyNonFiniteAndHugeInputs) {
+  std::string nan_fx = kOrbSlam3Stereo;
+  nan_fx.replace(nan_fx.find("Camera1.fx: 461.25"), 18, "Camera1.fx: .Nan");
+  std::string huge_t = kKalibr;
+  huge_t.replace(huge_t.find("-0.1100741"), 10, "1e300");
+  const std::string inf_k = ros_yaml("l", "430, 0, 320, 0, 431, 240, 0, 0, 1", "plumb_bob", "-0.2, .inf, 0, 0, 0",
+                                     "1, 0, 0, 0, 1, 0, 0, 0, 1", "420, 0, 322, 0, 0, 420, 241, 0, 0, 0, 1, 0");
+  const std::string huge_f = euroc_yaml("c", "1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1", "1e300, 457, 367, 248", "0, 0, 0, 0");
+  const fs::path empty = text("empty.yaml", ""), orb_empty = text("orb_empty.yaml", "%YAML:1.0\n");
+  const fs::path p1 = text("nan_fx.yaml", nan_fx), p2 = text("huge_t.yaml", huge_t), p3 = text("inf_k.yaml", inf_k),
+                 p4 = text("huge_f.yaml", huge_f);
+  vbic::testing::expect_all_rejected<std::runtime_error>({
+      {"empty file", [&] { (void)read_calibration({empty}); }, "empty.yaml"},
+      {"empty OpenCV file", [&] { (void)read_calibration({orb_empty}); }, "orb_empty.yaml"},
+      {"NaN focal length (ORB-SLAM3)", [&] { (void)read_calibration({p1}); }, "'Camera1.fx'"},
+      {"huge translation (Kalibr)", [&] { (void)read_calibration({p2}); }, "T_cn_cnm1"},
+      {"infinite coefficient (ROS)", [&] { (void)read_calibration({p3}); }, "distortion_coefficients"},
+      {"huge focal length (EuRoC)", [&] { (void)read_calibration({p4}); }, "'intrinsics'"},
+  });
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/expect_rejects.hpp"
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
@@ -217,6 +219,15 @@ TEST(ImageRectifier, RgbdColourUndistortedAndDepthRemappedWithIt) {
     ++checked;
   }
   EXPECT_GE(checked, 16);
+  // A depth edge (1 m left of column 320, 2 m right of it) is not blended: every remapped
+  // depth is one side's or the other's.
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) raw.depth.at(u, v) = u < 320 ? 1.0f : 2.0f;
+  }
+  const io::DepthImage step = rectifier.rectify(raw).depth;
+  int blended = 0;
+  for (const float d : step.depth_m) blended += d != 1.0f && d != 2.0f && d != 0.0f;
+  EXPECT_EQ(blended, 0);
 }
 
 TEST(ImageRectifier, RectifiedPinholePassesThroughAndOutputsTurnBack) {
@@ -271,6 +282,30 @@ TEST(ImageRectifier, RejectsWhatItCannotRectify) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("320x240"), std::string::npos) << e.what();
   }
+}
+
+TEST(ImageRectifier, RejectsEmptyNonFiniteAndHugeInputs) {
+  using vbic::testing::kHuge;
+  using vbic::testing::kInf;
+  using vbic::testing::kNaN;
+  const PairCase c = radtan_pair();
+  const auto with = [&](auto change) {
+    io::RigCalibration rig = c.rig;
+    change(rig);
+    return [rig] { (void)ImageRectifier(rig, CameraKind::stereo); };
+  };
+  vbic::testing::expect_all_rejected({
+      {"empty left camera", with([](io::RigCalibration& r) { r.left = io::CameraModel{}; }), "left camera"},
+      {"NaN fx", with([](io::RigCalibration& r) { r.left.fx = kNaN; }), "fx"},
+      {"huge fy", with([](io::RigCalibration& r) { r.right->fy = kHuge; }), "right camera"},
+      {"infinite cx", with([](io::RigCalibration& r) { r.left.cx = kInf; }), "cx"},
+      {"NaN coefficient", with([](io::RigCalibration& r) { r.left.coefficients[1] = kNaN; }), "coefficients"},
+      {"three coefficients", with([](io::RigCalibration& r) { r.left.coefficients.resize(3); }), "3 coefficients"},
+      {"huge baseline", with([](io::RigCalibration& r) { r.X_LR->translation().x() = kHuge; }), "X_LR"},
+      {"NaN rotation", with([](io::RigCalibration& r) { r.X_LR->linear()(0, 1) = kNaN; }), "X_LR"},
+      {"alpha NaN", [&] { (void)ImageRectifier(c.rig, CameraKind::stereo, {.alpha = kNaN}); }, "alpha"},
+      {"no images", [&] { (void)ImageRectifier(c.rig, CameraKind::stereo).rectify({}); }, "colour"},
+  });
 }
 
 }  // namespace

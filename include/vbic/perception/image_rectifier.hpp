@@ -43,8 +43,11 @@ class ImageRectifier {
  public:
   /// `camera` stereo rectifies the pair (the rig must have a right camera); rgbd undistorts the
   /// left (colour) camera alone, and the depth image registered to it with the same map
-  /// (nearest neighbour: depths are not blended across edges). Throws std::invalid_argument for
-  /// a stereo rig without a right camera, cameras of different sizes or lens models, a pair
+  /// (bilinear where the four neighbours agree within 1 %, else the nearest pixel: depths are
+  /// not blended across edges). Throws std::invalid_argument for
+  /// a camera model that is not finite or out of range (sizes in [1, 65536], focal lengths in
+  /// (0, 1e6], the coefficient count of its model), a stereo rig without a right camera, cameras
+  /// of different sizes or lens models, a pair
   /// whose rectification is not horizontal (the right camera not beside the left), or params
   /// out of range.
   ImageRectifier(const io::RigCalibration& rig, CameraKind camera, const ImageRectifierParams& params = {});
@@ -63,7 +66,7 @@ class ImageRectifier {
   /// by cv::stereoRectify, 640x480 → fx 455.2, baseline 0.0500 m").
   [[nodiscard]] const std::string& description() const;
 
-  /// The images remapped (bilinear for colour, nearest for depth). Throws std::invalid_argument
+  /// The images remapped (bilinear for colour; depth as above). Throws std::invalid_argument
   /// when an image is missing or its size is not the calibration's.
   [[nodiscard]] CameraImages rectify(CameraImages images) const;
 
