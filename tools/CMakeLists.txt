@@ -21,8 +21,9 @@ vbic_set_warnings(make_targets)
 # `vbic map`, tools/colmap_compare.sh and the mapping benchmarks; docs/mapping.md).
 if(TARGET vbic::render)
   find_package(CLI11 REQUIRED)
-  add_executable(render_scan render_scan.cpp)
-  target_link_libraries(render_scan PRIVATE vbic::render vbic::io vbic::io_mesh CLI11::CLI11)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+  add_executable(render_scan render_scan.cpp lens_warp.cpp)
+  target_link_libraries(render_scan PRIVATE vbic::render vbic::io vbic::io_mesh CLI11::CLI11 opencv_core opencv_imgproc)
   vbic_set_warnings(render_scan)
 endif()
 
@@ -54,4 +55,11 @@ if(VBIC_BUILD_TESTS AND TARGET vbic AND TARGET run_footpoint_errors)
   add_test(NAME tools.paper_figures
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/paper_figures_test.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE:vbic> $<TARGET_FILE:paper_projection> $<TARGET_FILE:run_footpoint_errors>)
+endif()
+
+# The error of a `vbic map` map against the scene it was rendered from (docs/benchmarks.md).
+if(TARGET vbic::scenario)
+  add_executable(map_accuracy map_accuracy.cpp)
+  target_link_libraries(map_accuracy PRIVATE vbic::scenario vbic::io vbic::io_mesh)
+  vbic_set_warnings(map_accuracy)
 endif()

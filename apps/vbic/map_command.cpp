@@ -4,6 +4,7 @@
 #include "commands.hpp"
 
 #include "vbic/geometry/pinhole_camera.hpp"
+#include "vbic/io/calibration.hpp"
 #include "vbic/io/image.hpp"
 #include "vbic/io/image_sequence.hpp"
 #include "vbic/io/point_cloud_io.hpp"
@@ -11,6 +12,7 @@
 #include "vbic/perception/mapping_session.hpp"
 #include "vbic/perception/feature_mapper.hpp"
 #include "vbic/perception/front_end.hpp"
+#include "vbic/perception/image_rectifier.hpp"
 #include "vbic/perception/image_sequence_mapping.hpp"
 #include "vbic/perception/map_output.hpp"
 #include "vbic/perception/stereo_calibration.hpp"
@@ -34,7 +36,7 @@ namespace fs = std::filesystem;
 struct MapOptions {
   std::string dataset;
   std::string format;
-  std::string calib;
+  std::vector<std::string> calib;  // one or two files (ROS camera_info, EuRoC sensor.yaml: one per camera)
   std::string out;
   bool dense = false;
   int max_frames = 0;  // 0: all
@@ -47,6 +49,27 @@ std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
+}
+
+// The rectified pinhole calibration the mapper takes: the rectifier's, with a virtual baseline
+// for RGB-D when the file gives none, checked for its units.
+perception::StereoCalibration stereo_calibration(const perception::ImageRectifier& rectifier, bool stereo,
+                                                 const std::string& file) {
+  perception::StereoCalibration calib = rectifier.calibration();
+  if (!stereo && !(calib.baseline_m > 0)) calib.baseline_m = perception::kRgbdVirtualBaselinePx / calib.intrinsics.fx;
+  try {
+    calib.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("calibration '" + file + "': " + e.what());
+  }
+  return calib;
+}
+
+// The calibration files named by --calib (or the EuRoC folder itself), for messages.
+std::string calibration_names(const io::RigCalibration& rig) {
+  std::string names;
+  for (const fs::path& f : rig.files) names += (names.empty() ? "" : ", ") + f.string();
+  return names;
 }
 
 // The output folder, checked before a mapping that may take minutes: it, or the nearest of its
@@ -73,13 +96,19 @@ int run_map(const MapOptions& o) {
     throw std::invalid_argument(std::string("--calib is needed for a ") + io::to_string(format) +
                                 " dataset (only a EuRoC folder carries its own calibration)");
   }
+  if (o.calib.size() > 2) throw std::invalid_argument("--calib: expected one or two files (one per camera), got " + std::to_string(o.calib.size()));
   // A EuRoC folder carries its calibration in its sensor.yaml files.
-  const io::CameraCalibration file_calib =
-      o.calib.empty() && format == io::SequenceFormat::euroc ? io::read_euroc_calibration(o.dataset) : io::read_camera_calibration(o.calib);
+  std::vector<fs::path> calib_paths(o.calib.begin(), o.calib.end());
+  if (calib_paths.empty()) calib_paths.push_back(o.dataset);
+  const io::RigCalibration rig = io::read_calibration(calib_paths);
   const io::ImageSequence seq = io::read_image_sequence(o.dataset, format);
-  const perception::StereoCalibration calib = perception::sequence_calibration(
-      file_calib, seq.stereo, o.calib.empty() ? (o.dataset + "/mav0/*/sensor.yaml") : o.calib);
-  const double depth_scale = file_calib.depth_scale.value_or(io::default_depth_scale(format));
+  const std::string calib_name = calibration_names(rig);
+  if (seq.stereo && !rig.right) {
+    throw std::invalid_argument("calibration '" + calib_name + "': a stereo dataset needs 'baseline' (metres, > 0) or a second camera");
+  }
+  const perception::ImageRectifier rectifier(rig, seq.stereo ? perception::CameraKind::stereo : perception::CameraKind::rgbd);
+  const perception::StereoCalibration calib = stereo_calibration(rectifier, seq.stereo, calib_name);
+  const double depth_scale = rig.depth_scale.value_or(io::default_depth_scale(format));
   const int n = o.max_frames > 0 ? std::min<int>(o.max_frames, static_cast<int>(seq.frames.size()))
                                  : static_cast<int>(seq.frames.size());
   if (!o.quiet) {
@@ -89,6 +118,8 @@ int run_map(const MapOptions& o) {
                                    : "",
                  calib.intrinsics.width, calib.intrinsics.height, calib.intrinsics.fx, calib.baseline_m,
                  seq.stereo ? "" : (" (virtual), depth_scale " + number(depth_scale)).c_str());
+    std::fprintf(stderr, "vbic map: calibration %s (%s): %s\n", rig.format.c_str(), calib_name.c_str(),
+                 rectifier.description().c_str());
   }
 
   perception::MappingSessionParams session_params;
@@ -147,7 +178,7 @@ int run_map(const MapOptions& o) {
       window_ms = 0.0;
     }
   };
-  (void)perception::feed_sequence(session, seq, calib, depth_scale, n, on_frame);
+  (void)perception::feed_sequence(session, seq, calib, depth_scale, n, on_frame, &rectifier);
 
   const auto t_ba = std::chrono::steady_clock::now();
   const perception::MapperSummary summary = session.finish();
@@ -174,10 +205,19 @@ int run_map(const MapOptions& o) {
 
   const fs::path out(o.out);
   fs::create_directories(out);
-  perception::write_tum_trajectory(out / "trajectory.txt", session.trajectory());
-  const std::vector<perception::KeyframePose> keyframes = session.keyframes();
+  // The mapper saw the rectified left camera Q; the outputs are of the raw left camera L, the one
+  // the calibration (and a ground truth) describes: the same centres, turned by R_LQ.
+  std::vector<perception::TrajectoryPose> trajectory = session.trajectory();
+  for (perception::TrajectoryPose& p : trajectory) p.X_MC = rectifier.to_left_camera(p.X_MC);
+  perception::write_tum_trajectory(out / "trajectory.txt", trajectory);
+  std::vector<perception::KeyframePose> keyframes = session.keyframes();
+  for (perception::KeyframePose& k : keyframes) k.X_MC = rectifier.to_left_camera(k.X_MC);
   perception::write_tum_keyframes(out / "keyframes.txt", keyframes);
-  const std::vector<perception::MappedPoint> points = session.map_points();
+  std::vector<perception::MappedPoint> points = session.map_points();
+  for (perception::MappedPoint& p : points) {
+    p.p_M = rectifier.to_left_camera(p.p_M);
+    p.view_direction_M = rectifier.to_left_camera(p.view_direction_M);
+  }
   perception::write_map_ply(out / "map.ply", points);
   if (points.empty()) {
     // Not a failure (the poses are good), but the planner will have nothing to project onto.
@@ -187,7 +227,8 @@ int run_map(const MapOptions& o) {
 
   std::size_t dense_points = 0;
   if (o.dense) {
-    const geometry::PointCloud cloud = session.dense_cloud_M();
+    geometry::PointCloud cloud = session.dense_cloud_M();
+    for (Eigen::Vector3d& p : cloud.points) p = rectifier.to_left_camera(p);
     dense_points = cloud.size();
     if (cloud.empty()) {
       std::fprintf(stderr, "vbic map: warning: the dense cloud is empty (no view agreed on any surface)\n");
@@ -210,14 +251,15 @@ std::function<int()> add_map_command(CLI::App& app) {
   auto o = std::make_shared<MapOptions>();
   CLI::App* cmd = app.add_subcommand("map", "Map an image sequence: camera trajectory and map point cloud");
   cmd->add_option("--dataset", o->dataset, "Dataset folder")->required();
-  cmd->add_option("--format", o->format, "Layout: tum-rgbd (rgb.txt, depth.txt), euroc (mav0/cam0, cam1; rectified), "
+  cmd->add_option("--format", o->format, "Layout: tum-rgbd (rgb.txt, depth.txt), euroc (mav0/cam0, cam1 or depth0; raw or rectified), "
                                          "vbic (colour/, right/ or depth/, poses.txt)")
       ->required()
       ->check(CLI::IsMember({"tum-rgbd", "euroc", "vbic"}));
   cmd->add_option("--calib", o->calib,
-                  "Calibration YAML: fx, fy, cx, cy, width, height (px), baseline (m, stereo), depth_scale "
-                  "(depth PNG value per metre; default 5000 for tum-rgbd, 1000 for vbic); euroc without it: "
-                  "the dataset's own mav0/cam0, cam1 (or depth0) sensor.yaml");
+                  "Calibration file, detected by content: vbic's YAML (fx, fy, cx, cy, width, height, baseline, "
+                  "depth_scale), an ORB-SLAM2/3 settings file, a Kalibr camchain.yaml, ROS camera_info or EuRoC "
+                  "sensor.yaml (give --calib twice, left then right, for a pair); distorted and unrectified "
+                  "images are undistorted and rectified. euroc without it: the dataset's own mav0/*/sensor.yaml");
   cmd->add_option("--out", o->out, "Output folder: trajectory.txt, keyframes.txt (TUM), map.ply [, dense.ply]")
       ->required();
   cmd->add_flag("--dense", o->dense, "Also a dense cloud from the keyframes' images (dense.ply)");

@@ -31,7 +31,7 @@ CameraImages load(const io::SequenceFrame& f, bool stereo, double depth_scale) {
 
 // Before mapping anything: the first frame's images against the calibration, and its depth units.
 void check_first_frame(const CameraImages& im, const io::SequenceFrame& f, const StereoCalibration& calib, bool stereo,
-                       double depth_scale) {
+                       double depth_scale, bool check_sizes) {
   const auto size_check = [&](int w, int h, const std::filesystem::path& path) {
     if (w != calib.intrinsics.width || h != calib.intrinsics.height) {
       throw std::invalid_argument("image '" + path.string() + "' is " + std::to_string(w) + "x" + std::to_string(h) +
@@ -39,12 +39,12 @@ void check_first_frame(const CameraImages& im, const io::SequenceFrame& f, const
                                   std::to_string(calib.intrinsics.height));
     }
   };
-  size_check(im.colour.width, im.colour.height, f.colour);
+  if (check_sizes) size_check(im.colour.width, im.colour.height, f.colour);
   if (stereo) {
-    size_check(im.right.width, im.right.height, f.right);
+    if (check_sizes) size_check(im.right.width, im.right.height, f.right);
     return;
   }
-  size_check(im.depth.width, im.depth.height, f.depth);
+  if (check_sizes) size_check(im.depth.width, im.depth.height, f.depth);
   const std::string units = check_depth_units(im.depth);
   if (!units.empty()) {
     throw std::invalid_argument("depth '" + f.depth.string() + "' read with depth_scale " + number(depth_scale) +
@@ -79,7 +79,8 @@ StereoCalibration sequence_calibration(const io::CameraCalibration& c, bool ster
 }
 
 int feed_sequence(MappingSession& session, const io::ImageSequence& sequence, const StereoCalibration& calibration,
-                  double depth_scale, int max_frames, const std::function<void(const SequenceFrameReport&)>& on_frame) {
+                  double depth_scale, int max_frames, const std::function<void(const SequenceFrameReport&)>& on_frame,
+                  const ImageRectifier* rectifier) {
   if (max_frames < 0) throw std::invalid_argument("feed_sequence: max_frames must be >= 0 (0: all), got " + std::to_string(max_frames));
   if (session.frames_added() != 0) {
     throw std::invalid_argument("feed_sequence: expected a new session, got one " + std::to_string(session.frames_added()) +
@@ -104,7 +105,15 @@ int feed_sequence(MappingSession& session, const io::ImageSequence& sequence, co
     const io::SequenceFrame& f = sequence.frames[static_cast<std::size_t>(i)];
     const auto t0 = std::chrono::steady_clock::now();
     CameraImages images = load(f, sequence.stereo, depth_scale);
-    if (i == 0) check_first_frame(images, f, calibration, sequence.stereo, depth_scale);
+    // A rectifier checks the raw images against its cameras itself (naming the image below).
+    if (i == 0) check_first_frame(images, f, calibration, sequence.stereo, depth_scale, rectifier == nullptr);
+    if (rectifier) {
+      try {
+        images = rectifier->rectify(std::move(images));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("image '" + f.colour.string() + "': " + e.what());
+      }
+    }
     read_ms[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     (void)session.add_frame(std::move(images));
     while (session.frames_added() - session.results_taken() > 1) take();  // one frame behind the reading

@@ -11,6 +11,7 @@
 ///     feed_sequence(session, seq, calib, depth_scale, 0, [](const SequenceFrameReport& r) { ... });
 ///     const MapperSummary summary = session.finish();
 #include "vbic/io/image_sequence.hpp"
+#include "vbic/perception/image_rectifier.hpp"
 #include "vbic/perception/mapping_session.hpp"
 #include "vbic/perception/stereo_calibration.hpp"
 
@@ -48,9 +49,12 @@ struct SequenceFrameReport {
 /// the depth_scale it was read with). Returns n. Throws std::invalid_argument for max_frames < 0
 /// or a session frames were added to before, std::runtime_error for an image that cannot be
 /// read (naming it), and the session's std::invalid_argument for a frame prefixed with
-/// "frame <i> ('<colour image>'): ".
+/// "frame <i> ('<colour image>'): ". With a `rectifier`, each frame's images are undistorted and
+/// rectified by it after reading (distorted, unrectified sequences: `calibration` is then the
+/// rectifier's), and the first frame's sizes are checked against the raw cameras by it.
 int feed_sequence(MappingSession& session, const io::ImageSequence& sequence, const StereoCalibration& calibration,
                   double depth_scale, int max_frames,
-                  const std::function<void(const SequenceFrameReport&)>& on_frame = {});
+                  const std::function<void(const SequenceFrameReport&)>& on_frame = {},
+                  const ImageRectifier* rectifier = nullptr);
 
 }  // namespace vbic::perception
