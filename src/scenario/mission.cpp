@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -18,12 +19,39 @@ namespace vbic::scenario {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+// How far the mesh's largest extent may be from the bounding box's largest side: a box drawn
+// generously or tightly is within it, a mesh in other units (10³ for millimetres) far outside.
+constexpr double kMaxMeshToBoxRatio = 20.0;
 
 geometry::PinholeIntrinsics camera_intrinsics(const ScenarioFile::Camera& camera) {
   return geometry::PinholeIntrinsics::from_horizontal_fov(camera.width, camera.height, camera.hfov_deg * kDeg);
 }
 
 }  // namespace
+
+io::TriangleMesh target_mesh(const ScenarioFile::Target& target) {
+  io::TriangleMesh mesh = io::load_mesh(target.mesh);
+  if (target.scale != 1.0) {
+    for (Eigen::Vector3f& p : mesh.positions) p *= static_cast<float>(target.scale);  // a uniform scale keeps the normals
+  }
+  // A mesh in other units than the scale says (millimetres read as metres, most often) is a
+  // target 1000 times too large or too small: refused before anything flies, saying so.
+  Eigen::AlignedBox3f bounds;
+  for (const Eigen::Vector3f& p : mesh.positions) bounds.extend(p);
+  const double span_m = bounds.isEmpty() ? 0.0 : static_cast<double>(bounds.sizes().maxCoeff());
+  const double box_m = target.box_size.maxCoeff();
+  if (span_m > kMaxMeshToBoxRatio * box_m || span_m * kMaxMeshToBoxRatio < box_m) {
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "target.mesh '%s' spans %.4g m (target.scale %.4g) but the bounding box the robot is told is %.4g m: "
+                  "%s",
+                  target.mesh.string().c_str(), span_m, target.scale, box_m,
+                  span_m > box_m ? "is the mesh in millimetres or inches? Set target.scale (0.001 for millimetres, 0.0254 for inches)"
+                                 : "is the mesh in units larger than metres? Set target.scale, or the box");
+    throw std::invalid_argument(line);
+  }
+  return mesh;
+}
 
 autonomy::MissionParams mission_params(const ScenarioFile& sc) {
   autonomy::MissionParams p;
@@ -90,7 +118,7 @@ namespace detail {
 
 MissionRun::MissionRun(const ScenarioFile& sc, const MissionOptions& options)
     : sc_(sc), options_(options), params_(mission_params(sc)), robot_(robot::make_tilted_hexarotor(params_.vehicle)) {
-  mesh_ = io::load_mesh(sc.target.mesh);
+  mesh_ = target_mesh(sc.target);
   truth_ = std::make_unique<MeshGroundTruth>(mesh_, sc.target.X_WT);
 
   sim::WorldParams world;

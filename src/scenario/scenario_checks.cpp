@@ -22,6 +22,7 @@ class ScenarioChecker {
   void run() const {
     const ScenarioFile& s = s_;
     if (s.target.mesh.empty()) fail("target.mesh", "expected a mesh file, got none");
+    ranged("target.scale", s.target.scale, kMeshScale);
     pose("target.pose", s.target.X_WT);
     position("target.bounding_box.centre", s.target.box_centre_W);
     if (!(s.target.box_size.allFinite() && s.target.box_size.minCoeff() > 0 && s.target.box_size.maxCoeff() <= kMaxBoxSize_m)) {

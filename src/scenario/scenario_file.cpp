@@ -121,9 +121,10 @@ class ScenarioParser : public io::detail::YamlReader {
   }
 
   void target(const YAML::Node& node, ScenarioFile::Target& t) const {
-    check_map(node, "target", {"mesh", "pose", "bounding_box", "stiffness_N_per_m", "damping_N_s_per_m", "friction"});
+    check_map(node, "target", {"mesh", "scale", "pose", "bounding_box", "stiffness_N_per_m", "damping_N_s_per_m", "friction"});
     if (!node["mesh"]) fail(node, "target: missing 'mesh'");
     t.mesh = existing_file(node["mesh"], "mesh");
+    ranged(node, "scale", t.scale, kMeshScale);
     if (const YAML::Node p = node["pose"]) t.X_WT = bounded_pose(p, "pose");
     const YAML::Node box = node["bounding_box"];
     if (!box) fail(node, "target: missing 'bounding_box' (its rough centre and size: all the robot is told)");

@@ -31,7 +31,8 @@ constexpr Range kCameraRate{0.1, 100, "Hz"};    // a real camera's; each frame i
 constexpr Range kStandoff{0.1, 100, "m"};
 constexpr Range kScanSpeed{0.01, 2, "m/s"};
 constexpr Range kMaxTilt{0, 30, "deg"};          // well inside any friction cone worth sliding on
-constexpr Range kMaxNormalSigma{0.01, 90, "deg"};  // autonomy::MissionCurve::max_normal_sigma_deg
+constexpr Range kMaxNormalSigma{0.01, 90, "deg"};
+constexpr Range kMeshScale{1e-4, 1e4, "m per mesh unit"};  // millimetres, inches, ... up to kilometres  // autonomy::MissionCurve::max_normal_sigma_deg
 constexpr Range kSlideSpeed{0.001, 1, "m/s"};
 constexpr Range kMaxAccel{0.001, 10, "m/s²"};
 constexpr Range kApproachSpeed{0.001, 1, "m/s"};

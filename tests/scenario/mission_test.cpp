@@ -147,6 +147,41 @@ TEST(Mission, TheSameScenarioAndSeedGiveTheSameRun) {
   std::filesystem::remove_all(b.out_dir);
 }
 
+// A mesh exported in millimetres is a target 1000 times too large: refused before anything
+// flies, saying so; target.scale reads it in metres, the same mesh as the metres' file.
+TEST(Mission, AMeshInMillimetresIsRefusedUntilTargetScaleSaysSo) {
+  const ScenarioFile sc = load_scenario_file(kQuick);
+  const io::TriangleMesh metres = target_mesh(sc.target);
+  io::TriangleMesh millimetres = metres;
+  for (Eigen::Vector3f& p : millimetres.positions) p *= 1000.0f;
+  const std::filesystem::path dir = scratch("millimetres");
+  std::filesystem::create_directories(dir);
+  io::save_mesh_obj(dir / "panel_mm.obj", millimetres);
+  ScenarioFile mm = sc;
+  mm.target.mesh = dir / "panel_mm.obj";
+  try {
+    (void)target_mesh(mm.target);
+    ADD_FAILURE() << "a mesh 1000 times its bounding box was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("panel_mm.obj' spans"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is the mesh in millimetres or inches? Set target.scale"), std::string::npos) << e.what();
+  }
+  MissionOptions options;
+  options.out_dir = dir / "run";
+  EXPECT_THROW((void)run_mission(mm, options), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(options.out_dir / "log.csv")) << "refused before it flew";
+  mm.target.scale = 0.001;
+  const io::TriangleMesh scaled = target_mesh(mm.target);
+  ASSERT_EQ(scaled.positions.size(), metres.positions.size());
+  float worst = 0.0f;
+  for (std::size_t i = 0; i < scaled.positions.size(); ++i) worst = std::max(worst, (scaled.positions[i] - metres.positions[i]).norm());
+  EXPECT_LT(worst, 1e-5f) << "the same mesh as the metres' file, to the OBJ's digits";
+  ScenarioFile bad = sc;
+  bad.target.scale = 0;
+  EXPECT_THROW(validate(bad), std::invalid_argument);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Mission, AFeaturelessTargetStopsBeforeFlyingAtIt) {
   ScenarioFile sc = load_scenario_file(kQuick);
   sc.target.mesh = "data/targets/board_featureless/board_featureless.obj";

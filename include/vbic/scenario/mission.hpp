@@ -10,6 +10,7 @@
 /// simulator has (the true mesh, the true camera poses, the true contact force).
 
 #include "vbic/autonomy/mission_params.hpp"
+#include "vbic/io/triangle_mesh.hpp"
 #include "vbic/scenario/scenario_file.hpp"
 
 #include <cmath>
@@ -86,6 +87,12 @@ struct MissionResult {
 /// Throws std::invalid_argument for values the mission rejects and std::runtime_error for a
 /// polyline file that cannot be read.
 [[nodiscard]] autonomy::MissionParams mission_params(const ScenarioFile& scenario);
+
+/// The target's mesh as the simulator, the renderer and the evaluation use it: read
+/// (io::load_mesh), scaled by target.scale. Throws std::invalid_argument naming the file when its
+/// largest extent and the bounding box's largest side differ by more than 20× (a mesh in
+/// millimetres read as metres), and load_mesh's errors.
+[[nodiscard]] io::TriangleMesh target_mesh(const ScenarioFile::Target& target);
 
 /// Runs the scenario and writes its outputs into options.out_dir (docs/scenario.md lists
 /// them). Throws std::invalid_argument, before anything is simulated or written, for an empty

@@ -36,6 +36,7 @@ struct ScenarioFile {
 
   struct Target {
     std::filesystem::path mesh;                           ///< required
+    double scale = 1.0;  ///< target.scale: metres per mesh unit (0.001 for a mesh in millimetres)
     geometry::Posed X_WT = geometry::Posed::Identity();   ///< target.pose
     Eigen::Vector3d box_centre_W = Eigen::Vector3d::Zero();  ///< required: all the robot is told
     Eigen::Vector3d box_size = Eigen::Vector3d::Zero();      ///< required, > 0
