@@ -5,17 +5,42 @@
 //   apart), each at σ = 0.25, 0.5, 1, 1.5 and 2 mm, and an egg crate nobody tuned on.
 #include "support/projection_metrics.hpp"
 
-#include <cstring>
-#include <string>
-#include <utility>
-
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace {
 
 using namespace vbic;
+
+constexpr const char* kUsage =
+    "usage: planner_accuracy [points] [sigma_mm] [fit|dp|dp_full ...]\n"
+    "       planner_accuracy hard [points] [fit|dp|dp_full ...]\n";
+
+// A whole number of points in [100, 1e8], or std::invalid_argument naming the text.
+std::size_t parse_points(const char* text) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !(v >= 100 && v <= 1e8) || v != std::floor(v)) {
+    throw std::invalid_argument(std::string("points: expected a whole number in [100, 1e8], got '") + text + "'");
+  }
+  return static_cast<std::size_t>(v);
+}
+
+// σ in millimetres, finite and in [0, 100].
+double parse_sigma_mm(const char* text) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !(v >= 0 && v <= 100)) {
+    throw std::invalid_argument(std::string("sigma_mm: expected a number in [0, 100], got '") + text + "'");
+  }
+  return v;
+}
 
 void print_header() {
   std::printf("| surface | condition | method | ok of hitting | non-ok of missing | back-side | RMS along ray (mm) | max (mm) | normal mean (deg) | normal max (deg) | us/footpoint |\n");
@@ -39,7 +64,7 @@ void print_row(const std::string& surface, const char* condition, planning::Proj
 }
 
 int hard_sweep(int argc, char** argv) {
-  const std::size_t points = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 100000;
+  const std::size_t points = argc > 2 ? parse_points(argv[2]) : 100000;
   std::vector<planning::ProjectionMethod> methods;
   for (int i = 3; i < argc; ++i) methods.push_back(planning::parse_projection_method(argv[i]));
   if (methods.empty()) methods = {planning::ProjectionMethod::fit};
@@ -71,12 +96,11 @@ int hard_sweep(int argc, char** argv) {
   return 0;
 }
 
-}  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   if (argc > 1 && std::strcmp(argv[1], "hard") == 0) return hard_sweep(argc, argv);
-  const std::size_t points = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 100000;
-  const double sigma = (argc > 2 ? std::atof(argv[2]) : 2.0) * 1e-3;
+  const std::size_t points = argc > 1 ? parse_points(argv[1]) : 100000;
+  const double sigma = (argc > 2 ? parse_sigma_mm(argv[2]) : 2.0) * 1e-3;
   std::vector<planning::ProjectionMethod> methods;
   for (int i = 3; i < argc; ++i) methods.push_back(planning::parse_projection_method(argv[i]));
   if (methods.empty()) methods = {planning::ProjectionMethod::fit, planning::ProjectionMethod::dp};
@@ -103,4 +127,19 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc > 1 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "planner_accuracy: %s\n%s", e.what(), kUsage);
+    return 2;
+  }
 }

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 namespace vbic::planning::detail {
 
@@ -129,6 +130,46 @@ std::optional<FarSheetClip> far_twin(const ProjectionContext& ctx, std::vector<i
   return clip;
 }
 
+// A surface in front of the footpoint found: on a closed target, a front face sampled too
+// sparsely by the ray (its few points there taken for strays, or none) lets the ray through to
+// the far face. Wider around the ray the front face shows: at least min_points points well in
+// front of the footpoint's tangent plane (by more than 2R, past what curvature bends a surface
+// over 4R), cut off from the footpoint's surface (almost nothing between R and 2R in front of it:
+// a concave surface rises there continuously), lying on a sheet (flat across, thin through: a
+// compact cluster of outliers is neither) that spans the disc.
+bool sheet_in_front(const ProjectionContext& ctx, const Eigen::Vector3d& q_S, const Footpoint& found, double R) {
+  const auto& P = ctx.index.points();
+  const double t_min = q_S.z() - ctx.params.behind_plane_m;
+  const Eigen::Vector3d f_S(q_S.x(), q_S.y(), q_S.z() + found.ray_parameter);
+  const Eigen::Vector3d n = found.n_WF.z() < 0 ? found.n_WF.normalized() : Eigen::Vector3d(-found.n_WF.normalized());  // towards the viewer
+  std::vector<int> around;
+  ctx.index.cylinder(q_S.x(), q_S.y(), 4.0 * R, around);
+  std::vector<Eigen::Vector3d> front;
+  int bridging = 0;
+  for (const int i : around) {
+    const Eigen::Vector3d& p = P[static_cast<std::size_t>(i)];
+    if (p.z() < t_min) continue;
+    const double h = (p - f_S).dot(n);
+    if (h > 2.0 * R) {
+      front.push_back(p);
+    } else if (h > R) {
+      ++bridging;
+    }
+  }
+  constexpr int kMaxBridging = 2;  // strays between two sheets do not join them
+  if (static_cast<int>(front.size()) < ctx.params.min_points || bridging > kMaxBridging) return false;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : front) mean += p;
+  mean /= static_cast<double>(front.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : front) cov += (p - mean) * (p - mean).transpose();
+  cov /= static_cast<double>(front.size());
+  const Eigen::Vector3d lambda = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues();  // ascending
+  const bool spans_the_disc = lambda(1) >= R * R;  // in-plane spread of at least R both ways
+  const bool thin = lambda(0) <= 0.04 * lambda(1);  // through it, a fifth of that at most
+  return spans_the_disc && thin;
+}
+
 }  // namespace fit
 
 using namespace fit;
@@ -205,13 +246,21 @@ Footpoint project_fit(const ProjectionContext& ctx, const Eigen::Vector3d& q_S) 
                              (std::numbers::pi * R * R);
       // The clean sheet answers only when sure; every other outcome (a second sheet, outliers,
       // a hole, an edge, grazing, not a surface at all) is the mixture fit's to decide.
-      if (std::optional<Footpoint> clean = refine_clean_sheet(run_ctx, q_S, plane, density)) return *clean;
+      // The surface found must not be a far face seen through a front face sampled too sparsely
+      // by the ray: then the ray crosses a surface not sampled where it crosses, a hole.
+      const auto checked = [&](const Footpoint& found) {
+        if (!found.ok() || !sheet_in_front(ctx, q_S, found, R)) return found;
+        Footpoint hole;
+        hole.status = FootpointStatus::hole;
+        return hole;
+      };
+      if (std::optional<Footpoint> clean = refine_clean_sheet(run_ctx, q_S, plane, density)) return checked(*clean);
       Attempt a = refine(run_ctx, q_S, plane, density);
       if (long_run && !a.footpoint.ok()) {
         fp.status = FootpointStatus::grazing;
         return fp;
       }
-      if (a.surface_found) return a.footpoint;
+      if (a.surface_found) return checked(a.footpoint);
     }
     begin = end;
   }

@@ -14,6 +14,7 @@
 #include <limits>
 #include <string>
 #include <numbers>
+#include <random>
 #include <string>
 
 namespace vbic::planning {
@@ -461,6 +462,46 @@ TEST(DirectedProjection, FrontFaceOfAThinPlateWinsAtEveryNoiseLevel) {
     EXPECT_LE(m.rms_along_ray_m, 0.5e-3);
     EXPECT_LE(m.normal_mean_deg, 1.5);
   }
+}
+
+// A front face sampled far more sparsely than the face behind it (a closed target scanned from
+// one side, a sparse feature map before a dense wall): rays that pass between its points must
+// not land on the far face as if nothing were in front. They cross a surface not sampled where
+// they cross: a hole (the mission looks closer). Without the front face, the same rays land on
+// the far one. Found on a pipe at 20 k points (tools/paper_projection fig4 --quick): one ray of
+// 60 on its back face, 289 mm off, reported ok.
+TEST(DirectedProjection, AFarFaceSeenThroughASparseFrontFaceIsAHole) {
+  geometry::PointCloud back, both;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 5e-4);
+  for (int i = -60; i <= 60; ++i) {
+    for (int j = -60; j <= 60; ++j) back.points.emplace_back(0.005 * i, 0.005 * j, -0.3 + noise(rng));
+  }
+  both = back;
+  for (int i = -10; i <= 10; ++i) {
+    for (int j = -10; j <= 10; ++j) both.points.emplace_back(0.03 * i, 0.03 * j, noise(rng));
+  }
+  const Eigen::Vector3d down(0, 0, -1);
+  const DirectedProjector behind_only(back, down), with_front(both, down);
+  int holes = 0, rays = 0;
+  for (const double x : {0.015, 0.045, -0.075}) {
+    for (const double y : {0.015, -0.045, 0.105}) {
+      const Eigen::Vector3d start(x, y, 1.0);
+      const Footpoint far = behind_only.project(start);
+      ASSERT_TRUE(far.ok());
+      EXPECT_NEAR(far.p_WF.z(), -0.3, 2e-3);
+      const Footpoint f = with_front.project(start);
+      ++rays;
+      if (f.ok()) {
+        EXPECT_NEAR(f.p_WF.z(), 0.0, 5e-3) << "a footpoint, if any, on the front face: " << x << ", " << y;
+      } else {
+        ++holes;
+        EXPECT_EQ(f.status, FootpointStatus::hole) << x << ", " << y;
+      }
+    }
+  }
+  EXPECT_GT(holes, 0) << "the rays between the front points must meet the check for the test to mean anything";
+  EXPECT_EQ(rays, 9);
 }
 
 // Issue 18: sharp curvature (crests of radius 5 cm, the normal swinging ±40°) at moderate
