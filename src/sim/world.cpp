@@ -1,5 +1,7 @@
 #include "vbic/sim/world.hpp"
 
+#include "world_impl.hpp"
+
 #include "vbic/geometry/point_cloud.hpp"
 #include "vbic/io/mesh_orientation.hpp"
 
@@ -18,6 +20,8 @@
 namespace vbic::sim {
 namespace {
 
+using namespace detail;
+
 // The simulable range: positions within the coordinate bound, speeds and forces far beyond any
 // vehicle's and far below where ODE's arithmetic overflows (it aborts near |ω| = 1e154 rad/s).
 constexpr double kMaxPosition_m = geometry::kMaxCoordinate_m;
@@ -30,13 +34,6 @@ void init_ode_once() {
   std::call_once(once, [] { dInitODE2(0); });
   // Collision scratch memory is per thread; the call is cheap when it is already there.
   dAllocateODEDataForThread(dAllocateMaskAll);
-}
-
-Eigen::Vector3d to_eigen(const dReal* v) { return {v[0], v[1], v[2]}; }
-
-Eigen::Matrix3d rotation_of(dBodyID body) {
-  const dReal* q = dBodyGetQuaternion(body);  // (w, x, y, z)
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
 }
 
 void set_body_pose(dBodyID body, const geometry::Posed& X_WA) {
@@ -52,12 +49,6 @@ void set_body_twist(dBodyID body, const geometry::Twistd& V_A) {
   const Eigen::Vector3d v_W = R_WA * V_A.tail<3>();
   dBodySetAngularVel(body, w_W.x(), w_W.y(), w_W.z());
   dBodySetLinearVel(body, v_W.x(), v_W.y(), v_W.z());
-}
-
-Eigen::Vector3d velocity_of_point(dBodyID body, const Eigen::Vector3d& p_W) {
-  dVector3 v;
-  dBodyGetPointVel(body, p_W.x(), p_W.y(), p_W.z(), v);
-  return to_eigen(v);
 }
 
 void require_pose(const geometry::Posed& X, const char* what) {
@@ -83,19 +74,6 @@ void require_twist(const geometry::Twistd& V, const char* who, const char* what)
 
 bool wrench_in_range(const geometry::Wrenchd& W) { return W.allFinite() && W.cwiseAbs().maxCoeff() <= kMaxForce_N; }
 
-struct Target {
-  dBodyID body = nullptr;  // kinematic: its pose and twist are set, never integrated from forces
-  dGeomID geom = nullptr;
-  dTriMeshDataID data = nullptr;
-  // ODE's sphere–mesh contact is one-sided: a triangle whose plane has the sphere's centre behind
-  // it gives no contact. An open surface is solid from both sides through a second mesh of the
-  // same triangles wound the other way; closed ones have an inside nothing comes from.
-  dGeomID back_geom = nullptr;
-  dTriMeshDataID back_data = nullptr;
-  std::vector<double> vertices;    // ODE keeps pointers into these
-  std::vector<dTriIndex> indices, back_indices;
-};
-
 }  // namespace
 
 void WorldParams::validate() const {
@@ -114,60 +92,6 @@ void WorldParams::validate() const {
     fail("wind.gust_time_constant_s must be > 0");
   }
 }
-
-struct World::Impl {
-  robot::MultirotorDescription robot;
-  WorldParams params;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> M;
-  SoftConstraint softness;
-  Eigen::VectorXd motor_blend;  // per rotor, exact first-order step: 1 − exp(−h/τ)
-  // The build flown (WorldParams::plant): its mass, inertia about its centre of mass C, C in B
-  // (the ODE body is C, with B's axes), the motors' limits and slew per step, the thrust scales.
-  bool exact = true;
-  double mass_kg = 0;
-  Eigen::Matrix3d inertia_B = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d p_BC = Eigen::Vector3d::Zero();
-  double min_state_N = 0, max_state_N = 0, max_step_N = 0;
-
-  dWorldID world = nullptr;
-  dBodyID body = nullptr;
-  dGeomID tip = nullptr;
-  dJointGroupID contact_joints = nullptr;
-  dJointFeedback feedback{};
-  std::vector<Target> targets;
-
-  Eigen::VectorXd thrusts, commands;
-  geometry::Wrenchd rotor_wrench = geometry::Wrenchd::Zero();
-  geometry::Wrenchd disturbance_W = geometry::Wrenchd::Zero();
-  Eigen::Vector3d gust_W = Eigen::Vector3d::Zero();
-  Eigen::Vector3d external_force_W = Eigen::Vector3d::Zero();  // wind, drag, disturbance: this step's
-  double environment_work_J = 0;
-  std::mt19937_64 rng;
-  std::normal_distribution<double> normal{0.0, 1.0};
-  ContactReading contact;
-  long steps = 0;
-
-  ~Impl() {
-    for (Target& t : targets) {
-      dGeomDestroy(t.geom);
-      dGeomTriMeshDataDestroy(t.data);
-      if (t.back_geom) dGeomDestroy(t.back_geom);
-      if (t.back_data) dGeomTriMeshDataDestroy(t.back_data);
-    }
-    if (tip) dGeomDestroy(tip);
-    if (contact_joints) dJointGroupDestroy(contact_joints);
-    if (world) dWorldDestroy(world);  // destroys the bodies too
-  }
-
-  // B's pose and twist from the ODE body's (C's), and back.
-  [[nodiscard]] geometry::Posed X_WB() const;
-  void set_pose_B(const geometry::Posed& X_WB);
-  void set_twist_B(const geometry::Twistd& V_B);
-  void apply_forces();
-  void make_contact();
-  [[nodiscard]] Eigen::Vector3d predicted_slip(const Eigen::Vector3d& p_W, const Eigen::Vector3d& n_W, dBodyID target_body) const;
-  void read_contact(const dContactGeom& geom, int target_index);
-};
 
 World::World(const robot::MultirotorDescription& robot, const WorldParams& params) : impl_(std::make_unique<Impl>()) {
   robot.validate();
@@ -360,78 +284,6 @@ void World::Impl::apply_forces() {
   dBodyAddForce(body, f_W.x(), f_W.y(), f_W.z());
   dBodyAddTorque(body, disturbance_W[0], disturbance_W[1], disturbance_W[2]);
   external_force_W = f_W;
-}
-
-// Tangential velocity of the tool's point at p_W relative to the target at the end of this
-// step if there were no contact: now plus h times the point's acceleration under the forces
-// accumulated so far and gravity (rigid-body kinematics, gyroscopic term included).
-Eigen::Vector3d World::Impl::predicted_slip(const Eigen::Vector3d& p_W, const Eigen::Vector3d& n_W,
-                                            dBodyID target_body) const {
-  const Eigen::Matrix3d R_WB = rotation_of(body);
-  const Eigen::Vector3d w_W = to_eigen(dBodyGetAngularVel(body));
-  const Eigen::Vector3d r_W = p_W - to_eigen(dBodyGetPosition(body));
-  const Eigen::Matrix3d J_W = R_WB * inertia_B * R_WB.transpose();
-  const Eigen::Vector3d a_com =
-      to_eigen(dBodyGetForce(body)) / mass_kg - Eigen::Vector3d(0, 0, params.gravity_mps2);
-  const Eigen::Vector3d alpha_W = J_W.ldlt().solve(to_eigen(dBodyGetTorque(body)) - w_W.cross(J_W * w_W));
-  const Eigen::Vector3d a_point = a_com + alpha_W.cross(r_W) + w_W.cross(w_W.cross(r_W));
-  const Eigen::Vector3d v_rel =
-      velocity_of_point(body, p_W) + params.step_s * a_point - velocity_of_point(target_body, p_W);
-  return v_rel - v_rel.dot(n_W) * n_W;
-}
-
-void World::Impl::make_contact() {
-  contact = ContactReading{};
-  dContactGeom deepest{};
-  int deepest_target = -1;
-  constexpr int kMaxContacts = 16;
-  dContactGeom found[kMaxContacts];
-  for (std::size_t i = 0; i < targets.size(); ++i) {
-    // The front first, so that it wins a tie: a tip in front of a surface is pushed out to the
-    // front. From behind only the back mesh finds the tip (ODE skips triangles it is behind),
-    // and in front the back mesh's contacts (triangles near a crease the centre is behind) are
-    // no deeper than the front's, since the front triangle under the tip is the nearest.
-    for (dGeomID geom : {targets[i].geom, targets[i].back_geom}) {
-      if (!geom) continue;
-      const int n = dCollide(tip, geom, kMaxContacts, found, sizeof(dContactGeom));
-      for (int k = 0; k < n; ++k) {
-        if (deepest_target < 0 || found[k].depth > deepest.depth) {
-          deepest = found[k];
-          deepest_target = static_cast<int>(i);
-        }
-      }
-    }
-  }
-  if (deepest_target < 0) return;
-  dBodyID target_body = targets[static_cast<std::size_t>(deepest_target)].body;
-  const Eigen::Vector3d p_W = to_eigen(deepest.pos);
-  const Eigen::Vector3d n_W = to_eigen(deepest.normal);
-  const Eigen::Vector3d v_slip = predicted_slip(p_W, n_W, target_body);
-
-  dContact c{};
-  c.geom = deepest;
-  c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
-  c.surface.mu = params.contact.friction_coefficient;
-  c.surface.soft_erp = softness.erp;
-  c.surface.soft_cfm = softness.cfm;
-  // ODE's friction is a pyramid; with its first axis against the slip the tool would have
-  // without friction, the bound is μ N along the slip whatever its direction (a cone-like law),
-  // and a stuck tool starts to slide in the direction it is pushed.
-  if (v_slip.norm() > 1e-12) {
-    const Eigen::Vector3d dir = -v_slip.normalized();
-    c.surface.mode |= dContactFDir1;
-    c.fdir1[0] = dir.x();
-    c.fdir1[1] = dir.y();
-    c.fdir1[2] = dir.z();
-  }
-  dJointID joint = dJointCreateContact(world, contact_joints, &c);
-  dJointAttach(joint, body, target_body);
-  dJointSetFeedback(joint, &feedback);
-  contact.in_contact = true;
-  contact.target = deepest_target;
-  contact.p_W = p_W;
-  contact.n_W = n_W;
-  contact.penetration_m = deepest.depth;
 }
 
 void World::step() {
