@@ -1,8 +1,10 @@
 // vbic run: the whole mission of a scenario file in the simulated world, with its outputs.
 #include "commands.hpp"
 #include "run_output.hpp"
+#include "run_threads.hpp"
 #include "vbic/scenario/scenario_file.hpp"
 #include "vbic/scenario/mission.hpp"
+#include "vbic/io/atomic_file.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -24,6 +26,7 @@ struct RunOptions {
   long long seed = -1;
   bool quiet = false;
   bool figures = true;
+  int threads = 0;  // 0: as today
   std::vector<std::string> overrides;
 };
 
@@ -79,8 +82,11 @@ void write_figures(const std::filesystem::path& run_dir) {
 int run(const RunOptions& o) {
   const std::filesystem::path scenario_path =
       o.scenario.empty() ? data_dir() / "scenarios" / "half_cylinder.yaml" : std::filesystem::path(o.scenario);
-  scenario::ScenarioFile scenario = scenario::load_scenario_file(scenario_path, o.overrides);
-  if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
+  // --seed N is --set seed=N, last: the resolved scenario and metrics.json then hold it.
+  std::vector<std::string> overrides = o.overrides;
+  if (o.seed >= 0) overrides.push_back("seed=" + std::to_string(o.seed));
+  const scenario::ScenarioFile scenario = scenario::load_scenario_file(scenario_path, overrides);
+  if (o.threads > 0) limit_process_threads(o.threads);
   // A recording is never written over anything: refused before the mission writes a byte.
   if (!o.record.empty()) {
     std::error_code ec;
@@ -95,9 +101,16 @@ int run(const RunOptions& o) {
   options.out_dir = output.staging();
   options.dump_every = o.dump_every;
   options.record_dir = o.record;
+  options.threads = o.threads;
   if (!o.quiet) options.progress = [](const std::string& line) { std::fprintf(stderr, "vbic run: %s\n", line.c_str()); };
   scenario::MissionResult result;
   try {
+    // The scenario as run, every key after --set: `vbic run <out>/scenario.resolved.yaml` repeats it.
+    io::write_file_atomically(options.out_dir / "scenario.resolved.yaml", [&](std::ostream& out) {
+      out << "# vbic run: " << std::filesystem::absolute(scenario_path).lexically_normal().string() << " resolved";
+      for (const std::string& s : overrides) out << " --set " << s;
+      out << "\n" << scenario.resolved_yaml;
+    });
     result = scenario::run_mission(scenario, options);
     if (o.figures) write_figures(options.out_dir);
   } catch (...) {
@@ -129,6 +142,10 @@ std::function<int()> add_run_command(CLI::App& app) {
                   "folder in the ASL / EuRoC layout (mav0/cam0, imu0, ...; docs/scenario.md)");
   cmd->add_option("--seed", options->seed, "Override the scenario's seed")->check(kNonNegative);
   cmd->add_option("--set", options->overrides, "Override a scenario key: dotted.key=value (YAML value), repeatable");
+  cmd->add_option("--threads", options->threads,
+                  "Cap every thread pool of the run at N (OpenCV, llvmpipe, the mapping's workers; 1: one thread); "
+                  "the outputs do not depend on it. Default: as many as they use")
+      ->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", options->quiet, "No progress lines");
   cmd->add_flag("!--no-figures", options->figures, "Do not write the PNG figures");
   return [options] { return run(*options); };

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Every name a mission writes at the top of its folder (docs/scenario.md, "Outputs").
-constexpr std::array<const char*, 11> kRunEntries = {"metrics.json", "log.csv", "projected.csv", "envelope.csv",
+constexpr std::array<const char*, 12> kRunEntries = {"metrics.json", "scenario.resolved.yaml", "log.csv", "projected.csv", "envelope.csv",
                                                    "footpoints.ply", "map.ply", "dense.ply", "trajectory_true.txt",
                                                    "trajectory_estimated.txt", "frames", "figures"};
 

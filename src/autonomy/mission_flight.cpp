@@ -20,6 +20,12 @@ perception::MappingSessionParams mapping_params(const MissionParams& params) {
   perception::MappingSessionParams out;
   out.camera = params.camera.stereo ? perception::CameraKind::stereo : perception::CameraKind::rgbd;
   out.dense = params.dense_cloud;
+  if (params.compute_threads == 1) {  // the same work in the same order, in the caller's thread
+    out.max_frames_in_flight = 0;
+    out.front_end.parallel_stereo_extraction = false;
+    out.mapper.background_ba = false;
+  }
+  out.mapper.ba.num_threads = std::min(out.mapper.ba.num_threads, params.compute_threads > 0 ? params.compute_threads : 256);
   return out;
 }
 

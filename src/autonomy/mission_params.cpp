@@ -37,6 +37,7 @@ void check_vector(const std::string& field, const Eigen::Vector3d& v) {
 void MissionParams::validate() const {
   check_positive("gravity_mps2", gravity_mps2, 100);
   check_rigid("X_WB_start", X_WB_start);
+  if (compute_threads < 0 || compute_threads > 256) fail("compute_threads", "within [0, 256], got " + std::to_string(compute_threads));
   if (!(std::isfinite(control_rate_hz) && control_rate_hz >= 10 && control_rate_hz <= 2000)) {
     fail("control_rate_hz", "within [10, 2000] Hz, got " + std::to_string(control_rate_hz));
   }

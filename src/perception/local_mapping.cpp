@@ -76,7 +76,7 @@ void LocalMapper::adjust_new_keyframe(Map& map, int frame_index) {
   BaJob* raw = job.get();
   pending_job_ = std::move(job);
   pending_apply_frame_ = frame_index + params_.local_ba_delay_frames;
-  pending_worker_ = std::async(std::launch::async, [raw] { raw->run(); });
+  pending_worker_ = std::async(params_.background_ba ? std::launch::async : std::launch::deferred, [raw] { raw->run(); });
 }
 
 std::vector<int> LocalMapper::local_window(const Map& map) const {

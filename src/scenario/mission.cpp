@@ -90,6 +90,7 @@ namespace detail {
 
 MissionRun::MissionRun(const ScenarioFile& sc, const MissionOptions& options)
     : sc_(sc), options_(options), params_(mission_params(sc)), robot_(robot::make_tilted_hexarotor(params_.vehicle)) {
+  params_.compute_threads = options.threads;
   mesh_ = io::load_mesh(sc.target.mesh);
   truth_ = std::make_unique<MeshGroundTruth>(mesh_, sc.target.X_WT);
 
@@ -201,6 +202,9 @@ MissionResult MissionRun::run() {
 MissionResult run_mission(const ScenarioFile& scenario, const MissionOptions& options) {
   if (options.out_dir.empty()) throw std::invalid_argument("run_mission: out_dir must be given");
   if (options.dump_every < 0) throw std::invalid_argument("run_mission: dump_every must be >= 0");
+  if (options.threads < 0 || options.threads > 256) {
+    throw std::invalid_argument("run_mission: threads must be in [0, 256], got " + std::to_string(options.threads));
+  }
   // A ScenarioFile made or changed in code has not been through the file's checks: a camera at
   // 1e9 Hz or a scan at 1e-9 m/s would stall simulated time or grow the log without bound.
   validate(scenario);

@@ -110,7 +110,9 @@ void write_metrics_json(const std::filesystem::path& path, const MissionResult& 
   const MissionMetrics& m = r.metrics;
   io::write_file_atomically(path, [&](std::ostream& out) {
     out << "{\n  \"status\": " << json_string(r.status) << ",\n  \"message\": " << json_string(r.message)
-        << ",\n  \"scenario\": " << json_string(scenario.path.string()) << ",\n  \"seed\": " << scenario.seed
+        << ",\n  \"scenario\": " << json_string(scenario.path.string()) << ",\n  \"seed\": " << scenario.seed << ",\n  \"overrides\": [";
+    for (std::size_t k = 0; k < scenario.overrides.size(); ++k) out << (k ? ", " : "") << json_string(scenario.overrides[k]);
+    out << "]"
         << ",\n  \"state_source\": " << json_string(autonomy::to_string(scenario.state_source)) << ",\n  \"phases\": [";
     for (std::size_t k = 0; k < r.phases.size(); ++k) {
       const PhaseReport& p = r.phases[k];

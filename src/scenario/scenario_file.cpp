@@ -366,6 +366,11 @@ ScenarioFile load_scenario_file(const std::filesystem::path& path, const std::ve
     parser.add_origin(value, "--set '" + text + "'");
   }
   ScenarioFile scenario = parser.scenario(root);
+  scenario.overrides = overrides;
+  root["target"]["mesh"] = std::filesystem::absolute(scenario.target.mesh).lexically_normal().string();
+  YAML::Emitter emitter;
+  emitter << root;
+  scenario.resolved_yaml = std::string(emitter.c_str()) + "\n";
   // Every value was checked where it was read; the same checks by key are a backstop.
   try {
     validate(scenario);

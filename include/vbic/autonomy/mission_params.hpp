@@ -88,6 +88,11 @@ struct MissionParams {
   double wind_gust_N = 0.0;         ///< σ of the gusts the plan keeps a margin for
   StateSource state_source = StateSource::motion_capture;
   double vision_latency_s = 0.05;   ///< a camera pose reaches the estimator this long after its frame
+  /// Threads the robot's code may compute with. 0: as it comes (frames mapped in a worker thread
+  /// while the flight goes on, local BA in the background, stereo features in two threads; none
+  /// of those pools holds more than 2). 1: all of it in the calling thread. The outputs are the
+  /// same either way (perception/mapping_session.hpp). Not part of a recording.
+  int compute_threads = 0;
 
   /// Throws std::invalid_argument naming the first bad field: non-finite or out-of-range numbers,
   /// a calibration perception rejects, a non-rigid pose, a curve spec make_curve() rejects.

@@ -81,6 +81,10 @@ struct MapperParams {
   /// identical), but on 2 cores the tracking thread still waits ~15 ms a frame for it; with 4
   /// (a keyframe comes every 4–5 frames) it hardly ever waits, for an equally accurate map.
   int local_ba_delay_frames = 4;
+  /// With local_ba_delay_frames >= 1: false runs the same delayed BA job in the caller's thread
+  /// when its result is due, instead of in a background thread (the output is identical; no
+  /// thread is started, for runs that must keep to one core).
+  bool background_ba = true;
   int global_ba_iterations = 20;
   double max_translation_per_frame_m = 0.3;  ///< beyond: a wild pose, treated as lost
   double max_rotation_per_frame_deg = 30.0;

@@ -27,6 +27,10 @@ struct MissionOptions {
   /// empty: none.
   std::filesystem::path record_dir;
   std::function<void(const std::string&)> progress;  ///< one line per phase and during the scan
+  /// Threads the mission's own code may use (autonomy::MissionParams::compute_threads): 0 as it
+  /// comes, 1 one thread; the outputs are the same. Process-wide pools (OpenCV, llvmpipe) are
+  /// capped by limit_process_threads().
+  int threads = 0;
 };
 
 struct PhaseReport {

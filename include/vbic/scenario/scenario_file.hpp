@@ -33,6 +33,12 @@ struct ScenarioFile {
   std::filesystem::path path;  ///< the file itself (relative paths inside resolve against it)
   std::string description;
   std::uint64_t seed = 1;
+  /// The `--set` overrides load_scenario_file() applied, in order (metrics.json records them).
+  std::vector<std::string> overrides;
+  /// The file's YAML after the overrides, as load_scenario_file() read it, with target.mesh made
+  /// absolute: `vbic run` writes it into the run folder (scenario.resolved.yaml), and that file
+  /// runs the same scenario again from anywhere. Keys the file leaves out keep their defaults.
+  std::string resolved_yaml;
 
   struct Target {
     std::filesystem::path mesh;                           ///< required
