@@ -11,7 +11,8 @@ packages=(build-essential cmake ninja-build ccache pkg-config
           libeigen3-dev libpcl-dev libcli11-dev
           libgtest-dev libgmock-dev libbenchmark-dev
           libassimp-dev libopencv-dev libyaml-cpp-dev libode-dev libosmesa6-dev libegl-dev libegl-mesa0 libceres-dev
-          python3-matplotlib python3-dev python3-numpy pybind11-dev python3-pybind11 python3-pytest)
+          python3-matplotlib python3-dev python3-numpy pybind11-dev python3-pybind11 python3-pytest
+          parallel)  # GNU parallel: tools/campaign/run_parallel.sh
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
