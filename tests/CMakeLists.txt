@@ -93,4 +93,8 @@ if(VBIC_BUILD_APPS)
                                 ${vbic_under_test} ${PROJECT_SOURCE_DIR})
   add_test(NAME cli.run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/run_cli_test.sh
                                 ${vbic_under_test} ${PROJECT_SOURCE_DIR})
+  # A tiny campaign through GNU parallel and the collector (tools/campaign); two runs at a time.
+  add_test(NAME campaign.parallel COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign/campaign_test.sh
+                                  ${vbic_under_test} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(campaign.parallel PROPERTIES PROCESSORS 2 TIMEOUT 300)
 endif()
