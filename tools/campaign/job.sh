@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One run of a campaign manifest: the K-th run line, through `vbic run`. Shared by the drivers
-# (run_parallel.sh through GNU parallel, slurm_array.sbatch as a Slurm array task); see README.md.
+# (run_parallel.sh through GNU parallel, slurm_array.sbatch as a Slurm array task); the
+# README's "Campaigns".
 #
 #   job.sh MANIFEST K OUTDIR   runs line K (1-based, counting run lines only) into OUTDIR/<name>
 #   job.sh --count MANIFEST    prints how many run lines MANIFEST has
