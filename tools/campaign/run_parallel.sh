@@ -4,7 +4,8 @@
 #   bash tools/campaign/run_parallel.sh MANIFEST OUTDIR [-j N]
 # Writes OUTDIR/<name>/ per run (job.sh), OUTDIR/joblog.tsv (GNU parallel's --joblog) and
 # OUTDIR/campaign_wall.txt (runs, jobs at a time, wall seconds). A failed or crashed run is
-# recorded and the campaign goes on; the exit code is 0 unless a job could not be run at all.
+# recorded and the campaign goes on; the exit code is 0 unless a job could not be recorded at all
+# (then 1, after the wall time is written).
 # Then: /usr/bin/python3 tools/campaign/collect.py OUTDIR.
 set -euo pipefail
 usage() { echo "usage: run_parallel.sh MANIFEST OUTDIR [-j N]" >&2; exit 2; }
@@ -28,9 +29,16 @@ for ((k = 1; k <= count; k++)); do bash "$here/job.sh" --name "$manifest" "$k" >
 mkdir -p "$outdir"
 echo "campaign: $count runs of $manifest, $jobs at a time, into $outdir" >&2
 start=$(date +%s.%N)
+# job.sh exits 0 for every run it recorded, so parallel's exit code counts the jobs it could not
+# even record (a killed job, an unreadable script): reported, after the wall time is written.
+unrecorded=0
 seq 1 "$count" | parallel --will-cite -j "$jobs" --joblog "$outdir/joblog.tsv" \
-  bash "$here/job.sh" "$manifest" {} "$outdir"
+  bash "$here/job.sh" "$manifest" {} "$outdir" || unrecorded=$?
 wall=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
 printf 'runs\t%s\njobs\t%s\nwall_s\t%s\n' "$count" "$jobs" "$wall" > "$outdir/campaign_wall.txt"
 ok=$(cat "$outdir"/jobs/*.tsv 2>/dev/null | awk -F'\t' '$2 == 0' | wc -l)
 echo "campaign: $count runs in $wall s, $ok exited 0 (OUTDIR/jobs/*.tsv, OUTDIR/logs/)" >&2
+if ((unrecorded)); then
+  echo "run_parallel.sh: $unrecorded jobs were not recorded (see $outdir/joblog.tsv); run them again with job.sh" >&2
+  exit 1
+fi
