@@ -190,6 +190,30 @@ TEST(ScenarioFile, TheForceLoopAndItsSensorAreOptInAndBounded) {
   EXPECT_NE(error_of(kMinimal + "noise: {force_sensor_gain: 1}\n").find("force_sensor_gain"), std::string::npos);
 }
 
+// What `vbic run` writes into a run folder: the overrides in order, and the file after them as
+// YAML (scenario.resolved.yaml), which loads, from anywhere, to the same scenario.
+TEST(ScenarioFile, KeepsItsOverridesAndTheResolvedYamlLoadsToTheSameScenario) {
+  const auto path = scratch_file();
+  std::ofstream(path) << kMinimal << "seed: 4\n";
+  const std::vector<std::string> overrides = {"plant.preset=realistic", "curve.origin=[0.7,0.1,1.4]", "seed=9"};
+  const ScenarioFile s = load_scenario_file(path, overrides);
+  EXPECT_EQ(s.overrides, overrides);
+  EXPECT_EQ(load_scenario_file(path).overrides.size(), 0u);
+  const std::filesystem::path elsewhere = std::filesystem::temp_directory_path() / "vbic_resolved_elsewhere";
+  std::filesystem::create_directories(elsewhere);
+  const std::filesystem::path resolved = elsewhere / (path.stem().string() + ".resolved.yaml");
+  std::ofstream(resolved) << s.resolved_yaml;
+  const ScenarioFile again = load_scenario_file(resolved);
+  EXPECT_EQ(again.seed, 9u);
+  EXPECT_EQ(again.plant.preset, "realistic");
+  EXPECT_EQ(again.plant.mass_error, s.plant.mass_error);
+  EXPECT_EQ(again.curve.origin_W, Eigen::Vector3d(0.7, 0.1, 1.4));
+  EXPECT_EQ(again.target.mesh, std::filesystem::absolute(s.target.mesh).lexically_normal());
+  EXPECT_TRUE(again.target.mesh.is_absolute());
+  EXPECT_EQ(again.resolved_yaml, s.resolved_yaml);
+  std::filesystem::remove(resolved);
+}
+
 // The plant (sim/plant_deviation.hpp): exact unless told, a preset of a real build's
 // tolerances that single keys override, every value bounded, the idle below the top speed.
 TEST(ScenarioFile, ThePlantIsExactUnlessToldAndItsPresetCanBeOverridden) {
