@@ -28,6 +28,13 @@ std::filesystem::path scratch(const std::string& name) {
   return dir;
 }
 
+// "phase:status" of every phase the mission reported, in order.
+std::vector<std::string> phase_sequence(const MissionResult& r) {
+  std::vector<std::string> sequence;
+  for (const PhaseReport& p : r.phases) sequence.push_back(p.name + ":" + p.status);
+  return sequence;
+}
+
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p);
   std::stringstream s;
@@ -219,8 +226,7 @@ TEST(Mission, UncertainNormalsAreLookedAtAgain) {
   options.out_dir = scratch("unsure");
   const MissionResult r = run_mission(sc, options);
   ASSERT_EQ(r.status, "ok") << r.message;
-  std::vector<std::string> sequence;
-  for (const PhaseReport& p : r.phases) sequence.push_back(p.name + ":" + p.status);
+  const std::vector<std::string> sequence = phase_sequence(r);
   const std::vector<std::string> expected = {"takeoff:ok", "scan:ok",  "mapping:ok", "plan:ok",   "rescan:ok",
                                              "plan:ok",    "approach:ok", "slide:ok", "retreat:ok"};
   ASSERT_EQ(sequence, expected);
@@ -244,8 +250,7 @@ TEST(Mission, AHoleInTheFirstProjectionIsLookedAtAgain) {
   options.out_dir = scratch("rescan");
   const MissionResult r = run_mission(sc, options);
   ASSERT_EQ(r.status, "ok") << r.message;
-  std::vector<std::string> sequence;
-  for (const PhaseReport& p : r.phases) sequence.push_back(p.name + ":" + p.status);
+  const std::vector<std::string> sequence = phase_sequence(r);
   const std::vector<std::string> expected = {"takeoff:ok", "scan:ok",     "mapping:ok",  "plan:footpoint_not_ok", "rescan:ok",
                                              "plan:ok",    "approach:ok", "slide:ok",    "retreat:ok"};
   ASSERT_EQ(sequence, expected) << "the premise: this scan leaves a hole (if the map got better, find a scan that still leaves one)";
