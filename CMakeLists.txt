@@ -21,6 +21,10 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(VbicModule)
 include(VbicSanitize)
 
+# vbic/version.hpp from the project's VERSION, into the build's include folder (installed below).
+set(VBIC_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+configure_file(cmake/version.hpp.in ${VBIC_GENERATED_INCLUDE_DIR}/vbic/version.hpp @ONLY)
+
 # Installed executables and libraries find their siblings relative to themselves.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
@@ -62,6 +66,7 @@ endif()
 add_subdirectory(tools)
 
 install(DIRECTORY include/vbic DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${VBIC_GENERATED_INCLUDE_DIR}/vbic/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vbic)
 # The bundled targets, scenes and scenarios, and the figure script `vbic run` calls.
 install(DIRECTORY data/targets data/scenes data/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/vbic)
 install(PROGRAMS tools/plot_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/vbic)

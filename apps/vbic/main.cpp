@@ -2,11 +2,14 @@
 #include "commands.hpp"
 #include "map_command.hpp"
 
+#include "vbic/version.hpp"
+
 #include <cstdio>
 #include <exception>
 
 int main(int argc, char** argv) {
   CLI::App app{"vbic: vision-based impedance control for a fully-actuated aerial robot"};
+  app.set_version_flag("--version", std::string("vbic ") + vbic::kVersion, "Print vbic's version and exit");
   app.require_subcommand(1);
   const auto project = vbic::app::add_project_command(app);
   const auto render = vbic::app::add_render_command(app);

@@ -16,6 +16,7 @@
 #include "vbic/perception/image_sequence_mapping.hpp"
 #include "vbic/perception/map_output.hpp"
 #include "vbic/perception/stereo_calibration.hpp"
+#include "vbic/version.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -238,8 +239,8 @@ int run_map(const MapOptions& o) {
   }
   if (!o.quiet) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    std::fprintf(stderr, "vbic map: wrote %s: %d of %d frames tracked, %zu keyframes, %zu map points%s | %.1f s\n",
-                 out.string().c_str(), summary.frames_ok, summary.frames, keyframes.size(), points.size(),
+    std::fprintf(stderr, "vbic map %s: wrote %s: %d of %d frames tracked, %zu keyframes, %zu map points%s | %.1f s\n",
+                 kVersion, out.string().c_str(), summary.frames_ok, summary.frames, keyframes.size(), points.size(),
                  o.dense ? (", " + std::to_string(dense_points) + " dense points").c_str() : "", s);
   }
   return 0;

@@ -7,6 +7,7 @@
 #include "vbic/io/atomic_file.hpp"
 #include "vbic/io/image.hpp"
 #include "vbic/recording/recording_layout.hpp"
+#include "vbic/version.hpp"
 
 #include <Eigen/Geometry>
 
@@ -259,7 +260,8 @@ void RecordingWriter::phase(double time_s, const std::string& phase) {
 void RecordingWriter::finish() {
   if (finished_) return;
   Streams& s = *streams_;
-  std::string plant = "# vbic: the plant a recording came from (see include/vbic/recording/recording_layout.hpp)\nstep_s: " +
+  std::string plant = "# vbic: the plant a recording came from (see include/vbic/recording/recording_layout.hpp)\nvbic_version: " +
+                      std::string(kVersion) + "\nstep_s: " +
                       detail::exact(setup_.step_s) + "\nepoch_ns: " + std::to_string(kEpochNs) +
                       "\nfirst_step: " + std::to_string(first_step_) + "\nthrusts: " +
                       std::to_string(std::max(s.thrusts, 0)) + "\ncamera: " +

@@ -1,6 +1,7 @@
 #include "mission_log.hpp"
 
 #include "vbic/io/atomic_file.hpp"
+#include "vbic/version.hpp"
 
 #include <Eigen/Geometry>
 
@@ -109,7 +110,7 @@ void write_metrics_json(const std::filesystem::path& path, const MissionResult& 
                         const sim::PlantDeviation& plant) {
   const MissionMetrics& m = r.metrics;
   io::write_file_atomically(path, [&](std::ostream& out) {
-    out << "{\n  \"status\": " << json_string(r.status) << ",\n  \"message\": " << json_string(r.message)
+    out << "{\n  \"vbic_version\": " << json_string(kVersion) << ",\n  \"status\": " << json_string(r.status) << ",\n  \"message\": " << json_string(r.message)
         << ",\n  \"scenario\": " << json_string(scenario.path.string()) << ",\n  \"seed\": " << scenario.seed
         << ",\n  \"state_source\": " << json_string(autonomy::to_string(scenario.state_source)) << ",\n  \"phases\": [";
     for (std::size_t k = 0; k < r.phases.size(); ++k) {

@@ -30,7 +30,7 @@ struct CameraRecord {
 
 /// log.csv: one row per control tick.
 void write_log_csv(const std::filesystem::path& path, const std::vector<LogRow>& rows);
-/// metrics.json: status, phases and metrics; with a plant that is not exact, the build drawn
+/// metrics.json: the vbic version that wrote it, status, phases and metrics; with a plant that is not exact, the build drawn
 /// (`plant`: its scales, offsets and limits; absent for the exact plant).
 void write_metrics_json(const std::filesystem::path& path, const MissionResult& result, const ScenarioFile& scenario,
                         const sim::PlantDeviation& plant);

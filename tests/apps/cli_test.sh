@@ -7,6 +7,11 @@ work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 fail=0
 check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; else echo "ok: $1"; fi; }
 
+# --version: the project's VERSION, the same that every output folder names.
+version=$("$vbic" --version); rc=$?
+check "--version exits 0" "[ $rc -eq 0 ]"
+check "--version prints 'vbic MAJOR.MINOR.PATCH'" "[[ '$version' =~ ^vbic\ [0-9]+\.[0-9]+\.[0-9]+$ ]]"
+
 "$maker" half_cylinder "$work/c.ply" 20000 1 0 3 || { echo "cannot make a cloud"; exit 1; }
 "$vbic" project --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve circle:r=0.1 \
   --samples 50 --out "$work/p.csv" 2>"$work/err"; rc=$?

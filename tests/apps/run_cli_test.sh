@@ -12,6 +12,8 @@ quick="$src/tests/scenario/data/quick_half_cylinder.yaml"
 "$vbic" run "$quick" --out "$work/run" --quiet --no-figures > "$work/out" 2>"$work/err"; rc=$?
 check "a good mission exits 0" "[ $rc -eq 0 ]"
 check "status ok in metrics.json" "grep -q '\"status\": \"ok\"' $work/run/metrics.json"
+version=$("$vbic" --version | cut -d" " -f2)
+check "metrics.json names the vbic that wrote it ($version)" "grep -qF '\"vbic_version\": \"$version\"' $work/run/metrics.json"
 check "summary on stdout" "grep -q '^status: ok' $work/out"
 for f in log.csv projected.csv map.ply trajectory_true.txt trajectory_estimated.txt figures/third_person.png; do
   check "writes $f" "[ -s $work/run/$f ]"

@@ -14,7 +14,7 @@
 ///     mav0/mocap0/data.csv      motion capture as delivered (vbic)
 ///     mav0/wrench0/data.csv     the tool's force/torque sensor, in E (vbic)
 ///     mav0/rotors0/data.csv     rotor thrust commands (vbic)
-///     mav0/plant.yaml           the plant's period and first step (vbic)
+///     mav0/plant.yaml           the vbic version, the plant's period and first step (vbic)
 ///
 /// Timestamps are the plant's clock plus kEpochNs, so that samples taken before t = 0 (the IMU at
 /// rest before take-off) stay positive. vbic's streams carry the plant period of each row and
