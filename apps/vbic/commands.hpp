@@ -34,6 +34,10 @@ inline const CLI::Validator kPositive = number_check(false);
 /// Exit code for bad input (missing or malformed file, unknown curve, bad vector).
 inline constexpr int kExitBadInput = 2;
 
+/// Exit code for a failure the input did not cause: an I/O error writing the outputs (a full
+/// disk, a folder that cannot be made), out of memory, a broken invariant, an unknown exception.
+inline constexpr int kExitInternal = 3;
+
 /// Exit code of `vbic run` when the mission stopped in a phase (status in metrics.json).
 inline constexpr int kExitMissionFailed = 1;
 

@@ -10,6 +10,8 @@
 #include "vbic/planning/directed_projection.hpp"
 #include "vbic/planning/projection_table.hpp"
 
+#include <cerrno>
+#include <system_error>
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -110,8 +112,14 @@ int run_project(const ProjectOptions& o) {
     planning::write_projection_table(out, projection.theta, projection.starts_W, footpoints);
   };
   if (o.out.empty()) {
+    errno = 0;
     write(std::cout);
     std::cout.flush();
+    // A full disk or a closed pipe behind stdout is an I/O error (exit 3), never a silent success.
+    if (!std::cout) {
+      throw std::system_error(std::error_code(errno != 0 ? errno : EIO, std::generic_category()),
+                              "writing the footpoints to stdout failed");
+    }
   } else {
     io::write_file_atomically(o.out, write);
   }

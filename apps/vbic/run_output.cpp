@@ -83,6 +83,18 @@ RunOutput::RunOutput(const fs::path& out) {
                                "--out must be a new folder, an empty one, or an earlier run's");
     }
   }
+  // A file where a folder must be is bad input (exit 2); a folder that cannot be made (read-only,
+  // full, /proc) is the system's refusal, std::filesystem_error (exit 3).
+  for (fs::path p = out_.parent_path(); !p.empty(); p = p.parent_path()) {
+    std::error_code ec;
+    if (fs::exists(p, ec)) {
+      if (!fs::is_directory(p, ec)) {
+        throw std::runtime_error(where + ": '" + p.string() + "' is a file; expected a folder above the outputs");
+      }
+      break;
+    }
+    if (p == p.parent_path()) break;
+  }
   if (out_.has_parent_path()) fs::create_directories(out_.parent_path());
   // Beside --out, so that moving it into place is a rename; the pid keeps parallel runs apart.
   const std::string base = ".partial-" + std::to_string(::getpid());

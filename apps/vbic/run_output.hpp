@@ -18,7 +18,8 @@ class RunOutput {
  public:
   /// Checks `out` (a new folder, an empty one, or an earlier run's: every entry a name a run
   /// writes, since success replaces the whole folder) and creates the staging folder. Throws
-  /// std::runtime_error naming --out and what is wrong.
+  /// std::runtime_error naming --out and what is wrong, std::filesystem_error when the system
+  /// refuses to make the folders (read-only, full).
   explicit RunOutput(const std::filesystem::path& out);
 
   [[nodiscard]] const std::filesystem::path& staging() const { return staging_; }

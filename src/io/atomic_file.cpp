@@ -3,10 +3,18 @@
 #include <fstream>
 #include <atomic>
 #include <thread>
+#include <cerrno>
 #include <stdexcept>
+#include <system_error>
 #include <unistd.h>
 
 namespace vbic::io {
+namespace {
+
+// The error the failed stream operation left in errno (EIO if it left none).
+std::error_code last_error() { return std::error_code(errno != 0 ? errno : EIO, std::generic_category()); }
+
+}  // namespace
 
 void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write,
                            bool binary) {
@@ -30,12 +38,14 @@ void write_file_atomically(const std::filesystem::path& path, const std::functio
   name += std::to_string(salt);
   const std::filesystem::path tmp = dir / name;
   try {
+    errno = 0;
     std::ofstream out(tmp, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot create '" + tmp.string() + "'");
+    if (!out) throw std::system_error(last_error(), "cannot create '" + tmp.string() + "'");
     write(out);
     out.flush();
-    if (!out) throw std::runtime_error("write to '" + tmp.string() + "' failed (disk full?)");
+    if (!out) throw std::system_error(last_error(), "write to '" + tmp.string() + "' failed (disk full?)");
     out.close();
+    if (!out) throw std::system_error(last_error(), "write to '" + tmp.string() + "' failed (disk full?)");
     std::filesystem::rename(tmp, path);
   } catch (...) {
     std::error_code ec;

@@ -11,12 +11,14 @@
 
 #include <Eigen/Geometry>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace vbic::recording {
@@ -83,7 +85,10 @@ namespace {
 
 std::ofstream open_stream(const fs::path& path, const std::string& header) {
   std::ofstream out(path);
-  if (!out) throw std::runtime_error("recording: cannot create '" + path.string() + "'");
+  if (!out) {
+    throw std::system_error(std::error_code(errno != 0 ? errno : EIO, std::generic_category()),
+                            "recording: cannot create '" + path.string() + "'");
+  }
   out << header << '\n';
   return out;
 }
@@ -103,7 +108,7 @@ RecordingWriter::RecordingWriter(const fs::path& dir, const RecordingSetup& setu
   const fs::path mav0 = partial_ / "mav0";
   for (const char* sub : {"imu0", "mocap0", "wrench0", "rotors0", "state_groundtruth_estimate0"}) {
     fs::create_directories(mav0 / sub, ec);
-    if (ec) throw std::runtime_error("recording: cannot create '" + (mav0 / sub).string() + "': " + ec.message());
+    if (ec) throw std::system_error(ec, "recording: cannot create '" + (mav0 / sub).string() + "'");
   }
   streams_ = std::make_unique<Streams>();
   Streams& s = *streams_;
@@ -129,7 +134,7 @@ RecordingWriter::RecordingWriter(const fs::path& dir, const RecordingSetup& setu
                                                         : std::vector<std::string>{"cam0", "depth0"};
     for (const std::string& cam : cams) {
       fs::create_directories(mav0 / cam / "data", ec);
-      if (ec) throw std::runtime_error("recording: cannot create '" + (mav0 / cam / "data").string() + "': " + ec.message());
+      if (ec) throw std::system_error(ec, "recording: cannot create '" + (mav0 / cam / "data").string() + "'");
     }
     s.cam0 = open_stream(mav0 / "cam0" / "data.csv", "#timestamp [ns],filename");
     write_text(mav0 / "cam0" / "sensor.yaml", camera_yaml(camera, camera.X_BC, "left (colour) camera"));
@@ -251,7 +256,7 @@ void RecordingWriter::phase(double time_s, const std::string& phase) {
   if (!out.is_open()) {
     std::error_code ec;
     fs::create_directories(partial_ / "mav0" / "phases0", ec);
-    if (ec) throw std::runtime_error("recording: cannot create '" + (partial_ / "mav0" / "phases0").string() + "': " + ec.message());
+    if (ec) throw std::system_error(ec, "recording: cannot create '" + (partial_ / "mav0" / "phases0").string() + "'");
     out = open_stream(partial_ / "mav0" / "phases0" / "data.csv", "#timestamp [ns],phase");
   }
   out << kEpochNs + std::llround(time_s * 1e9) << ',' << phase << '\n';
@@ -274,14 +279,17 @@ void RecordingWriter::finish() {
   for (std::ofstream* out : {&s.imu, &s.mocap, &s.wrench, &s.rotors, &s.truth, &s.cam0, &s.cam1, &s.depth0, &s.phases}) {
     if (!out->is_open()) continue;
     out->flush();
-    if (!*out) throw std::runtime_error("recording: a write to '" + partial_.string() + "' failed (disk full?)");
+    if (!*out) {
+      throw std::system_error(std::error_code(errno != 0 ? errno : EIO, std::generic_category()),
+                              "recording: a write to '" + partial_.string() + "' failed (disk full?)");
+    }
     out->close();
   }
   write_text(partial_ / "mav0" / "plant.yaml", plant);
   std::error_code ec;
   if (fs::exists(dir_, ec)) fs::remove(dir_, ec);  // the empty folder the constructor accepted
   fs::rename(partial_, dir_, ec);
-  if (ec) throw std::runtime_error("recording: cannot rename '" + partial_.string() + "' to '" + dir_.string() + "': " + ec.message());
+  if (ec) throw std::system_error(ec, "recording: cannot rename '" + partial_.string() + "' to '" + dir_.string() + "'");
   finished_ = true;
 }
 

@@ -21,6 +21,15 @@ check "one row per sample" "[ \$(wc -l < $work/p.csv) -eq 51 ]"
 check "rows are ok" "[ \$(grep -c ',ok$' $work/p.csv) -ge 49 ]"
 check "summary on stderr" "grep -q 'ok=' $work/err"
 
+# A failure the input did not cause exits 3, not 2: stdout on a full device, an --out file
+# beyond the file size limit (EFBIG, as a full disk; SIGXFSZ ignored so that write() reports it).
+good_run=(project --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve circle:r=0.1)
+"$vbic" "${good_run[@]}" --samples 50 > /dev/full 2>"$work/err"; rc=$?
+check "stdout on a full device: exit 3" "[ $rc -eq 3 ] && grep -q 'I/O error' $work/err"
+(trap '' XFSZ; ulimit -f 1; exec "$vbic" "${good_run[@]}" --samples 2000 --out "$work/big.csv") 2>"$work/err"; rc=$?
+check "--out beyond the file size limit: exit 3" "[ $rc -eq 3 ] && grep -q 'failed (disk full?)' $work/err"
+check "--out beyond the file size limit: nothing left" "[ ! -e $work/big.csv ] && ! ls -a $work | grep -q '^\\.big'"
+
 # Same output on stdout when --out is omitted, and for any thread count.
 "$vbic" project --cloud "$work/c.ply" --origin 0,0,0.6 --direction 0,0,-1 --curve circle:r=0.1 \
   --samples 50 --threads 2 > "$work/p2.csv" 2>/dev/null

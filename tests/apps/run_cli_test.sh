@@ -64,7 +64,12 @@ mkdir "$work/mine"; echo notes > "$work/mine/notes.txt"
 "$vbic" run "$work/featureless.yaml" --out "$work/mine" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
 check "--out of a folder with other files: exit 2" "[ $rc -eq 2 ] && grep -q \"holds 'notes.txt'\" $work/err"
 check "--out of a folder with other files: left alone" "[ \"\$(ls $work/mine)\" = notes.txt ]"
+# A folder the system will not make (under /proc, even for root): exit 3, an I/O error, not bad input.
+"$vbic" run "$quick" --out /proc/vbic-no-such-folder/run --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
+check "--out where no folder can be made: exit 3" "[ $rc -eq 3 ] && grep -q 'I/O error' $work/err"
 touch "$work/afile"
+"$vbic" run "$quick" --out "$work/afile/run" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
+check "--out under a file: exit 2" "[ $rc -eq 2 ] && grep -q 'is a file' $work/err"
 "$vbic" run "$quick" --out "$work/afile" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
 check "--out of a file: exit 2" "[ $rc -eq 2 ] && grep -q 'is a file' $work/err"
 

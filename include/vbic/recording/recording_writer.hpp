@@ -67,8 +67,8 @@ class RecordingWriter {
   void mission(const autonomy::MissionParams& params);
   /// The mission entered `phase` (its name) at time_s (mav0/phases0/data.csv).
   void phase(double time_s, const std::string& phase);
-  /// Flushes everything and renames the folder to `dir`. Throws std::runtime_error on a write
-  /// failure (the partial folder is then left for inspection, under its temporary name).
+  /// Flushes everything and renames the folder to `dir`. Throws std::system_error (a
+  /// std::runtime_error with the errno) on a write failure (the partial folder is then left for inspection, under its temporary name).
   void finish();
   [[nodiscard]] const std::filesystem::path& dir() const { return dir_; }
 
