@@ -12,6 +12,11 @@
 #include <memory>
 #include <string>
 #include <vector>
+#include <cerrno>
+#include <spawn.h>
+#include <sys/wait.h>
+
+extern char** environ;
 
 namespace vbic::app {
 namespace {
@@ -27,13 +32,51 @@ struct RunOptions {
   std::vector<std::string> overrides;
 };
 
-// The bundled scenarios: next to the sources in a build tree, under share/vbic when installed.
+// share/vbic beside the running program (<prefix>/bin/vbic -> <prefix>/share/vbic), wherever the
+// installed tree was moved or --prefix put it; empty when vbic does not run from an installed tree.
+std::filesystem::path installed_data_dir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec || exe.empty()) return {};
+  const std::filesystem::path dir = exe.parent_path().parent_path() / VBIC_INSTALL_DATA_RELDIR;
+  return std::filesystem::is_directory(dir / "scenarios", ec) ? dir : std::filesystem::path();
+}
+
+// The bundled scenarios: under share/vbic beside an installed vbic, else next to the sources (a
+// build tree), else where CMake was told to install them.
 std::filesystem::path data_dir() {
+  if (std::filesystem::path installed = installed_data_dir(); !installed.empty()) return installed;
   for (const char* candidate : {VBIC_SOURCE_DATA_DIR, VBIC_INSTALL_DATA_DIR}) {
     std::error_code ec;
     if (std::filesystem::is_directory(std::filesystem::path(candidate) / "scenarios", ec)) return candidate;
   }
   return VBIC_INSTALL_DATA_DIR;
+}
+
+// The figure script: installed beside the data (share/vbic/plot_run.py), or tools/ of the sources.
+std::filesystem::path figure_script() {
+  std::error_code ec;
+  if (std::filesystem::path installed = installed_data_dir(); !installed.empty()) {
+    if (std::filesystem::exists(installed / "plot_run.py", ec)) return installed / "plot_run.py";
+  }
+  const std::filesystem::path source = std::filesystem::path(VBIC_SOURCE_DATA_DIR).parent_path() / "tools" / "plot_run.py";
+  if (std::filesystem::exists(source, ec)) return source;
+  return std::filesystem::path(VBIC_INSTALL_DATA_DIR) / "plot_run.py";
+}
+
+// Runs `argv` (argv[0] looked up in PATH) without a shell, so no character of a path is
+// interpreted; returns its exit status, or -1 if it could not be started or did not exit.
+int run_program(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  if (::posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return -1;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 // A new folder under runs/, named after the scenario and the time; never an existing one.
@@ -62,17 +105,14 @@ void print_metrics(const scenario::MissionResult& r, const std::filesystem::path
   std::printf("timing:      %.1f s simulated in %.1f s\noutputs:     %s\n", m.sim_s, m.wall_s, out.string().c_str());
 }
 
-// Figures through matplotlib (tools/plot_run.py); a missing Python is a note, not a failure.
+// Figures through matplotlib (plot_run.py); a missing Python is a note, not a failure.
 void write_figures(const std::filesystem::path& run_dir) {
-  const std::filesystem::path script = data_dir().parent_path() / "tools" / "plot_run.py";
-  const std::filesystem::path installed = std::filesystem::path(VBIC_INSTALL_DATA_DIR) / "plot_run.py";
-  const std::filesystem::path use = std::filesystem::exists(script) ? script : installed;
+  const std::filesystem::path script = figure_script();
   // Debian's interpreter carries python3-matplotlib; another python3 first in PATH may not.
   const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command = python + " '" + use.string() + "' '" + run_dir.string() + "'";
-  if (!std::filesystem::exists(use) || std::system(command.c_str()) != 0) {
+  if (!std::filesystem::exists(script) || run_program({python, script.string(), run_dir.string()}) != 0) {
     std::fprintf(stderr, "vbic run: note: figures not written (needs python3 with matplotlib and %s)\n",
-                 use.string().c_str());
+                 script.string().c_str());
   }
 }
 

@@ -131,6 +131,14 @@ check "--set moves the curve off the target: the plan stops the run" "[ $rc -eq 
 check "a good run over an earlier one exits 0" "[ $rc -eq 0 ] && grep -q '\"status\": \"ok\"' $work/run/metrics.json"
 check "a good run replaces the earlier outputs" "! cmp -s $work/log.before $work/run/log.csv"
 check "no backup folder left" "! ls -d $work/run.partial-* $work/run.replaced-* 2>/dev/null"
+# The figure script is started without a shell: an --out with a quote and a space gets its figures.
+odd="$work/it's a \"run\" \$HOME"
+"$vbic" run "$quick" --out "$odd" --quiet > /dev/null 2>"$work/err"; rc=$?
+check "--out with a quote and a space: exit 0" "[ $rc -eq 0 ]"
+for f in force.png tank.png camera.png; do
+  check "--out with a quote and a space: figures/$f" '[ -s "$odd/figures/'$f'" ]'
+done
+check "--out with a quote and a space: no note about figures" "! grep -q 'figures not written' $work/err"
 "$vbic" run "$work/does-not-exist.yaml" > /dev/null 2>&1; rc=$?
 check "a missing scenario file exits 2" "[ $rc -eq 2 ]"
 exit $fail
