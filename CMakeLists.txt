@@ -1,12 +1,24 @@
 cmake_minimum_required(VERSION 3.22)
 project(vbic VERSION 0.1.0 DESCRIPTION "Vision-based impedance control" LANGUAGES CXX)
 
-option(VBIC_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(VBIC_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The tests, benchmarks and tools are vbic's own: on by default only when vbic is the top-level
+# project, off when a parent project adds it with add_subdirectory or FetchContent.
+option(VBIC_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(VBIC_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(VBIC_BUILD_TOOLS "Build the developer tools (tools/: accuracy sweeps, data generators)" ${PROJECT_IS_TOP_LEVEL})
 option(VBIC_BUILD_APPS "Build the vbic command-line tool" ON)
 option(VBIC_FUZZ_TESTS "Register the (minutes-long) parser fuzzing under ctest, label fuzz" OFF)
 option(VBIC_WERROR "Treat warnings in vbic's own code as errors" OFF)
 option(BUILD_SHARED_LIBS "Build the vbic modules as shared libraries" ON)
+# Static modules are not offered: their private dependencies (OpenCV, Ceres and its glog and
+# BLAS, yaml-cpp, assimp, ODE, OSMesa and EGL through pkg-config) would all have to be found again
+# by every consumer of the exported package, and Debian ships several of them without static
+# archives, so no static build of vbic links there (docs/architecture.md).
+if(NOT BUILD_SHARED_LIBS)
+  message(FATAL_ERROR "vbic: BUILD_SHARED_LIBS=OFF is not supported; the modules are built shared "
+                      "(their private dependencies OpenCV, Ceres, yaml-cpp, assimp, ODE, OSMesa and EGL stay "
+                      "inside them). Configure with -DBUILD_SHARED_LIBS=ON.")
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -56,6 +68,10 @@ endif()
 if(VBIC_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+# The analytic surfaces and meshes with known truth, shared by the tests, benchmarks and tools.
+if(VBIC_BUILD_TESTS OR VBIC_BUILD_BENCH OR VBIC_BUILD_TOOLS)
+  add_subdirectory(tests/support)
+endif()
 if(VBIC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -63,7 +79,9 @@ endif()
 if(VBIC_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
-add_subdirectory(tools)
+if(VBIC_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
 
 install(DIRECTORY include/vbic DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${VBIC_GENERATED_INCLUDE_DIR}/vbic/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vbic)

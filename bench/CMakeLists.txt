@@ -13,6 +13,7 @@ vbic_set_warnings(bench_render)
 # Baselines from PCL, side by side with the planner on the same rays: k-nearest tangent-plane
 # normals (pcl::NormalEstimation) and a moving-least-squares surface (pcl::MLSResult)
 # intersected with the ray. PCL stays in this program.
+set(VBIC_PCL_OPTIONAL ON)  # without PCL (libpcl-dev) the baselines are left out, the rest builds
 include(VbicPCL)
 if(TARGET vbic_pcl::features AND TARGET vbic_pcl::kdtree AND TARGET vbic_pcl::search AND TARGET vbic_pcl::surface)
   add_executable(bench_pcl_baselines bench_pcl_baselines.cpp)

@@ -74,9 +74,22 @@ vbic_add_module(scenario SOURCES ${scenario_sources}
 # The PCL adapter (include/vbic/pcl/cloud_adapter.hpp, header-only) for programs that hold their
 # clouds as pcl::PointCloud: vbic::pcl brings PCL's headers and pcl_common to what links it. The
 # library itself never includes PCL.
+# Without PCL (libpcl-dev) there is no vbic::pcl; everything else builds.
+set(VBIC_PCL_OPTIONAL ON)
 include(VbicPCL)
-add_library(vbic_pcl INTERFACE)
-add_library(vbic::pcl ALIAS vbic_pcl)
-target_link_libraries(vbic_pcl INTERFACE vbic::geometry vbic::planning vbic_pcl::common)
-set_target_properties(vbic_pcl PROPERTIES EXPORT_NAME pcl)
-install(TARGETS vbic_pcl EXPORT vbicTargets)
+if(TARGET vbic_pcl::common)
+  add_library(vbic_pcl INTERFACE)
+  add_library(vbic::pcl ALIAS vbic_pcl)
+  target_link_libraries(vbic_pcl INTERFACE vbic::geometry vbic::planning vbic_pcl::common)
+  set_target_properties(vbic_pcl PROPERTIES EXPORT_NAME pcl)
+  install(TARGETS vbic_pcl EXPORT vbicTargets)
+endif()
+
+# vbic::vbic: every module at once, for a program that does not want to pick.
+add_library(vbic_all INTERFACE)
+add_library(vbic::vbic ALIAS vbic_all)
+target_link_libraries(vbic_all INTERFACE vbic::geometry vbic::planning vbic::robot vbic::control vbic::io
+                      vbic::io_mesh vbic::render vbic::sim vbic::perception vbic::autonomy vbic::recording
+                      vbic::scenario)
+set_target_properties(vbic_all PROPERTIES EXPORT_NAME vbic)
+install(TARGETS vbic_all EXPORT vbicTargets)

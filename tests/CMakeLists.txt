@@ -1,13 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Synthetic analytic surfaces with known ground truth, shared by tests, benchmarks and tools.
-file(GLOB support_sources CONFIGURE_DEPENDS support/*.cpp)
-add_library(vbic_test_support STATIC ${support_sources})
-target_include_directories(vbic_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vbic_test_support PUBLIC vbic::geometry vbic::io vbic::io_mesh)
-set_target_properties(vbic_test_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
-vbic_set_warnings(vbic_test_support)
+# vbic_test_support (the synthetic surfaces with known truth) is tests/support/, added by the
+# top-level CMakeLists.txt for the benchmarks and tools too.
 
 # One test program per module; a test file per public header, mirroring its path.
 foreach(module geometry planning robot control autonomy recording io render sim scenario perception pcl)
@@ -85,8 +80,10 @@ if(VBIC_BUILD_APPS)
          CONTENT "#!/bin/sh\nexec '${VBIC_TEST_LAUNCHER}' '$<TARGET_FILE:vbic>' \"$@\"\n"
          FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE)
   endif()
-  add_test(NAME cli.project COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh
-                                    ${vbic_under_test} $<TARGET_FILE:make_synthetic_cloud>)
+  if(VBIC_BUILD_TOOLS)  # its cloud comes from tools/make_synthetic_cloud
+    add_test(NAME cli.project COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh
+                                      ${vbic_under_test} $<TARGET_FILE:make_synthetic_cloud>)
+  endif()
   add_test(NAME cli.render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/render_cli_test.sh
                                    ${vbic_under_test} ${PROJECT_SOURCE_DIR})
   add_test(NAME cli.map COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/map_cli_test.sh

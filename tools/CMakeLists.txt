@@ -1,12 +1,12 @@
 # Developer tools: accuracy sweeps and data generators (not installed).
-if(VBIC_BUILD_TESTS)
+if(TARGET vbic_test_support)
   add_executable(planner_accuracy planner_accuracy.cpp)
   target_link_libraries(planner_accuracy PRIVATE vbic::planning vbic_test_support)
   vbic_set_warnings(planner_accuracy)
 endif()
 
 # Writes a cloud sampled from one of the analytic test surfaces (data/clouds/ is made with it).
-if(VBIC_BUILD_TESTS)
+if(TARGET vbic_test_support)
   add_executable(make_synthetic_cloud make_synthetic_cloud.cpp)
   target_link_libraries(make_synthetic_cloud PRIVATE vbic::io vbic_test_support)
   vbic_set_warnings(make_synthetic_cloud)
@@ -28,7 +28,7 @@ if(TARGET vbic::render)
 endif()
 
 # Per-ray dump of the default projection on one analytic surface (diagnosing the sweep).
-if(VBIC_BUILD_TESTS)
+if(TARGET vbic_test_support)
   add_executable(planner_rays planner_rays.cpp)
   target_link_libraries(planner_rays PRIVATE vbic::planning vbic_test_support)
   vbic_set_warnings(planner_rays)
@@ -36,7 +36,7 @@ endif()
 
 # The data of the paper's Figs. 4 and 5 (tools/paper_figures.sh draws them): curves projected by
 # fit and dp onto analytic surfaces, and one dp footpoint traced through its iterations.
-if(VBIC_BUILD_TESTS)
+if(TARGET vbic_test_support)
   add_executable(paper_projection paper_projection.cpp)
   target_link_libraries(paper_projection PRIVATE vbic::planning vbic::io vbic_test_support)
   vbic_set_warnings(paper_projection)
@@ -51,7 +51,7 @@ endif()
 
 # tools/paper_figures.sh --quick end to end: the figures are written at their size and print
 # the runs' metrics (tests/tools/paper_figures_test.sh). The full script is a tool, not a test.
-if(VBIC_BUILD_TESTS AND TARGET vbic AND TARGET run_footpoint_errors)
+if(VBIC_BUILD_TESTS AND TARGET vbic AND TARGET run_footpoint_errors AND TARGET paper_projection)
   add_test(NAME tools.paper_figures
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/paper_figures_test.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE:vbic> $<TARGET_FILE:paper_projection> $<TARGET_FILE:run_footpoint_errors>)

@@ -2,7 +2,7 @@
 # Shared by the README's commands: install the Debian 12 packages vbic builds with (only the
 # missing ones), then configure and build into build/. Run as root on a fresh machine.
 # Usage: bash tools/setup.sh [target...]   builds only the named CMake targets (and what they
-# need), e.g. `vbic` for the demo (80 of the 159 compilations); no target: all of
+# need), e.g. `vbic` for the demo (about half of the compilations); no target: all of
 # them (tests, benchmarks, tools), as the test command does.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."

@@ -11,6 +11,22 @@ run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${CONSUMER_BUILD} -G ${GENERATOR}
 run(${CMAKE_COMMAND} --build ${CONSUMER_BUILD})
 run(${CONSUMER_BUILD}/consumer)
 run(${CONSUMER_BUILD}/runtime_consumer)
+run(${CONSUMER_BUILD}/perception_consumer)
+file(READ ${CONSUMER_BUILD}/package_version.txt package_version)
+run(${CONSUMER_BUILD}/scenario_consumer ${PREFIX}/share/vbic/scenarios/half_cylinder.yaml ${package_version})
+run(${CONSUMER_BUILD}/scenario_only_consumer ${PREFIX}/share/vbic/scenarios/board.yaml ${package_version})
+# A component that does not exist: find_package(vbic REQUIRED COMPONENTS ...) fails and says which.
+set(bad_source ${CONSUMER_BUILD}-bad-component)
+file(REMOVE_RECURSE ${bad_source})
+file(WRITE ${bad_source}/CMakeLists.txt "cmake_minimum_required(VERSION 3.22)\nproject(bad LANGUAGES CXX)\n"
+     "find_package(vbic REQUIRED COMPONENTS planning no_such_module)\n")
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${bad_source} -B ${bad_source}/build -G ${GENERATOR}
+                        -DCMAKE_PREFIX_PATH=${PREFIX}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT "${out}${err}" MATCHES "no module named no_such_module")
+  message(FATAL_ERROR "find_package(vbic COMPONENTS no_such_module) did not fail with its name (${rc}):\n${out}\n${err}")
+endif()
+file(REMOVE_RECURSE ${bad_source})
 if(EXISTS ${CONSUMER_BUILD}/pcl_consumer)
   run(${CONSUMER_BUILD}/pcl_consumer)
 endif()
@@ -22,6 +38,10 @@ endif()
 # A whole mission recorded by the installed vbic, replayed by the runtime's consumer alone.
 if(EXISTS ${PREFIX}/bin/vbic)
   run(${PREFIX}/bin/vbic run ${MISSION_SCENARIO} --out ${CONSUMER_BUILD}/mission --record ${CONSUMER_BUILD}/mission.rec --quiet)
+  # Its figures come from the installed share/vbic/plot_run.py, found beside bin/vbic.
+  if(NOT EXISTS ${CONSUMER_BUILD}/mission/figures/force.png)
+    message(FATAL_ERROR "the installed vbic wrote no figures/force.png")
+  endif()
   run(${CONSUMER_BUILD}/runtime_consumer ${CONSUMER_BUILD}/mission.rec)
 endif()
 # The runtime's consumer needs no simulator: nothing of ODE, OSMesa, EGL or assimp in its link line.
