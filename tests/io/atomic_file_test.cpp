@@ -4,9 +4,15 @@
 
 #include "support/expect_rejects.hpp"
 
+#include <cerrno>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <system_error>
+#include <sys/resource.h>
+#include <unistd.h>
 
 namespace vbic::io {
 namespace {
@@ -54,6 +60,32 @@ TEST(AtomicFile, RejectsEmptyNonFiniteAndHugeInputs) {
   vbic::testing::expect_rejected<std::runtime_error>(
       {"missing folder", [&] { write_file_atomically(dir / "nope" / "a.txt", write_x); }, "does not exist"});
   EXPECT_TRUE(fs::is_empty(dir));  // nothing was left behind
+  fs::remove_all(dir);
+}
+
+// A write the system refuses (here the file size limit, EFBIG, standing in for a full disk) is
+// a std::system_error carrying the errno, so that the CLI tells it from bad input (exit 3).
+TEST(AtomicFile, AWriteTheSystemRefusesIsASystemErrorWithItsErrno) {
+  const fs::path dir = fs::temp_directory_path() / ("vbic_atomic_efbig_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  rlimit before{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &before), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // write() then fails with EFBIG
+  rlimit small = before;
+  small.rlim_cur = 4096;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  int code = 0;
+  try {
+    write_file_atomically(dir / "big.csv", [](std::ostream& out) { out << std::string(1 << 20, 'x'); });
+  } catch (const std::system_error& e) {
+    code = e.code().value();
+    EXPECT_NE(std::string(e.what()).find("big.csv"), std::string::npos) << e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &before);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_EQ(code, EFBIG);
+  EXPECT_TRUE(fs::is_empty(dir)) << "a partial file was left behind";
   fs::remove_all(dir);
 }
 
