@@ -12,6 +12,8 @@ quick="$src/tests/scenario/data/quick_half_cylinder.yaml"
 "$vbic" run "$quick" --out "$work/run" --quiet --no-figures > "$work/out" 2>"$work/err"; rc=$?
 check "a good mission exits 0" "[ $rc -eq 0 ]"
 check "status ok in metrics.json" "grep -q '\"status\": \"ok\"' $work/run/metrics.json"
+version=$("$vbic" --version | cut -d" " -f2)
+check "metrics.json names the vbic that wrote it ($version)" "grep -qF '\"vbic_version\": \"$version\"' $work/run/metrics.json"
 check "summary on stdout" "grep -q '^status: ok' $work/out"
 for f in log.csv projected.csv map.ply trajectory_true.txt trajectory_estimated.txt figures/third_person.png; do
   check "writes $f" "[ -s $work/run/$f ]"
@@ -62,7 +64,12 @@ mkdir "$work/mine"; echo notes > "$work/mine/notes.txt"
 "$vbic" run "$work/featureless.yaml" --out "$work/mine" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
 check "--out of a folder with other files: exit 2" "[ $rc -eq 2 ] && grep -q \"holds 'notes.txt'\" $work/err"
 check "--out of a folder with other files: left alone" "[ \"\$(ls $work/mine)\" = notes.txt ]"
+# A folder the system will not make (under /proc, even for root): exit 3, an I/O error, not bad input.
+"$vbic" run "$quick" --out /proc/vbic-no-such-folder/run --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
+check "--out where no folder can be made: exit 3" "[ $rc -eq 3 ] && grep -q 'I/O error' $work/err"
 touch "$work/afile"
+"$vbic" run "$quick" --out "$work/afile/run" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
+check "--out under a file: exit 2" "[ $rc -eq 2 ] && grep -q 'is a file' $work/err"
 "$vbic" run "$quick" --out "$work/afile" --quiet --no-figures > /dev/null 2>"$work/err"; rc=$?
 check "--out of a file: exit 2" "[ $rc -eq 2 ] && grep -q 'is a file' $work/err"
 
@@ -124,6 +131,14 @@ check "--set moves the curve off the target: the plan stops the run" "[ $rc -eq 
 check "a good run over an earlier one exits 0" "[ $rc -eq 0 ] && grep -q '\"status\": \"ok\"' $work/run/metrics.json"
 check "a good run replaces the earlier outputs" "! cmp -s $work/log.before $work/run/log.csv"
 check "no backup folder left" "! ls -d $work/run.partial-* $work/run.replaced-* 2>/dev/null"
+# The figure script is started without a shell: an --out with a quote and a space gets its figures.
+odd="$work/it's a \"run\" \$HOME"
+"$vbic" run "$quick" --out "$odd" --quiet > /dev/null 2>"$work/err"; rc=$?
+check "--out with a quote and a space: exit 0" "[ $rc -eq 0 ]"
+for f in force.png tank.png camera.png; do
+  check "--out with a quote and a space: figures/$f" '[ -s "$odd/figures/'$f'" ]'
+done
+check "--out with a quote and a space: no note about figures" "! grep -q 'figures not written' $work/err"
 "$vbic" run "$work/does-not-exist.yaml" > /dev/null 2>&1; rc=$?
 check "a missing scenario file exits 2" "[ $rc -eq 2 ]"
 exit $fail
