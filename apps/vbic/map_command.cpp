@@ -52,20 +52,6 @@ std::string number(double v) {
   return buf;
 }
 
-// The rectified pinhole calibration the mapper takes: the rectifier's, with a virtual baseline
-// for RGB-D when the file gives none, checked for its units.
-perception::StereoCalibration stereo_calibration(const perception::ImageRectifier& rectifier, bool stereo,
-                                                 const std::string& file) {
-  perception::StereoCalibration calib = rectifier.calibration();
-  if (!stereo && !(calib.baseline_m > 0)) calib.baseline_m = perception::kRgbdVirtualBaselinePx / calib.intrinsics.fx;
-  try {
-    calib.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("calibration '" + file + "': " + e.what());
-  }
-  return calib;
-}
-
 // The calibration files named by --calib (or the EuRoC folder itself), for messages.
 std::string calibration_names(const io::RigCalibration& rig) {
   std::string names;
@@ -108,7 +94,7 @@ int run_map(const MapOptions& o) {
     throw std::invalid_argument("calibration '" + calib_name + "': a stereo dataset needs 'baseline' (metres, > 0) or a second camera");
   }
   const perception::ImageRectifier rectifier(rig, seq.stereo ? perception::CameraKind::stereo : perception::CameraKind::rgbd);
-  const perception::StereoCalibration calib = stereo_calibration(rectifier, seq.stereo, calib_name);
+  const perception::StereoCalibration calib = perception::sequence_calibration(rectifier, seq.stereo, calib_name);
   const double depth_scale = rig.depth_scale.value_or(io::default_depth_scale(format));
   const int n = o.max_frames > 0 ? std::min<int>(o.max_frames, static_cast<int>(seq.frames.size()))
                                  : static_cast<int>(seq.frames.size());

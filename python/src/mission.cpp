@@ -5,11 +5,13 @@
 // the library's message.
 #include "arrays.hpp"
 
+#include "vbic/io/calibration.hpp"
 #include "vbic/io/image_sequence.hpp"
-#include "vbic/scenario/scenario_file.hpp"
+#include "vbic/perception/image_rectifier.hpp"
 #include "vbic/perception/image_sequence_mapping.hpp"
 #include "vbic/perception/mapping_session.hpp"
 #include "vbic/scenario/mission.hpp"
+#include "vbic/scenario/scenario_file.hpp"
 
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
@@ -40,13 +42,19 @@ struct MappedSequence {
 
 MappedSequence map_sequence(const fs::path& dataset, io::SequenceFormat format, const std::optional<fs::path>& calib_path,
                             bool dense, int max_frames, bool loop_closure, bool relocalisation) {
-  const io::CameraCalibration file_calib = bad_input_as_value_error([&] {
-    return calib_path ? io::read_camera_calibration(*calib_path) : io::read_euroc_calibration(dataset);
-  });
+  // Any calibration file vbic map reads (a EuRoC folder: its own sensor.yaml files); distorted,
+  // unrectified images are undistorted and rectified before the front end, as vbic map does.
+  const io::RigCalibration rig = bad_input_as_value_error(
+      [&] { return io::read_calibration(std::vector<fs::path>{calib_path ? *calib_path : dataset}); });
   const io::ImageSequence seq = bad_input_as_value_error([&] { return io::read_image_sequence(dataset, format); });
-  const perception::StereoCalibration calib = perception::sequence_calibration(
-      file_calib, seq.stereo, calib_path ? calib_path->string() : (dataset / "mav0/*/sensor.yaml").string());
-  const double depth_scale = file_calib.depth_scale.value_or(io::default_depth_scale(format));
+  const perception::ImageRectifier rectifier = bad_input_as_value_error([&] {
+    return perception::ImageRectifier(rig, seq.stereo ? perception::CameraKind::stereo : perception::CameraKind::rgbd);
+  });
+  const perception::StereoCalibration calib = bad_input_as_value_error([&] {
+    return perception::sequence_calibration(rectifier, seq.stereo,
+                                            calib_path ? calib_path->string() : (dataset / "mav0/*/sensor.yaml").string());
+  });
+  const double depth_scale = rig.depth_scale.value_or(io::default_depth_scale(format));
 
   perception::MappingSessionParams params;
   params.camera = seq.stereo ? perception::CameraKind::stereo : perception::CameraKind::rgbd;
@@ -54,16 +62,28 @@ MappedSequence map_sequence(const fs::path& dataset, io::SequenceFormat format, 
   params.mapper.relocalisation = relocalisation;
   params.dense = dense;
   perception::MappingSession session(calib, params);
-  (void)bad_input_as_value_error([&] { return perception::feed_sequence(session, seq, calib, depth_scale, max_frames); });
+  (void)bad_input_as_value_error(
+      [&] { return perception::feed_sequence(session, seq, calib, depth_scale, max_frames, {}, &rectifier); });
 
   MappedSequence out;
   out.stereo = seq.stereo;
   out.unmatched = seq.unmatched;
   out.summary = session.finish();
+  // The mapper saw the rectified left camera; the outputs are of the raw one the calibration (and
+  // a ground truth) describes, as vbic map writes them.
   out.trajectory = session.trajectory();
+  for (perception::TrajectoryPose& p : out.trajectory) p.X_MC = rectifier.to_left_camera(p.X_MC);
   out.keyframes = session.keyframes();
+  for (perception::KeyframePose& k : out.keyframes) k.X_MC = rectifier.to_left_camera(k.X_MC);
   out.points = session.map_points();
-  if (dense) out.dense = session.dense_cloud_M();
+  for (perception::MappedPoint& p : out.points) {
+    p.p_M = rectifier.to_left_camera(p.p_M);
+    p.view_direction_M = rectifier.to_left_camera(p.view_direction_M);
+  }
+  if (dense) {
+    out.dense = session.dense_cloud_M();
+    for (Eigen::Vector3d& p : out.dense->points) p = rectifier.to_left_camera(p);
+  }
   return out;
 }
 
@@ -171,8 +191,10 @@ void bind_mission(py::module_& m) {
         py::arg("dense") = false, py::arg("max_frames") = py::none(), py::arg("loop_closure") = true,
         py::arg("relocalisation") = true,
         "Maps an image sequence on disk as `vbic map` does: format 'tum-rgbd', 'euroc' or 'vbic' (a frame\n"
-        "folder as `vbic render` and run_scenario(dump_every=N) write); calib the calibration YAML (fx, fy,\n"
-        "cx, cy, width, height, baseline, depth_scale; a EuRoC folder needs none). Returns a dict: ok,\n"
+        "folder as `vbic render` and run_scenario(dump_every=N) write); calib a calibration file as\n"
+        "`vbic map --calib` reads (vbic's YAML, ORB-SLAM settings, Kalibr camchain, EuRoC sensor.yaml; a\n"
+        "EuRoC folder needs none): distorted, unrectified images are rectified first and the outputs are\n"
+        "of the raw left camera. Returns a dict: ok,\n"
         "message, summary (counts), timestamps (N,), tracked (N,) bool, status (N strings), poses (N, 4, 4)\n"
         "X_MC (camera in the map frame M = the first camera's; NaN where not tracked), keyframe_timestamps,\n"
         "keyframe_frames, keyframe_poses (K, 4, 4), points (M, 3) p_M, observations (M,), view_directions\n"

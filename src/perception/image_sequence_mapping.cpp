@@ -78,6 +78,17 @@ StereoCalibration sequence_calibration(const io::CameraCalibration& c, bool ster
   return calib;
 }
 
+StereoCalibration sequence_calibration(const ImageRectifier& rectifier, bool stereo, const std::string& source) {
+  StereoCalibration calib = rectifier.calibration();
+  if (!stereo && !(calib.baseline_m > 0)) calib.baseline_m = kRgbdVirtualBaselinePx / calib.intrinsics.fx;
+  try {
+    calib.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("calibration '" + source + "': " + e.what());
+  }
+  return calib;
+}
+
 int feed_sequence(MappingSession& session, const io::ImageSequence& sequence, const StereoCalibration& calibration,
                   double depth_scale, int max_frames, const std::function<void(const SequenceFrameReport&)>& on_frame,
                   const ImageRectifier* rectifier) {

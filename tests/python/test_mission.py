@@ -75,6 +75,36 @@ def test_map_dataset_maps_the_runs_frames_as_the_mission_did(run):
     assert (m["observations"] >= 3).all()
 
 
+def test_map_dataset_reads_the_calibration_files_vbic_map_reads(run, tmp_path):
+    """The run's pair written as a Kalibr camchain (pinhole, no distortion: nothing to remap) maps
+    to the same poses, to the bit, as through vbic's own camera.yaml."""
+    (_, out), _, _ = run
+    frames = out / "frames"
+    field = {}
+    for line in (frames / "camera.yaml").read_text().splitlines():
+        if ":" in line and not line.lstrip().startswith("#"):
+            key, value = line.split(":", 1)
+            field[key.strip()] = value.split("#")[0].strip()
+    camera = (
+        "  camera_model: pinhole\n  distortion_coeffs: [0.0, 0.0, 0.0, 0.0]\n  distortion_model: radtan\n"
+        f"  intrinsics: [{field['fx']}, {field['fy']}, {field['cx']}, {field['cy']}]\n"
+        f"  resolution: [{field['width']}, {field['height']}]\n"
+    )
+    chain = tmp_path / "camchain.yaml"
+    chain.write_text(
+        "cam0:\n  cam_overlaps: [1]\n" + camera + "  rostopic: /cam0/image_raw\n"
+        "cam1:\n  T_cn_cnm1:\n"
+        f"  - [1.0, 0.0, 0.0, -{field['baseline']}]\n  - [0.0, 1.0, 0.0, 0.0]\n"
+        "  - [0.0, 0.0, 1.0, 0.0]\n  - [0.0, 0.0, 0.0, 1.0]\n"
+        "  cam_overlaps: [0]\n" + camera + "  rostopic: /cam1/image_raw\n"
+    )
+    a = vbic.map_dataset(frames, "vbic", frames / "camera.yaml")
+    b = vbic.map_dataset(frames, "vbic", chain)
+    assert a["ok"] and b["ok"], (a["message"], b["message"])
+    np.testing.assert_array_equal(a["poses"], b["poses"])
+    np.testing.assert_array_equal(a["points"], b["points"])
+
+
 def test_map_dataset_bad_input(run, tmp_path):
     (_, out), _, _ = run
     with pytest.raises(ValueError, match="calib is needed for a vbic dataset"):

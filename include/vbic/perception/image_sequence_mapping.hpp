@@ -32,6 +32,12 @@ inline constexpr double kRgbdVirtualBaselinePx = 40.0;
 [[nodiscard]] StereoCalibration sequence_calibration(const io::CameraCalibration& calibration, bool stereo,
                                                      const std::string& source);
 
+/// The mapping's calibration from a rectifier (image_rectifier.hpp) of any calibration file
+/// io::read_calibration reads: the rectified pinhole camera and baseline, an RGB-D one without a
+/// baseline given the virtual kRgbdVirtualBaselinePx / fx. Throws std::invalid_argument
+/// "calibration '<source>': ..." for what StereoCalibration::validate() rejects.
+[[nodiscard]] StereoCalibration sequence_calibration(const ImageRectifier& rectifier, bool stereo, const std::string& source);
+
 /// One frame of feed_sequence(), with its result.
 struct SequenceFrameReport {
   int index = 0;                          ///< in the sequence, from 0
