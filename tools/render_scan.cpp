@@ -219,7 +219,8 @@ int main(int argc, char** argv) {
 
     namespace fs = std::filesystem;
     const fs::path dir(out);
-    // The arc's camera poses, as below for the vbic layout.
+    // Frame i's camera: s runs 0 → 1 along the arc (and back to 0 with --return), looking at the
+    // centre with the image's up along the axis.
     const auto pose_of = [&](int i) {
       double s_arc = s_of_step[static_cast<std::size_t>(std::min(i, one_way - 1))];
       double lift = 0.0;
@@ -318,19 +319,7 @@ int main(int argc, char** argv) {
     std::vector<double> t_s;
     std::vector<vbic::geometry::Posed> poses;
     for (int i = 0; i < frames; ++i) {
-      // s runs 0 → 1 along the arc (and back to 0 with --return).
-      double s_arc = s_of_step[static_cast<std::size_t>(std::min(i, one_way - 1))];
-      double lift = 0.0;
-      if (out_and_back && i >= one_way) {
-        s_arc = 1.0 - static_cast<double>(i - one_way + 1) / (frames - one_way);
-        lift = 0.04;
-      }
-      const double a = (s_arc - 0.5) * sweep_deg * std::numbers::pi / 180.0;
-      const Eigen::Vector3d d = Eigen::AngleAxisd(a, axis) * towards;
-      const Eigen::Vector3d offset = (wave_m * std::sin(2.0 * std::numbers::pi * s_arc) + lift) * axis;
-      const Eigen::Vector3d p_WC = centre + distance_m * d + offset;
-      // Looking at the centre, the image's up along the axis.
-      const vbic::geometry::Posed X_WC = vbic::geometry::look_at_camera_pose(p_WC, centre, axis);
+      const vbic::geometry::Posed X_WC = pose_of(i);
       const std::string name = vbic::io::frame_file_name(i);
       if (stereo) {
         const vbic::render::StereoFrame f = rig.render_stereo(X_WC);
