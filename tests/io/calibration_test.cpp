@@ -33,15 +33,6 @@ class CalibrationTest : public ::testing::Test {
     std::ofstream(dir_ / rel) << content;
     return dir_ / rel;
   }
-  template <typename F>
-  static std::string error_of(F&& f) {
-    try {
-      f();
-    } catch (const std::runtime_error& e) {
-      return e.what();
-    }
-    return "";
-  }
   fs::path dir_;
 };
 
@@ -355,7 +346,7 @@ TEST_F(CalibrationTest, RosCameraInfoOnePerCamera) {
                                                                           "300, 0, 320, 0, 0, 300, 240, 0, 0, 0, 1, 0"))});
   EXPECT_EQ(r.left.coefficients.size(), 8u);
   // The left file given twice: no baseline in the second's projection.
-  const std::string twice = error_of([&] { (void)read_calibration({left, left}); });
+  const std::string twice = vbic::testing::runtime_error_of([&] { (void)read_calibration({left, left}); });
   EXPECT_NE(twice.find("left.yaml"), std::string::npos) << twice;
   EXPECT_NE(twice.find("projection_matrix"), std::string::npos) << twice;
 }
@@ -398,7 +389,7 @@ TEST_F(CalibrationTest, KalibrCamchainRadtanAndEquidistant) {
   EXPECT_EQ(f.right->distortion, DistortionModel::equidistant);
   std::string omni = kKalibr;
   omni.replace(omni.find("camera_model: pinhole"), 21, "camera_model: omni");
-  const std::string bad = error_of([&] { (void)read_calibration({text("omni.yaml", omni)}); });
+  const std::string bad = vbic::testing::runtime_error_of([&] { (void)read_calibration({text("omni.yaml", omni)}); });
   EXPECT_NE(bad.find("cam0.camera_model"), std::string::npos) << bad;
   EXPECT_NE(bad.find("line 3"), std::string::npos) << bad;
 }
@@ -479,16 +470,16 @@ TEST_F(CalibrationTest, RejectsBadValuesNamingFileAndKey) {
   };
   for (const auto& c : cases) {
     const fs::path p = text(c.name, c.content);
-    const std::string e = error_of([&] { (void)read_calibration({p}); });
+    const std::string e = vbic::testing::runtime_error_of([&] { (void)read_calibration({p}); });
     EXPECT_NE(e.find(c.name), std::string::npos) << c.name << ": " << e;
     EXPECT_NE(e.find(c.needle1), std::string::npos) << c.name << ": " << e;
     EXPECT_NE(e.find(c.needle2), std::string::npos) << c.name << ": " << e;
   }
   const fs::path k = text("k.yaml", kKalibr), v = text("v.yaml", "width: 640\nheight: 480\nfx: 460\nfy: 460\ncx: 319.5\ncy: 239.5\n");
-  EXPECT_NE(error_of([&] { (void)read_calibration({k, v}); }).find("expected the same format"), std::string::npos);
-  EXPECT_NE(error_of([&] { (void)read_calibration({k, k}); }).find("holds both cameras in one file"), std::string::npos);
-  EXPECT_NE(error_of([&] { (void)read_calibration({dir_ / "nope.yaml"}); }).find("no such file"), std::string::npos);
-  EXPECT_NE(error_of([&] { (void)read_calibration({}); }).find("one or two files"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_calibration({k, v}); }).find("expected the same format"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_calibration({k, k}); }).find("holds both cameras in one file"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_calibration({dir_ / "nope.yaml"}); }).find("no such file"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_calibration({}); }).find("one or two files"), std::string::npos);
 }
 
 TEST_F(CalibrationTest, RejectsEmptyNonFiniteAndHugeInputs) {

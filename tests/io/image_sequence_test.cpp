@@ -40,16 +40,6 @@ class ImageSequenceTest : public ::testing::Test {
     fs::create_directories((dir_ / rel).parent_path());
     write_depth_png(dir_ / rel, DepthImage{2, 2, std::vector<float>(4, 1.0f)}, 5000.0);
   }
-  // The message of the runtime_error `f` throws ("" when it does not throw).
-  template <typename F>
-  static std::string error_of(F&& f) {
-    try {
-      f();
-    } catch (const std::runtime_error& e) {
-      return e.what();
-    }
-    return "";
-  }
 
   fs::path dir_;
 };
@@ -90,29 +80,29 @@ TEST_F(ImageSequenceTest, TumUsesEachDepthOnceClosestPairFirst) {
 }
 
 TEST_F(ImageSequenceTest, TumErrorsNameFileAndLine) {
-  EXPECT_NE(error_of([&] { (void)read_tum_rgbd_sequence(dir_ / "nope"); }).find("not found"), std::string::npos);
-  EXPECT_NE(error_of([&] { (void)read_tum_rgbd_sequence(dir_); }).find("rgb.txt"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_tum_rgbd_sequence(dir_ / "nope"); }).find("not found"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_tum_rgbd_sequence(dir_); }).find("rgb.txt"), std::string::npos);
 
   text("rgb.txt", "# header\n1.0 a.png\nabc a.png\n");
   text("depth.txt", "1.0 d.png\n");
   rgb("a.png");
   depth("d.png");
-  const std::string bad_time = error_of([&] { (void)read_tum_rgbd_sequence(dir_); });
+  const std::string bad_time = vbic::testing::runtime_error_of([&] { (void)read_tum_rgbd_sequence(dir_); });
   EXPECT_NE(bad_time.find("rgb.txt' line 3"), std::string::npos) << bad_time;
   EXPECT_NE(bad_time.find("'abc'"), std::string::npos) << bad_time;
 
   text("rgb.txt", "1.0 a.png extra\n");
-  EXPECT_NE(error_of([&] { (void)read_tum_rgbd_sequence(dir_); }).find("line 1"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_tum_rgbd_sequence(dir_); }).find("line 1"), std::string::npos);
 
   text("rgb.txt", "1.0 missing.png\n");
-  const std::string missing = error_of([&] { (void)read_tum_rgbd_sequence(dir_); });
+  const std::string missing = vbic::testing::runtime_error_of([&] { (void)read_tum_rgbd_sequence(dir_); });
   EXPECT_NE(missing.find("missing.png' not found"), std::string::npos) << missing;
 
   text("rgb.txt", "# only comments\n\n");
-  EXPECT_NE(error_of([&] { (void)read_tum_rgbd_sequence(dir_); }).find("lists no images"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_tum_rgbd_sequence(dir_); }).find("lists no images"), std::string::npos);
 
   text("rgb.txt", "5.0 a.png\n");  // 4 s from the only depth
-  EXPECT_NE(error_of([&] { (void)read_tum_rgbd_sequence(dir_); }).find("empty sequence"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_tum_rgbd_sequence(dir_); }).find("empty sequence"), std::string::npos);
 }
 
 TEST_F(ImageSequenceTest, EurocPairsEqualTimestamps) {
@@ -136,12 +126,12 @@ TEST_F(ImageSequenceTest, EurocPairsEqualTimestamps) {
   EXPECT_TRUE(seq.frames[0].depth.empty());
 
   text("mav0/cam1/data.csv", "1403636579763555584;x.png\n");
-  const std::string bad = error_of([&] { (void)read_euroc_sequence(dir_); });
+  const std::string bad = vbic::testing::runtime_error_of([&] { (void)read_euroc_sequence(dir_); });
   EXPECT_NE(bad.find("cam1/data.csv' line 1"), std::string::npos) << bad;
   text("mav0/cam1/data.csv", "1403636579763555585,1403636579763555584.png\n");
-  EXPECT_NE(error_of([&] { (void)read_euroc_sequence(dir_); }).find("empty sequence"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_euroc_sequence(dir_); }).find("empty sequence"), std::string::npos);
   fs::remove_all(dir_ / "mav0");
-  EXPECT_NE(error_of([&] { (void)read_euroc_sequence(dir_); }).find("mav0"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_euroc_sequence(dir_); }).find("mav0"), std::string::npos);
 }
 
 // EuRoC's own sensor.yaml (the spelling of the dataset's files, rectified here).
@@ -170,11 +160,11 @@ TEST_F(ImageSequenceTest, EurocCalibrationFromItsSensorYaml) {
   EXPECT_FALSE(c.depth_scale.has_value());
   // EuRoC as downloaded: distorted, and cam1 not a pure x offset of cam0: refused, saying why.
   text("mav0/cam1/sensor.yaml", euroc_camera_yaml(cam1, "[-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]"));
-  EXPECT_NE(error_of([&] { (void)read_euroc_calibration(dir_); }).find("undistorted and rectified first"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_euroc_calibration(dir_); }).find("undistorted and rectified first"), std::string::npos);
   text("mav0/cam1/sensor.yaml", euroc_camera_yaml("1.0, 0.0, 0.0, 0.05,\n 0.0, 1.0, 0.0, 0.0,\n 0.0, 0.0, 1.0, 0.0,\n 0.0, 0.0, 0.0, 1.0"));
-  EXPECT_NE(error_of([&] { (void)read_euroc_calibration(dir_); }).find("not rectified"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_euroc_calibration(dir_); }).find("not rectified"), std::string::npos);
   text("mav0/cam1/sensor.yaml", "sensor_type: camera\nresolution: [752, 480]\n");
-  const std::string missing = error_of([&] { (void)read_euroc_calibration(dir_); });
+  const std::string missing = vbic::testing::runtime_error_of([&] { (void)read_euroc_calibration(dir_); });
   EXPECT_NE(missing.find("cam1/sensor.yaml"), std::string::npos) << missing;
   EXPECT_NE(missing.find("missing 'intrinsics'"), std::string::npos) << missing;
   // RGB-D (as vbic run --record writes it): cam0 + depth0, the depth scale from depth0's file.
@@ -219,13 +209,13 @@ TEST_F(ImageSequenceTest, VbicFrameFolderStereoAndRgbd) {
   EXPECT_EQ(rgbd.frames[0].depth, dir_ / "depth/000000.png");
 
   text("poses.txt", "0 0 0 0 0 0 0 1\n0.1 0 0 0 0 0 1\n");
-  EXPECT_NE(error_of([&] { (void)read_vbic_sequence(dir_); }).find("poses.txt' line 2"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_vbic_sequence(dir_); }).find("poses.txt' line 2"), std::string::npos);
   text("poses.txt", "0 0 0 0 0 0 0 1\n0 0 0 0 0 0 0 1\n");
-  EXPECT_NE(error_of([&] { (void)read_vbic_sequence(dir_); }).find("increase"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_vbic_sequence(dir_); }).find("increase"), std::string::npos);
   text("poses.txt", "0 0 0 0 0 0 0 1\n0.1 0 0 0 0 0 0 1\n0.2 0 0 0 0 0 0 1\n");
-  EXPECT_NE(error_of([&] { (void)read_vbic_sequence(dir_); }).find("000002.png' not found"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_vbic_sequence(dir_); }).find("000002.png' not found"), std::string::npos);
   text("poses.txt", "# nothing\n");
-  EXPECT_NE(error_of([&] { (void)read_vbic_sequence(dir_); }).find("empty sequence"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_vbic_sequence(dir_); }).find("empty sequence"), std::string::npos);
 }
 
 TEST(SequenceFormat, ParsesNamesAndRejectsOthers) {
@@ -253,18 +243,18 @@ TEST_F(ImageSequenceTest, CalibrationYaml) {
   EXPECT_DOUBLE_EQ(t.depth_scale.value_or(0), 5000.0);
 
   text("nofx.yaml", "width: 640\nheight: 480\nfy: 525\ncx: 319.5\ncy: 239.5\n");
-  EXPECT_NE(error_of([&] { (void)read_camera_calibration(dir_ / "nofx.yaml"); }).find("missing 'fx'"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_camera_calibration(dir_ / "nofx.yaml"); }).find("missing 'fx'"), std::string::npos);
   text("typo.yaml", "width: 640\nheight: 480\nfx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\nbasline: 0.1\n");
-  const std::string typo = error_of([&] { (void)read_camera_calibration(dir_ / "typo.yaml"); });
+  const std::string typo = vbic::testing::runtime_error_of([&] { (void)read_camera_calibration(dir_ / "typo.yaml"); });
   EXPECT_NE(typo.find("line 7"), std::string::npos) << typo;
   EXPECT_NE(typo.find("unknown key 'basline'"), std::string::npos) << typo;
   text("frac.yaml", "width: 640.5\nheight: 480\nfx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\n");
-  EXPECT_NE(error_of([&] { (void)read_camera_calibration(dir_ / "frac.yaml"); }).find("'width'"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_camera_calibration(dir_ / "frac.yaml"); }).find("'width'"), std::string::npos);
   text("neg.yaml", "width: 640\nheight: 480\nfx: -525\nfy: 525\ncx: 319.5\ncy: 239.5\n");
-  EXPECT_NE(error_of([&] { (void)read_camera_calibration(dir_ / "neg.yaml"); }).find("'fx'"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_camera_calibration(dir_ / "neg.yaml"); }).find("'fx'"), std::string::npos);
   text("word.yaml", "width: 640\nheight: 480\nfx: 525\nfy: 525\ncx: 319.5\ncy: 239.5\ndepth_scale: lots\n");
-  EXPECT_NE(error_of([&] { (void)read_camera_calibration(dir_ / "word.yaml"); }).find("line 7"), std::string::npos);
-  EXPECT_NE(error_of([&] { (void)read_camera_calibration(dir_ / "none.yaml"); }).find("no such file"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_camera_calibration(dir_ / "word.yaml"); }).find("line 7"), std::string::npos);
+  EXPECT_NE(vbic::testing::runtime_error_of([&] { (void)read_camera_calibration(dir_ / "none.yaml"); }).find("no such file"), std::string::npos);
 }
 
 // A principal point far outside the image, or a focal length of 1e308, mapped with exit 0; a
@@ -272,7 +262,7 @@ TEST_F(ImageSequenceTest, CalibrationYaml) {
 TEST_F(ImageSequenceTest, CalibrationValuesOutOfRangeOrRepeatedAreRefused) {
   const auto message = [&](const std::string& body) {
     text("c.yaml", body);
-    return error_of([&] { (void)read_camera_calibration(dir_ / "c.yaml"); });
+    return vbic::testing::runtime_error_of([&] { (void)read_camera_calibration(dir_ / "c.yaml"); });
   };
   const std::string size = "width: 640\nheight: 480\n";
   std::string m = message(size + "fx: 525\nfy: 525\ncx: 1e308\ncy: 239.5\n");

@@ -17,6 +17,17 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 inline constexpr double kHuge = 1e300;  ///< finite, but squares and sums of it overflow
 
+/// The message of the std::runtime_error (or derived) that `f` throws; "" when it returns.
+template <typename F>
+std::string runtime_error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 /// One bad call: a label for the failure message, the call, and a piece of text the exception's
 /// message must contain (empty: any message).
 struct RejectCase {
